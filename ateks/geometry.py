@@ -1,0 +1,100 @@
+"""Planar poses and frame transforms (paper eq. 1-2) plus the sensor mounting transform.
+
+Conventions (DESIGN.md): SI units, world frame x east / y north, robot frame x forward / y left,
+angles counter-clockwise and wrapped to (-pi, pi].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+
+def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
+    """Wrap an angle (or an array of angles) into (-pi, pi].
+
+    >>> round(wrap_angle(3 * math.pi / 2), 6) == round(-math.pi / 2, 6)
+    True
+    >>> wrap_angle(-math.pi) == math.pi
+    True
+    """
+    wrapped = np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2.0 * np.pi)
+    if np.ndim(wrapped) == 0:
+        return float(wrapped)
+    return wrapped
+
+
+@dataclass(frozen=True, slots=True)
+class Pose2D:
+    """A planar pose: position (x, y) in metres and heading theta in radians."""
+
+    x: float = 0.0
+    y: float = 0.0
+    theta: float = 0.0
+
+    def matrix(self) -> np.ndarray:
+        """The homogeneous transform of eq. 1: maps robot-frame points to the parent frame."""
+        c, s = math.cos(self.theta), math.sin(self.theta)
+        return np.array([[c, -s, self.x], [s, c, self.y], [0.0, 0.0, 1.0]])
+
+    def to_parent(self, points: np.ndarray) -> np.ndarray:
+        """Eq. 2 for an (N, 2) array: robot-frame points expressed in the parent (world) frame."""
+        c, s = math.cos(self.theta), math.sin(self.theta)
+        p = np.asarray(points)
+        return np.stack((c * p[:, 0] - s * p[:, 1] + self.x, s * p[:, 0] + c * p[:, 1] + self.y), 1)
+
+    def to_local(self, points: np.ndarray) -> np.ndarray:
+        """The inverse of :meth:`to_parent`: parent-frame (N, 2) points in this pose's frame."""
+        c, s = math.cos(self.theta), math.sin(self.theta)
+        p = np.asarray(points)
+        dx, dy = p[:, 0] - self.x, p[:, 1] - self.y
+        return np.stack((c * dx + s * dy, -s * dx + c * dy), 1)
+
+    def compose(self, other: Pose2D) -> Pose2D:
+        """This pose followed by ``other`` expressed in this pose's frame."""
+        c, s = math.cos(self.theta), math.sin(self.theta)
+        return Pose2D(
+            self.x + c * other.x - s * other.y,
+            self.y + s * other.x + c * other.y,
+            float(wrap_angle(self.theta + other.theta)),
+        )
+
+    def distance_to(self, x: float, y: float) -> float:
+        """Euclidean distance from this pose's position to a point."""
+        return math.hypot(x - self.x, y - self.y)
+
+
+class MountPose(BaseModel):
+    """Where a sensor sits on the chair, in the robot frame.
+
+    ``tilt`` pitches the sensor down (positive values look at the floor); there is no roll.
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    x: float = Field(0.35, description="forward offset from the centre of gravity [m]")
+    y: float = Field(0.0, description="lateral offset, left positive [m]")
+    z: float = Field(1.0, gt=0.0, description="height above the floor [m]")
+    yaw: float = Field(0.0, ge=-math.pi, le=math.pi, description="heading in the robot frame [rad]")
+    tilt: float = Field(
+        math.radians(10.0), ge=-math.pi / 2, le=math.pi / 2, description="pitch down [rad]"
+    )
+
+    def camera_to_robot_matrix(self) -> np.ndarray:
+        """4x4 transform from the optical camera frame (x right, y down, z forward) to the robot frame.
+
+        The optical frame is the one the Kinect driver publishes: depth is the camera's z axis.
+        """
+        # Optical axes expressed in an untilted body frame (x forward, y left, z up).
+        optical_to_body = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+        ct, st = math.cos(self.tilt), math.sin(self.tilt)
+        pitch_down = np.array([[ct, 0.0, st], [0.0, 1.0, 0.0], [-st, 0.0, ct]])
+        cy, sy = math.cos(self.yaw), math.sin(self.yaw)
+        yaw = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+        transform = np.eye(4)
+        transform[:3, :3] = yaw @ pitch_down @ optical_to_body
+        transform[:3, 3] = (self.x, self.y, self.z)
+        return transform

@@ -1,0 +1,42 @@
+"""The paper's Kinect navigation algorithm (section III) on plain numpy arrays.
+
+cloud -> occupancy grid counts (eq. 6) -> sector table (eq. 7, Table II) -> repulsive forces
+(eq. 3-4) + goal attraction (eq. 5) -> (v, w). See docs/perception.md for the symbol mapping.
+"""
+
+from ateks.perception.forces import (
+    attraction,
+    footprint_clearance,
+    goal_in_robot_frame,
+    goal_reached,
+    point_repulsion,
+    resultant,
+    sector_repulsion,
+    velocity_command,
+)
+from ateks.perception.grid import cell_centres, grid_counts
+from ateks.perception.params import PerceptionParams
+from ateks.perception.pipeline import Percept, perceive
+from ateks.perception.sectors import SectorTable, bisectors, sector_of_bearing, sector_table
+from ateks.perception.sonar import sonar_points
+
+__all__ = [
+    "Percept",
+    "PerceptionParams",
+    "SectorTable",
+    "attraction",
+    "bisectors",
+    "cell_centres",
+    "footprint_clearance",
+    "goal_in_robot_frame",
+    "goal_reached",
+    "grid_counts",
+    "perceive",
+    "point_repulsion",
+    "resultant",
+    "sector_of_bearing",
+    "sector_repulsion",
+    "sector_table",
+    "sonar_points",
+    "velocity_command",
+]

@@ -1,0 +1,86 @@
+"""Potential-field forces (paper eq. 3-5) and their conversion to (v, w) by ratios of Vmax, wmax."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ateks.geometry import Pose2D
+from ateks.perception.params import PerceptionParams
+from ateks.perception.sectors import SectorTable
+
+
+def sector_repulsion(sectors: SectorTable, reach: float) -> np.ndarray:
+    """Eq. 3-4: each sector with mean range R < reach pushes with (1 - R/reach) away along its bisector.
+
+    Returns the summed robot-frame force (2,); each sector's share lies in [0, 1].
+    """
+    magnitude = np.clip(1.0 - sectors.mean_range / reach, 0.0, 1.0)
+    fx = -np.sum(magnitude * np.cos(sectors.bisector))
+    fy = -np.sum(magnitude * np.sin(sectors.bisector))
+    return np.array([fx, fy])
+
+
+def point_repulsion(points: np.ndarray, weights: np.ndarray, reach: float) -> np.ndarray:
+    """Eq. 3-4 for individual points (sonar echoes): weight * (1 - r/reach) away from each point."""
+    if len(points) == 0:
+        return np.zeros(2)
+    ranges = np.hypot(points[:, 0], points[:, 1])
+    magnitude = np.asarray(weights) * np.clip(1.0 - ranges / reach, 0.0, 1.0)
+    unit = points / np.maximum(ranges, 1e-9)[:, None]
+    return -(magnitude[:, None] * unit).sum(axis=0)
+
+
+def goal_in_robot_frame(pose: Pose2D, goal_x: float, goal_y: float) -> np.ndarray:
+    """Eq. 5's rotation: the goal offset (dGX, dGY) expressed in the robot frame by the yaw phi."""
+    return pose.to_local(np.array([[goal_x, goal_y]]))[0]
+
+
+def attraction(goal_robot: np.ndarray) -> np.ndarray:
+    """Eq. 5: a unit vector toward the goal in the robot frame (zero at the goal itself)."""
+    distance = float(np.hypot(goal_robot[0], goal_robot[1]))
+    if distance < 1e-9:
+        return np.zeros(2)
+    return np.asarray(goal_robot, dtype=float) / distance
+
+
+def resultant(
+    goal_force: np.ndarray, repulsion: np.ndarray, params: PerceptionParams
+) -> np.ndarray:
+    """Weighted sum of attraction and repulsion; the repulsion is bounded to unit magnitude first."""
+    push = np.asarray(repulsion, dtype=float)
+    norm = float(np.hypot(push[0], push[1]))
+    if norm > 1.0:
+        push = push / norm
+    return params.attraction_weight * np.asarray(goal_force) + params.repulsion_weight * push
+
+
+def velocity_command(force: np.ndarray, params: PerceptionParams) -> tuple[float, float]:
+    """Resultant force to (v, w) by ratios of Vmax and wmax, both clipped to their limits.
+
+    v is Vmax times the forward component (never negative: the chair does not back up on forces);
+    w is wmax times the resultant's bearing over ``turn_saturation_deg`` (a force straight behind
+    turns left at the full rate).
+    """
+    fx, fy = float(force[0]), float(force[1])
+    if math.hypot(fx, fy) < 1e-12:
+        return 0.0, 0.0
+    bearing = math.atan2(fy, fx)
+    v = params.v_max * min(max(fx, 0.0), 1.0)
+    w = params.w_max * min(max(bearing / math.radians(params.turn_saturation_deg), -1.0), 1.0)
+    return v, w
+
+
+def goal_reached(pose: Pose2D, goal_x: float, goal_y: float, epsilon: float) -> bool:
+    """The chair's centre lies inside the eps neighbourhood of the goal."""
+    return pose.distance_to(goal_x, goal_y) <= epsilon
+
+
+def footprint_clearance(points: np.ndarray, params: PerceptionParams) -> float:
+    """Distance from the chair's footprint rectangle to the nearest robot-frame (x, y) point."""
+    if len(points) == 0:
+        return math.inf
+    gap_x = np.maximum(np.abs(points[:, 0]) - params.footprint_length / 2, 0.0)
+    gap_y = np.maximum(np.abs(points[:, 1]) - params.footprint_width / 2, 0.0)
+    return float(np.sqrt(np.min(gap_x**2 + gap_y**2)))

@@ -1,0 +1,67 @@
+"""Behavior constants of the navigation algorithm (paper Table III plus what the paper leaves implicit)."""
+
+from __future__ import annotations
+
+import math
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+
+class PerceptionParams(BaseModel):
+    """Frozen, overridable per behavior from a mission file; defaults are the paper's Table III."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    d_max: float = Field(2.5, gt=0, description="default maximum perception distance dmax [m]")
+    d_max_doorway: float = Field(
+        1.5, gt=0, description="maximum perception distance while passing a doorway, dmax-dp [m]"
+    )
+    v_max: float = Field(0.5, gt=0, description="maximum linear velocity Vmax [m/s]")
+    w_max: float = Field(0.4, gt=0, description="maximum angular velocity wmax [rad/s]")
+    epsilon: float = Field(0.5, gt=0, description="control point neighbourhood eps [m]")
+    sector_angle_deg: float = Field(22.5, gt=0, le=180, description="sector angle theta_s [deg]")
+    grid_rx: float = Field(2.0, gt=0, description="grid half-width, lateral boundary RX [m]")
+    grid_ry: float = Field(4.0, gt=0, description="grid depth, forward boundary RY [m]")
+    cell_ux: float = Field(0.5, gt=0, description="cell size across (lateral) UX [m]")
+    cell_uy: float = Field(0.5, gt=0, description="cell size along (forward) UY [m]")
+    alpha: int = Field(100, ge=1, description="points a cell needs to count as occupied")
+    floor_cut: float = Field(
+        0.10, description="points at or below this height are floor, not obstacles [m]"
+    )
+    height_cut: float = Field(1.40, description="points above this height clear the chair [m]")
+    attraction_weight: float = Field(1.0, ge=0, description="scale of the goal force (eq. 5)")
+    repulsion_weight: float = Field(1.0, ge=0, description="scale of the obstacle forces (eq. 3)")
+    turn_saturation_deg: float = Field(
+        45.0, gt=0, le=180, description="resultant bearing that commands the full wmax [deg]"
+    )
+    footprint_length: float = Field(1.10, gt=0, description="chair footprint along x [m]")
+    footprint_width: float = Field(0.65, gt=0, description="chair footprint along y [m]")
+
+    @model_validator(mode="after")
+    def _whole_cells_and_sectors(self) -> PerceptionParams:
+        for name, extent, cell in (
+            ("grid_rx", 2 * self.grid_rx, self.cell_ux),
+            ("grid_ry", self.grid_ry, self.cell_uy),
+        ):
+            if abs(extent / cell - round(extent / cell)) > 1e-9:
+                raise ValueError(f"{name} must span a whole number of cells")
+        if abs(180.0 / self.sector_angle_deg - round(180.0 / self.sector_angle_deg)) > 1e-9:
+            raise ValueError("sector_angle_deg must divide 180 degrees")
+        if self.height_cut <= self.floor_cut:
+            raise ValueError("height_cut must be above floor_cut")
+        return self
+
+    @property
+    def grid_shape(self) -> tuple[int, int]:
+        """(lateral cells, forward cells): 8 x 8 with Table III."""
+        return round(2 * self.grid_rx / self.cell_ux), round(self.grid_ry / self.cell_uy)
+
+    @property
+    def sector_count(self) -> int:
+        """Sectors over the front half-plane: 8 with Table III."""
+        return round(180.0 / self.sector_angle_deg)
+
+    @property
+    def sector_angle(self) -> float:
+        """theta_s in radians."""
+        return math.radians(self.sector_angle_deg)

@@ -1,0 +1,77 @@
+"""One perception frame: Kinect cloud and sonar ranges in, a :class:`Percept` out."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ateks.perception.forces import footprint_clearance, point_repulsion, sector_repulsion
+from ateks.perception.grid import grid_counts
+from ateks.perception.params import PerceptionParams
+from ateks.perception.sectors import SectorTable, sector_table
+from ateks.perception.sonar import sonar_points
+
+
+@dataclass(frozen=True, slots=True)
+class Percept:
+    """What the behaviors see in one tick, all in the robot frame."""
+
+    counts: np.ndarray
+    occupied: np.ndarray
+    sectors: SectorTable
+    sonar_points: np.ndarray
+    sonar_weights: np.ndarray
+    repulsion: np.ndarray
+    kinect_clearance: float
+    sonar_clearance: float
+    reach: float
+
+    @property
+    def clearance(self) -> float:
+        """Distance from the footprint to the nearest obstacle either sensor reports."""
+        return min(self.kinect_clearance, self.sonar_clearance)
+
+    def violates(self, min_distance: float) -> bool:
+        """The collision check: some reading is closer to the footprint than ``min_distance``."""
+        return self.clearance < min_distance
+
+
+def perceive(
+    cloud: np.ndarray,
+    params: PerceptionParams,
+    *,
+    to_robot: np.ndarray | None = None,
+    sonar_ranges: np.ndarray | None = None,
+    sonar_mounts: np.ndarray | None = None,
+    sonar_reliability: np.ndarray | None = None,
+    reach: float | None = None,
+) -> Percept:
+    """Grid (eq. 6) -> sectors (eq. 7, Table II) -> repulsion (eq. 3-4), plus the sonar echoes.
+
+    ``reach`` is the behavior's perception distance (``params.d_max`` when omitted).
+    """
+    reach = params.d_max if reach is None else reach
+    counts, kinect_clearance = grid_counts(cloud, params, to_robot)
+    sectors = sector_table(counts, params, reach)
+    repulsion = sector_repulsion(sectors, reach)
+    if sonar_ranges is None:
+        points, weights = np.zeros((0, 2)), np.zeros(0)
+    else:
+        if sonar_mounts is None:
+            raise ValueError("sonar_ranges need sonar_mounts")
+        points, weights = sonar_points(sonar_ranges, sonar_mounts, sonar_reliability)
+        repulsion = repulsion + point_repulsion(points, weights, reach)
+    sonar_clearance = footprint_clearance(points, params) if len(points) else math.inf
+    return Percept(
+        counts=counts,
+        occupied=counts >= params.alpha,
+        sectors=sectors,
+        sonar_points=points,
+        sonar_weights=weights,
+        repulsion=repulsion,
+        kinect_clearance=kinect_clearance,
+        sonar_clearance=sonar_clearance,
+        reach=reach,
+    )

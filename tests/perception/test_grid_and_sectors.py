@@ -1,0 +1,114 @@
+import math
+
+import numpy as np
+import pytest
+
+from ateks.perception import PerceptionParams, grid_counts, sector_of_bearing, sector_table
+
+P = PerceptionParams()
+
+
+def cloud(*points, repeat=1):
+    return np.repeat(np.array(points, dtype=np.float32), repeat, axis=0)
+
+
+@pytest.mark.parametrize(
+    ("x", "y", "cell"),
+    [
+        (3.9, 1.9, (0, 0)),  # far left corner
+        (0.1, -1.9, (7, 7)),  # near right corner
+        (4.0, 2.0, (0, 0)),  # exactly on the outer borders: still inside (floor of 0)
+        (1.25, 0.25, (3, 5)),  # (2 - 0.25) / 0.5 = 3.5, (4 - 1.25) / 0.5 = 5.5
+        (1.5, 0.5, (3, 5)),  # exactly on inner borders: floor((2-0.5)/0.5) = 3, floor(2.5/0.5) = 5
+    ],
+)
+def test_eq6_cell_index(x, y, cell):
+    counts, _ = grid_counts(cloud((x, y, 0.5)), P)
+    assert counts.sum() == 1
+    assert counts[cell] == 1
+
+
+@pytest.mark.parametrize(("x", "y"), [(0.0, 0.0), (4.01, 0.0), (1.0, -2.0), (1.0, 2.01), (-0.5, 0)])
+def test_points_outside_the_grid_are_dropped(x, y):
+    counts, _ = grid_counts(cloud((x, y, 0.5)), P)
+    assert counts.sum() == 0
+
+
+def test_floor_points_and_points_above_the_chair_are_ignored():
+    points = cloud((1.0, 0.0, 0.0), (1.0, 0.0, P.floor_cut - 0.01), (1.0, 0.0, P.height_cut + 0.01))
+    counts, clearance = grid_counts(points, P)
+    assert counts.sum() == 0
+    assert clearance == math.inf
+    counts, _ = grid_counts(
+        cloud((1.0, 0.0, P.floor_cut + 0.01), (1.0, 0.0, P.height_cut - 0.01)), P
+    )
+    assert counts.sum() == 2
+
+
+def test_non_finite_points_are_ignored():
+    counts, _ = grid_counts(cloud((np.nan, 0.0, 0.5), (1.0, np.nan, 0.5), (1.0, 0.0, np.inf)), P)
+    assert counts.sum() == 0
+
+
+def test_transform_into_robot_frame_before_binning():
+    to_robot = np.eye(4)
+    to_robot[:3, 3] = (1.0, 0.0, 0.0)  # sensor 1 m ahead of the centre of gravity
+    counts, _ = grid_counts(cloud((0.25, 0.25, 0.5)), P, to_robot)
+    assert counts[3, 5] == 1
+
+
+def test_clearance_is_distance_to_footprint():
+    counts, clearance = grid_counts(cloud((0.55 + 0.3, 0.0, 0.5), (0.0, 0.325 + 0.5, 0.5)), P)
+    assert clearance == pytest.approx(0.3, abs=1e-6)
+
+
+def test_cells_under_alpha_are_not_occupied():
+    points = cloud((1.25, 0.25, 0.5), repeat=P.alpha - 1)
+    table = sector_table(grid_counts(points, P)[0], P, P.d_max)
+    assert table.count.sum() == 0
+    points = cloud((1.25, 0.25, 0.5), repeat=P.alpha)
+    table = sector_table(grid_counts(points, P)[0], P, P.d_max)
+    assert table.count.sum() == 1
+
+
+def test_sector_of_one_occupied_cell_by_hand():
+    # Cell (3, 5) has its centre at x = 1.25, y = 0.25: bearing 11.31 deg, range 1.2748 m.
+    counts = np.zeros(P.grid_shape, dtype=np.int32)
+    counts[3, 5] = 150
+    table = sector_table(counts, P, P.d_max)
+    expected_sector = math.floor((math.degrees(math.atan2(0.25, 1.25)) + 90) / 22.5)
+    assert expected_sector == 4
+    assert table.count.tolist() == [0, 0, 0, 0, 1, 0, 0, 0]
+    assert table.mean_range[4] == pytest.approx(math.hypot(1.25, 0.25))
+    assert table.bisector[4] == pytest.approx(math.radians(11.25))
+
+
+def test_sector_mean_range_averages_its_cells():
+    counts = np.zeros(P.grid_shape, dtype=np.int32)
+    counts[3, 5] = counts[3, 4] = 100  # centres (1.25, 0.25) and (1.75, 0.25): both sector 4
+    table = sector_table(counts, P, P.d_max)
+    assert table.count[4] == 2
+    assert table.mean_range[4] == pytest.approx(
+        (math.hypot(1.25, 0.25) + math.hypot(1.75, 0.25)) / 2
+    )
+
+
+def test_cells_beyond_reach_do_not_enter_sectors():
+    counts = np.zeros(P.grid_shape, dtype=np.int32)
+    counts[3, 1] = 200  # centre (3.25, 0.25): beyond dmax = 2.5 m
+    assert sector_table(counts, P, P.d_max).count.sum() == 0
+    assert sector_table(counts, P, 4.0).count.sum() == 1
+
+
+def test_sector_borders_go_counter_clockwise():
+    assert sector_of_bearing(0.0, P) == 4
+    assert sector_of_bearing(-math.pi / 2, P) == 0
+    assert sector_of_bearing(math.pi / 2, P) == 7
+    assert sector_of_bearing(math.radians(45.0), P) == 6
+
+
+def test_params_reject_partial_cells():
+    with pytest.raises(ValueError, match="whole number of cells"):
+        PerceptionParams(grid_rx=2.1)
+    with pytest.raises(ValueError, match="divide 180"):
+        PerceptionParams(sector_angle_deg=25)
