@@ -58,6 +58,9 @@ def dotted(loc: Loc) -> str:
     return ".".join(str(part) for part in loc)
 
 
+_SCALARS = yaml.SafeLoader("")
+
+
 def _mark(node: yaml.Node) -> tuple[int, int]:
     return node.start_mark.line + 1, node.start_mark.column + 1
 
@@ -86,7 +89,7 @@ def _build(node: yaml.Node, loc: Loc, doc: YamlDocument, errors: list[Diagnostic
         return result
     if isinstance(node, yaml.SequenceNode):
         return [_build(item, (*loc, i), doc, errors) for i, item in enumerate(node.value)]
-    return yaml.SafeLoader(None).construct_object(node)  # type: ignore[arg-type]
+    return _SCALARS.construct_object(node)
 
 
 def parse_yaml(text: str, file: str) -> YamlDocument:

@@ -1,0 +1,102 @@
+"""Benchmarks behind ``ateks bench``: each returns ``{name: value}`` of medians over repetitions."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from ateks.geometry import Pose2D
+from ateks.perception import (
+    PerceptionParams,
+    attraction,
+    oracle,
+    perceive,
+    resultant,
+    velocity_command,
+)
+from ateks.sim import (
+    ChairSpec,
+    Kinect,
+    KinectSpec,
+    PhysicsWorld,
+    SonarRing,
+    SonarSpec,
+    compile_obstacles,
+    load_world,
+)
+
+DEFAULT_WORLD = Path(__file__).resolve().parent.parent / "worlds" / "teknopark" / "world.yaml"
+#: Poses in the teknopark world that look at walls, doors, clutter and furniture.
+POSES = (
+    Pose2D(1.5, 1.5, 0.8),
+    Pose2D(4.0, 7.1, 0.0),
+    Pose2D(12.0, 9.4, 1.0),
+    Pose2D(18.0, 4.6, -0.8),
+    Pose2D(21.0, 12.3, -1.6),
+)
+
+
+def median_seconds(action: Callable[[int], object], repeats: int, warmup: int = 3) -> float:
+    """Median wall time of ``action(i)`` over ``repeats`` calls, after ``warmup`` untimed calls."""
+    for i in range(warmup):
+        action(i)
+    samples = []
+    for i in range(repeats):
+        start = time.perf_counter()
+        action(i)
+        samples.append(time.perf_counter() - start)
+    return float(np.median(samples))
+
+
+def bench_sensors(world_path: Path = DEFAULT_WORLD, repeats: int = 200) -> dict[str, float]:
+    """Kinect at two resolutions, one sonar scan and one physics step with the AKBL controller."""
+    obstacles = compile_obstacles(load_world(world_path))
+    rng = np.random.default_rng(0)
+    figures = {}
+    for width, height in ((640, 480), (160, 120)):
+        kinect = Kinect(KinectSpec(width=width, height=height), obstacles, rng)
+        seconds = median_seconds(lambda i, k=kinect: k.render(POSES[i % len(POSES)]), repeats)
+        figures[f"kinect_{width}x{height}_ms"] = seconds * 1e3
+    sonar = SonarRing(SonarSpec(), obstacles, rng)
+    figures["sonar_scan_ms"] = median_seconds(lambda i: sonar.scan(POSES[i % len(POSES)]),
+                                              repeats * 5) * 1e3  # fmt: skip
+    physics = PhysicsWorld(obstacles, ChairSpec())
+    physics.set_pose(POSES[1])
+    figures["physics_step_us"] = median_seconds(lambda i: physics.step(0.3, 0.05),
+                                                repeats * 10) * 1e6  # fmt: skip
+    return figures
+
+
+def bench_perception(world_path: Path = DEFAULT_WORLD, repeats: int = 100) -> dict[str, float]:
+    """A full 640x480 Kinect frame through grid, sectors, forces and (v, w), and the oracle."""
+    obstacles = compile_obstacles(load_world(world_path))
+    spec = KinectSpec()
+    kinect = Kinect(spec, obstacles, np.random.default_rng(0))
+    clouds = [kinect.render(pose) for pose in POSES]
+    params = PerceptionParams()
+    to_robot = spec.mount.camera_to_robot_matrix()
+    goal = np.array([3.0, 1.0])
+
+    def frame(i: int) -> tuple[float, float]:
+        percept = perceive(clouds[i % len(clouds)], params, to_robot=to_robot)
+        return velocity_command(resultant(attraction(goal), percept.repulsion, params), params)
+
+    def oracle_frame(i: int) -> tuple[float, float]:
+        cloud = clouds[i % len(clouds)].astype(np.float64)
+        robot = cloud @ to_robot[:3, :3].T + to_robot[:3, 3]
+        rows = oracle.sector_matrix(
+            oracle.grid_matrix(robot.tolist(), params), params, params.d_max
+        )
+        return oracle.repulsion(rows, params, params.d_max)
+
+    fast = median_seconds(frame, repeats)
+    slow = median_seconds(oracle_frame, 5, warmup=0)
+    return {
+        "perception_640x480_ms": fast * 1e3,
+        "table2_loop_ms": slow * 1e3,
+        "speedup": slow / fast,
+        "points_per_frame": float(np.mean([len(c) for c in clouds])),
+    }

@@ -1,0 +1,84 @@
+"""The ``ateks`` command."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+
+from ateks.diagnostics import InputError
+
+app = typer.Typer(no_args_is_help=True, add_completion=False, help=__doc__)
+bench_app = typer.Typer(
+    no_args_is_help=True, help="Print benchmark figures as `name: value` lines."
+)
+app.add_typer(bench_app, name="bench")
+err = Console(stderr=True, highlight=False, soft_wrap=True)
+out = Console(highlight=False, soft_wrap=True)
+
+EXIT_BAD_INPUT = 2
+
+
+def _report(error: InputError) -> None:
+    for diagnostic in error.diagnostics:
+        err.print(str(diagnostic), markup=False)
+    raise typer.Exit(EXIT_BAD_INPUT)
+
+
+@app.command()
+def check(files: Annotated[list[Path], typer.Argument(help="world, chart or scenario files")]):
+    """Validate files; print `file:line:column: key.path: message` per problem, exit 2 if any."""
+    from ateks.inputs import check_file
+
+    problems: list = []
+    for path in files:
+        try:
+            kind = check_file(path)
+            out.print(f"{path}: ok ({kind})", markup=False)
+        except InputError as error:
+            problems.extend(error.diagnostics)
+    if problems:
+        _report(InputError(problems))
+
+
+@app.command()
+def draw(
+    world: Annotated[Path, typer.Argument(help="world file")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="PNG to write")] = Path("map.png"),
+):
+    """Render a world map (obstacles coloured by height, doors, nodes) to a PNG."""
+    from ateks.record.worldmap import save_world_figure
+    from ateks.sim.world import load_world
+
+    try:
+        loaded = load_world(world)
+    except InputError as error:
+        _report(error)
+    out.print(f"wrote {save_world_figure(loaded, output)}", markup=False)
+
+
+def _print_figures(figures: dict[str, float]) -> None:
+    for name, value in figures.items():
+        out.print(f"{name}: {value:.4g}", markup=False)
+
+
+@bench_app.command("sensors")
+def bench_sensors(repeats: Annotated[int, typer.Option(min=5)] = 200):
+    """Kinect 640x480 and 160x120, a sonar scan and a physics step, in the teknopark world."""
+    from ateks.bench import bench_sensors as run
+
+    _print_figures(run(repeats=repeats))
+
+
+@bench_app.command("perception")
+def bench_perception(repeats: Annotated[int, typer.Option(min=5)] = 100):
+    """A full 640x480 frame through the pipeline, against the Table II oracle loop."""
+    from ateks.bench import bench_perception as run
+
+    _print_figures(run(repeats=repeats))
+
+
+def main() -> None:
+    app()

@@ -1,0 +1,1 @@
+"""Recording, figures and metrics of runs."""

@@ -1,0 +1,117 @@
+"""The simulated ATEKS: a world, the chair and its sensors behind a small reset/step contract.
+
+Like Gymnasium's ``Env``: :meth:`Simulation.reset` places the chair and returns the first
+:class:`SensorFrame`; :meth:`Simulation.step` applies a (v, w) command for one control period and
+returns the next. All randomness comes from one seed, split once into one stream per sensor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from ateks.geometry import Pose2D
+from ateks.sim.chair import ChairSpec
+from ateks.sim.kinect import Kinect, KinectSpec
+from ateks.sim.obstacles import Obstacles, compile_obstacles
+from ateks.sim.physics import Contact, PhysicsWorld
+from ateks.sim.positioning import Positioning, PositioningSpec
+from ateks.sim.sonar import SonarRing, SonarSpec
+from ateks.sim.world import WorldFile
+
+
+class SimSpec(BaseModel):
+    """Everything about the simulated chair that is not the world."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    chair: ChairSpec = ChairSpec()
+    kinect: KinectSpec = KinectSpec()
+    sonar: SonarSpec = SonarSpec()
+    positioning: PositioningSpec = PositioningSpec()
+    physics_rate_hz: float = Field(100.0, gt=0)
+    control_rate_hz: float = Field(10.0, gt=0)
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control tick."""
+        return max(1, round(self.physics_rate_hz / self.control_rate_hz))
+
+
+@dataclass(frozen=True, slots=True)
+class SensorFrame:
+    """What the sensors report at one control tick (plus the truth, for recording and metrics)."""
+
+    time: float
+    true_pose: Pose2D
+    pose_estimate: Pose2D
+    cloud: np.ndarray
+    sonar: np.ndarray
+    measured_v: float
+    measured_w: float
+
+
+class Simulation:
+    """One chair in one world; deterministic for a given seed."""
+
+    def __init__(self, world: WorldFile, spec: SimSpec | None = None, seed: int = 0):
+        self.world = world
+        self.spec = spec or SimSpec()
+        self.obstacles: Obstacles = compile_obstacles(world)
+        self.seed = seed
+        self._build()
+
+    def _build(self) -> None:
+        spec = self.spec
+        kinect_rng, sonar_rng, positioning_rng = np.random.default_rng(self.seed).spawn(3)
+        self.physics = PhysicsWorld(self.obstacles, spec.chair, 1.0 / spec.physics_rate_hz)
+        self.kinect = Kinect(spec.kinect, self.obstacles, kinect_rng)
+        self.sonar = SonarRing(spec.sonar, self.obstacles, sonar_rng)
+        self.positioning = Positioning(spec.positioning, positioning_rng)
+        self._travel = (0.0, 0.0)
+
+    @property
+    def time(self) -> float:
+        return self.physics.time
+
+    @property
+    def pose(self) -> Pose2D:
+        return self.physics.pose
+
+    @property
+    def contacts(self) -> list[Contact]:
+        return self.physics.contacts
+
+    def reset(self, pose: Pose2D) -> SensorFrame:
+        """Fresh physics and sensor streams (same seed), the chair at rest at ``pose``."""
+        self._build()
+        self.physics.set_pose(pose)
+        return self._sense(0.0, 0.0)
+
+    def step(self, v: float, w: float) -> SensorFrame:
+        """Hold the command (v, w) for one control period, then read every sensor."""
+        if not (np.isfinite(v) and np.isfinite(w)):
+            raise ValueError(f"command must be finite, got v={v}, w={w}")
+        substeps = self.spec.substeps
+        for _ in range(substeps):
+            self.physics.step(v, w)
+        period = substeps * self.physics.dt
+        left, right = self.physics.encoders.counts()
+        v_left = (left - self._travel[0]) / period
+        v_right = (right - self._travel[1]) / period
+        self._travel = (left, right)
+        return self._sense((v_left + v_right) / 2, (v_right - v_left) / self.spec.chair.track)
+
+    def _sense(self, measured_v: float, measured_w: float) -> SensorFrame:
+        truth = self.physics.pose
+        return SensorFrame(
+            time=self.time,
+            true_pose=truth,
+            pose_estimate=self.positioning.estimate(self.time, truth),
+            cloud=self.kinect.render(truth),
+            sonar=self.sonar.scan(truth),
+            measured_v=measured_v,
+            measured_w=measured_w,
+        )

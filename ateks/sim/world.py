@@ -1,0 +1,229 @@
+"""World files: the schema of ``worlds/**/world.yaml`` and its semantic checks.
+
+Every obstacle is a 2D shape with a height band ``z: [z_min, z_max]`` (2.5D). Doors are named
+openings cut into the wall they sit on; nodes, corridors and doors are what a mission refers to.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from ateks.diagnostics import InputError
+from ateks.yamlsource import Loc, YamlDocument, load_yaml, validate
+
+Point = tuple[float, float]
+Positive = Annotated[float, Field(gt=0)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class HeightBand(_Strict):
+    """Vertical extent of an obstacle; written ``z: [z_min, z_max]`` in a world file."""
+
+    z_min: float = Field(ge=0)
+    z_max: float
+
+    @model_validator(mode="before")
+    @classmethod
+    def _from_pair(cls, value: Any) -> Any:
+        if isinstance(value, list | tuple):
+            if len(value) != 2:
+                raise ValueError("a height band is [z_min, z_max]")
+            return {"z_min": value[0], "z_max": value[1]}
+        return value
+
+    @model_validator(mode="after")
+    def _ordered(self) -> HeightBand:
+        if self.z_max <= self.z_min:
+            raise ValueError("z_max must be above z_min")
+        return self
+
+    def contains(self, z: float) -> bool:
+        return self.z_min <= z <= self.z_max
+
+
+def _band(z_min: float, z_max: float) -> HeightBand:
+    return HeightBand(z_min=z_min, z_max=z_max)
+
+
+class Wall(_Strict):
+    """A polyline of wall segments with a thickness; doors cut openings into it."""
+
+    name: str | None = None
+    points: list[Point] = Field(min_length=2)
+    thickness: Positive = 0.1
+    z: HeightBand = _band(0.0, 2.5)
+
+
+class Door(_Strict):
+    """A named opening in a wall; ``normal`` defaults to the wall's normal (pointing to +y / +x)."""
+
+    name: str
+    center: Point
+    width: Positive
+    normal: Point | None = None
+
+    @field_validator("normal")
+    @classmethod
+    def _unit(cls, value: Point | None) -> Point | None:
+        if value is None:
+            return None
+        length = math.hypot(*value)
+        if length < 1e-9:
+            raise ValueError("normal must not be zero")
+        return (value[0] / length, value[1] / length)
+
+
+class Box(_Strict):
+    """A rectangular obstacle: cabinet, bed, wardrobe, wheelchair-height shelf."""
+
+    name: str | None = None
+    center: Point
+    size: tuple[Positive, Positive]
+    yaw_deg: float = 0.0
+    z: HeightBand = _band(0.0, 1.0)
+
+
+class Cylinder(_Strict):
+    """A round obstacle: pillar, bin, plant pot, chair seen from above."""
+
+    name: str | None = None
+    center: Point
+    radius: Positive
+    z: HeightBand = _band(0.0, 1.0)
+
+
+class Table(_Strict):
+    """A table top (its own height band) on four square legs at its corners."""
+
+    name: str | None = None
+    center: Point
+    size: tuple[Positive, Positive]
+    yaw_deg: float = 0.0
+    top: HeightBand = _band(0.70, 0.75)
+    leg_size: Positive = 0.05
+    leg_inset: float = Field(0.03, ge=0)
+
+    @model_validator(mode="after")
+    def _legs_fit(self) -> Table:
+        if 2 * (self.leg_inset + self.leg_size) > min(self.size):
+            raise ValueError("legs do not fit under the top (leg_size and leg_inset too large)")
+        return self
+
+
+class Glass(_Strict):
+    """A glass panel: sonar hears it, the Kinect sees straight through it."""
+
+    name: str | None = None
+    points: list[Point] = Field(min_length=2)
+    thickness: Positive = 0.02
+    z: HeightBand = _band(0.0, 2.2)
+
+
+class Corridor(_Strict):
+    """A named corridor: its centreline from start to end and its width (for corridor following)."""
+
+    name: str
+    centerline: tuple[Point, Point]
+    width: Positive
+
+
+class WorldFile(_Strict):
+    """The whole world file."""
+
+    name: str
+    description: str = ""
+    walls: list[Wall] = []
+    doors: list[Door] = []
+    boxes: list[Box] = []
+    cylinders: list[Cylinder] = []
+    tables: list[Table] = []
+    glass: list[Glass] = []
+    corridors: list[Corridor] = []
+    nodes: dict[str, Point] = {}
+
+    @field_validator("nodes", mode="before")
+    @classmethod
+    def _node_names_as_text(cls, value: Any) -> Any:
+        if isinstance(value, dict):
+            return {str(key): item for key, item in value.items()}
+        return value
+
+
+def door_wall_cuts(world: WorldFile) -> tuple[dict[int, list[tuple[int, int, float]]], list[Loc]]:
+    """Which wall segment each door cuts: ``{door index: [(wall, segment, offset along it)]}``.
+
+    Also returns the locations of doors that lie on no wall (a semantic error).
+    """
+    cuts: dict[int, list[tuple[int, int, float]]] = {}
+    orphans: list[Loc] = []
+    for d, door in enumerate(world.doors):
+        centre = np.array(door.center)
+        for w, wall in enumerate(world.walls):
+            for s, (a, b) in enumerate(zip(wall.points, wall.points[1:], strict=False)):
+                a_, b_ = np.array(a), np.array(b)
+                length = float(np.hypot(*(b_ - a_)))
+                if length < 1e-9:
+                    continue
+                direction = (b_ - a_) / length
+                along = float(np.dot(centre - a_, direction))
+                across = float(abs(np.cross(direction, centre - a_)))
+                if across <= wall.thickness / 2 + 1e-6 and 0 < along < length:
+                    cuts.setdefault(d, []).append((w, s, along))
+        if d not in cuts:
+            orphans.append(("doors", d, "center"))
+    return cuts, orphans
+
+
+def semantic_problems(world: WorldFile) -> list[tuple[Loc, str]]:
+    """Checks pydantic cannot express: unique names, doors on walls, doors that fit their wall."""
+    problems: list[tuple[Loc, str]] = []
+    for collection in ("doors", "corridors"):
+        seen: dict[str, int] = {}
+        for i, item in enumerate(getattr(world, collection)):
+            if item.name in seen:
+                problems.append(((collection, i, "name"), f"duplicate name {item.name!r}"))
+            seen[item.name] = i
+    named: dict[str, Loc] = {}
+    for collection in ("walls", "boxes", "cylinders", "tables", "glass"):
+        for i, item in enumerate(getattr(world, collection)):
+            if item.name is None:
+                continue
+            if item.name in named:
+                problems.append(((collection, i, "name"), f"duplicate object name {item.name!r}"))
+            named[item.name] = (collection, i, "name")
+    cuts, orphans = door_wall_cuts(world)
+    for loc in orphans:
+        problems.append((loc, "door does not lie on any wall segment"))
+    for d, places in cuts.items():
+        door = world.doors[d]
+        for w, s, along in places:
+            a, b = world.walls[w].points[s], world.walls[w].points[s + 1]
+            length = math.hypot(b[0] - a[0], b[1] - a[1])
+            if along - door.width / 2 < 0 or along + door.width / 2 > length:
+                problems.append(
+                    (("doors", d, "width"), f"door runs past the end of wall {w} segment {s}")
+                )
+    return problems
+
+
+def load_world(path: str | Path) -> WorldFile:
+    """Load and fully check a world file; raises :class:`InputError` listing every problem."""
+    doc = load_yaml(path)
+    return check_world_document(doc)
+
+
+def check_world_document(doc: YamlDocument) -> WorldFile:
+    """Validate an already-parsed world document (schema, then semantic checks)."""
+    world = validate(doc, WorldFile)
+    problems = semantic_problems(world)
+    if problems:
+        raise InputError([doc.diagnostic(loc, message) for loc, message in problems])
+    return world
