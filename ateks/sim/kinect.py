@@ -162,12 +162,12 @@ def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y
             if not found:
                 continue
             depth = best / hscale[v, u]
-            if depth < min_depth or depth > max_depth:
-                continue
             if noise:
                 depth += depth_sigma(depth) * _unit_normal(noise_seed, v * width + u)
             if quant_step > 0.0:
                 depth = 1.0 / (round(1.0 / (depth * quant_step)) * quant_step)
+            if depth < min_depth or depth > max_depth:
+                continue
             out[n, 0] = depth * xn[v, u]
             out[n, 1] = depth * yn[v, u]
             out[n, 2] = depth

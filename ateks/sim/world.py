@@ -174,7 +174,8 @@ def door_wall_cuts(world: WorldFile) -> tuple[dict[int, list[tuple[int, int, flo
                     continue
                 direction = (b_ - a_) / length
                 along = float(np.dot(centre - a_, direction))
-                across = float(abs(np.cross(direction, centre - a_)))
+                offset = centre - a_
+                across = abs(float(direction[0] * offset[1] - direction[1] * offset[0]))
                 if across <= wall.thickness / 2 + 1e-6 and 0 < along < length:
                     cuts.setdefault(d, []).append((w, s, along))
         if d not in cuts:
