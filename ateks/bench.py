@@ -17,6 +17,7 @@ from ateks.perception import (
     resultant,
     velocity_command,
 )
+from ateks.resources import DEFAULT_WORLD
 from ateks.sim import (
     ChairSpec,
     Kinect,
@@ -28,7 +29,6 @@ from ateks.sim import (
     load_world,
 )
 
-DEFAULT_WORLD = Path(__file__).resolve().parent.parent / "worlds" / "teknopark" / "world.yaml"
 #: Poses in the teknopark world that look at walls, doors, clutter and furniture.
 POSES = (
     Pose2D(1.5, 1.5, 0.8),

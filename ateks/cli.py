@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -9,6 +10,7 @@ import typer
 from rich.console import Console
 
 from ateks.diagnostics import InputError
+from ateks.resources import DEFAULT_WORLD
 
 app = typer.Typer(no_args_is_help=True, add_completion=False, help=__doc__)
 bench_app = typer.Typer(
@@ -57,6 +59,36 @@ def draw(
     except InputError as error:
         _report(error)
     out.print(f"wrote {save_world_figure(loaded, output)}", markup=False)
+
+
+@app.command()
+def figure(
+    kind: Annotated[str, typer.Argument(help="which figure: perception")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="PNG to write")],
+    world: Annotated[Path, typer.Option(help="world file")] = DEFAULT_WORLD,
+    pose: Annotated[str, typer.Option(help="chair pose x,y,theta_deg")] = "12.0,9.4,55",
+    goal: Annotated[str, typer.Option(help="goal x,y")] = "14.3,12.9",
+):
+    """Draw a documentation figure (``perception``: one frame's grid, sectors and forces)."""
+    from ateks.geometry import Pose2D
+    from ateks.record.perception_figure import save_perception_figure
+    from ateks.sim.world import load_world
+
+    if kind != "perception":
+        err.print(f"unknown figure {kind!r}; known: perception", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    try:
+        x, y, theta = (float(part) for part in pose.split(","))
+        gx, gy = (float(part) for part in goal.split(","))
+    except ValueError:
+        err.print("--pose takes x,y,theta_deg and --goal takes x,y (numbers)", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    try:
+        loaded = load_world(world)
+    except InputError as error:
+        _report(error)
+    written = save_perception_figure(loaded, Pose2D(x, y, math.radians(theta)), (gx, gy), output)
+    out.print(f"wrote {written}", markup=False)
 
 
 def _print_figures(figures: dict[str, float]) -> None:
