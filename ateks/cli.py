@@ -17,6 +17,8 @@ bench_app = typer.Typer(
     no_args_is_help=True, help="Print benchmark figures as `name: value` lines."
 )
 app.add_typer(bench_app, name="bench")
+chart_app = typer.Typer(no_args_is_help=True, help="Work with chart files.")
+app.add_typer(chart_app, name="chart")
 err = Console(stderr=True, highlight=False, soft_wrap=True)
 out = Console(highlight=False, soft_wrap=True)
 
@@ -89,6 +91,51 @@ def figure(
         _report(error)
     written = save_perception_figure(loaded, Pose2D(x, y, math.radians(theta)), (gx, gy), output)
     out.print(f"wrote {written}", markup=False)
+
+
+@chart_app.command("diagram")
+def chart_diagram(
+    chart: Annotated[Path, typer.Argument(help="chart file")],
+    format: Annotated[str, typer.Option("--format", help="mermaid or dot")] = "mermaid",
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", help="file (default stdout)")
+    ] = None,
+):
+    """Print the chart as a Mermaid state diagram (or Graphviz DOT where pydot is installed)."""
+    from ateks.chart.loader import load_chart
+
+    try:
+        loaded = load_chart(chart)
+    except InputError as error:
+        _report(error)
+    machine = loaded.machine()
+    if format == "mermaid":
+        text = f"{machine:mermaid}"
+    elif format == "dot":
+        try:
+            text = f"{machine:dot}"
+        except ImportError:
+            err.print("DOT output needs pydot: pip install pydot", markup=False)
+            raise typer.Exit(EXIT_BAD_INPUT) from None
+    else:
+        err.print(f"unknown format {format!r}; use mermaid or dot", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if output is None:
+        out.print(text, markup=False)
+    else:
+        output.write_text(text + "\n")
+        out.print(f"wrote {output}", markup=False)
+
+
+@app.command()
+def schema(
+    output: Annotated[Path, typer.Option("-o", "--output", help="directory")] = Path("schemas"),
+):
+    """Write JSON Schemas of the chart, world and scenario files (for editor YAML support)."""
+    from ateks.schemas import write_schemas
+
+    for path in write_schemas(output):
+        out.print(f"wrote {path}", markup=False)
 
 
 def _print_figures(figures: dict[str, float]) -> None:

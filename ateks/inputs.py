@@ -1,4 +1,4 @@
-"""Which kind of file a user handed us, and its full validation."""
+"""Which kind of file a user handed us, told apart by its top-level keys, and its full check."""
 
 from __future__ import annotations
 
@@ -7,23 +7,27 @@ from pathlib import Path
 from ateks.diagnostics import Diagnostic, InputError
 from ateks.yamlsource import load_yaml
 
+#: A top-level key that only this kind of file has.
+MARKERS = (("chart", "chart"), ("mission", "scenario"), ("walls", "world"), ("nodes", "world"))
+
 
 def check_file(path: str | Path) -> str:
-    """Validate a world (or later chart/scenario) file; returns its kind or raises InputError."""
+    """Validate a world, chart or scenario file; returns its kind or raises InputError."""
+    from ateks.chart.loader import check_chart_document
+    from ateks.scenario import check_scenario_document
     from ateks.sim.world import check_world_document
 
     doc = load_yaml(path)
-    if isinstance(doc.data, dict) and ("walls" in doc.data or "nodes" in doc.data):
+    kind = None
+    if isinstance(doc.data, dict):
+        kind = next((k for marker, k in MARKERS if marker in doc.data), None)
+    if kind == "chart":
+        check_chart_document(doc)
+    elif kind == "scenario":
+        check_scenario_document(doc)
+    elif kind == "world":
         check_world_document(doc)
-        return "world"
-    raise InputError(
-        [
-            Diagnostic(
-                doc.file,
-                1,
-                1,
-                "",
-                "not a world file (expected `walls:` or `nodes:` at the top level)",
-            )
-        ]
-    )
+    else:
+        message = "not an ATEKS file: expected a top-level `chart:`, `mission:` or `walls:` key"
+        raise InputError([Diagnostic(doc.file, 1, 1, "", message)])
+    return kind

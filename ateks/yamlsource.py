@@ -70,8 +70,13 @@ def _build(node: yaml.Node, loc: Loc, doc: YamlDocument, errors: list[Diagnostic
     if isinstance(node, yaml.MappingNode):
         result: dict[Any, Any] = {}
         for key_node, value_node in node.value:
-            key = _build(key_node, (*loc, "<key>"), doc, errors)
-            del doc.value_positions[(*loc, "<key>")]
+            if key_node.tag == "tag:yaml.org,2002:bool":
+                key = (
+                    key_node.value
+                )  # YAML 1.1 reads `on:` / `yes:` keys as booleans; keep the text
+            else:
+                key = _build(key_node, (*loc, "<key>"), doc, errors)
+                del doc.value_positions[(*loc, "<key>")]
             if not isinstance(key, str | int | float | bool):
                 line, column = _mark(key_node)
                 errors.append(

@@ -1,0 +1,179 @@
+"""The behavior plugin contract, what a behavior sees each tick, and the entry-point registry.
+
+A behavior is a small class in the spirit of py_trees' ``Behaviour``::
+
+    class Turn(Behavior):
+        name = "turn"
+        outcomes = ("turn_accomplished",)
+        Params = TurnParams
+
+        def start(self, context):   # the chart entered the state that names this behavior
+            ...
+        def step(self, observation):  # once per tick while the state is active
+            return Command(v=0.0, w=0.3)
+        def stop(self):              # the chart left the state
+            ...
+
+It is found through the ``ateks.behaviors`` entry-point group, exactly like a third-party plugin.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from functools import cache
+from importlib.metadata import entry_points
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+from ateks.geometry import Pose2D
+from ateks.perception import Percept, PerceptionParams, perceive
+
+if TYPE_CHECKING:
+    from ateks.mission import Leg, MissionCursor
+    from ateks.sim.simulation import SensorFrame
+    from ateks.sim.world import WorldFile
+
+ENTRY_POINT_GROUP = "ateks.behaviors"
+
+
+class NoParams(BaseModel):
+    """Params of a behavior that takes none."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+@dataclass(frozen=True, slots=True)
+class Command:
+    """A behavior's wish for this tick: velocities, optionally an outcome and a priority.
+
+    The outcome becomes a chart event (routed by the state's ``outcomes:``); among several active
+    behaviors the command with the highest priority drives the chair (ties: first in the chart).
+    """
+
+    v: float = 0.0
+    w: float = 0.0
+    outcome: str | None = None
+    priority: int | None = None
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.v) and math.isfinite(self.w)):
+            raise ValueError(f"a command must be finite, got v={self.v}, w={self.w}")
+
+
+class PerceptionCache:
+    """Computes each (params, reach, reliability) percept of a tick at most once."""
+
+    def __init__(self, frame: SensorFrame, kinect_to_robot: np.ndarray, sonar_mounts: np.ndarray):
+        self.frame = frame
+        self.kinect_to_robot = kinect_to_robot
+        self.sonar_mounts = sonar_mounts
+        self._cache: dict[tuple, Percept] = {}
+
+    def get(self, params: PerceptionParams, reach: float | None = None,
+            sonar_reliability: np.ndarray | None = None) -> Percept:  # fmt: skip
+        reliability_key = (
+            None if sonar_reliability is None else tuple(np.asarray(sonar_reliability))
+        )
+        key = (params, reach, reliability_key)
+        if key not in self._cache:
+            self._cache[key] = perceive(
+                self.frame.cloud, params, to_robot=self.kinect_to_robot,
+                sonar_ranges=self.frame.sonar, sonar_mounts=self.sonar_mounts,
+                sonar_reliability=sonar_reliability, reach=reach,
+            )  # fmt: skip
+        return self._cache[key]
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What a behavior gets each tick: the pose estimate, the raw sensor frame and perception."""
+
+    time: float
+    pose: Pose2D
+    frame: SensorFrame
+    percepts: PerceptionCache
+
+    def perceive(self, params: PerceptionParams, reach: float | None = None,
+                 sonar_reliability: np.ndarray | None = None) -> Percept:  # fmt: skip
+        """The paper's perception of this tick, for a behavior's params and perception distance."""
+        return self.percepts.get(params, reach, sonar_reliability)
+
+
+@dataclass
+class BehaviorContext:
+    """What a behavior is told when it starts: where it runs, the world and the mission."""
+
+    state: str
+    start_time: float
+    mission: MissionCursor
+    world: WorldFile | None = None
+    perception: PerceptionParams = field(default_factory=PerceptionParams)
+    sonar_names: tuple[str, ...] = ()
+
+    @property
+    def leg(self) -> Leg | None:
+        """The mission leg Decide selected last (None before the first one)."""
+        return self.mission.current
+
+
+class Behavior:
+    """Base class of every behavior; subclasses set ``name``, ``outcomes`` and ``Params``."""
+
+    name: ClassVar[str] = ""
+    outcomes: ClassVar[tuple[str, ...]] = ()
+    Params: ClassVar[type[BaseModel]] = NoParams
+    #: Default arbitration priority; the safety layer uses a higher one.
+    priority: ClassVar[int] = 0
+
+    def __init__(self, params: BaseModel | None = None):
+        self.params = params if params is not None else self.Params()
+        self.context: BehaviorContext | None = None
+
+    @classmethod
+    def declared_outcomes(cls, params: BaseModel) -> tuple[str, ...]:
+        """Outcomes this behavior can produce with ``params`` (by default, ``outcomes``)."""
+        return cls.outcomes
+
+    def start(self, context: BehaviorContext) -> None:
+        """The chart entered this behavior's state."""
+        self.context = context
+
+    def step(self, observation: Observation) -> Command | None:
+        """One tick; ``None`` means no opinion this tick (a passive safety watch, say)."""
+        raise NotImplementedError
+
+    def stop(self) -> None:
+        """The chart left this behavior's state."""
+
+
+class UnknownBehavior(KeyError):
+    """A chart names a behavior no installed plugin provides."""
+
+
+class PluginError(RuntimeError):
+    """An installed entry point does not load or is not a Behavior."""
+
+
+@cache
+def registry() -> Mapping[str, type[Behavior]]:
+    """Every behavior registered under the ``ateks.behaviors`` entry-point group, by name."""
+    found: dict[str, type[Behavior]] = {}
+    for entry in entry_points(group=ENTRY_POINT_GROUP):
+        try:
+            loaded: Any = entry.load()
+        except Exception as exc:
+            raise PluginError(
+                f"behavior plugin {entry.name!r} ({entry.value}) failed to load: {exc}"
+            ) from exc
+        if not (isinstance(loaded, type) and issubclass(loaded, Behavior)):
+            raise PluginError(
+                f"entry point {entry.name!r} ({entry.value}) is not a Behavior subclass"
+            )
+        if loaded.name != entry.name:
+            raise PluginError(f"entry point {entry.name!r} loads a behavior named {loaded.name!r}")
+        found[entry.name] = loaded
+    return found

@@ -1,0 +1,207 @@
+"""Static checks of a chart: everything wrong with it, each anchored at the offending key path.
+
+They run before the chart is compiled, so a user reads ``ateks.yaml:41:18: states.mission...:
+unknown target 'decid'`` instead of a python-statemachine traceback.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from pydantic import BaseModel, ValidationError
+from statemachine import StateChart
+
+from ateks.behavior import Behavior
+from ateks.chart.schema import DONE, IDENTIFIER, TIMEOUT, ChartFile, StateSpec
+from ateks.yamlsource import Loc
+
+_IDENTIFIER = re.compile(IDENTIFIER)
+RESERVED = frozenset(name for name in dir(StateChart) if not name.startswith("_")) | {"root"}
+
+
+@dataclass(frozen=True)
+class StateNode:
+    """A state with its place in the tree and in the file."""
+
+    id: str
+    spec: StateSpec
+    parent: str | None
+    loc: Loc
+    order: int
+    children: tuple[str, ...]
+
+    @property
+    def initial_child(self) -> str | None:
+        if not self.children:
+            return None
+        return self.spec.initial or self.children[0]
+
+
+@dataclass
+class Problems:
+    """Collected (location, message, at-the-key) triples."""
+
+    found: list[tuple[Loc, str, bool]] = field(default_factory=list)
+
+    def add(self, loc: Loc, message: str, *, key: bool = False) -> None:
+        self.found.append((loc, message, key))
+
+
+def flatten(chart: ChartFile, problems: Problems) -> dict[str, StateNode]:
+    """Every state by id, in document order; duplicate and malformed ids are problems."""
+    nodes: dict[str, StateNode] = {}
+
+    def visit(states: Mapping[str, StateSpec], parent: str | None, base: Loc) -> tuple[str, ...]:
+        ids = []
+        for state_id, spec in states.items():
+            loc = (*base, "states", state_id)
+            if not _IDENTIFIER.match(state_id):
+                problems.add(loc, "state ids are lower-case identifiers (a-z, 0-9, _)", key=True)
+            elif state_id in RESERVED:
+                problems.add(loc, f"{state_id!r} is reserved; choose another state id", key=True)
+            if state_id in nodes:
+                first = ".".join(str(p) for p in nodes[state_id].loc)
+                problems.add(loc, f"duplicate state id (state ids are global; first at {first})",
+                             key=True)  # fmt: skip
+                continue
+            nodes[state_id] = StateNode(state_id, spec, parent, loc, len(nodes), ())
+            children = visit(spec.states, state_id, loc)
+            nodes[state_id] = StateNode(
+                state_id, spec, parent, loc, nodes[state_id].order, children
+            )
+            ids.append(state_id)
+        return tuple(ids)
+
+    visit(chart.states, None, ())
+    return nodes
+
+
+def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Problems) -> None:
+    """Shape rules: what leaves, compounds and finals may say; targets and initials exist."""
+    if chart.initial is not None and chart.initial not in chart.states:
+        problems.add(("initial",), f"initial {chart.initial!r} is not a top-level state")
+    for node in nodes.values():
+        spec, loc = node.spec, node.loc
+        if spec.final and (
+            spec.behavior or spec.states or spec.outcomes or spec.on or spec.timeout
+        ):
+            problems.add(loc, "a final state takes no behavior, children, routes or timeout")
+        if spec.result != "success" and not spec.final:
+            problems.add((*loc, "result"), "only final states have a result")
+        if spec.is_compound and spec.behavior:
+            problems.add((*loc, "behavior"), "only leaf states run behaviors; move it to a child")
+        if not spec.is_compound:
+            if spec.initial is not None:
+                problems.add((*loc, "initial"), "initial needs child states")
+            if spec.parallel:
+                problems.add((*loc, "parallel"), "parallel needs child states (its regions)")
+        if spec.initial is not None and spec.initial not in node.children:
+            problems.add(
+                (*loc, "initial"), f"initial {spec.initial!r} is not a child of {node.id!r}"
+            )
+        for section in ("outcomes", "on"):
+            for name, target in getattr(spec, section).items():
+                if not _IDENTIFIER.match(name):
+                    problems.add(
+                        (*loc, section, name), "names are lower-case identifiers", key=True
+                    )
+                if target not in nodes:
+                    problems.add((*loc, section, name), f"unknown target {target!r}")
+                if name in nodes:
+                    problems.add((*loc, section, name),
+                                 f"event {name!r} has the name of a state; rename one", key=True)  # fmt: skip
+        if TIMEOUT in spec.on:
+            problems.add((*loc, "on", TIMEOUT), "route timeouts under outcomes:", key=True)
+        if spec.timeout is not None and TIMEOUT not in spec.outcomes:
+            problems.add((*loc, "timeout"), "a timeout needs a route: outcomes: {timeout: TARGET}")
+        if TIMEOUT in spec.outcomes and spec.timeout is None:
+            problems.add((*loc, "outcomes", TIMEOUT), "a timeout route needs timeout: SECONDS",
+                         key=True)  # fmt: skip
+        if DONE in spec.outcomes:
+            if not spec.is_compound:
+                problems.add(
+                    (*loc, "outcomes", DONE), "only compound states complete (done)", key=True
+                )
+            elif not spec.parallel and not any(nodes[c].spec.final for c in node.children):
+                problems.add((*loc, "outcomes", DONE), f"{node.id!r} has no final child to complete",
+                             key=True)  # fmt: skip
+        if not spec.is_compound and not spec.final and not spec.behavior:
+            problems.add(loc, "a leaf state needs a behavior (or final: true)")
+
+
+def check_behaviors(
+    nodes: dict[str, StateNode], registry: Mapping[str, type[Behavior]], problems: Problems,
+    params_errors: list[tuple[Loc, ValidationError, type[BaseModel]]],
+) -> dict[str, tuple[type[Behavior], BaseModel]]:  # fmt: skip
+    """Resolve each leaf's behavior and params; check outcomes against what it declares."""
+    bound: dict[str, tuple[type[Behavior], BaseModel]] = {}
+    known = ", ".join(sorted(registry)) or "none installed"
+    for node in nodes.values():
+        spec, loc = node.spec, node.loc
+        if spec.behavior is None:
+            continue
+        cls = registry.get(spec.behavior)
+        if cls is None:
+            problems.add((*loc, "behavior"), f"unknown behavior {spec.behavior!r} (known: {known})")
+            continue
+        try:
+            params = cls.Params.model_validate(spec.params)
+        except ValidationError as exc:
+            params_errors.append(((*loc, "params"), exc, cls.Params))
+            continue
+        bound[node.id] = (cls, params)
+        declared = set(cls.declared_outcomes(params))
+        for outcome in spec.outcomes:
+            if outcome not in declared and outcome not in (TIMEOUT, DONE):
+                listing = ", ".join(sorted(declared)) or "none"
+                problems.add((*loc, "outcomes", outcome),
+                             f"behavior {cls.name!r} has no outcome {outcome!r} (declared: {listing})",
+                             key=True)  # fmt: skip
+        for outcome in sorted(declared - set(spec.outcomes)):
+            problems.add((*loc, "outcomes") if spec.outcomes else loc,
+                         f"outcome {outcome!r} of behavior {cls.name!r} has no route")  # fmt: skip
+    return bound
+
+
+def entered_with(state_id: str, nodes: dict[str, StateNode]) -> set[str]:
+    """States that become active when ``state_id`` is entered: its ancestors and default children."""
+    active = set()
+    parent = nodes[state_id].parent
+    while parent is not None:
+        active.add(parent)
+        parent = nodes[parent].parent
+    stack = [state_id]
+    while stack:
+        current = stack.pop()
+        active.add(current)
+        node = nodes[current]
+        if node.spec.parallel:
+            stack.extend(node.children)
+        elif node.children:
+            stack.append(node.initial_child)
+    return active
+
+
+def check_reachability(chart: ChartFile, nodes: dict[str, StateNode], problems: Problems) -> None:
+    """Every state is reachable from the initial configuration, and some final state is."""
+    top = list(chart.states)
+    start = top if chart.parallel else [chart.initial or top[0]]
+    reached: set[str] = set()
+    frontier = [s for s in start if s in nodes]
+    while frontier:
+        state_id = frontier.pop()
+        for entered in entered_with(state_id, nodes) - reached:
+            reached.add(entered)
+            spec = nodes[entered].spec
+            frontier.extend(t for t in (*spec.outcomes.values(), *spec.on.values()) if t in nodes)
+    for node in nodes.values():
+        if node.id not in reached:
+            problems.add(
+                node.loc, f"state {node.id!r} is unreachable from the initial state", key=True
+            )
+    if not any(nodes[s].spec.final for s in reached):
+        problems.add(
+            ("states",), "no final state is reachable: the mission could never end", key=True
+        )

@@ -1,0 +1,76 @@
+"""Load a chart file: parse, validate, check statically, bind behaviors, compile."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+from pydantic import BaseModel
+from statemachine import StateChart
+from statemachine.exceptions import InvalidDefinition
+
+from ateks.behavior import Behavior, registry
+from ateks.chart.checks import (
+    Problems,
+    StateNode,
+    check_behaviors,
+    check_reachability,
+    check_structure,
+    flatten,
+)
+from ateks.chart.compiler import compile_chart
+from ateks.chart.schema import ChartFile
+from ateks.diagnostics import InputError
+from ateks.yamlsource import YamlDocument, load_yaml, validate, validation_diagnostics
+
+
+@dataclass(frozen=True)
+class Chart:
+    """A checked, compiled chart with every leaf bound to its behavior class and params."""
+
+    file: str
+    spec: ChartFile
+    nodes: dict[str, StateNode]
+    behaviors: dict[str, tuple[type[Behavior], BaseModel]]
+    machine: type[StateChart]
+
+    @property
+    def name(self) -> str:
+        return self.spec.chart
+
+    def leaf_order(self, state_id: str) -> int:
+        """Document order of a state, used to break priority ties."""
+        return self.nodes[state_id].order
+
+
+def load_chart(path: str | Path, behaviors: Mapping[str, type[Behavior]] | None = None) -> Chart:
+    """Load ``path``; raises :class:`InputError` listing every problem found."""
+    return check_chart_document(load_yaml(path), behaviors)
+
+
+def check_chart_document(
+    doc: YamlDocument, behaviors: Mapping[str, type[Behavior]] | None = None
+) -> Chart:
+    """Validate, check and compile an already-parsed chart document."""
+    spec = validate(doc, ChartFile)
+    known = registry() if behaviors is None else behaviors
+    problems = Problems()
+    nodes = flatten(spec, problems)
+    check_structure(spec, nodes, problems)
+    params_errors: list = []
+    bound = check_behaviors(nodes, known, problems, params_errors)
+    if not problems.found:
+        check_reachability(spec, nodes, problems)
+    diagnostics = [doc.diagnostic(loc, msg, key=key) for loc, msg, key in problems.found]
+    for base, exc, model in params_errors:
+        diagnostics.extend(validation_diagnostics(doc, exc, model, base=base))
+    if diagnostics:
+        raise InputError(sorted(diagnostics, key=lambda d: (d.line, d.column)))
+    try:
+        machine = compile_chart(spec, nodes)
+    except InvalidDefinition as exc:
+        raise InputError(
+            [doc.diagnostic((), f"python-statemachine rejects the chart: {exc}")]
+        ) from None
+    return Chart(doc.file, spec, nodes, bound, machine)

@@ -1,0 +1,68 @@
+"""A running chart: sends events, reports the active states, tells a listener what was entered/left."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from statemachine import State
+
+from ateks.chart.compiler import ROOT
+from ateks.chart.loader import Chart
+
+StateHook = Callable[[str], None]
+
+
+class _Listener:
+    """python-statemachine's generic enter/exit hooks, forwarded by state id."""
+
+    def __init__(self, on_enter: StateHook, on_exit: StateHook):
+        self._on_enter = on_enter
+        self._on_exit = on_exit
+
+    def on_enter_state(self, state: State, **_) -> None:
+        if state.id != ROOT:
+            self._on_enter(state.id)
+
+    def on_exit_state(self, state: State, **_) -> None:
+        if state.id != ROOT:
+            self._on_exit(state.id)
+
+
+class ChartRuntime:
+    """One live instance of a compiled chart. Entering its initial states happens on construction."""
+
+    def __init__(self, chart: Chart, on_enter: StateHook, on_exit: StateHook):
+        self.chart = chart
+        self.machine = chart.machine(listeners=[_Listener(on_enter, on_exit)])
+
+    def active(self) -> list[str]:
+        """Active states, outermost first in document order."""
+        ids = {state.id for state in self.machine.configuration} - {ROOT}
+        return sorted(ids, key=self.chart.leaf_order)
+
+    def active_leaves(self) -> list[str]:
+        """Active states that run behaviors, in document order."""
+        return [s for s in self.active() if not self.chart.nodes[s].children]
+
+    def send(self, event: str, origin: str | None = None) -> None:
+        """Process one event to completion (python-statemachine runs the macrostep)."""
+        self.machine.send(event, origin=origin)
+
+    def failed_finals(self) -> list[str]:
+        """Active final states whose ``result`` is failure."""
+        nodes = self.chart.nodes
+        return [
+            s for s in self.active() if nodes[s].spec.final and nodes[s].spec.result == "failure"
+        ]
+
+    @property
+    def finished(self) -> bool:
+        """The mission is over: every top-level region that has a final state is in it."""
+        spec, nodes = self.chart.spec, self.chart.nodes
+        active = set(self.active())
+        if not spec.parallel:
+            return any(nodes[s].spec.final for s in active if nodes[s].parent is None)
+        regions = [r for r in spec.states if any(nodes[c].spec.final for c in nodes[r].children)]
+        return bool(regions) and all(
+            any(c in active and nodes[c].spec.final for c in nodes[r].children) for r in regions
+        )

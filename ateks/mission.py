@@ -1,0 +1,151 @@
+"""The paper's "Mission Plan": ordered legs, each a behavior kind with its target and distances.
+
+Decide takes the legs one by one: the next leg of kind ``k`` raises the chart event ``start_k``;
+when no leg is left it raises ``target_reached``. A leg's target names something in the world
+(a node, a door, a corridor, an object), so a mission is checked against its world when loaded.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from ateks.perception import PerceptionParams
+from ateks.sim.world import WorldFile
+from ateks.yamlsource import Loc
+
+Point = tuple[float, float]
+
+
+class Leg(BaseModel):
+    """One step of a mission; which target fields apply depends on ``kind``."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    kind: str = Field(pattern=r"^[a-z][a-z0-9_]*$", description="behavior kind: start_<kind> event")
+    node: str | None = Field(None, description="goal node name")
+    door: str | None = Field(None, description="door to pass")
+    corridor: str | None = Field(None, description="corridor to follow")
+    toward: Literal["start", "end"] = Field("end", description="which corridor end to reach")
+    heading_deg: float | None = Field(None, description="absolute heading to turn to [deg]")
+    turn_by_deg: float | None = Field(
+        None, description="relative turn, e.g. 180 for a U-turn [deg]"
+    )
+    park: str | None = Field(None, description="object or wall to park beside at the node")
+    park_gap: float = Field(0.3, gt=0, description="gap to leave when parking [m]")
+    control_points: list[Point] = Field(default_factory=list, description="explicit waypoints")
+    min_distance: float = Field(0.25, ge=0, description="collision check distance [m]")
+    max_distance: float | None = Field(None, gt=0, description="perception distance override [m]")
+    perception: dict[str, Any] = Field(
+        default_factory=dict, description="PerceptionParams overrides"
+    )
+    params: dict[str, Any] = Field(default_factory=dict, description="behavior params overrides")
+
+    @model_validator(mode="after")
+    def _one_turn_spec(self) -> Leg:
+        if self.heading_deg is not None and self.turn_by_deg is not None:
+            raise ValueError("give heading_deg or turn_by_deg, not both")
+        return self
+
+    @model_validator(mode="before")
+    @classmethod
+    def _node_as_text(cls, value: Any) -> Any:
+        if isinstance(value, dict) and isinstance(value.get("node"), int | float):
+            return {**value, "node": str(value["node"])}
+        return value
+
+    def perception_params(self, base: PerceptionParams) -> PerceptionParams:
+        """``base`` with this leg's perception overrides applied (validated)."""
+        if not self.perception:
+            return base
+        return PerceptionParams.model_validate({**base.model_dump(), **self.perception})
+
+    def event(self) -> str:
+        """The chart event Decide raises for this leg."""
+        return f"start_{self.kind}"
+
+
+class MissionPlan(BaseModel):
+    """The ordered legs of a mission."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    legs: list[Leg] = Field(min_length=1)
+
+    def problems(self, world: WorldFile) -> list[tuple[Loc, str]]:
+        """Targets that the world does not have, and perception overrides that do not validate."""
+        objects = {
+            item.name
+            for group in (world.walls, world.boxes, world.cylinders, world.tables, world.glass)
+            for item in group
+            if item.name
+        }
+        names = {
+            "node": set(world.nodes),
+            "door": {d.name for d in world.doors},
+            "corridor": {c.name for c in world.corridors},
+            "park": objects,
+        }
+        found: list[tuple[Loc, str]] = []
+        for i, leg in enumerate(self.legs):
+            for key, known in names.items():
+                value = getattr(leg, key)
+                if value is not None and value not in known:
+                    listing = ", ".join(sorted(known)) or "none"
+                    found.append(
+                        ((i, key), f"no {key} {value!r} in world {world.name!r} (known: {listing})")
+                    )
+            try:
+                leg.perception_params(PerceptionParams())
+            except ValueError as exc:
+                found.append(((i, "perception"), str(exc).splitlines()[0]))
+        return found
+
+
+@dataclass
+class MissionCursor:
+    """Where Decide is in the plan: the current leg and what comes next."""
+
+    plan: MissionPlan
+    index: int = -1
+
+    @property
+    def current(self) -> Leg | None:
+        return self.plan.legs[self.index] if 0 <= self.index < len(self.plan.legs) else None
+
+    @property
+    def upcoming(self) -> Leg | None:
+        """The leg after the current one (behaviors use it to prepare, e.g. turn toward it)."""
+        nxt = self.index + 1
+        return self.plan.legs[nxt] if nxt < len(self.plan.legs) else None
+
+    def advance(self) -> Leg | None:
+        """Move to the next leg; None (and stay past the end) when the plan is done."""
+        self.index = min(self.index + 1, len(self.plan.legs))
+        return self.current
+
+
+def door_control_points(world: WorldFile, door_name: str, approach_from: Point,
+                        offset: float = 1.0) -> tuple[Point, Point]:  # fmt: skip
+    """The paper's two control points ``offset`` before and after a door, ordered from the chair."""
+    from ateks.sim.world import door_wall_cuts
+
+    index = next(i for i, d in enumerate(world.doors) if d.name == door_name)
+    door = world.doors[index]
+    if door.normal is not None:
+        nx, ny = door.normal
+    else:
+        cuts, _ = door_wall_cuts(world)
+        w, s, _ = cuts[index][0]
+        (ax, ay), (bx, by) = world.walls[w].points[s], world.walls[w].points[s + 1]
+        length = math.hypot(bx - ax, by - ay)
+        nx, ny = -(by - ay) / length, (bx - ax) / length
+    cx, cy = door.center
+    a = (cx + offset * nx, cy + offset * ny)
+    b = (cx - offset * nx, cy - offset * ny)
+    da = math.hypot(a[0] - approach_from[0], a[1] - approach_from[1])
+    db = math.hypot(b[0] - approach_from[0], b[1] - approach_from[1])
+    return (a, b) if da <= db else (b, a)

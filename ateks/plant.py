@@ -1,0 +1,96 @@
+"""What the runner drives: a :class:`Plant` (the simulator, a real chair, or a kinematic stand-in).
+
+``KinematicPlant`` integrates the commands exactly and has no sensors; chart logic runs on it in
+milliseconds, without physics.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Protocol
+
+import numpy as np
+
+from ateks.geometry import Pose2D, wrap_angle
+from ateks.sim.physics import Contact
+from ateks.sim.simulation import SensorFrame, Simulation
+
+
+class Plant(Protocol):
+    """Something that takes (v, w) for one control period and returns the next sensor frame."""
+
+    control_period: float
+    kinect_to_robot: np.ndarray
+    sonar_mounts: np.ndarray
+
+    def reset(self, pose: Pose2D) -> SensorFrame: ...
+
+    def step(self, v: float, w: float) -> SensorFrame: ...
+
+    @property
+    def contacts(self) -> list[Contact]: ...
+
+
+class SimulatedPlant:
+    """The pymunk simulation as a plant."""
+
+    def __init__(self, simulation: Simulation):
+        self.simulation = simulation
+        spec = simulation.spec
+        self.control_period = spec.substeps / spec.physics_rate_hz
+        self.kinect_to_robot = spec.kinect.mount.camera_to_robot_matrix()
+        self.sonar_mounts = spec.sonar.mount_array()
+
+    def reset(self, pose: Pose2D) -> SensorFrame:
+        return self.simulation.reset(pose)
+
+    def step(self, v: float, w: float) -> SensorFrame:
+        return self.simulation.step(v, w)
+
+    @property
+    def contacts(self) -> list[Contact]:
+        return self.simulation.contacts
+
+
+class KinematicPlant:
+    """A unicycle that does exactly what it is told; no obstacles, an empty cloud, silent sonars."""
+
+    def __init__(self, control_period: float = 0.1, sonar_count: int = 10):
+        self.control_period = control_period
+        self.kinect_to_robot = np.eye(4)
+        self.sonar_mounts = np.zeros((sonar_count, 3))
+        self.time = 0.0
+        self.pose = Pose2D()
+        self._v = self._w = 0.0
+
+    @property
+    def contacts(self) -> list[Contact]:
+        return []
+
+    def reset(self, pose: Pose2D) -> SensorFrame:
+        self.time, self.pose, self._v, self._w = 0.0, pose, 0.0, 0.0
+        return self._frame()
+
+    def step(self, v: float, w: float) -> SensorFrame:
+        dt, p = self.control_period, self.pose
+        if abs(w) < 1e-9:
+            x, y = p.x + v * dt * math.cos(p.theta), p.y + v * dt * math.sin(p.theta)
+        else:
+            radius = v / w
+            x = p.x + radius * (math.sin(p.theta + w * dt) - math.sin(p.theta))
+            y = p.y - radius * (math.cos(p.theta + w * dt) - math.cos(p.theta))
+        self.pose = Pose2D(x, y, float(wrap_angle(p.theta + w * dt)))
+        self.time += dt
+        self._v, self._w = v, w
+        return self._frame()
+
+    def _frame(self) -> SensorFrame:
+        return SensorFrame(
+            time=self.time,
+            true_pose=self.pose,
+            pose_estimate=self.pose,
+            cloud=np.zeros((0, 3), np.float32),
+            sonar=np.full(len(self.sonar_mounts), np.nan),
+            measured_v=self._v,
+            measured_w=self._w,
+        )

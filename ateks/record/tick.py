@@ -1,0 +1,49 @@
+"""The immutable record of one control tick, and the recorder contract fed with it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
+
+from ateks.geometry import Pose2D
+
+if TYPE_CHECKING:
+    from ateks.behavior import PerceptionCache
+    from ateks.runner import RunResult
+    from ateks.sim.simulation import SensorFrame
+
+
+@dataclass(frozen=True, slots=True)
+class ChartEvent:
+    """An event the chart processed: when, its name, and the state whose behavior raised it."""
+
+    time: float
+    event: str
+    origin: str | None
+
+
+@dataclass(frozen=True, slots=True)
+class TickRecord:
+    """Everything that happened in one tick; Rerun, plots and metrics all read this."""
+
+    index: int
+    time: float
+    true_pose: Pose2D
+    pose_estimate: Pose2D
+    v_cmd: float
+    w_cmd: float
+    measured_v: float
+    measured_w: float
+    active_states: tuple[str, ...]
+    driver: str | None
+    events: tuple[ChartEvent, ...]
+    frame: SensorFrame
+    percepts: PerceptionCache
+
+
+class Recorder(Protocol):
+    """Receives every tick, then the result; ``close`` runs even when the run failed."""
+
+    def record(self, tick: TickRecord) -> None: ...
+
+    def close(self, result: RunResult) -> None: ...

@@ -1,0 +1,275 @@
+"""The deterministic tick loop: sense -> perceive -> behave -> chart -> actuate -> record.
+
+Each tick the runner steps the behaviors of the active leaf states, turns their outcomes (and
+expired timeouts) into chart events and lets the chart run to completion; behaviors of states
+entered during the tick are stepped in the same tick, so a transition costs no control period.
+The highest-priority command of the active behaviors drives the plant.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ateks.behavior import Behavior, BehaviorContext, Command, Observation, PerceptionCache
+from ateks.chart.loader import Chart
+from ateks.chart.runtime import ChartRuntime
+from ateks.chart.schema import TIMEOUT
+from ateks.geometry import Pose2D
+from ateks.mission import MissionCursor, MissionPlan
+from ateks.perception import PerceptionParams
+from ateks.plant import Plant
+from ateks.record.tick import ChartEvent, Recorder, TickRecord
+from ateks.sim.physics import Contact
+from ateks.sim.world import WorldFile
+
+#: Chart steps one tick may take before the runner calls it a livelock.
+MAX_MICROSTEPS = 32
+
+
+@dataclass(frozen=True)
+class StateInterval:
+    """A state was active from ``start`` to ``end`` (simulated seconds)."""
+
+    state: str
+    start: float
+    end: float
+
+
+@dataclass
+class RunResult:
+    """What a run produced, as arrays over ticks plus the chart's history."""
+
+    success: bool
+    reason: str
+    time: np.ndarray
+    pose: np.ndarray
+    estimate: np.ndarray
+    command: np.ndarray
+    measured: np.ndarray
+    drivers: list[str | None]
+    events: list[ChartEvent]
+    intervals: list[StateInterval]
+    contacts: list[Contact]
+
+    @property
+    def final_pose(self) -> Pose2D:
+        x, y, theta = self.pose[-1]
+        return Pose2D(float(x), float(y), float(theta))
+
+    def visited(self, state: str) -> bool:
+        return any(interval.state == state for interval in self.intervals)
+
+
+class Fault(RuntimeError):
+    """A behavior or the chart failed during a run; the run ends with this reason."""
+
+
+@dataclass
+class _Active:
+    behavior: Behavior | None
+    entered: float
+    command: Command | None = None
+    stepped: bool = False
+
+
+@dataclass
+class _History:
+    ticks: list[TickRecord] = field(default_factory=list)
+    events: list[ChartEvent] = field(default_factory=list)
+    intervals: list[StateInterval] = field(default_factory=list)
+
+
+class Runner:
+    """Runs one mission of a chart on a plant, deterministically."""
+
+    def __init__(
+        self,
+        chart: Chart,
+        plant: Plant,
+        mission: MissionPlan,
+        start: Pose2D,
+        *,
+        world: WorldFile | None = None,
+        perception: PerceptionParams | None = None,
+        recorders: tuple[Recorder, ...] = (),
+        time_limit: float = 600.0,
+        stop_on_contact: bool = True,
+    ):
+        self.chart = chart
+        self.plant = plant
+        self.mission = mission
+        self.start_pose = start
+        self.world = world
+        self.perception = perception or PerceptionParams()
+        self.recorders = recorders
+        self.time_limit = time_limit
+        self.stop_on_contact = stop_on_contact
+
+    def run(self) -> RunResult:
+        """Fly the mission to a final state, the time limit, a contact or a fault."""
+        self._history = _History()
+        self._active: dict[str, _Active] = {}
+        self._cursor = MissionCursor(self.mission)
+        self._time = 0.0
+        success, reason = False, "interrupted"
+        result: RunResult | None = None
+        try:
+            frame = self.plant.reset(self.start_pose)
+            self._runtime = ChartRuntime(self.chart, self._enter, self._exit)
+            success, reason = self._loop(frame)
+        except Fault as fault:
+            success, reason = False, f"fault: {fault}"
+        finally:
+            result = self._result(success, reason)
+            for recorder in self.recorders:
+                recorder.close(result)
+        return result
+
+    def _loop(self, frame) -> tuple[bool, str]:
+        index = 0
+        seen_contacts = 0
+        while True:
+            self._time = frame.time
+            percepts = PerceptionCache(frame, self.plant.kinect_to_robot, self.plant.sonar_mounts)
+            observation = Observation(frame.time, frame.pose_estimate, frame, percepts)
+            events, command, driver = self._tick(observation)
+            tick = TickRecord(
+                index, frame.time, frame.true_pose, frame.pose_estimate, command.v, command.w,
+                frame.measured_v, frame.measured_w, tuple(self._runtime.active()), driver,
+                tuple(events), frame, percepts,
+            )  # fmt: skip
+            self._history.ticks.append(tick)
+            for recorder in self.recorders:
+                recorder.record(tick)
+            contacts = self.plant.contacts
+            if self.stop_on_contact and len(contacts) > seen_contacts:
+                first = contacts[seen_contacts]
+                return False, f"collision with {first.obstacle} at ({first.x:.2f}, {first.y:.2f})"
+            seen_contacts = len(contacts)
+            if self._runtime.finished:
+                failed = self._runtime.failed_finals()
+                if failed:
+                    return False, f"the chart ended in failure state {failed[0]!r}"
+                return True, "mission accomplished"
+            if frame.time >= self.time_limit - 1e-9:
+                return False, f"timeout: mission time limit of {self.time_limit:g} s reached"
+            frame = self.plant.step(command.v, command.w)
+            index += 1
+
+    def _tick(self, observation: Observation) -> tuple[list[ChartEvent], Command, str | None]:
+        for active in self._active.values():
+            active.stepped = False
+        events: list[ChartEvent] = []
+        pending = self._expired_timeouts()
+        for _ in range(MAX_MICROSTEPS):
+            for state in self._runtime.active_leaves():
+                active = self._active[state]
+                if active.behavior is None or active.stepped:
+                    continue
+                active.command = self._step(state, active.behavior, observation)
+                active.stepped = True
+                if active.command is not None and active.command.outcome is not None:
+                    pending.append((state, active.command.outcome))
+            if not pending:
+                break
+            for origin, outcome in pending:
+                if origin in self._active:
+                    events.append(ChartEvent(self._time, outcome, origin))
+                    self._history.events.append(events[-1])
+                    self._runtime.send(outcome, origin=origin)
+            pending = []
+        else:
+            raise Fault(f"the chart did not settle within {MAX_MICROSTEPS} steps in one tick "
+                        "(a cycle of outcomes that fire at once?)")  # fmt: skip
+        command, driver = self._arbitrate()
+        return events, command, driver
+
+    def _step(self, state: str, behavior: Behavior, observation: Observation) -> Command | None:
+        try:
+            command = behavior.step(observation)
+        except Exception as exc:
+            raise Fault(f"behavior {behavior.name!r} in state {state!r} raised "
+                        f"{type(exc).__name__}: {exc}") from exc  # fmt: skip
+        if command is not None and not isinstance(command, Command):
+            raise Fault(
+                f"behavior {behavior.name!r} returned {type(command).__name__}, not Command"
+            )
+        return command
+
+    def _expired_timeouts(self) -> list[tuple[str, str]]:
+        expired = []
+        for state, active in self._active.items():
+            timeout = self.chart.nodes[state].spec.timeout
+            if timeout is not None and self._time - active.entered >= timeout - 1e-9:
+                expired.append((state, TIMEOUT))
+        return expired
+
+    def _arbitrate(self) -> tuple[Command, str | None]:
+        """The highest priority wins; ties go to the state that comes first in the chart."""
+        best: tuple[int, int] | None = None
+        chosen, driver = Command(0.0, 0.0), None
+        for state in self._runtime.active_leaves():
+            active = self._active[state]
+            if active.command is None or active.behavior is None:
+                continue
+            priority = active.command.priority
+            if priority is None:
+                priority = active.behavior.priority
+            rank = (-priority, self.chart.leaf_order(state))
+            if best is None or rank < best:
+                best, chosen, driver = rank, active.command, state
+        return Command(chosen.v, chosen.w), driver
+
+    def _enter(self, state: str) -> None:
+        bound = self.chart.behaviors.get(state)
+        behavior = None
+        if bound is not None:
+            cls, params = bound
+            behavior = cls(params)
+            context = BehaviorContext(
+                state=state, start_time=self._time, mission=self._cursor, world=self.world,
+                perception=self.perception,
+            )  # fmt: skip
+            try:
+                behavior.start(context)
+            except Exception as exc:
+                raise Fault(f"behavior {cls.name!r} failed to start in state {state!r}: "
+                            f"{type(exc).__name__}: {exc}") from exc  # fmt: skip
+        self._active[state] = _Active(behavior, self._time)
+
+    def _exit(self, state: str) -> None:
+        active = self._active.pop(state)
+        self._history.intervals.append(StateInterval(state, active.entered, self._time))
+        if active.behavior is not None:
+            try:
+                active.behavior.stop()
+            except Exception as exc:
+                raise Fault(f"behavior {active.behavior.name!r} failed to stop in state "
+                            f"{state!r}: {type(exc).__name__}: {exc}") from exc  # fmt: skip
+
+    def _result(self, success: bool, reason: str) -> RunResult:
+        ticks = self._history.ticks
+        intervals = list(self._history.intervals)
+        intervals += [StateInterval(s, a.entered, self._time) for s, a in self._active.items()]
+        contacts = list(self.plant.contacts)
+
+        def poses(attr: str) -> np.ndarray:
+            return np.array(
+                [(p.x, p.y, p.theta) for p in (getattr(t, attr) for t in ticks)]
+            ).reshape(-1, 3)
+
+        return RunResult(
+            success=success,
+            reason=reason,
+            time=np.array([t.time for t in ticks]),
+            pose=poses("true_pose"),
+            estimate=poses("pose_estimate"),
+            command=np.array([(t.v_cmd, t.w_cmd) for t in ticks]).reshape(-1, 2),
+            measured=np.array([(t.measured_v, t.measured_w) for t in ticks]).reshape(-1, 2),
+            drivers=[t.driver for t in ticks],
+            events=list(self._history.events),
+            intervals=sorted(intervals, key=lambda i: (i.start, self.chart.leaf_order(i.state))),
+            contacts=contacts,
+        )

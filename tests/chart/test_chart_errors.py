@@ -1,0 +1,187 @@
+"""Every class of chart error is reported at its line and column, all at once."""
+
+import textwrap
+
+import pytest
+from typer.testing import CliRunner
+
+from ateks.chart.loader import load_chart
+from ateks.cli import app
+from ateks.diagnostics import InputError
+from tests.chart.scripted import paper_registry
+
+REGISTRY = paper_registry()
+
+
+def problems(tmp_path, text):
+    path = tmp_path / "chart.yaml"
+    path.write_text(textwrap.dedent(text).lstrip())
+    with pytest.raises(InputError) as caught:
+        load_chart(path, REGISTRY)
+    return [(d.line, d.column, d.path, d.message) for d in caught.value.diagnostics]
+
+
+def only(found, fragment):
+    matches = [f for f in found if fragment in f[3]]
+    assert matches, f"no problem mentions {fragment!r}: {found}"
+    return matches[0]
+
+
+MINIMAL = """\
+chart: t
+states:
+  go:
+    behavior: turn
+    outcomes: {turn_accomplished: end}
+  end: {final: true}
+"""
+
+
+def test_minimal_chart_loads(tmp_path):
+    path = tmp_path / "ok.yaml"
+    path.write_text(MINIMAL)
+    chart = load_chart(path, REGISTRY)
+    assert list(chart.nodes) == ["go", "end"]
+
+
+def test_yaml_syntax_error(tmp_path):
+    found = problems(tmp_path, "chart: t\nstates:\n  go: {behavior: turn\n")
+    assert found[0][0] == 4 and "YAML syntax" in found[0][3]
+
+
+def test_unknown_key(tmp_path):
+    found = problems(
+        tmp_path,
+        """
+        chart: t
+        states:
+          go:
+            behaviour: turn
+    """,
+    )
+    line, column, path, message = only(found, "unknown key")
+    assert (line, column, path) == (4, 5, "states.go.behaviour")
+    assert "behavior" in message  # the expected keys are listed
+
+
+def test_unknown_target(tmp_path):
+    found = problems(tmp_path, MINIMAL.replace("turn_accomplished: end", "turn_accomplished: ned"))
+    assert only(found, "unknown target 'ned'")[:3] == (
+        5,
+        35,
+        "states.go.outcomes.turn_accomplished",
+    )
+
+
+def test_unknown_behavior_lists_the_known_ones(tmp_path):
+    found = problems(tmp_path, MINIMAL.replace("behavior: turn", "behavior: trun"))
+    line, column, path, message = only(found, "unknown behavior 'trun'")
+    assert (line, column, path) == (4, 15, "states.go.behavior")
+    assert "collision_avoidance, decide, doorway_passing" in message
+
+
+def test_bad_behavior_params(tmp_path):
+    found = problems(
+        tmp_path,
+        MINIMAL.replace("behavior: turn", "behavior: turn\n    params: {seconds: fast, spin: 1}"),
+    )
+    assert only(found, "valid number")[:3] == (5, 23, "states.go.params.seconds")
+    assert only(found, "unknown key")[:3] == (5, 29, "states.go.params.spin")
+
+
+def test_outcome_the_behavior_does_not_declare(tmp_path):
+    found = problems(tmp_path, MINIMAL.replace("{turn_accomplished: end}",
+                                               "{turn_accomplished: end, spun: end}"))  # fmt: skip
+    line, column, path, message = only(found, "no outcome 'spun'")
+    assert (line, column, path) == (5, 40, "states.go.outcomes.spun")
+    assert "declared: turn_accomplished" in message
+
+
+def test_declared_outcome_without_route(tmp_path):
+    found = problems(
+        tmp_path,
+        """
+        chart: t
+        states:
+          go:
+            behavior: move_in_room
+            outcomes: {move_in_room_accomplished: end}
+          end: {final: true}
+    """,
+    )
+    assert only(found, "'start_parking' of behavior 'move_in_room' has no route")[:3] == (
+        5, 15, "states.go.outcomes")  # fmt: skip
+
+
+def test_unreachable_state(tmp_path):
+    found = problems(
+        tmp_path,
+        MINIMAL + "  island:\n    behavior: turn\n    outcomes: {turn_accomplished: end}\n",
+    )
+    assert only(found, "unreachable")[:3] == (7, 3, "states.island")
+
+
+def test_no_reachable_final_state(tmp_path):
+    found = problems(
+        tmp_path,
+        """
+        chart: t
+        states:
+          a:
+            behavior: turn
+            outcomes: {turn_accomplished: b}
+          b:
+            behavior: turn
+            outcomes: {turn_accomplished: a}
+    """,
+    )
+    assert only(found, "no final state is reachable")[:2] == (2, 1)
+
+
+def test_timeout_needs_a_route_and_duplicate_ids_are_caught(tmp_path):
+    found = problems(
+        tmp_path,
+        """
+        chart: t
+        states:
+          go:
+            behavior: turn
+            timeout: 5
+            outcomes: {turn_accomplished: box}
+          box:
+            initial: go
+            states:
+              go: {final: true}
+            outcomes: {done: end}
+          end: {final: true}
+    """,
+    )
+    assert only(found, "a timeout needs a route")[:3] == (5, 14, "states.go.timeout")
+    assert only(found, "duplicate state id")[:3] == (10, 7, "states.box.states.go")
+
+
+def test_all_problems_are_reported_at_once(tmp_path):
+    found = problems(
+        tmp_path,
+        """
+        chart: t
+        states:
+          go:
+            behavior: trun
+            outcomes: {turn_accomplished: nowhere}
+          end: {final: true}
+    """,
+    )
+    assert {f[3].split(" (")[0] for f in found} >= {
+        "unknown behavior 'trun'",
+        "unknown target 'nowhere'",
+    }
+
+
+def test_cli_check_reports_chart_errors_with_exit_code_2(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("chart: t\nstates:\n  go:\n    behavior: no_such_behavior\n")
+    result = CliRunner().invoke(app, ["check", str(path)])
+    assert result.exit_code == 2
+    assert f"{path}:4:15: states.go.behavior: unknown behavior 'no_such_behavior'" in result.output
+    assert "Traceback" not in result.output

@@ -1,0 +1,181 @@
+"""The paper's chart driven tick by tick with scripted behaviors on a kinematic plant."""
+
+import textwrap
+
+import numpy as np
+import pytest
+
+from ateks.behavior import Behavior, Command
+from ateks.chart.loader import load_chart
+from ateks.geometry import Pose2D
+from ateks.mission import Leg, MissionPlan
+from ateks.plant import KinematicPlant
+from ateks.resources import REPO_ROOT
+from ateks.runner import Runner
+from tests.chart.scripted import CollisionAvoidance, paper_registry
+
+PAPER_CHART = REPO_ROOT / "statecharts" / "ateks.yaml"
+MISSION = MissionPlan(legs=[
+    Leg(kind="move_in_room", node="2"),
+    Leg(kind="doorway_passing", door="door-a"),
+    Leg(kind="turn", heading_deg=0),
+    Leg(kind="follow_corridor", corridor="main"),
+    Leg(kind="move_in_room", node="13", park="outer"),
+])  # fmt: skip
+
+
+class Quiet(CollisionAvoidance):
+    trigger_at = -1.0  # never fires
+
+
+def run(mission=MISSION, safety=Quiet, chart_path=PAPER_CHART, **registry_overrides):
+    chart = load_chart(chart_path, paper_registry(collision_avoidance=safety, **registry_overrides))
+    return Runner(chart, KinematicPlant(), mission, Pose2D(1.5, 1.5, 0.0), time_limit=60).run()
+
+
+def mission_events(result):
+    return [e.event for e in result.events if e.origin not in ("watching", "avoiding")]
+
+
+def test_paper_chart_flies_every_leg_in_order_and_accomplishes():
+    result = run()
+    assert result.success, result.reason
+    assert mission_events(result) == [
+        "mission_started",
+        "start_move_in_room", "move_in_room_accomplished",
+        "start_doorway_passing", "doorway_passing_accomplished",
+        "start_turn", "turn_accomplished",
+        "start_follow_corridor", "follow_corridor_accomplished",
+        "start_move_in_room", "start_parking", "parking_accomplished",
+        "target_reached",
+    ]  # fmt: skip
+
+
+def test_parking_runs_inside_move_in_room():
+    result = run()
+    rooms = [i for i in result.intervals if i.state == "move_in_room"]
+    parking = [i for i in result.intervals if i.state == "parking"]
+    assert len(rooms) == 2 and len(parking) == 1
+    last_room = rooms[-1]
+    assert last_room.start <= parking[0].start and parking[0].end <= last_room.end
+    assert not any(i.state == "parking" and i.start < rooms[0].end for i in result.intervals)
+
+
+def test_transitions_cost_no_tick():
+    result = run()
+    # Decide runs and hands over within the tick: it never drives the chair.
+    assert "decide" not in result.drivers
+    doorway = next(i for i in result.intervals if i.state == "doorway_passing")
+    tick = int(np.argmin(np.abs(result.time - doorway.start)))
+    assert result.drivers[tick] == "doorway_passing"
+    assert result.command[tick, 0] == pytest.approx(0.4)
+
+
+def test_safety_region_preempts_the_mission_command():
+    result = run(safety=CollisionAvoidance)  # fires at t = 1.0 s for 0.5 s
+    assert result.success, result.reason
+    avoiding = [i for i in result.intervals if i.state == "avoiding"]
+    assert len(avoiding) == 1 and avoiding[0].start == pytest.approx(1.0)
+    during = (result.time >= 1.0 - 1e-9) & (result.time < 1.5 - 1e-9)
+    assert set(np.array(result.drivers, dtype=object)[during]) == {"avoiding"}
+    np.testing.assert_allclose(result.command[during], [[0.0, -0.3]] * during.sum())
+    after = np.argmax(result.time >= 1.5 - 1e-9)
+    assert result.drivers[after] != "avoiding"
+    events = [(e.event, e.origin) for e in result.events]
+    assert ("collision_imminent", "watching") in events and ("path_clear", "avoiding") in events
+
+
+class Stuck(Behavior):
+    name = "doorway_passing"
+    outcomes = ("doorway_passing_accomplished",)
+
+    def step(self, observation):
+        return Command(0.1, 0.0)
+
+
+def test_timeout_ends_in_the_failure_state(tmp_path):
+    chart = tmp_path / "chart.yaml"
+    chart.write_text(PAPER_CHART.read_text().replace("timeout: 120", "timeout: 2"))
+    result = run(chart_path=chart, doorway_passing=Stuck)
+    assert not result.success
+    assert result.reason == "the chart ended in failure state 'mission_failed'"
+    doorway = next(i for i in result.intervals if i.state == "doorway_passing")
+    assert doorway.end - doorway.start == pytest.approx(2.0)
+    assert ("timeout", "doorway_passing") in [(e.event, e.origin) for e in result.events]
+
+
+def test_same_inputs_same_run():
+    first, second = run(safety=CollisionAvoidance), run(safety=CollisionAvoidance)
+    np.testing.assert_array_equal(first.pose, second.pose)
+    np.testing.assert_array_equal(first.command, second.command)
+    assert first.events == second.events and first.intervals == second.intervals
+
+
+class Exploding(Behavior):
+    name = "turn"
+    outcomes = ("turn_accomplished",)
+
+    def step(self, observation):
+        raise ZeroDivisionError("bad maths")
+
+
+class Closing:
+    def __init__(self):
+        self.ticks, self.result = 0, None
+
+    def record(self, tick):
+        self.ticks += 1
+
+    def close(self, result):
+        self.result = result
+
+
+def test_a_failing_behavior_is_a_fault_and_recorders_still_close():
+    recorder = Closing()
+    chart = load_chart(PAPER_CHART, paper_registry(collision_avoidance=Quiet, turn=Exploding))
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), recorders=(recorder,)).run()
+    assert not result.success
+    assert result.reason == ("fault: behavior 'turn' in state 'turn' raised ZeroDivisionError: "
+                             "bad maths")  # fmt: skip
+    assert recorder.result is result and recorder.ticks == len(result.time) > 0
+
+
+def test_outcomes_only_fire_routes_of_the_state_that_raised_them(tmp_path):
+    path = tmp_path / "regions.yaml"
+    path.write_text(
+        textwrap.dedent("""
+        chart: regions
+        parallel: true
+        states:
+          left:
+            initial: fast
+            states:
+              fast:
+                behavior: turn
+                params: {seconds: 0.2}
+                outcomes: {turn_accomplished: left_done}
+              left_done: {final: true}
+          right:
+            initial: slow
+            states:
+              slow:
+                behavior: turn
+                params: {seconds: 1.0}
+                outcomes: {turn_accomplished: right_done}
+              right_done: {final: true}
+    """)
+    )
+    chart = load_chart(path, paper_registry())
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
+    assert result.success
+    ends = {i.state: i.end for i in result.intervals}
+    assert ends["fast"] == pytest.approx(0.2) and ends["slow"] == pytest.approx(1.0)
+
+
+def test_mission_time_limit():
+    chart = load_chart(
+        PAPER_CHART, paper_registry(collision_avoidance=Quiet, doorway_passing=Stuck)
+    )
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=3.0).run()
+    assert not result.success and result.reason.startswith("timeout")
+    assert result.time[-1] == pytest.approx(3.0)

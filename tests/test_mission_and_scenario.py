@@ -1,0 +1,111 @@
+import json
+import textwrap
+
+import pytest
+from typer.testing import CliRunner
+
+from ateks.cli import app
+from ateks.diagnostics import InputError
+from ateks.mission import Leg, MissionCursor, MissionPlan, door_control_points
+from ateks.resources import REPO_ROOT
+from ateks.scenario import load_scenario
+from ateks.sim.world import load_world
+from tests.chart.scripted import paper_registry
+
+TEKNOPARK = REPO_ROOT / "worlds" / "teknopark" / "world.yaml"
+CHART = REPO_ROOT / "statecharts" / "ateks.yaml"
+
+
+def test_cursor_walks_the_legs_then_reports_the_end():
+    plan = MissionPlan(legs=[Leg(kind="turn", turn_by_deg=180), Leg(kind="move_in_room", node=6)])
+    cursor = MissionCursor(plan)
+    assert cursor.current is None and cursor.upcoming.kind == "turn"
+    assert cursor.advance().event() == "start_turn"
+    assert cursor.advance().node == "6" and cursor.upcoming is None
+    assert cursor.advance() is None and cursor.advance() is None
+
+
+def test_leg_perception_overrides_are_validated():
+    leg = Leg(kind="doorway_passing", door="door-a", perception={"d_max": 1.5, "alpha": 50})
+    from ateks.perception import PerceptionParams
+
+    params = leg.perception_params(PerceptionParams())
+    assert params.d_max == 1.5 and params.alpha == 50 and params.v_max == 0.5
+    with pytest.raises(ValueError):
+        Leg(kind="turn", heading_deg=0, turn_by_deg=90)
+
+
+def test_door_control_points_lie_one_metre_either_side_ordered_from_the_chair():
+    world = load_world(TEKNOPARK)
+    before, after = door_control_points(world, "door-a", approach_from=(4.0, 4.4))
+    assert before == pytest.approx((4.0, 5.0)) and after == pytest.approx((4.0, 7.0))
+    before, after = door_control_points(world, "door-a", approach_from=(4.0, 7.1))
+    assert before == pytest.approx((4.0, 7.0))
+
+
+def write_scenario(tmp_path, mission, **extra):
+    lines = {"name": "s", "world": str(TEKNOPARK), "chart": str(CHART), "start": {"node": 1},
+             "mission": mission, **extra}  # fmt: skip
+    path = tmp_path / "scenario.yaml"
+    path.write_text(json.dumps(lines, indent=2))  # JSON is YAML, and keeps line numbers exact
+    return path
+
+
+def test_scenario_loads_world_chart_and_mission(tmp_path):
+    path = write_scenario(tmp_path, [{"kind": "move_in_room", "node": 2}], seed=4)
+    scenario = load_scenario(path, paper_registry())
+    assert scenario.start.x == 1.5 and scenario.spec.seed == 4
+    assert scenario.chart.name == "ateks" and scenario.mission.legs[0].node == "2"
+
+
+def test_scenario_errors_name_the_leg(tmp_path):
+    mission = [{"kind": "move_in_room", "node": 99}, {"kind": "fly", "door": "door-z"}]
+    path = write_scenario(tmp_path, mission)
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    found = {(d.path, d.message.split(" (")[0].split(":")[0]) for d in caught.value.diagnostics}
+    assert ("mission.0.node", "no node '99' in world 'teknopark'") in found
+    assert ("mission.1.door", "no door 'door-z' in world 'teknopark'") in found
+    assert ("mission.1.kind", "chart 'ateks' routes no 'start_fly'") in found
+    lines = {d.path: d.line for d in caught.value.diagnostics}
+    text = path.read_text().splitlines()
+    assert '"node": 99' in text[lines["mission.0.node"] - 1]
+
+
+def test_scenario_reports_problems_inside_the_files_it_names(tmp_path):
+    world = tmp_path / "world.yaml"
+    world.write_text("name: w\nwalls:\n  - points: [[0, 0]]\n")
+    path = tmp_path / "scenario.yaml"
+    path.write_text(
+        textwrap.dedent(f"""
+        name: s
+        world: {world.name}
+        chart: {CHART}
+        start: {{x: 0, y: 0}}
+        mission: [{{kind: turn, heading_deg: 90}}]
+    """)
+    )
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    assert [(d.file, d.line) for d in caught.value.diagnostics] == [(str(world), 3)]
+
+
+def test_chart_diagram_mermaid(tmp_path):
+    chart = tmp_path / "c.yaml"
+    chart.write_text("chart: t\nstates:\n  go:\n    behavior: start_mission\n"
+                     "    outcomes: {mission_started: end}\n  end: {final: true}\n")  # fmt: skip
+    result = CliRunner().invoke(app, ["chart", "diagram", str(chart), "--format", "mermaid"])
+    assert result.exit_code == 0, result.output
+    assert result.output.startswith("stateDiagram-v2")
+    assert "go --> end : Mission started" in result.output
+
+
+def test_schema_command_writes_json_schemas(tmp_path):
+    result = CliRunner().invoke(app, ["schema", "-o", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    for kind in ("chart", "world", "scenario"):
+        schema = json.loads((tmp_path / f"{kind}.schema.json").read_text())
+        assert schema["title"] == f"ATEKS {kind} file"
+        assert "properties" in schema
+    chart_schema = json.loads((tmp_path / "chart.schema.json").read_text())
+    assert {"states", "chart", "parallel"} <= set(chart_schema["properties"])
