@@ -37,7 +37,9 @@ class Leg(BaseModel):
     park: str | None = Field(None, description="object or wall to park beside at the node")
     park_gap: float = Field(0.3, gt=0, description="gap to leave when parking [m]")
     control_points: list[Point] = Field(default_factory=list, description="explicit waypoints")
-    min_distance: float = Field(0.25, ge=0, description="collision check distance [m]")
+    min_distance: float | None = Field(
+        None, ge=0, description="collision check distance [m] (default: the safety behavior's)"
+    )
     max_distance: float | None = Field(None, gt=0, description="perception distance override [m]")
     perception: dict[str, Any] = Field(
         default_factory=dict, description="PerceptionParams overrides"

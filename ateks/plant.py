@@ -14,6 +14,7 @@ import numpy as np
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.sim.physics import Contact
 from ateks.sim.simulation import SensorFrame, Simulation
+from ateks.sim.sonar import SonarSpec
 
 
 class Plant(Protocol):
@@ -22,6 +23,7 @@ class Plant(Protocol):
     control_period: float
     kinect_to_robot: np.ndarray
     sonar_mounts: np.ndarray
+    sonar_names: tuple[str, ...]
 
     def reset(self, pose: Pose2D) -> SensorFrame: ...
 
@@ -40,6 +42,7 @@ class SimulatedPlant:
         self.control_period = spec.substeps / spec.physics_rate_hz
         self.kinect_to_robot = spec.kinect.mount.camera_to_robot_matrix()
         self.sonar_mounts = spec.sonar.mount_array()
+        self.sonar_names = tuple(m.name for m in spec.sonar.mounts)
 
     def reset(self, pose: Pose2D) -> SensorFrame:
         return self.simulation.reset(pose)
@@ -55,10 +58,11 @@ class SimulatedPlant:
 class KinematicPlant:
     """A unicycle that does exactly what it is told; no obstacles, an empty cloud, silent sonars."""
 
-    def __init__(self, control_period: float = 0.1, sonar_count: int = 10):
+    def __init__(self, control_period: float = 0.1):
         self.control_period = control_period
         self.kinect_to_robot = np.eye(4)
-        self.sonar_mounts = np.zeros((sonar_count, 3))
+        self.sonar_mounts = SonarSpec().mount_array()
+        self.sonar_names = tuple(m.name for m in SonarSpec().mounts)
         self.time = 0.0
         self.pose = Pose2D()
         self._v = self._w = 0.0

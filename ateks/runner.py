@@ -17,6 +17,7 @@ from ateks.chart.loader import Chart
 from ateks.chart.runtime import ChartRuntime
 from ateks.chart.schema import TIMEOUT
 from ateks.geometry import Pose2D
+from ateks.localization import PoseFilter
 from ateks.mission import MissionCursor, MissionPlan
 from ateks.perception import PerceptionParams
 from ateks.plant import Plant
@@ -112,6 +113,7 @@ class Runner:
         self._history = _History()
         self._active: dict[str, _Active] = {}
         self._cursor = MissionCursor(self.mission)
+        self._filter = PoseFilter()
         self._time = 0.0
         success, reason = False, "interrupted"
         result: RunResult | None = None
@@ -133,10 +135,12 @@ class Runner:
         while True:
             self._time = frame.time
             percepts = PerceptionCache(frame, self.plant.kinect_to_robot, self.plant.sonar_mounts)
-            observation = Observation(frame.time, frame.pose_estimate, frame, percepts)
+            pose = self._filter.update(frame.pose_estimate, frame.measured_v, frame.measured_w,
+                                       self.plant.control_period)  # fmt: skip
+            observation = Observation(frame.time, pose, frame, percepts)
             events, command, driver = self._tick(observation)
             tick = TickRecord(
-                index, frame.time, frame.true_pose, frame.pose_estimate, command.v, command.w,
+                index, frame.time, frame.true_pose, pose, command.v, command.w,
                 frame.measured_v, frame.measured_w, tuple(self._runtime.active()), driver,
                 tuple(events), frame, percepts,
             )  # fmt: skip
@@ -230,7 +234,7 @@ class Runner:
             behavior = cls(params)
             context = BehaviorContext(
                 state=state, start_time=self._time, mission=self._cursor, world=self.world,
-                perception=self.perception,
+                perception=self.perception, sonar_names=self.plant.sonar_names,
             )  # fmt: skip
             try:
                 behavior.start(context)

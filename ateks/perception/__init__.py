@@ -6,6 +6,8 @@ cloud -> occupancy grid counts (eq. 6) -> sector table (eq. 7, Table II) -> repu
 
 from ateks.perception.forces import (
     attraction,
+    circulation,
+    circulation_side,
     footprint_clearance,
     goal_in_robot_frame,
     goal_reached,
@@ -27,6 +29,8 @@ __all__ = [
     "attraction",
     "bisectors",
     "cell_centres",
+    "circulation",
+    "circulation_side",
     "footprint_clearance",
     "goal_in_robot_frame",
     "goal_reached",

@@ -20,9 +20,10 @@ PARALLEL_MIN_POINTS = 20_000
 @numba.njit(cache=True, nogil=True)
 def _count_range(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l, half_w,
                  start, stop, counts):  # fmt: skip
-    """Counts points[start:stop] into the flat ``counts``; returns the squared nearest gap."""
+    """Counts points[start:stop] into ``counts``; returns the squared nearest gap and the gap ahead."""
     nx, ny = counts.shape
     best = math.inf
+    ahead = math.inf
     for k in range(start, stop):
         px = np.float64(points[k, 0])
         py = np.float64(points[k, 1])
@@ -40,11 +41,13 @@ def _count_range(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, h
         gap = gap_x * gap_x + gap_y * gap_y
         if gap < best:
             best = gap
+        if gap_y == 0.0 and x > 0.0 and gap_x < ahead:
+            ahead = gap_x
         i = math.floor((rx - y) / ux)
         j = math.floor((ry - x) / uy)
         if 0 <= i < nx and 0 <= j < ny:
             counts[i, j] += 1
-    return best
+    return best, ahead
 
 
 @numba.njit(cache=True, parallel=True)
@@ -54,37 +57,39 @@ def _count_cells(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, h
     n = points.shape[0]
     partial = np.zeros((chunks, nx, ny), np.int32)
     gaps = np.empty(chunks)
+    aheads = np.empty(chunks)
     for c in numba.prange(chunks):
-        gaps[c] = _count_range(
+        gaps[c], aheads[c] = _count_range(
             points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l, half_w,
             n * c // chunks, n * (c + 1) // chunks, partial[c],
         )  # fmt: skip
-    return partial.sum(axis=0).astype(np.int32), math.sqrt(gaps.min())
+    return partial.sum(axis=0).astype(np.int32), math.sqrt(gaps.min()), aheads.min()
 
 
 def grid_counts(
     points: np.ndarray, params: PerceptionParams, to_robot: np.ndarray | None = None
-) -> tuple[np.ndarray, float]:
+) -> tuple[np.ndarray, float, float]:
     """Per-cell point counts of eq. 6 and the clearance of the nearest obstacle point.
 
     ``points`` is an (N, 3) float32 cloud; ``to_robot`` the 4x4 transform into the robot frame
     (None when the cloud is already in it). Cell ``(i, j) = (floor((RX - y) / UX), floor((RY - x) / UY))``:
     i runs from the left edge, j from the far edge, matching the paper's indices. Points at or below
     ``floor_cut``, above ``height_cut``, outside the grid or not finite are not counted.
-    The clearance is the distance from the chair's footprint rectangle to the nearest point in the
-    height band (inf when there is none), for the collision check.
+    Also returned, for the collision check: the clearance, the distance from the chair's footprint
+    rectangle to the nearest point in the height band, and the gap ahead, the distance from the
+    front of the footprint to the nearest such point straight ahead of it (both inf if none).
     """
     cloud = np.ascontiguousarray(points, dtype=np.float32).reshape(-1, 3)
     transform = np.eye(4) if to_robot is None else np.ascontiguousarray(to_robot, dtype=np.float64)
     nx, ny = params.grid_shape
     chunks = numba.get_num_threads() if len(cloud) >= PARALLEL_MIN_POINTS else 1
-    counts, clearance = _count_cells(
+    counts, clearance, ahead = _count_cells(
         cloud, transform, to_robot is not None,
         params.grid_rx, params.grid_ry, params.cell_ux, params.cell_uy,
         params.floor_cut, params.height_cut,
         params.footprint_length / 2, params.footprint_width / 2, nx, ny, chunks,
     )  # fmt: skip
-    return counts, float(clearance)
+    return counts, float(clearance), float(ahead)
 
 
 def cell_centres(params: PerceptionParams) -> np.ndarray:

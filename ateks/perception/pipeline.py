@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +25,8 @@ class Percept:
     repulsion: np.ndarray
     kinect_clearance: float
     sonar_clearance: float
+    kinect_ahead: float
+    sonar_ahead: float
     reach: float
 
     @property
@@ -33,9 +34,15 @@ class Percept:
         """Distance from the footprint to the nearest obstacle either sensor reports."""
         return min(self.kinect_clearance, self.sonar_clearance)
 
-    def violates(self, min_distance: float) -> bool:
-        """The collision check: some reading is closer to the footprint than ``min_distance``."""
-        return self.clearance < min_distance
+    @property
+    def ahead(self) -> float:
+        """Distance from the front of the footprint to the nearest obstacle in its path."""
+        return min(self.kinect_ahead, self.sonar_ahead)
+
+    def violates(self, min_distance: float, stopping_distance: float = 0.0) -> bool:
+        """The collision check: a reading is closer to the footprint than ``min_distance``, or
+        closer ahead than ``min_distance`` plus the distance the chair needs to stop."""
+        return self.clearance < min_distance or self.ahead < min_distance + stopping_distance
 
 
 def perceive(
@@ -53,7 +60,7 @@ def perceive(
     ``reach`` is the behavior's perception distance (``params.d_max`` when omitted).
     """
     reach = params.d_max if reach is None else reach
-    counts, kinect_clearance = grid_counts(cloud, params, to_robot)
+    counts, kinect_clearance, kinect_ahead = grid_counts(cloud, params, to_robot)
     sectors = sector_table(counts, params, reach)
     repulsion = sector_repulsion(sectors, reach)
     if sonar_ranges is None:
@@ -63,7 +70,7 @@ def perceive(
             raise ValueError("sonar_ranges need sonar_mounts")
         points, weights = sonar_points(sonar_ranges, sonar_mounts, sonar_reliability)
         repulsion = repulsion + point_repulsion(points, weights, reach)
-    sonar_clearance = footprint_clearance(points, params) if len(points) else math.inf
+    sonar_clearance, sonar_ahead = footprint_clearance(points, params)
     return Percept(
         counts=counts,
         occupied=counts >= params.alpha,
@@ -73,5 +80,7 @@ def perceive(
         repulsion=repulsion,
         kinect_clearance=kinect_clearance,
         sonar_clearance=sonar_clearance,
+        kinect_ahead=kinect_ahead,
+        sonar_ahead=sonar_ahead,
         reach=reach,
     )

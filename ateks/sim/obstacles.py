@@ -45,6 +45,19 @@ class Obstacles:
         """Indices of the primitives a sensor with ``flag`` can see."""
         return np.flatnonzero(self.flags & flag)
 
+    def merged(self, other: Obstacles) -> Obstacles:
+        """These primitives followed by ``other``'s."""
+        return Obstacles(
+            kind=np.concatenate((self.kind, other.kind)),
+            center=np.concatenate((self.center, other.center)),
+            half=np.concatenate((self.half, other.half)),
+            cos=np.concatenate((self.cos, other.cos)),
+            sin=np.concatenate((self.sin, other.sin)),
+            z=np.concatenate((self.z, other.z)),
+            flags=np.concatenate((self.flags, other.flags)),
+            labels=self.labels + other.labels,
+        )
+
     def rect_corners(self, k: int) -> np.ndarray:
         """The four corners (4, 2) of rectangle ``k``, counter-clockwise."""
         hx, hy = self.half[k]

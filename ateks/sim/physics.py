@@ -54,16 +54,7 @@ class PhysicsWorld:
         self.space.collision_slop = 0.005
         self.space.iterations = 20
         self._labels: dict[pymunk.Shape, str] = {}
-        for k in range(len(obstacles)):
-            shape = self._static_shape(self.space.static_body, obstacles, k)
-            collidable = obstacles.z[k, 0] < chair.height
-            shape.sensor = not collidable
-            shape.filter = obstacle_filter(int(obstacles.flags[k]), collidable)
-            shape.collision_type = OBSTACLE_TYPE
-            shape.friction = 0.6
-            shape.elasticity = 0.0
-            self._labels[shape] = obstacles.labels[k]
-            self.space.add(shape)
+        self.add_static(obstacles)
         self.body = pymunk.Body(chair.mass, chair.moment)
         self.shape = pymunk.Poly.create_box(self.body, (chair.length, chair.width))
         self.shape.collision_type = CHAIR_TYPE
@@ -76,6 +67,19 @@ class PhysicsWorld:
         self.controller = LowLevelController(chair)
         self.encoders = WheelEncoders(chair.encoder_resolution)
         self._last_counts = (0.0, 0.0)
+
+    def add_static(self, obstacles: Obstacles) -> None:
+        """Add obstacle primitives as static shapes (also while a run is under way)."""
+        for k in range(len(obstacles)):
+            shape = self._static_shape(self.space.static_body, obstacles, k)
+            collidable = obstacles.z[k, 0] < self.chair.height
+            shape.sensor = not collidable
+            shape.filter = obstacle_filter(int(obstacles.flags[k]), collidable)
+            shape.collision_type = OBSTACLE_TYPE
+            shape.friction = 0.6
+            shape.elasticity = 0.0
+            self._labels[shape] = obstacles.labels[k]
+            self.space.add(shape)
 
     @staticmethod
     def _static_shape(static: pymunk.Body, obstacles: Obstacles, k: int) -> pymunk.Shape:

@@ -84,6 +84,15 @@ class Simulation:
     def contacts(self) -> list[Contact]:
         return self.physics.contacts
 
+    def add_obstacles(self, fragment: WorldFile) -> None:
+        """Obstacles that appear now (a box pushed into the chair's way, say): every sensor and the
+        physics see them from the next step on. A :meth:`reset` removes them again."""
+        extra = compile_obstacles(fragment)
+        self.physics.add_static(extra)
+        merged = self.kinect.obstacles.merged(extra)
+        self.kinect = Kinect(self.spec.kinect, merged, self.kinect.rng)
+        self.sonar = SonarRing(self.spec.sonar, merged, self.sonar.rng)
+
     def reset(self, pose: Pose2D) -> SensorFrame:
         """Fresh physics and sensor streams (same seed), the chair at rest at ``pose``."""
         self._build()

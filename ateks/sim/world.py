@@ -157,6 +157,37 @@ class WorldFile(_Strict):
         return value
 
 
+def object_faces(world: WorldFile, name: str) -> list[tuple[Point, Point]]:
+    """The straight faces (segments) of a named wall, box, table or glass panel, in world frame.
+
+    A wall contributes both faces of each segment (offset by half its thickness); a box or table
+    the four sides of its footprint. Raises KeyError for an unknown or round (cylinder) object.
+    """
+    faces: list[tuple[Point, Point]] = []
+    for thick in (*world.walls, *world.glass):
+        if thick.name != name:
+            continue
+        for a, b in zip(thick.points, thick.points[1:], strict=False):
+            dx, dy = b[0] - a[0], b[1] - a[1]
+            length = math.hypot(dx, dy)
+            if length < 1e-9:
+                continue
+            nx, ny = -dy / length * thick.thickness / 2, dx / length * thick.thickness / 2
+            faces.append(((a[0] + nx, a[1] + ny), (b[0] + nx, b[1] + ny)))
+            faces.append(((a[0] - nx, a[1] - ny), (b[0] - nx, b[1] - ny)))
+    for rect in (*world.boxes, *world.tables):
+        if rect.name != name:
+            continue
+        c, s = math.cos(math.radians(rect.yaw_deg)), math.sin(math.radians(rect.yaw_deg))
+        hx, hy = rect.size[0] / 2, rect.size[1] / 2
+        corners = [(rect.center[0] + c * x - s * y, rect.center[1] + s * x + c * y)
+                   for x, y in ((hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy))]  # fmt: skip
+        faces.extend(zip(corners, corners[1:] + corners[:1], strict=True))
+    if not faces:
+        raise KeyError(f"no wall, box, table or glass panel named {name!r} in world {world.name!r}")
+    return faces
+
+
 def door_wall_cuts(world: WorldFile) -> tuple[dict[int, list[tuple[int, int, float]]], list[Loc]]:
     """Which wall segment each door cuts: ``{door index: [(wall, segment, offset along it)]}``.
 

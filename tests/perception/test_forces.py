@@ -118,8 +118,9 @@ def test_collision_check_uses_the_nearest_reading():
     mounts = np.array([[0.55, 0.0, 0.0]])
     percept = perceive(np.zeros((0, 3), np.float32), P, sonar_ranges=np.array([0.25]),
                        sonar_mounts=mounts)  # fmt: skip
-    assert percept.clearance == pytest.approx(0.25)
+    assert percept.clearance == pytest.approx(0.25) and percept.ahead == pytest.approx(0.25)
     assert percept.violates(0.3) and not percept.violates(0.2)
+    assert percept.violates(0.2, stopping_distance=0.1)  # too close to stop in time
     all_nan = perceive(np.zeros((0, 3), np.float32), P, sonar_ranges=np.array([np.nan]),
                        sonar_mounts=mounts)  # fmt: skip
     assert all_nan.clearance == math.inf

@@ -23,43 +23,44 @@ def cloud(*points, repeat=1):
     ],
 )
 def test_eq6_cell_index(x, y, cell):
-    counts, _ = grid_counts(cloud((x, y, 0.5)), P)
+    counts, _, _ = grid_counts(cloud((x, y, 0.5)), P)
     assert counts.sum() == 1
     assert counts[cell] == 1
 
 
 @pytest.mark.parametrize(("x", "y"), [(0.0, 0.0), (4.01, 0.0), (1.0, -2.0), (1.0, 2.01), (-0.5, 0)])
 def test_points_outside_the_grid_are_dropped(x, y):
-    counts, _ = grid_counts(cloud((x, y, 0.5)), P)
+    counts, _, _ = grid_counts(cloud((x, y, 0.5)), P)
     assert counts.sum() == 0
 
 
 def test_floor_points_and_points_above_the_chair_are_ignored():
     points = cloud((1.0, 0.0, 0.0), (1.0, 0.0, P.floor_cut - 0.01), (1.0, 0.0, P.height_cut + 0.01))
-    counts, clearance = grid_counts(points, P)
+    counts, clearance, _ = grid_counts(points, P)
     assert counts.sum() == 0
     assert clearance == math.inf
-    counts, _ = grid_counts(
+    counts, _, _ = grid_counts(
         cloud((1.0, 0.0, P.floor_cut + 0.01), (1.0, 0.0, P.height_cut - 0.01)), P
     )
     assert counts.sum() == 2
 
 
 def test_non_finite_points_are_ignored():
-    counts, _ = grid_counts(cloud((np.nan, 0.0, 0.5), (1.0, np.nan, 0.5), (1.0, 0.0, np.inf)), P)
+    counts, _, _ = grid_counts(cloud((np.nan, 0.0, 0.5), (1.0, np.nan, 0.5), (1.0, 0.0, np.inf)), P)
     assert counts.sum() == 0
 
 
 def test_transform_into_robot_frame_before_binning():
     to_robot = np.eye(4)
     to_robot[:3, 3] = (1.0, 0.0, 0.0)  # sensor 1 m ahead of the centre of gravity
-    counts, _ = grid_counts(cloud((0.25, 0.25, 0.5)), P, to_robot)
+    counts, _, _ = grid_counts(cloud((0.25, 0.25, 0.5)), P, to_robot)
     assert counts[3, 5] == 1
 
 
 def test_clearance_is_distance_to_footprint():
-    counts, clearance = grid_counts(cloud((0.55 + 0.3, 0.0, 0.5), (0.0, 0.325 + 0.5, 0.5)), P)
-    assert clearance == pytest.approx(0.3, abs=1e-6)
+    counts, clearance, ahead = grid_counts(cloud((0.55 + 0.3, 0.2, 0.5), (0.0, 0.325 + 0.2, 0.5)), P)
+    assert clearance == pytest.approx(0.2, abs=1e-6)  # the point beside the chair
+    assert ahead == pytest.approx(0.3, abs=1e-6)  # the point in front of it
 
 
 def test_cells_under_alpha_are_not_occupied():

@@ -1,0 +1,84 @@
+"""Helpers the built-in behaviors share: targets from the mission, limits, sonar weights."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from ateks.behavior import BehaviorContext
+from ateks.geometry import Pose2D, wrap_angle
+from ateks.mission import Leg
+from ateks.perception import PerceptionParams
+from ateks.sim.world import WorldFile
+
+Point = tuple[float, float]
+
+
+def leg_perception(context: BehaviorContext) -> PerceptionParams:
+    """The scenario's perception params with the current leg's overrides."""
+    leg = context.leg
+    return leg.perception_params(context.perception) if leg is not None else context.perception
+
+
+def require_world(context: BehaviorContext) -> WorldFile:
+    if context.world is None:
+        raise ValueError(f"state {context.state!r} needs a world to resolve its mission targets")
+    return context.world
+
+
+def require_leg(context: BehaviorContext) -> Leg:
+    if context.leg is None:
+        raise ValueError(f"state {context.state!r} runs before Decide picked a mission leg")
+    return context.leg
+
+
+def corridor_end(world: WorldFile, leg: Leg) -> tuple[Point, Point]:
+    """(start, end) of the stretch of corridor a leg follows: to its node, or to the named end."""
+    corridor = next(c for c in world.corridors if c.name == leg.corridor)
+    a, b = corridor.centerline
+    if leg.toward == "start":
+        a, b = b, a
+    if leg.node is not None:
+        b = project_on_line(world.nodes[leg.node], a, b)
+    return a, b
+
+
+def leg_goal(world: WorldFile, leg: Leg, pose: Pose2D) -> Point:
+    """Where a leg ends, for behaviors that turn toward it (Fig. 10's heading adjustment)."""
+    if leg.control_points:
+        return leg.control_points[-1]
+    if leg.door is not None:
+        door = next(d for d in world.doors if d.name == leg.door)
+        return door.center
+    if leg.corridor is not None:
+        return corridor_end(world, leg)[1]
+    if leg.node is not None:
+        return world.nodes[leg.node]
+    return (pose.x + math.cos(pose.theta), pose.y + math.sin(pose.theta))
+
+
+def project_on_line(point: Point, a: Point, b: Point) -> Point:
+    """The foot of the perpendicular from ``point`` onto the line through a and b."""
+    ax, ay = a
+    dx, dy = b[0] - ax, b[1] - ay
+    t = ((point[0] - ax) * dx + (point[1] - ay) * dy) / (dx * dx + dy * dy)
+    return (ax + t * dx, ay + t * dy)
+
+
+def bearing_to(pose: Pose2D, point: Point) -> float:
+    """Angle from the chair's heading to ``point`` [rad], wrapped."""
+    return float(wrap_angle(math.atan2(point[1] - pose.y, point[0] - pose.x) - pose.theta))
+
+
+def limit(v: float, w: float, params: PerceptionParams) -> tuple[float, float]:
+    """Clip to the chair's velocity limits (Vmax, wmax); NaN never leaves a behavior."""
+    if not (math.isfinite(v) and math.isfinite(w)):
+        return 0.0, 0.0
+    return (min(max(v, -params.v_max), params.v_max), min(max(w, -params.w_max), params.w_max))
+
+
+def sonar_weights(names: tuple[str, ...], weights: Mapping[str, float]) -> np.ndarray:
+    """Per-sonar reliability factors in ring order; sonars not named get 0 (ignored)."""
+    return np.array([float(weights.get(name, 0.0)) for name in names])

@@ -1,0 +1,65 @@
+"""Turn: rotate in place to a heading, by an angle (a U-turn is 180 degrees), or toward the next goal.
+
+Ends with ``turn_accomplished`` once the heading is within the tolerance and the chair has
+stopped rotating. The rate is proportional to the remaining angle, never above wmax.
+"""
+
+from __future__ import annotations
+
+import math
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from ateks.behavior import Behavior, Command, Observation
+from ateks.geometry import wrap_angle
+from behaviors.navigation import bearing_to, leg_goal, leg_perception, limit, require_world
+
+
+class TurnParams(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    tolerance_deg: float = Field(1.0, gt=0, description="heading error that counts as done [deg]")
+    gain: float = Field(1.2, gt=0, description="turn rate per radian of error [1/s]")
+    min_rate: float = Field(0.05, ge=0, description="slowest turn while outside the tolerance [rad/s]")
+    settle_rate: float = Field(0.03, gt=0, description="measured rate below which it has stopped [rad/s]")
+
+
+class Turn(Behavior):
+    """The leg's ``heading_deg`` (absolute), ``turn_by_deg`` (relative to the heading at the start)
+    or, with neither, the bearing of the upcoming leg's goal."""
+
+    name = "turn"
+    outcomes = ("turn_accomplished",)
+    Params = TurnParams
+
+    def start(self, context):
+        super().start(context)
+        self.limits = leg_perception(context)
+        self.target: float | None = None
+
+    def _target(self, observation: Observation) -> float:
+        leg = self.context.leg
+        pose = observation.pose
+        if leg is not None and leg.heading_deg is not None:
+            return math.radians(leg.heading_deg)
+        if leg is not None and leg.turn_by_deg is not None:
+            return float(wrap_angle(pose.theta + math.radians(leg.turn_by_deg)))
+        upcoming = self.context.mission.upcoming
+        if upcoming is None:
+            raise ValueError("a turn leg needs heading_deg or turn_by_deg when no leg follows it")
+        return pose.theta + bearing_to(pose, leg_goal(require_world(self.context), upcoming, pose))
+
+    def step(self, observation: Observation) -> Command:
+        if self.target is None:
+            self.target = self._target(observation)
+        error = float(wrap_angle(self.target - observation.pose.theta))
+        tolerance = math.radians(self.params.tolerance_deg)
+        if abs(error) <= tolerance and abs(observation.frame.measured_w) <= self.params.settle_rate:
+            return Command(0.0, 0.0, outcome="turn_accomplished")
+        rate = self.params.gain * error
+        if abs(error) > tolerance / 2:
+            rate = math.copysign(max(abs(rate), self.params.min_rate), error)
+        else:
+            rate = 0.0
+        v, w = limit(0.0, rate, self.limits)
+        return Command(v, w)

@@ -1,0 +1,72 @@
+"""Fly one built-in behavior on its own: a tiny chart around it, a small world, the real simulator."""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ateks.behavior import registry
+from ateks.chart.loader import load_chart
+from ateks.geometry import Pose2D
+from ateks.mission import Leg, MissionPlan
+from ateks.plant import SimulatedPlant
+from ateks.runner import RunResult, Runner
+from ateks.sim import SimSpec, Simulation
+from ateks.sim.world import WorldFile
+
+SAFETY = {
+    "initial": "watching",
+    "states": {
+        "watching": {"behavior": "collision_avoidance", "params": {"mode": "watch"},
+                     "outcomes": {"collision_imminent": "avoiding"}},
+        "avoiding": {"behavior": "collision_avoidance", "params": {"mode": "avoid"},
+                     "outcomes": {"path_clear": "watching"}},
+    },
+}  # fmt: skip
+
+
+def solo_chart(behavior: str, kind: str, *, safety: bool) -> dict:
+    outcomes = {o: "decide" for o in registry()[behavior].outcomes}
+    mission = {
+        "initial": "start",
+        "states": {
+            "start": {"behavior": "start_mission", "outcomes": {"mission_started": "decide"}},
+            "decide": {"behavior": "decide", "params": {"kinds": [kind]},
+                       "outcomes": {f"start_{kind}": "act", "target_reached": "done"}},
+            "act": {"behavior": behavior, "outcomes": outcomes},
+            "done": {"final": True},
+        },
+    }  # fmt: skip
+    states = {"mission": mission}
+    if safety:
+        states["safety"] = SAFETY
+    return {"chart": f"solo_{behavior}", "parallel": True, "states": states}
+
+
+def fly(world: dict, legs: list[dict], start: Pose2D, behavior: str, *, safety: bool = False,
+        seed: int = 0, time_limit: float = 60.0, spec: SimSpec | None = None,
+        on_tick=None) -> tuple[RunResult, Simulation]:  # fmt: skip
+    """Run ``legs`` (all of the behavior's kind) in ``world`` from ``start``."""
+    kind = legs[0]["kind"]
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "chart.yaml"
+        path.write_text(json.dumps(solo_chart(behavior, kind, safety=safety)))
+        chart = load_chart(path)
+    world_file = WorldFile.model_validate({"name": "test", **world})
+    simulation = Simulation(world_file, spec or SimSpec(), seed=seed)
+    recorders = (on_tick,) if on_tick is not None else ()
+    runner = Runner(chart, SimulatedPlant(simulation), MissionPlan(legs=[Leg(**leg) for leg in legs]),
+                    start, world=world_file, time_limit=time_limit, recorders=recorders)  # fmt: skip
+    return runner.run(), simulation
+
+
+def ticks_in(result: RunResult, state: str) -> np.ndarray:
+    """Boolean mask of the ticks during which ``state`` was active."""
+    mask = np.zeros(len(result.time), bool)
+    for interval in result.intervals:
+        if interval.state == state:
+            mask |= (result.time >= interval.start - 1e-9) & (result.time < interval.end - 1e-9)
+    return mask
