@@ -90,12 +90,14 @@ class PerceptionCache:
 
 @dataclass(frozen=True)
 class Observation:
-    """What a behavior gets each tick: the pose estimate, the raw sensor frame and perception."""
+    """What a behavior gets each tick: the pose estimate, the raw sensor frame, perception, and
+    ``remembered``: near-field obstacle cells seen recently, robot frame (see NearFieldMemory)."""
 
     time: float
     pose: Pose2D
     frame: SensorFrame
     percepts: PerceptionCache
+    remembered: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     def perceive(self, params: PerceptionParams, reach: float | None = None,
                  sonar_reliability: np.ndarray | None = None) -> Percept:  # fmt: skip

@@ -11,7 +11,7 @@ from typing import Protocol
 
 import numpy as np
 
-from ateks.geometry import Pose2D, wrap_angle
+from ateks.geometry import MountPose, Pose2D, wrap_angle
 from ateks.sim.physics import Contact
 from ateks.sim.simulation import SensorFrame, Simulation
 from ateks.sim.sonar import SonarSpec
@@ -22,6 +22,8 @@ class Plant(Protocol):
 
     control_period: float
     kinect_to_robot: np.ndarray
+    kinect_mount: MountPose
+    kinect_hfov: float
     sonar_mounts: np.ndarray
     sonar_names: tuple[str, ...]
 
@@ -41,6 +43,8 @@ class SimulatedPlant:
         spec = simulation.spec
         self.control_period = spec.substeps / spec.physics_rate_hz
         self.kinect_to_robot = spec.kinect.mount.camera_to_robot_matrix()
+        self.kinect_mount = spec.kinect.mount
+        self.kinect_hfov = math.radians(spec.kinect.hfov_deg)
         self.sonar_mounts = spec.sonar.mount_array()
         self.sonar_names = tuple(m.name for m in spec.sonar.mounts)
 
@@ -61,6 +65,8 @@ class KinematicPlant:
     def __init__(self, control_period: float = 0.1):
         self.control_period = control_period
         self.kinect_to_robot = np.eye(4)
+        self.kinect_mount = MountPose()
+        self.kinect_hfov = math.radians(57.0)
         self.sonar_mounts = SonarSpec().mount_array()
         self.sonar_names = tuple(m.name for m in SonarSpec().mounts)
         self.time = 0.0

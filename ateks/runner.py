@@ -19,7 +19,7 @@ from ateks.chart.schema import TIMEOUT
 from ateks.geometry import Pose2D
 from ateks.localization import PoseFilter
 from ateks.mission import MissionCursor, MissionPlan
-from ateks.perception import PerceptionParams
+from ateks.perception import NearFieldMemory, PerceptionParams
 from ateks.plant import Plant
 from ateks.record.tick import ChartEvent, Recorder, TickRecord
 from ateks.sim.physics import Contact
@@ -114,6 +114,8 @@ class Runner:
         self._active: dict[str, _Active] = {}
         self._cursor = MissionCursor(self.mission)
         self._filter = PoseFilter()
+        self._memory = NearFieldMemory(self.perception, self.plant.kinect_mount,
+                                       self.plant.kinect_hfov)  # fmt: skip
         self._time = 0.0
         success, reason = False, "interrupted"
         result: RunResult | None = None
@@ -137,7 +139,9 @@ class Runner:
             percepts = PerceptionCache(frame, self.plant.kinect_to_robot, self.plant.sonar_mounts)
             pose = self._filter.update(frame.pose_estimate, frame.measured_v, frame.measured_w,
                                        self.plant.control_period)  # fmt: skip
-            observation = Observation(frame.time, pose, frame, percepts)
+            self._memory.update(frame.time, pose, percepts.get(self.perception).near_points)
+            observation = Observation(frame.time, pose, frame, percepts,
+                                      self._memory.robot_points(pose))  # fmt: skip
             events, command, driver = self._tick(observation)
             tick = TickRecord(
                 index, frame.time, frame.true_pose, pose, command.v, command.w,

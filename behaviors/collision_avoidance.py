@@ -1,20 +1,23 @@
 """Collision Avoidance: the safety layer that runs in a parallel region of the chart.
 
-In ``watch`` mode it has no opinion until a reading violates the active leg's minimum distance,
-or comes closer ahead than that distance plus the chair's stopping distance at its measured speed;
+In ``watch`` mode it has no opinion until a reading (Kinect, sonar, or the near-field memory of
+obstacles that just left the view) violates the active leg's minimum distance, or comes closer ahead
+than that distance plus the chair's stopping distance at its measured speed;
 then it raises ``collision_imminent``. In ``avoid`` mode it overrides every mission command (a
-higher priority): it brakes, turns away from the nearest obstacles, and raises ``path_clear`` once
-the readings have stayed clear for a few ticks.
+higher priority): it brakes, then picks the escape motion (turn, creep or back off) whose swept
+footprint keeps the most clearance, and raises ``path_clear`` once the readings have stayed clear
+for a few ticks.
 """
 
 from __future__ import annotations
 
-import math
 from typing import Literal
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
+from ateks.perception import footprint_clearance
 from behaviors.navigation import leg_perception, limit
 
 #: Minimum distances by leg kind where the leg does not set its own (the paper: doorway passing,
@@ -35,7 +38,10 @@ class CollisionParams(BaseModel):
     reaction_time: float = Field(0.2, ge=0, description="sensing and control latency [s]")
     clear_margin: float = Field(0.1, ge=0, description="extra distance before handing back [m]")
     clear_ticks: int = Field(3, ge=1, description="ticks the readings must stay clear")
-    turn_rate: float = Field(0.3, ge=0, description="rate of turning away while stopped [rad/s]")
+    turn_rate: float = Field(0.3, ge=0, description="turn rate of the escape candidates [rad/s]")
+    creep_speed: float = Field(0.1, ge=0, description="speed of the escape candidates [m/s]")
+    horizon: float = Field(1.0, gt=0, description="how far ahead escape motions are checked [s]")
+    clear_cap: float = Field(0.6, gt=0, description="clearance beyond which escapes rank equal [m]")
 
 
 class CollisionAvoidance(Behavior):
@@ -50,6 +56,7 @@ class CollisionAvoidance(Behavior):
     def start(self, context):
         super().start(context)
         self.clear_for = 0
+        self.escape: int | None = None
 
     def _min_distance(self) -> float:
         leg = self.context.leg
@@ -66,19 +73,74 @@ class CollisionAvoidance(Behavior):
     def step(self, observation: Observation) -> Command | None:
         perception = leg_perception(self.context)
         percept = observation.perceive(perception)
+        obstacles = np.concatenate(
+            (observation.remembered, percept.near_points, percept.sonar_points)
+        )
+        clearance, ahead = footprint_clearance(obstacles, perception)
+        clearance = min(clearance, percept.clearance)
+        ahead = min(ahead, percept.ahead)
         minimum = self._min_distance()
-        speed = observation.frame.measured_v
+        stopping = self._stopping_distance(observation.frame.measured_v)
         if self.params.mode == "watch":
-            if percept.violates(minimum, self._stopping_distance(speed)):
+            if clearance < minimum or ahead < minimum + stopping:
                 return Command(0.0, 0.0, outcome="collision_imminent")
             return None
         margin = self.params.clear_margin
-        clear = not percept.violates(minimum + margin, self._stopping_distance(speed))
+        clear = clearance >= minimum + margin and ahead >= minimum + margin + stopping
         self.clear_for = self.clear_for + 1 if clear else 0
-        push_y = float(percept.repulsion[1])
-        turn = 0.0
-        if abs(speed) < 0.05 and percept.clearance > minimum / 2 and abs(push_y) > 1e-6:
-            turn = math.copysign(self.params.turn_rate, push_y)
-        v, w = limit(0.0, turn, perception)
+        escape = self._escape(obstacles, perception, observation.frame.measured_v, minimum)
+        v, w = limit(*escape, perception)
         outcome = "path_clear" if self.clear_for >= self.params.clear_ticks else None
         return Command(v, w, outcome=outcome)
+
+    def _escape(self, obstacles: np.ndarray, perception, speed: float,
+                minimum: float) -> tuple[float, float]:  # fmt: skip
+        """An escape motion judged by sweeping the footprint along it for the next second.
+
+        While the chair still rolls it only brakes. Then, of the candidates (creep, turn, back off)
+        that keep ``minimum`` clearance all along, it prefers creeping forward; when none does, only
+        a motion that gains clearance. A turn in place swings the rear, so it is checked like any
+        other motion.
+        """
+        if abs(speed) > 0.05 or len(obstacles) == 0:
+            return 0.0, 0.0
+        p = self.params
+        candidates = np.array([(0.0, 0.0), (0.0, p.turn_rate), (0.0, -p.turn_rate),
+                               (p.creep_speed, p.turn_rate), (p.creep_speed, -p.turn_rate),
+                               (p.creep_speed, 0.0), (-p.creep_speed, 0.0)])  # fmt: skip
+        clearances = np.array(
+            [self._swept_clearance(v, w, obstacles, perception) for v, w in candidates]
+        )
+        safe = clearances >= minimum
+        safe[0] = False  # standing still is always safe, and never clears the way
+        if safe.any():  # keep moving where it is safe, forward first
+            score = np.where(
+                safe, np.minimum(clearances, p.clear_cap) + 2.0 * candidates[:, 0], -np.inf
+            )
+        else:  # nothing is safe: only a motion that gains clearance
+            score = np.where(clearances > clearances[0] + 1e-3, clearances, -np.inf)
+            score[0] = clearances[0]
+        best = int(np.argmax(score))
+        if self.escape is not None and safe[self.escape]:
+            best = self.escape  # keep going the way it started while that stays safe
+        self.escape = best if safe[best] else None
+        return float(candidates[best, 0]), float(candidates[best, 1])
+
+    def _swept_clearance(self, v: float, w: float, points: np.ndarray, perception) -> float:
+        """Smallest footprint clearance to ``points`` along the arc (v, w) over the horizon."""
+        half_l, half_w = perception.footprint_length / 2, perception.footprint_width / 2
+        worst = np.inf
+        for t in np.linspace(0.0, self.params.horizon, 6)[1:]:
+            theta = w * t
+            if abs(w) < 1e-9:
+                dx, dy = v * t, 0.0
+            else:
+                dx, dy = v / w * np.sin(theta), v / w * (1 - np.cos(theta))
+            c, s = np.cos(theta), np.sin(theta)
+            rx, ry = points[:, 0] - dx, points[:, 1] - dy
+            lx, ly = c * rx + s * ry, -s * rx + c * ry
+            gap = np.hypot(
+                np.maximum(np.abs(lx) - half_l, 0.0), np.maximum(np.abs(ly) - half_w, 0.0)
+            )
+            worst = min(worst, float(gap.min()))
+        return worst

@@ -20,8 +20,12 @@ class CorridorParams(BaseModel):
 
     lookahead: float = Field(1.2, gt=0, description="pure-pursuit carrot distance [m]")
     dead_band: float = Field(0.008, ge=0, description="turn rates below this are dropped [rad/s]")
-    slow_distance: float = Field(1.5, gt=0, description="obstacle gap ahead that starts slowing [m]")
-    heading_gate_deg: float = Field(50.0, gt=0, description="turn in place beyond this heading error")
+    slow_distance: float = Field(
+        1.5, gt=0, description="obstacle gap ahead that starts slowing [m]"
+    )
+    heading_gate_deg: float = Field(
+        50.0, gt=0, description="turn in place beyond this heading error"
+    )
 
 
 class FollowCorridor(Behavior):

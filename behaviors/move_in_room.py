@@ -1,7 +1,9 @@
 """Move In Room: potential fields toward the leg's node through its control points.
 
 Attraction to the next waypoint (eq. 5), repulsion from the Kinect sectors within dmax and from the
-front sonars (eq. 3-4), velocities by ratios of Vmax and wmax. Ends inside the eps neighbourhood
+front sonars (eq. 3-4), velocities by ratios of Vmax and wmax. Two additions to the paper keep it
+out of trouble: a circulation force round an obstacle that blocks the goal (no local minimum), and a
+push from the near-field memory of obstacles beside the chair that the Kinect no longer sees. Ends inside the eps neighbourhood
 of the node: ``start_parking`` when the leg asks to park there, else ``move_in_room_accomplished``.
 """
 
@@ -16,6 +18,7 @@ from ateks.perception import (
     circulation_side,
     goal_in_robot_frame,
     goal_reached,
+    near_repulsion,
     resultant,
     velocity_command,
 )
@@ -31,8 +34,14 @@ class MoveInRoomParams(BaseModel):
         default_factory=lambda: dict(FRONT_SONARS),
         description="reliability factor per sonar name in the force sum (others are ignored)",
     )
-    waypoint_radius: float = Field(0.4, gt=0, description="when an intermediate point counts as passed [m]")
+    waypoint_radius: float = Field(
+        0.4, gt=0, description="when an intermediate point counts as passed [m]"
+    )
     circulation_weight: float = Field(1.0, ge=0, description="scale of the go-round force (0: off)")
+    near_reach: float = Field(
+        0.5, gt=0, description="footprint gap at which remembered obstacles push [m]"
+    )
+    near_weight: float = Field(1.0, ge=0, description="scale of the near-field push (0: off)")
 
 
 class MoveInRoom(Behavior):
@@ -54,12 +63,16 @@ class MoveInRoom(Behavior):
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
-        while len(self.waypoints) > 1 and goal_reached(pose, *self.waypoints[0], self.params.waypoint_radius):
+        while len(self.waypoints) > 1 and goal_reached(
+            pose, *self.waypoints[0], self.params.waypoint_radius
+        ):
             self.waypoints.pop(0)
         goal = self.waypoints[0]
         percept = observation.perceive(self.perception, self.reach, self.reliability)
         pull = attraction(goal_in_robot_frame(pose, *goal))
-        force = resultant(pull, percept.repulsion, self.perception) + self._around(pull, percept)
+        near = near_repulsion(observation.remembered, self.perception, self.params.near_reach)
+        push = percept.repulsion + self.params.near_weight * near
+        force = resultant(pull, push, self.perception) + self._around(pull, percept)
         v, w = limit(*velocity_command(force, self.perception), self.perception)
         outcome = None
         if len(self.waypoints) == 1 and goal_reached(pose, *goal, self.perception.epsilon):

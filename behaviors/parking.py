@@ -22,22 +22,32 @@ from behaviors.navigation import leg_perception, limit, project_on_line, require
 class ParkingParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    heading_tolerance_deg: float = Field(3.0, gt=0, description="heading error that counts as parked")
+    heading_tolerance_deg: float = Field(
+        3.0, gt=0, description="heading error that counts as parked"
+    )
     position_tolerance: float = Field(0.05, gt=0, description="distance to the target pose [m]")
     speed: float = Field(0.25, gt=0, description="top parking speed [m/s]")
     k_rho: float = Field(0.4, gt=0, description="speed per metre to go [1/s]")
     k_alpha: float = Field(1.0, gt=0, description="turn rate per radian of bearing error [1/s]")
-    k_beta: float = Field(-0.3, lt=0, description="turn rate per radian of final-heading error [1/s]")
-    settle_rate: float = Field(0.03, gt=0, description="measured rate below which the chair is still")
+    k_beta: float = Field(
+        -0.3, lt=0, description="turn rate per radian of final-heading error [1/s]"
+    )
+    settle_rate: float = Field(
+        0.03, gt=0, description="measured rate below which the chair is still"
+    )
 
 
-def parking_pose(faces, node: tuple[float, float], gap: float, width: float, heading: float) -> Pose2D:
+def parking_pose(
+    faces, node: tuple[float, float], gap: float, width: float, heading: float
+) -> Pose2D:
     """Beside the face nearest ``node``: parallel to it, the chair's side ``gap`` away."""
 
     def distance(face):
         foot = project_on_line(node, *face)
         (ax, ay), (bx, by) = face
-        t = ((foot[0] - ax) * (bx - ax) + (foot[1] - ay) * (by - ay)) / ((bx - ax) ** 2 + (by - ay) ** 2)
+        t = ((foot[0] - ax) * (bx - ax) + (foot[1] - ay) * (by - ay)) / (
+            (bx - ax) ** 2 + (by - ay) ** 2
+        )
         t = min(max(t, 0.0), 1.0)
         return math.hypot(node[0] - ax - t * (bx - ax), node[1] - ay - t * (by - ay))
 

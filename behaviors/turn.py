@@ -20,8 +20,12 @@ class TurnParams(BaseModel):
 
     tolerance_deg: float = Field(1.0, gt=0, description="heading error that counts as done [deg]")
     gain: float = Field(1.2, gt=0, description="turn rate per radian of error [1/s]")
-    min_rate: float = Field(0.05, ge=0, description="slowest turn while outside the tolerance [rad/s]")
-    settle_rate: float = Field(0.03, gt=0, description="measured rate below which it has stopped [rad/s]")
+    min_rate: float = Field(
+        0.05, ge=0, description="slowest turn while outside the tolerance [rad/s]"
+    )
+    settle_rate: float = Field(
+        0.03, gt=0, description="measured rate below which it has stopped [rad/s]"
+    )
 
 
 class Turn(Behavior):

@@ -11,18 +11,23 @@ from ateks.perception.forces import (
     footprint_clearance,
     goal_in_robot_frame,
     goal_reached,
+    near_repulsion,
     point_repulsion,
     resultant,
     sector_repulsion,
     velocity_command,
 )
-from ateks.perception.grid import cell_centres, grid_counts
+from ateks.perception.grid import GridCounts, cell_centres, grid_counts, near_points
+from ateks.perception.memory import NearFieldMemory
 from ateks.perception.params import PerceptionParams
 from ateks.perception.pipeline import Percept, perceive
 from ateks.perception.sectors import SectorTable, bisectors, sector_of_bearing, sector_table
 from ateks.perception.sonar import sonar_points
 
 __all__ = [
+    "GridCounts",
+    "NearFieldMemory",
+    "near_points",
     "Percept",
     "PerceptionParams",
     "SectorTable",
@@ -34,6 +39,7 @@ __all__ = [
     "footprint_clearance",
     "goal_in_robot_frame",
     "goal_reached",
+    "near_repulsion",
     "grid_counts",
     "perceive",
     "point_repulsion",

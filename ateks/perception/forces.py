@@ -32,6 +32,31 @@ def point_repulsion(points: np.ndarray, weights: np.ndarray, reach: float) -> np
     return -(magnitude[:, None] * unit).sum(axis=0)
 
 
+def near_repulsion(points: np.ndarray, params: PerceptionParams, reach: float,
+                   bins: int = 12) -> np.ndarray:  # fmt: skip
+    """Eq. 3-4 on the near field all round the chair: per angular bin, the nearest point pushes
+    with (1 - gap/reach), where gap is its distance from the footprint (not in the paper)."""
+    if len(points) == 0:
+        return np.zeros(2)
+    gap_x = np.maximum(np.abs(points[:, 0]) - params.footprint_length / 2, 0.0)
+    gap_y = np.maximum(np.abs(points[:, 1]) - params.footprint_width / 2, 0.0)
+    gap = np.hypot(gap_x, gap_y)
+    close = gap < reach
+    if not close.any():
+        return np.zeros(2)
+    pts, gap = points[close], gap[close]
+    bearing = np.arctan2(pts[:, 1], pts[:, 0])
+    index = np.minimum(((bearing + math.pi) / (2 * math.pi) * bins).astype(np.intp), bins - 1)
+    nearest = np.full(bins, np.inf)
+    np.minimum.at(nearest, index, gap)
+    used = np.isfinite(nearest)
+    centre = -math.pi + (np.arange(bins) + 0.5) * 2 * math.pi / bins
+    magnitude = 1.0 - nearest[used] / reach
+    return -np.array(
+        [np.sum(magnitude * np.cos(centre[used])), np.sum(magnitude * np.sin(centre[used]))]
+    )
+
+
 def goal_in_robot_frame(pose: Pose2D, goal_x: float, goal_y: float) -> np.ndarray:
     """Eq. 5's rotation: the goal offset (dGX, dGY) expressed in the robot frame by the yaw phi."""
     return pose.to_local(np.array([[goal_x, goal_y]]))[0]

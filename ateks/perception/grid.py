@@ -7,6 +7,7 @@ nearest-obstacle clearance; the cloud is split over the cores (about 1 ms for 64
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -19,9 +20,10 @@ PARALLEL_MIN_POINTS = 20_000
 
 @numba.njit(cache=True, nogil=True)
 def _count_range(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l, half_w,
-                 start, stop, counts):  # fmt: skip
+                 near_cell, near_y, start, stop, counts, near):  # fmt: skip
     """Counts points[start:stop] into ``counts``; returns the squared nearest gap and the gap ahead."""
     nx, ny = counts.shape
+    nfx, nfy = near.shape
     best = math.inf
     ahead = math.inf
     for k in range(start, stop):
@@ -43,6 +45,10 @@ def _count_range(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, h
             best = gap
         if gap_y == 0.0 and x > 0.0 and gap_x < ahead:
             ahead = gap_x
+        fi = math.floor(x / near_cell)
+        fj = math.floor((y + near_y) / near_cell)
+        if 0 <= fi < nfx and 0 <= fj < nfy:
+            near[fi, fj] += 1
         i = math.floor((rx - y) / ux)
         j = math.floor((ry - x) / uy)
         if 0 <= i < nx and 0 <= j < ny:
@@ -52,23 +58,36 @@ def _count_range(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, h
 
 @numba.njit(cache=True, parallel=True)
 def _count_cells(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l, half_w,
-                 nx, ny, chunks):  # fmt: skip
+                 nx, ny, near_cell, nfx, nfy, chunks):  # fmt: skip
     """Splits the cloud into ``chunks`` contiguous runs counted in parallel, then sums them."""
     n = points.shape[0]
     partial = np.zeros((chunks, nx, ny), np.int32)
+    near = np.zeros((chunks, nfx, nfy), np.int32)
     gaps = np.empty(chunks)
     aheads = np.empty(chunks)
+    near_y = nfy * near_cell / 2
     for c in numba.prange(chunks):
         gaps[c], aheads[c] = _count_range(
             points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l, half_w,
-            n * c // chunks, n * (c + 1) // chunks, partial[c],
+            near_cell, near_y, n * c // chunks, n * (c + 1) // chunks, partial[c], near[c],
         )  # fmt: skip
-    return partial.sum(axis=0).astype(np.int32), math.sqrt(gaps.min()), aheads.min()
+    return (partial.sum(axis=0).astype(np.int32), near.sum(axis=0).astype(np.int32),
+            math.sqrt(gaps.min()), aheads.min())  # fmt: skip
+
+
+@dataclass(frozen=True, slots=True)
+class GridCounts:
+    """One pass over a cloud: eq. 6 counts, the fine near-field counts and two clearances."""
+
+    counts: np.ndarray
+    near: np.ndarray
+    clearance: float
+    ahead: float
 
 
 def grid_counts(
     points: np.ndarray, params: PerceptionParams, to_robot: np.ndarray | None = None
-) -> tuple[np.ndarray, float, float]:
+) -> GridCounts:
     """Per-cell point counts of eq. 6 and the clearance of the nearest obstacle point.
 
     ``points`` is an (N, 3) float32 cloud; ``to_robot`` the 4x4 transform into the robot frame
@@ -77,19 +96,31 @@ def grid_counts(
     ``floor_cut``, above ``height_cut``, outside the grid or not finite are not counted.
     Also returned, for the collision check: the clearance, the distance from the chair's footprint
     rectangle to the nearest point in the height band, and the gap ahead, the distance from the
-    front of the footprint to the nearest such point straight ahead of it (both inf if none).
+    front of the footprint to the nearest such point straight ahead of it (both inf if none); and
+    ``near``, counts on a fine grid (``near_cell``) in front of the chair, for the near-field memory:
+    cell (a, b) spans x in [a, a + 1) * near_cell and y in [b * near_cell - near_extent_y, ...).
     """
     cloud = np.ascontiguousarray(points, dtype=np.float32).reshape(-1, 3)
     transform = np.eye(4) if to_robot is None else np.ascontiguousarray(to_robot, dtype=np.float64)
     nx, ny = params.grid_shape
     chunks = numba.get_num_threads() if len(cloud) >= PARALLEL_MIN_POINTS else 1
-    counts, clearance, ahead = _count_cells(
+    nfx, nfy = params.near_shape
+    counts, near, clearance, ahead = _count_cells(
         cloud, transform, to_robot is not None,
         params.grid_rx, params.grid_ry, params.cell_ux, params.cell_uy,
         params.floor_cut, params.height_cut,
-        params.footprint_length / 2, params.footprint_width / 2, nx, ny, chunks,
+        params.footprint_length / 2, params.footprint_width / 2, nx, ny,
+        params.near_cell, nfx, nfy, chunks,
     )  # fmt: skip
-    return counts, float(clearance), float(ahead)
+    return GridCounts(counts, near, float(clearance), float(ahead))
+
+
+def near_points(near: np.ndarray, params: PerceptionParams) -> np.ndarray:
+    """Robot-frame centres (M, 2) of the fine near-field cells with ``near_min_points`` points."""
+    a, b = np.nonzero(near >= params.near_min_points)
+    x = (a + 0.5) * params.near_cell
+    y = (b + 0.5) * params.near_cell - params.near_extent_y
+    return np.column_stack((x, y))
 
 
 def cell_centres(params: PerceptionParams) -> np.ndarray:

@@ -34,6 +34,13 @@ class PerceptionParams(BaseModel):
     turn_saturation_deg: float = Field(
         45.0, gt=0, le=180, description="resultant bearing that commands the full wmax [deg]"
     )
+    near_cell: float = Field(0.05, gt=0, description="cell of the near-field obstacle grid [m]")
+    near_extent_x: float = Field(2.5, gt=0, description="near-field grid depth ahead [m]")
+    near_extent_y: float = Field(1.5, gt=0, description="near-field grid half-width [m]")
+    near_min_points: int = Field(5, ge=1, description="points a near-field cell needs")
+    memory_seconds: float = Field(
+        4.0, ge=0, description="how long unseen obstacles are remembered [s]"
+    )
     footprint_length: float = Field(1.10, gt=0, description="chair footprint along x [m]")
     footprint_width: float = Field(0.65, gt=0, description="chair footprint along y [m]")
 
@@ -55,6 +62,12 @@ class PerceptionParams(BaseModel):
     def grid_shape(self) -> tuple[int, int]:
         """(lateral cells, forward cells): 8 x 8 with Table III."""
         return round(2 * self.grid_rx / self.cell_ux), round(self.grid_ry / self.cell_uy)
+
+    @property
+    def near_shape(self) -> tuple[int, int]:
+        """(forward cells, lateral cells) of the near-field grid."""
+        return (math.ceil(self.near_extent_x / self.near_cell - 1e-9),
+                math.ceil(2 * self.near_extent_y / self.near_cell - 1e-9))  # fmt: skip
 
     @property
     def sector_count(self) -> int:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ateks.perception.forces import footprint_clearance, point_repulsion, sector_repulsion
-from ateks.perception.grid import grid_counts
+from ateks.perception.grid import grid_counts, near_points
 from ateks.perception.params import PerceptionParams
 from ateks.perception.sectors import SectorTable, sector_table
 from ateks.perception.sonar import sonar_points
@@ -27,6 +27,7 @@ class Percept:
     sonar_clearance: float
     kinect_ahead: float
     sonar_ahead: float
+    near_points: np.ndarray
     reach: float
 
     @property
@@ -60,7 +61,8 @@ def perceive(
     ``reach`` is the behavior's perception distance (``params.d_max`` when omitted).
     """
     reach = params.d_max if reach is None else reach
-    counts, kinect_clearance, kinect_ahead = grid_counts(cloud, params, to_robot)
+    grid = grid_counts(cloud, params, to_robot)
+    counts, kinect_clearance, kinect_ahead = grid.counts, grid.clearance, grid.ahead
     sectors = sector_table(counts, params, reach)
     repulsion = sector_repulsion(sectors, reach)
     if sonar_ranges is None:
@@ -82,5 +84,6 @@ def perceive(
         sonar_clearance=sonar_clearance,
         kinect_ahead=kinect_ahead,
         sonar_ahead=sonar_ahead,
+        near_points=near_points(grid.near, params),
         reach=reach,
     )

@@ -13,7 +13,7 @@ from ateks.chart.loader import load_chart
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.plant import SimulatedPlant
-from ateks.runner import RunResult, Runner
+from ateks.runner import Runner, RunResult
 from ateks.sim import SimSpec, Simulation
 from ateks.sim.world import WorldFile
 

@@ -23,52 +23,55 @@ def cloud(*points, repeat=1):
     ],
 )
 def test_eq6_cell_index(x, y, cell):
-    counts, _, _ = grid_counts(cloud((x, y, 0.5)), P)
+    counts = grid_counts(cloud((x, y, 0.5)), P).counts
     assert counts.sum() == 1
     assert counts[cell] == 1
 
 
 @pytest.mark.parametrize(("x", "y"), [(0.0, 0.0), (4.01, 0.0), (1.0, -2.0), (1.0, 2.01), (-0.5, 0)])
 def test_points_outside_the_grid_are_dropped(x, y):
-    counts, _, _ = grid_counts(cloud((x, y, 0.5)), P)
+    counts = grid_counts(cloud((x, y, 0.5)), P).counts
     assert counts.sum() == 0
 
 
 def test_floor_points_and_points_above_the_chair_are_ignored():
     points = cloud((1.0, 0.0, 0.0), (1.0, 0.0, P.floor_cut - 0.01), (1.0, 0.0, P.height_cut + 0.01))
-    counts, clearance, _ = grid_counts(points, P)
+    grid = grid_counts(points, P)
+    counts, clearance = grid.counts, grid.clearance
     assert counts.sum() == 0
     assert clearance == math.inf
-    counts, _, _ = grid_counts(
+    counts = grid_counts(
         cloud((1.0, 0.0, P.floor_cut + 0.01), (1.0, 0.0, P.height_cut - 0.01)), P
-    )
+    ).counts
     assert counts.sum() == 2
 
 
 def test_non_finite_points_are_ignored():
-    counts, _, _ = grid_counts(cloud((np.nan, 0.0, 0.5), (1.0, np.nan, 0.5), (1.0, 0.0, np.inf)), P)
+    counts = grid_counts(
+        cloud((np.nan, 0.0, 0.5), (1.0, np.nan, 0.5), (1.0, 0.0, np.inf)), P
+    ).counts
     assert counts.sum() == 0
 
 
 def test_transform_into_robot_frame_before_binning():
     to_robot = np.eye(4)
     to_robot[:3, 3] = (1.0, 0.0, 0.0)  # sensor 1 m ahead of the centre of gravity
-    counts, _, _ = grid_counts(cloud((0.25, 0.25, 0.5)), P, to_robot)
+    counts = grid_counts(cloud((0.25, 0.25, 0.5)), P, to_robot).counts
     assert counts[3, 5] == 1
 
 
 def test_clearance_is_distance_to_footprint():
-    counts, clearance, ahead = grid_counts(cloud((0.55 + 0.3, 0.2, 0.5), (0.0, 0.325 + 0.2, 0.5)), P)
-    assert clearance == pytest.approx(0.2, abs=1e-6)  # the point beside the chair
-    assert ahead == pytest.approx(0.3, abs=1e-6)  # the point in front of it
+    grid = grid_counts(cloud((0.55 + 0.3, 0.2, 0.5), (0.0, 0.325 + 0.2, 0.5)), P)
+    assert grid.clearance == pytest.approx(0.2, abs=1e-6)  # the point beside the chair
+    assert grid.ahead == pytest.approx(0.3, abs=1e-6)  # the point in front of it
 
 
 def test_cells_under_alpha_are_not_occupied():
     points = cloud((1.25, 0.25, 0.5), repeat=P.alpha - 1)
-    table = sector_table(grid_counts(points, P)[0], P, P.d_max)
+    table = sector_table(grid_counts(points, P).counts, P, P.d_max)
     assert table.count.sum() == 0
     points = cloud((1.25, 0.25, 0.5), repeat=P.alpha)
-    table = sector_table(grid_counts(points, P)[0], P, P.d_max)
+    table = sector_table(grid_counts(points, P).counts, P, P.d_max)
     assert table.count.sum() == 1
 
 

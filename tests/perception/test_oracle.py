@@ -27,7 +27,7 @@ def dense(points):
 @given(clouds, st.sampled_from([1.5, 2.5, 4.0]))
 def test_fast_pipeline_equals_table2_oracle(points, reach):
     cloud = dense(points)
-    counts, _, _ = grid_counts(cloud, P)
+    counts = grid_counts(cloud, P).counts
     assert counts.tolist() == oracle.grid_matrix(cloud, P)
 
     table = sector_table(counts, P, reach)
@@ -50,6 +50,6 @@ def test_camera_frame_cloud_matches_transform_then_bin(camera_points):
     to_robot = np.array(
         [[0.0, -0.17, 0.98, 0.35], [-1.0, 0.0, 0.0, 0.0], [0.0, -0.98, -0.17, 1.0], [0, 0, 0, 1]]
     )
-    fused, _, _ = grid_counts(camera_points, P, to_robot)
+    fused = grid_counts(camera_points, P, to_robot).counts
     robot = camera_points.astype(np.float64) @ to_robot[:3, :3].T + to_robot[:3, 3]
     assert fused.tolist() == oracle.grid_matrix(robot, P)
