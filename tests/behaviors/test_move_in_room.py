@@ -1,0 +1,32 @@
+import pytest
+
+from ateks.geometry import Pose2D
+from tests.behaviors.conftest import assert_within_limits
+from tests.behaviors.harness import fly
+
+ROOM = {
+    "walls": [{"points": [[-1.5, -3], [7, -3], [7, 3], [-1.5, 3], [-1.5, -3]]}],
+    "boxes": [{"name": "crate", "center": [2.5, 0.1], "size": [0.6, 0.6], "z": [0, 0.8]}],
+    "nodes": {"goal": [5.0, 0.0]},
+}
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_reaches_a_node_five_metres_away_around_an_obstacle(seed):
+    result, sim = fly(ROOM, [{"kind": "move_in_room", "node": "goal"}], Pose2D(0.0, 0.0, 0.0),
+                      "move_in_room", safety=True, seed=seed)  # fmt: skip
+    assert result.success, result.reason
+    assert sim.pose.distance_to(5.0, 0.0) <= 0.5
+    assert not sim.contacts
+    assert abs(result.pose[:, 1]).max() > 0.6  # it went round the crate, not through it
+    assert_within_limits(result)
+
+
+def test_blocked_goal_direction_goes_round_the_side_with_more_room():
+    room = {**ROOM, "boxes": [{"center": [2.5, 0.0], "size": [0.6, 1.2], "z": [0, 0.8]},
+                              {"center": [2.5, 2.2], "size": [0.6, 1.6], "z": [0, 0.8]}]}  # fmt: skip
+    result, sim = fly(room, [{"kind": "move_in_room", "node": "goal"}], Pose2D(0.0, 0.0, 0.0),
+                      "move_in_room", safety=True)  # fmt: skip
+    assert result.success, result.reason
+    assert result.pose[:, 1].min() < -0.8  # the right, where nothing stands
+    assert not sim.contacts

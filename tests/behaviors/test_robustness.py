@@ -1,0 +1,75 @@
+"""Every built-in behavior gives finite, bounded commands on empty and broken sensor data."""
+
+import numpy as np
+import pytest
+
+from ateks.behavior import BehaviorContext, Command, Observation, PerceptionCache, registry
+from ateks.geometry import Pose2D
+from ateks.mission import Leg, MissionCursor, MissionPlan
+from ateks.perception import PerceptionParams
+from ateks.resources import DEFAULT_WORLD
+from ateks.sim import SonarSpec
+from ateks.sim.simulation import SensorFrame
+from ateks.sim.world import load_world
+
+WORLD = load_world(DEFAULT_WORLD)
+SONAR = SonarSpec()
+LIMITS = PerceptionParams()
+LEGS = {
+    "turn": Leg(kind="turn", turn_by_deg=120),
+    "move_in_room": Leg(kind="move_in_room", node="2"),
+    "parking": Leg(kind="parking", node="13", park="outer"),
+    "doorway_passing": Leg(kind="doorway_passing", door="door-a"),
+    "follow_corridor": Leg(kind="follow_corridor", corridor="main", node="4"),
+    "collision_avoidance": Leg(kind="move_in_room", node="2"),
+    "decide": Leg(kind="turn", heading_deg=0),
+    "start_mission": Leg(kind="turn", heading_deg=0),
+}
+CLOUDS = {
+    "empty": np.zeros((0, 3), np.float32),
+    "nan": np.full((500, 3), np.nan, np.float32),
+    "wall": np.column_stack(
+        (
+            np.random.default_rng(0).uniform(-1, 1, 5000),
+            np.random.default_rng(1).uniform(-0.5, 0.5, 5000),
+            np.full(5000, 0.9),
+        )
+    ).astype(np.float32),  # fmt: skip
+}
+
+
+def frame(pose, cloud, sonar):
+    return SensorFrame(time=0.0, true_pose=pose, pose_estimate=pose, cloud=cloud, sonar=sonar,
+                       measured_v=0.0, measured_w=0.0)  # fmt: skip
+
+
+@pytest.mark.parametrize("name", sorted(LEGS))
+@pytest.mark.parametrize("cloud", sorted(CLOUDS))
+def test_commands_stay_finite_and_bounded_without_sensors(name, cloud):
+    cls = registry()[name]
+    for params in (
+        ({"mode": "watch"}, {"mode": "avoid"}) if name == "collision_avoidance" else ({},)
+    ):
+        plan = MissionPlan(legs=[LEGS[name], Leg(kind="move_in_room", node="3")])
+        cursor = MissionCursor(plan, index=0)
+        behavior = cls(cls.Params(**params))
+        behavior.start(BehaviorContext(state="s", start_time=0.0, mission=cursor, world=WORLD,
+                                       sonar_names=tuple(m.name for m in SONAR.mounts)))  # fmt: skip
+        for i, pose in enumerate(
+            [Pose2D(1.5, 1.5, 0.8), Pose2D(4.0, 4.4, 1.5), Pose2D(4.0, 7.1, 0.0)]
+        ):
+            sonar = np.full(len(SONAR.mounts), np.nan)
+            data = frame(pose, CLOUDS[cloud], sonar)
+            cache = PerceptionCache(data, np.eye(4), SONAR.mount_array())
+            command = behavior.step(Observation(float(i), pose, data, cache))
+            if command is None:
+                continue
+            assert isinstance(command, Command)
+            assert np.isfinite([command.v, command.w]).all()
+            assert abs(command.v) <= LIMITS.v_max + 1e-9 and abs(command.w) <= LIMITS.w_max + 1e-9
+        behavior.stop()
+
+
+def test_a_nan_command_is_refused_at_the_source():
+    with pytest.raises(ValueError, match="finite"):
+        Command(float("nan"), 0.0)

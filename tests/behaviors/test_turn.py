@@ -1,0 +1,28 @@
+import math
+
+import pytest
+
+from ateks.geometry import Pose2D
+from tests.behaviors.conftest import assert_within_limits
+from tests.behaviors.harness import fly
+
+ROOM = {"walls": [{"points": [[-3, -3], [3, -3], [3, 3], [-3, 3], [-3, -3]]}],
+        "nodes": {"east": [2.0, 0.0], "north": [0.0, 2.0]}}  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("leg", "start_heading", "expected_deg"),
+    [
+        ({"kind": "turn", "heading_deg": 90}, 0.3, 90.0),
+        ({"kind": "turn", "turn_by_deg": 180}, 0.3, math.degrees(0.3) + 180 - 360),  # U-turn
+        ({"kind": "turn", "heading_deg": -135}, 0.3, -135.0),
+    ],
+)
+def test_turn_ends_within_two_degrees_and_never_exceeds_wmax(leg, start_heading, expected_deg):
+    result, sim = fly(ROOM, [leg], Pose2D(0.0, 0.0, start_heading), "turn")
+    assert result.success, result.reason
+    error = math.degrees(math.remainder(sim.pose.theta - math.radians(expected_deg), 2 * math.pi))
+    assert abs(error) <= 2.0
+    assert_within_limits(result)
+    assert sim.pose.distance_to(0.0, 0.0) < 0.05  # in place
+    assert not sim.contacts
