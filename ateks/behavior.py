@@ -30,7 +30,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from ateks.geometry import Pose2D
-from ateks.perception import Percept, PerceptionParams, perceive
+from ateks.perception import GridCounts, Percept, PerceptionParams, grid_counts, perceive
 
 if TYPE_CHECKING:
     from ateks.mission import Leg, MissionCursor
@@ -65,13 +65,15 @@ class Command:
 
 
 class PerceptionCache:
-    """Computes each (params, reach, reliability) percept of a tick at most once."""
+    """Computes each (params, reach, reliability) percept of a tick at most once, and the grid
+    pass over the cloud once per params (it does not depend on reach or sonar weights)."""
 
     def __init__(self, frame: SensorFrame, kinect_to_robot: np.ndarray, sonar_mounts: np.ndarray):
         self.frame = frame
         self.kinect_to_robot = kinect_to_robot
         self.sonar_mounts = sonar_mounts
         self._cache: dict[tuple, Percept] = {}
+        self._grids: dict[PerceptionParams, GridCounts] = {}
 
     def get(self, params: PerceptionParams, reach: float | None = None,
             sonar_reliability: np.ndarray | None = None) -> Percept:  # fmt: skip
@@ -80,10 +82,12 @@ class PerceptionCache:
         )
         key = (params, reach, reliability_key)
         if key not in self._cache:
+            if params not in self._grids:
+                self._grids[params] = grid_counts(self.frame.cloud, params, self.kinect_to_robot)
             self._cache[key] = perceive(
                 self.frame.cloud, params, to_robot=self.kinect_to_robot,
                 sonar_ranges=self.frame.sonar, sonar_mounts=self.sonar_mounts,
-                sonar_reliability=sonar_reliability, reach=reach,
+                sonar_reliability=sonar_reliability, reach=reach, grid=self._grids[params],
             )  # fmt: skip
         return self._cache[key]
 

@@ -8,7 +8,7 @@ from ateks.diagnostics import Diagnostic, InputError
 from ateks.yamlsource import load_yaml
 
 #: A top-level key that only this kind of file has.
-MARKERS = (("chart", "chart"), ("mission", "scenario"), ("walls", "world"), ("nodes", "world"))
+MARKERS = (("mission", "scenario"), ("states", "chart"), ("walls", "world"), ("nodes", "world"))
 
 
 def check_file(path: str | Path) -> str:
@@ -28,6 +28,6 @@ def check_file(path: str | Path) -> str:
     elif kind == "world":
         check_world_document(doc)
     else:
-        message = "not an ATEKS file: expected a top-level `chart:`, `mission:` or `walls:` key"
+        message = "not an ATEKS file: expected a top-level `mission:` (scenario), `states:` (chart) or `walls:` (world) key"
         raise InputError([Diagnostic(doc.file, 1, 1, "", message)])
     return kind

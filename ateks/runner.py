@@ -77,9 +77,18 @@ class _Active:
 
 @dataclass
 class _History:
-    ticks: list[TickRecord] = field(default_factory=list)
+    """What the result keeps of each tick: numbers only, so a long run stays small."""
+
+    rows: list[tuple[float, ...]] = field(default_factory=list)
+    drivers: list[str | None] = field(default_factory=list)
     events: list[ChartEvent] = field(default_factory=list)
     intervals: list[StateInterval] = field(default_factory=list)
+
+    def add(self, tick: TickRecord) -> None:
+        t, e = tick.true_pose, tick.pose_estimate
+        self.rows.append((tick.time, t.x, t.y, t.theta, e.x, e.y, e.theta, tick.v_cmd, tick.w_cmd,
+                          tick.measured_v, tick.measured_w))  # fmt: skip
+        self.drivers.append(tick.driver)
 
 
 class Runner:
@@ -148,7 +157,7 @@ class Runner:
                 frame.measured_v, frame.measured_w, tuple(self._runtime.active()), driver,
                 tuple(events), frame, percepts,
             )  # fmt: skip
-            self._history.ticks.append(tick)
+            self._history.add(tick)
             for recorder in self.recorders:
                 recorder.record(tick)
             contacts = self.plant.contacts
@@ -258,26 +267,19 @@ class Runner:
                             f"{state!r}: {type(exc).__name__}: {exc}") from exc  # fmt: skip
 
     def _result(self, success: bool, reason: str) -> RunResult:
-        ticks = self._history.ticks
+        rows = np.array(self._history.rows, dtype=float).reshape(-1, 11)
         intervals = list(self._history.intervals)
         intervals += [StateInterval(s, a.entered, self._time) for s, a in self._active.items()]
-        contacts = list(self.plant.contacts)
-
-        def poses(attr: str) -> np.ndarray:
-            return np.array(
-                [(p.x, p.y, p.theta) for p in (getattr(t, attr) for t in ticks)]
-            ).reshape(-1, 3)
-
         return RunResult(
             success=success,
             reason=reason,
-            time=np.array([t.time for t in ticks]),
-            pose=poses("true_pose"),
-            estimate=poses("pose_estimate"),
-            command=np.array([(t.v_cmd, t.w_cmd) for t in ticks]).reshape(-1, 2),
-            measured=np.array([(t.measured_v, t.measured_w) for t in ticks]).reshape(-1, 2),
-            drivers=[t.driver for t in ticks],
+            time=rows[:, 0],
+            pose=rows[:, 1:4],
+            estimate=rows[:, 4:7],
+            command=rows[:, 7:9],
+            measured=rows[:, 9:11],
+            drivers=list(self._history.drivers),
             events=list(self._history.events),
             intervals=sorted(intervals, key=lambda i: (i.start, self.chart.leaf_order(i.state))),
-            contacts=contacts,
+            contacts=list(self.plant.contacts),
         )

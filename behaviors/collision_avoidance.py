@@ -22,7 +22,7 @@ from behaviors.navigation import leg_perception, limit
 
 #: Minimum distances by leg kind where the leg does not set its own (the paper: doorway passing,
 #: moving in a room and following a corridor need different spaces).
-KIND_MIN_DISTANCE = {"doorway_passing": 0.05, "parking": 0.04, "turn": 0.04}
+KIND_MIN_DISTANCE = {"doorway_passing": 0.03, "parking": 0.04, "turn": 0.04}
 
 
 class CollisionParams(BaseModel):
@@ -73,12 +73,12 @@ class CollisionAvoidance(Behavior):
     def step(self, observation: Observation) -> Command | None:
         perception = leg_perception(self.context)
         percept = observation.perceive(perception)
-        obstacles = np.concatenate(
-            (observation.remembered, percept.near_points, percept.sonar_points)
-        )
-        clearance, ahead = footprint_clearance(obstacles, perception)
-        clearance = min(clearance, percept.clearance)
-        ahead = min(ahead, percept.ahead)
+        seen = np.concatenate((observation.remembered, percept.near_points))
+        obstacles = np.concatenate((seen, percept.sonar_points))
+        clearance = min(footprint_clearance(obstacles, perception)[0], percept.clearance)
+        # A sonar echo is placed on its cone's axis, so it says how near, not where: it counts
+        # for the clearance all round, but only the Kinect and its memory say what lies ahead.
+        ahead = min(footprint_clearance(seen, perception)[1], percept.kinect_ahead)
         minimum = self._min_distance()
         stopping = self._stopping_distance(observation.frame.measured_v)
         if self.params.mode == "watch":

@@ -1,7 +1,7 @@
 """Doorway Passing: through a named door via control points 1 m before and after its centre.
 
 Three phases, as in the paper: approach the first control point with potential fields read only up
-to dmax-dp; turn in place toward the second control point (Fig. 10's heading adjustment); pass,
+to dmax-dp; turn in place toward the door axis (Fig. 10's heading adjustment); pass,
 pulled along the door axis while the walls and jambs push only across it, the side sonars weighted
 as the most reliable readings. Ends with ``doorway_passing_accomplished`` at the second point.
 """
@@ -34,9 +34,9 @@ class DoorwayParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     control_offset: float = Field(1.0, gt=0, description="control points before/after the door [m]")
-    approach_radius: float = Field(0.3, gt=0, description="the first control point is reached [m]")
+    approach_radius: float = Field(0.2, gt=0, description="the first control point is reached [m]")
     align_tolerance_deg: float = Field(8.0, gt=0, description="heading error allowed when passing")
-    lookahead: float = Field(0.8, gt=0, description="pure-pursuit carrot along the door axis [m]")
+    lookahead: float = Field(0.6, gt=0, description="pure-pursuit carrot along the door axis [m]")
     pass_speed: float = Field(0.35, gt=0, description="speed through the door [m/s]")
     rear_clearance: float = Field(
         0.15, ge=0, description="how far the chair's rear must clear the door before it is done [m]"
@@ -92,12 +92,25 @@ class DoorwayPassing(Behavior):
                 self.phase = "align"
             else:
                 return Command(*self._approach(observation, first))
+        if (
+            self.phase == "pass"
+            and along < 0.3
+            and abs(bearing_to(pose, self._carrot(along)))
+            > math.radians(3 * self.params.align_tolerance_deg)
+        ):  # knocked off course before the frame (by the safety layer, say): align again
+            self.phase = "align"
         if self.phase == "align":
-            error = bearing_to(pose, second)
+            error = bearing_to(pose, self._carrot(along))
             if abs(error) > math.radians(self.params.align_tolerance_deg):
                 return Command(*limit(0.0, self.params.turn_gain * error, self.perception))
             self.phase = "pass"
         return Command(*self._pass(observation, along))
+
+    def _carrot(self, along: float) -> tuple[float, float]:
+        """The pure-pursuit target: ``lookahead`` further along the door axis."""
+        first = self.points[0]
+        ahead = min(max(along, 0.0) + self.params.lookahead, self.length + self.params.lookahead)
+        return (first[0] + self.axis[0] * ahead, first[1] + self.axis[1] * ahead)
 
     def _approach(self, observation: Observation, goal) -> tuple[float, float]:
         percept = observation.perceive(self.perception, self.reach, self.reliability)
@@ -108,9 +121,7 @@ class DoorwayPassing(Behavior):
     def _pass(self, observation: Observation, along: float) -> tuple[float, float]:
         """Pure pursuit of a carrot on the door axis; repulsion kept only across the axis."""
         pose = observation.pose
-        first = self.points[0]
-        ahead = min(max(along, 0.0) + self.params.lookahead, self.length + self.params.lookahead)
-        carrot = (first[0] + self.axis[0] * ahead, first[1] + self.axis[1] * ahead)
+        carrot = self._carrot(along)
         percept = observation.perceive(self.perception, self.reach, self.reliability)
         c, s = math.cos(pose.theta), math.sin(pose.theta)
         across_world = np.array([-self.axis[1], self.axis[0]])

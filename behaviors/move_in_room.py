@@ -1,21 +1,25 @@
 """Move In Room: potential fields toward the leg's node through its control points.
 
 Attraction to the next waypoint (eq. 5), repulsion from the Kinect sectors within dmax and from the
-front sonars (eq. 3-4), velocities by ratios of Vmax and wmax. Two additions to the paper keep it
-out of trouble: a circulation force round an obstacle that blocks the goal (no local minimum), and a
-push from the near-field memory of obstacles beside the chair that the Kinect no longer sees. Ends inside the eps neighbourhood
-of the node: ``start_parking`` when the leg asks to park there, else ``move_in_room_accomplished``.
+front sonars (eq. 3-4), w by the ratio of wmax. Additions to the paper keep it
+out of local minima in clutter: the attraction points along the free heading nearest the goal
+(a VFH-style profile of the near-field obstacle memory, which also covers what the Kinect no longer
+sees), remembered obstacles beside the chair push it away, and the speed is Vmax times the resultant's
+forward share, cut only by what blocks the way straight ahead. Ends inside the eps neighbourhood of
+the node: ``start_parking`` when the leg asks to park there, else ``move_in_room_accomplished``.
 """
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
+from ateks.geometry import wrap_angle
 from ateks.perception import (
-    attraction,
-    circulation,
-    circulation_side,
+    free_distances,
     goal_in_robot_frame,
     goal_reached,
     near_repulsion,
@@ -25,6 +29,7 @@ from ateks.perception import (
 from behaviors.navigation import leg_perception, limit, require_leg, require_world, sonar_weights
 
 FRONT_SONARS = {"front": 0.5, "front_left": 0.5, "front_right": 0.5, "left": 0.3, "right": 0.3}
+HEADINGS = np.radians(np.arange(-90.0, 90.1, 5.0))
 
 
 class MoveInRoomParams(BaseModel):
@@ -34,13 +39,16 @@ class MoveInRoomParams(BaseModel):
         default_factory=lambda: dict(FRONT_SONARS),
         description="reliability factor per sonar name in the force sum (others are ignored)",
     )
-    waypoint_radius: float = Field(
-        0.4, gt=0, description="when an intermediate point counts as passed [m]"
+    waypoint_radius: float = Field(0.4, gt=0, description="an intermediate point is passed [m]")
+    lookahead: float = Field(
+        2.0, gt=0, description="free way that opens a heading at full speed [m]"
     )
-    circulation_weight: float = Field(1.0, ge=0, description="scale of the go-round force (0: off)")
-    near_reach: float = Field(
-        0.5, gt=0, description="footprint gap at which remembered obstacles push [m]"
-    )
+    margin: float = Field(0.15, ge=0, description="extra half-width kept free along a heading [m]")
+    turn_penalty: float = Field(0.6, ge=0, description="metres of free way a radian off costs")
+    hold_penalty: float = Field(0.3, ge=0, description="metres a radian off the last heading costs")
+    min_speed_share: float = Field(0.2, ge=0, le=1, description="slowest share of Vmax moving")
+    field_weight: float = Field(0.5, ge=0, description="paper's sector repulsion scale (1: paper)")
+    near_reach: float = Field(0.5, gt=0, description="gap at which remembered obstacles push [m]")
     near_weight: float = Field(1.0, ge=0, description="scale of the near-field push (0: off)")
 
 
@@ -59,7 +67,7 @@ class MoveInRoom(Behavior):
         self.reach = leg.max_distance or self.perception.d_max
         self.waypoints = [*leg.control_points, world.nodes[leg.node]]
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
-        self.side: float | None = None
+        self.heading: float | None = None
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
@@ -69,23 +77,51 @@ class MoveInRoom(Behavior):
             self.waypoints.pop(0)
         goal = self.waypoints[0]
         percept = observation.perceive(self.perception, self.reach, self.reliability)
-        pull = attraction(goal_in_robot_frame(pose, *goal))
+        goal_robot = goal_in_robot_frame(pose, *goal)
+        obstacles = np.concatenate((observation.remembered, percept.sonar_points))
+        heading = self._free_heading(goal_robot, obstacles)
+        pull = np.array([math.cos(heading), math.sin(heading)])
         near = near_repulsion(observation.remembered, self.perception, self.params.near_reach)
-        push = percept.repulsion + self.params.near_weight * near
-        force = resultant(pull, push, self.perception) + self._around(pull, percept)
-        v, w = limit(*velocity_command(force, self.perception), self.perception)
+        push = self.params.field_weight * percept.repulsion + self.params.near_weight * near
+        force = resultant(pull, push, self.perception)
+        _, w = velocity_command(force, self.perception)
+        v = self._speed(force, obstacles)
+        v, w = limit(v, w, self.perception)
         outcome = None
         if len(self.waypoints) == 1 and goal_reached(pose, *goal, self.perception.epsilon):
             outcome = "start_parking" if self.context.leg.park else "move_in_room_accomplished"
         return Command(v, w, outcome=outcome)
 
-    def _around(self, pull, percept):
-        """Circulation round an obstacle in the way; the side is kept until the way is free."""
-        tangent = circulation(pull, percept.repulsion, self.side or 1.0)
-        if not tangent.any():
-            self.side = None
-            return tangent
-        if self.side is None:
-            self.side = circulation_side(pull, percept.repulsion, percept.sectors)
-            tangent = circulation(pull, percept.repulsion, self.side)
-        return self.params.circulation_weight * tangent
+    def _speed(self, force: np.ndarray, obstacles: np.ndarray) -> float:
+        """Vmax times the resultant's forward share, slowed as the free way straight ahead shrinks.
+
+        Unlike the paper's plain ratio (v from the forward force alone), obstacles beside the path
+        steer the chair without stalling it: only what blocks the way ahead slows it down.
+        """
+        norm = float(np.hypot(*force))
+        if norm < 1e-9:
+            return 0.0
+        half_width = self.perception.footprint_width / 2 + self.params.margin
+        ahead = free_distances(obstacles, np.zeros(1), half_width, self.params.lookahead)[0]
+        forward = max(float(force[0]) / norm, 0.0)
+        return self.perception.v_max * forward * min(1.0, max(self.params.min_speed_share,
+                                                             ahead / self.params.lookahead))  # fmt: skip
+
+    def _free_heading(self, goal_robot: np.ndarray, obstacles: np.ndarray) -> float:
+        """The goal's bearing if the way there is free, else the best open heading near it."""
+        p = self.params
+        bearing = math.atan2(goal_robot[1], goal_robot[0])
+        distance = float(np.hypot(*goal_robot))
+        half_width = self.perception.footprint_width / 2 + p.margin
+        needed = min(distance, p.lookahead)
+        if abs(bearing) >= math.pi / 2 or free_distances(obstacles, np.array([bearing]), half_width,
+                                                         needed)[0] >= needed:  # fmt: skip
+            self.heading = None
+            return bearing
+        free = free_distances(obstacles, HEADINGS, half_width, needed)
+        score = free - p.turn_penalty * np.abs(wrap_angle(HEADINGS - bearing))
+        if self.heading is not None:
+            score -= p.hold_penalty * np.abs(wrap_angle(HEADINGS - self.heading))
+        best = float(HEADINGS[int(np.argmax(score))])
+        self.heading = best
+        return best

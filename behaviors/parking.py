@@ -1,20 +1,25 @@
 """Parking, the sub-state of Move In Room: an arc that ends parallel to an object at a set gap.
 
-The target pose lies beside the face of the leg's ``park`` object nearest to the leg's node:
-parallel to it (whichever of the two directions is closer to the current heading), with the chair's
-side ``park_gap`` from the face. A polar pose controller (Siegwart et al., *Autonomous Mobile
-Robots*, 3.6) drives smooth arcs to it, backing up when the target lies behind; the last degrees are
-turned in place. Ends with ``parking_accomplished``.
+The parking line runs beside the face of the leg's ``park`` object nearest to the leg's node, the
+chair's side ``park_gap`` from the face. The planner looks for the shortest straight run plus one
+circular arc that ends on that line heading along it (either way), checked against the world's
+obstacles; the chair drives it, settles along the line and, if needed, turns the last degrees in
+place. Where no such path exists it falls back to a polar pose controller (Siegwart et al.,
+*Autonomous Mobile Robots*, 3.6) toward the spot beside the node. Ends with ``parking_accomplished``.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import Pose2D, wrap_angle
+from ateks.sim.obstacles import Obstacles, compile_obstacles
+from ateks.sim.raycast import footprint_distance
 from ateks.sim.world import object_faces
 from behaviors.navigation import leg_perception, limit, project_on_line, require_leg, require_world
 
@@ -25,27 +30,84 @@ class ParkingParams(BaseModel):
     heading_tolerance_deg: float = Field(
         3.0, gt=0, description="heading error that counts as parked"
     )
-    position_tolerance: float = Field(0.05, gt=0, description="distance to the target pose [m]")
-    speed: float = Field(0.25, gt=0, description="top parking speed [m/s]")
-    k_rho: float = Field(0.4, gt=0, description="speed per metre to go [1/s]")
-    k_alpha: float = Field(1.0, gt=0, description="turn rate per radian of bearing error [1/s]")
-    k_beta: float = Field(
-        -0.3, lt=0, description="turn rate per radian of final-heading error [1/s]"
+    position_tolerance: float = Field(0.05, gt=0, description="distance to the fallback target [m]")
+    speed: float = Field(0.25, gt=0, description="parking speed [m/s]")
+    radius: float = Field(1.0, gt=0, description="preferred radius of the parking arc [m]")
+    min_radius: float = Field(0.5, gt=0, description="tightest arc the planner accepts [m]")
+    settle_length: float = Field(
+        0.3, ge=0, description="straight run along the face after the arc [m]"
     )
-    settle_rate: float = Field(
-        0.03, gt=0, description="measured rate below which the chair is still"
-    )
+    lookahead: float = Field(0.6, gt=0, description="pure-pursuit carrot on the parking line [m]")
+    k_rho: float = Field(0.4, gt=0, description="fallback controller: speed per metre [1/s]")
+    k_alpha: float = Field(1.0, gt=0, description="fallback controller: rate per radian of bearing")
+    k_beta: float = Field(-0.3, lt=0, description="fallback controller: rate per radian of heading")
+    settle_rate: float = Field(0.03, gt=0, description="measured rate below which it is still")
 
 
-def parking_pose(
-    faces, node: tuple[float, float], gap: float, width: float, heading: float
-) -> Pose2D:
-    """Beside the face nearest ``node``: parallel to it, the chair's side ``gap`` away."""
+@dataclass(frozen=True)
+class Maneuver:
+    """Straight ahead for ``straight`` metres, then an arc of ``radius`` turning ``turn`` (+1 left)
+    onto the parking line (origin, heading)."""
+
+    line: Pose2D
+    start: Pose2D
+    straight: float
+    radius: float
+    turn: float
+
+    @property
+    def length(self) -> float:
+        return self.straight + self.radius * abs(
+            float(wrap_angle(self.line.theta - self.start.theta))
+        )
+
+    def poses(self, step: float = 0.15) -> list[Pose2D]:
+        """Poses along the maneuver, for the obstacle check."""
+        out, pose = [], self.start
+        for d in np.arange(0.0, self.straight + 1e-9, step):
+            out.append(
+                Pose2D(
+                    pose.x + d * math.cos(pose.theta), pose.y + d * math.sin(pose.theta), pose.theta
+                )
+            )
+        pose = out[-1] if out else pose
+        sweep = float(wrap_angle(self.line.theta - pose.theta))
+        cx = pose.x - self.turn * self.radius * math.sin(pose.theta)
+        cy = pose.y + self.turn * self.radius * math.cos(pose.theta)
+        for a in np.linspace(0.0, sweep, max(2, int(abs(sweep) * self.radius / step) + 1)):
+            heading = pose.theta + a
+            out.append(Pose2D(cx + self.turn * self.radius * math.sin(heading),
+                              cy - self.turn * self.radius * math.cos(heading), heading))  # fmt: skip
+        return out
+
+
+def plan_maneuver(pose: Pose2D, line: Pose2D, radius: float, min_radius: float) -> Maneuver | None:
+    """A straight run plus one arc from ``pose`` onto ``line`` (None when no such path exists)."""
+    local = line.to_local(np.array([[pose.x, pose.y]]))[0]
+    phi = float(wrap_angle(pose.theta - line.theta))
+    if abs(phi) < math.radians(3):
+        return Maneuver(line, pose, 0.0, radius, 1.0) if abs(local[1]) < 0.05 else None
+    if abs(phi) > math.radians(150):
+        return None
+    turn = -math.copysign(1.0, phi)  # pointing right of the line: turn left onto it
+    lateral = turn * local[1]  # how far the chair is on the side the turn comes from
+    bend = 1.0 - math.cos(phi)
+    straight = (lateral - radius * bend) / abs(math.sin(phi))
+    if straight < 0:
+        radius, straight = lateral / bend, 0.0
+        if radius < min_radius:
+            return None
+    return Maneuver(line, pose, straight, radius, turn)
+
+
+def parking_line(faces, node: tuple[float, float], gap: float, width: float,
+                 facing: int) -> Pose2D:  # fmt: skip
+    """Where the chair's centre runs when parked beside the face nearest ``node``: ``gap`` plus half
+    the chair's width off the face, heading along it (``facing`` = +1) or against it (-1)."""
 
     def distance(face):
-        foot = project_on_line(node, *face)
         (ax, ay), (bx, by) = face
-        t = ((foot[0] - ax) * (bx - ax) + (foot[1] - ay) * (by - ay)) / (
+        t = ((node[0] - ax) * (bx - ax) + (node[1] - ay) * (by - ay)) / (
             (bx - ax) ** 2 + (by - ay) ** 2
         )
         t = min(max(t, 0.0), 1.0)
@@ -59,9 +121,20 @@ def parking_pose(
     if (node[0] - foot[0]) * nx + (node[1] - foot[1]) * ny < 0:
         nx, ny = -nx, -ny
     offset = gap + width / 2
-    along = math.atan2(dy, dx)
-    facing = min((along, along + math.pi), key=lambda h: abs(float(wrap_angle(h - heading))))
-    return Pose2D(foot[0] + nx * offset, foot[1] + ny * offset, float(wrap_angle(facing)))
+    heading = math.atan2(dy, dx) + (0.0 if facing > 0 else math.pi)
+    return Pose2D(foot[0] + nx * offset, foot[1] + ny * offset, float(wrap_angle(heading)))
+
+
+def footprint_is_free(obstacles: Obstacles, pose: Pose2D, length: float, width: float) -> bool:
+    """No obstacle footprint comes within 2 cm of the chair's outline at ``pose``."""
+    xs = np.linspace(-length / 2, length / 2, 7)
+    ys = np.linspace(-width / 2, width / 2, 5)
+    outline = [(x, y) for x in xs for y in (ys[0], ys[-1])] + [
+        (x, y) for x in (xs[0], xs[-1]) for y in ys
+    ]
+    everything = np.arange(len(obstacles))
+    return all(footprint_distance(obstacles, everything, p).min() > 0.02
+               for p in pose.to_parent(np.array(outline)))  # fmt: skip
 
 
 class Parking(Behavior):
@@ -77,31 +150,96 @@ class Parking(Behavior):
         self.world = require_world(context)
         self.faces = object_faces(self.world, leg.park)
         self.limits = leg_perception(context)
-        self.target: Pose2D | None = None
+        self.maneuver: Maneuver | None = None
+        self.fallback: Pose2D | None = None
+        self.phase = "plan"
+
+    def _plan(self, pose: Pose2D) -> None:
+        """The shortest collision-free straight-plus-arc onto either facing of the parking line;
+        when there is none, the pose controller toward the spot beside the node."""
+        leg, p, limits = self.context.leg, self.params, self.limits
+        obstacles = compile_obstacles(self.world)
+        node = self.world.nodes[leg.node]
+        options = []
+        for facing in (1, -1):
+            line = parking_line(self.faces, node, leg.park_gap, limits.footprint_width, facing)
+            maneuver = plan_maneuver(pose, line, p.radius, p.min_radius)
+            if maneuver is None:
+                continue
+            path = maneuver.poses()
+            end = path[-1]
+            path.append(Pose2D(end.x + p.settle_length * math.cos(end.theta),
+                               end.y + p.settle_length * math.sin(end.theta), end.theta))  # fmt: skip
+            if all(footprint_is_free(obstacles, q, limits.footprint_length, limits.footprint_width)
+                   for q in path[1:]):  # fmt: skip
+                options.append(maneuver)
+        if options:
+            self.maneuver = min(options, key=lambda m: m.length)
+            self.phase = "straight" if self.maneuver.straight > 0 else "arc"
+            return
+        lines = [
+            parking_line(self.faces, node, leg.park_gap, limits.footprint_width, f) for f in (1, -1)
+        ]
+        line = min(lines, key=lambda q: abs(float(wrap_angle(q.theta - pose.theta))))
+        foot = line.to_local(np.array([node]))[0]
+        self.fallback = line.compose(Pose2D(foot[0], 0.0, 0.0))
+        self.phase = "fallback"
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
-        if self.target is None:
-            leg = self.context.leg
-            self.target = parking_pose(self.faces, self.world.nodes[leg.node], leg.park_gap,
-                                       self.limits.footprint_width, pose.theta)  # fmt: skip
-        p = self.params
-        target = self.target
+        if self.phase == "plan":
+            self._plan(pose)
+        if self.phase == "fallback":
+            return self._fallback(observation)
+        m, p = self.maneuver, self.params
+        if self.phase == "straight":
+            travelled = m.start.to_local(np.array([[pose.x, pose.y]]))[0][0]
+            if travelled >= m.straight:
+                self.phase = "arc"
+            else:
+                carrot = m.start.compose(Pose2D(travelled + p.lookahead, 0.0, 0.0))
+                return Command(*self._pursue(pose, carrot))
+        if self.phase == "arc":
+            if abs(float(wrap_angle(m.line.theta - pose.theta))) > math.radians(5):
+                return Command(*limit(p.speed, m.turn * p.speed / m.radius, self.limits))
+            self.phase = "settle"
+            self.settle_from = m.line.to_local(np.array([[pose.x, pose.y]]))[0][0]
+        along = m.line.to_local(np.array([[pose.x, pose.y]]))[0][0]
+        if along - self.settle_from < p.settle_length:
+            carrot = m.line.compose(Pose2D(along + p.lookahead, 0.0, 0.0))
+            return Command(*self._pursue(pose, carrot))
+        heading_error = float(wrap_angle(m.line.theta - pose.theta))
+        if (
+            abs(heading_error) <= math.radians(p.heading_tolerance_deg)
+            and abs(observation.frame.measured_w) <= p.settle_rate
+        ):
+            return Command(0.0, 0.0, outcome="parking_accomplished")
+        return Command(*limit(0.0, p.k_alpha * heading_error, self.limits))
+
+    def _pursue(self, pose: Pose2D, carrot: Pose2D) -> tuple[float, float]:
+        local = pose.to_local(np.array([[carrot.x, carrot.y]]))[0]
+        distance_sq = float(local @ local)
+        speed = self.params.speed
+        return limit(speed, 2.0 * speed * local[1] / max(distance_sq, 1e-6), self.limits)
+
+    def _fallback(self, observation: Observation) -> Command:
+        """The polar pose controller (Siegwart et al.) toward the spot, backing up if behind."""
+        pose, p, target = observation.pose, self.params, self.fallback
         rho = pose.distance_to(target.x, target.y)
         heading_error = float(wrap_angle(target.theta - pose.theta))
         if rho <= p.position_tolerance:
-            if (abs(heading_error) <= math.radians(p.heading_tolerance_deg)
-                    and abs(observation.frame.measured_w) <= p.settle_rate):  # fmt: skip
+            if (
+                abs(heading_error) <= math.radians(p.heading_tolerance_deg)
+                and abs(observation.frame.measured_w) <= p.settle_rate
+            ):
                 return Command(0.0, 0.0, outcome="parking_accomplished")
             return Command(*limit(0.0, p.k_alpha * heading_error, self.limits))
         towards = math.atan2(target.y - pose.y, target.x - pose.x)
         alpha = float(wrap_angle(towards - pose.theta))
         direction = 1.0
-        if abs(alpha) > math.pi / 2:  # the target is behind: back up into it
-            direction = -1.0
-            towards += math.pi
+        if abs(alpha) > math.pi / 2:
+            direction, towards = -1.0, towards + math.pi
             alpha = float(wrap_angle(towards - pose.theta))
         beta = float(wrap_angle(target.theta - towards))
         v = direction * min(p.k_rho * rho, p.speed)
-        w = p.k_alpha * alpha + p.k_beta * beta
-        return Command(*limit(v, w, self.limits))
+        return Command(*limit(v, p.k_alpha * alpha + p.k_beta * beta, self.limits))

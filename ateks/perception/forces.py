@@ -57,6 +57,19 @@ def near_repulsion(points: np.ndarray, params: PerceptionParams, reach: float,
     )
 
 
+def free_distances(points: np.ndarray, headings: np.ndarray, half_width: float,
+                   limit: float) -> np.ndarray:  # fmt: skip
+    """How far the chair could drive straight along each robot-frame heading before a point would
+    enter its swept corridor of ``half_width`` (VFH-style free-space profile; capped at ``limit``)."""
+    if len(points) == 0:
+        return np.full(len(headings), limit)
+    ux, uy = np.cos(headings)[:, None], np.sin(headings)[:, None]
+    along = points[:, 0][None] * ux + points[:, 1][None] * uy
+    across = np.abs(points[:, 1][None] * ux - points[:, 0][None] * uy)
+    blocked = (across < half_width) & (along > 0)
+    return np.minimum(np.where(blocked, along, np.inf).min(axis=1), limit)
+
+
 def goal_in_robot_frame(pose: Pose2D, goal_x: float, goal_y: float) -> np.ndarray:
     """Eq. 5's rotation: the goal offset (dGX, dGY) expressed in the robot frame by the yaw phi."""
     return pose.to_local(np.array([[goal_x, goal_y]]))[0]

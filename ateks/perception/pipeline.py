@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ateks.perception.forces import footprint_clearance, point_repulsion, sector_repulsion
-from ateks.perception.grid import grid_counts, near_points
+from ateks.perception.grid import GridCounts, grid_counts, near_points
 from ateks.perception.params import PerceptionParams
 from ateks.perception.sectors import SectorTable, sector_table
 from ateks.perception.sonar import sonar_points
@@ -55,13 +55,17 @@ def perceive(
     sonar_mounts: np.ndarray | None = None,
     sonar_reliability: np.ndarray | None = None,
     reach: float | None = None,
+    grid: GridCounts | None = None,
 ) -> Percept:
     """Grid (eq. 6) -> sectors (eq. 7, Table II) -> repulsion (eq. 3-4), plus the sonar echoes.
 
-    ``reach`` is the behavior's perception distance (``params.d_max`` when omitted).
+    ``reach`` is the behavior's perception distance (``params.d_max`` when omitted). ``grid`` is
+    the cloud's :func:`grid_counts` for the same params when a caller already has it (the grid
+    does not depend on the reach or the sonars).
     """
     reach = params.d_max if reach is None else reach
-    grid = grid_counts(cloud, params, to_robot)
+    if grid is None:
+        grid = grid_counts(cloud, params, to_robot)
     counts, kinect_clearance, kinect_ahead = grid.counts, grid.clearance, grid.ahead
     sectors = sector_table(counts, params, reach)
     repulsion = sector_repulsion(sectors, reach)

@@ -50,13 +50,13 @@ def depth_sigma(depth):
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _entry_exit(kind, cx, cy, hx, hy, pc, ps, ox, oy, dx, dy):
-    """Entry and exit distances of a horizontal ray through one footprint (inf, inf on a miss)."""
-    rx = ox - cx
-    ry = oy - cy
+def _entry_exit(kind, lx, ly, hx, hy, pc, ps, dx, dy):
+    """Entry and exit distances of a horizontal ray through one footprint (inf, inf on a miss).
+
+    ``(lx, ly)`` is the ray origin in the primitive's own frame (rectangles) or relative to its
+    centre (circles); it is the same for every pixel of a frame, so the caller computes it once.
+    """
     if kind == 0:
-        lx = rx * pc + ry * ps
-        ly = -rx * ps + ry * pc
         ux = dx * pc + dy * ps
         uy = -dx * ps + dy * pc
         lo, hi = -math.inf, math.inf
@@ -75,8 +75,8 @@ def _entry_exit(kind, cx, cy, hx, hy, pc, ps, ox, oy, dx, dy):
         if lo > hi or hi <= 0.0:
             return math.inf, math.inf
         return max(lo, 0.0), hi
-    b = rx * dx + ry * dy
-    disc = b * b - (rx * rx + ry * ry - hx * hx)
+    b = lx * dx + ly * dy
+    disc = b * b - (lx * lx + ly * ly - hx * hx)
     if disc < 0.0:
         return math.inf, math.inf
     root = math.sqrt(disc)
@@ -113,6 +113,17 @@ def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y
     height, width = dir_f.shape
     n_prims = kind.shape[0]
     cy_, sy_ = math.cos(yaw), math.sin(yaw)
+    local_x = np.empty(n_prims)
+    local_y = np.empty(n_prims)
+    for k in range(n_prims):
+        rx = cam_x - cx[k]
+        ry = cam_y - cy[k]
+        if kind[k] == 0:
+            local_x[k] = rx * pc[k] + ry * ps[k]
+            local_y[k] = -rx * ps[k] + ry * pc[k]
+        else:
+            local_x[k] = rx
+            local_y[k] = ry
     candidates = np.empty((width, n_prims), np.int32)
     n_candidates = np.zeros(width, np.int32)
     for u in range(width):
@@ -142,8 +153,8 @@ def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y
                 k = candidates[u, c]
                 if near[k] >= best:
                     break
-                t_in, t_out = _entry_exit(kind[k], cx[k], cy[k], hx[k], hy[k], pc[k], ps[k],
-                                          cam_x, cam_y, dx, dy)  # fmt: skip
+                t_in, t_out = _entry_exit(kind[k], local_x[k], local_y[k], hx[k], hy[k], pc[k],
+                                          ps[k], dx, dy)  # fmt: skip
                 if t_in >= best:
                     continue
                 z_in = cam_z + s * t_in
@@ -212,7 +223,6 @@ class Kinect:
         self.col_mid = (lo + hi) / 2
         self.col_half = (hi - lo) / 2
         self.reach = spec.max_range * float(horizontal.max())
-        self._buffer = np.empty((w * h, 3), np.float32)
 
     def camera_origin(self, pose: Pose2D) -> tuple[float, float, float]:
         """World position of the optical centre."""
@@ -230,6 +240,7 @@ class Kinect:
         order = np.argsort(near[close], kind="stable")
         prims, near = self.visible[close][order], near[close][order]
         ang_mid, ang_half = _angular_extent(obs, prims, origin, near)
+        out = np.empty((self.spec.width * self.spec.height, 3), np.float32)
         n = _render(
             self.dir_f, self.dir_l, self.slope, self.hscale, self.xn, self.yn,
             self.col_mid, self.col_half, ox, oy, oz, pose.theta,
@@ -238,9 +249,9 @@ class Kinect:
             obs.z[prims, 0], obs.z[prims, 1], near, ang_mid, ang_half,
             self.spec.min_range, self.spec.max_range,
             np.uint64(self.rng.integers(2**63)), self.spec.noise,
-            self.spec.disparity_step if self.spec.quantization else 0.0, self._buffer,
+            self.spec.disparity_step if self.spec.quantization else 0.0, out,
         )  # fmt: skip
-        return self._buffer[:n].copy()
+        return out[:n]
 
 
 def _angular_extent(

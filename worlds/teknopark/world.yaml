@@ -43,18 +43,18 @@ boxes:
   # Room C
   - {name: cabinet-c, center: [23.55, 4.5], size: [0.5, 1.2], z: [0, 1.8]}
   # Room E (cluttered): chairs, crates and a shelf between nodes 5 and 6
-  - {name: chair-e1, center: [13.2, 11.0], size: [0.5, 0.5], z: [0, 0.9]}
+  - {name: chair-e1, center: [13.6, 10.8], size: [0.5, 0.5], z: [0, 0.9]}
   - {name: crate-e, center: [10.6, 10.2], size: [0.6, 0.6], z: [0, 0.6]}
   - {name: shelf-e, center: [15.65, 10.5], size: [0.4, 1.6], z: [0, 2.0]}
   - {name: chair-e2, center: [11.1, 13.3], size: [0.5, 0.5], z: [0, 0.9]}
-  - {name: chair-e3, center: [12.7, 12.4], size: [0.45, 0.45], z: [0, 0.9]}
+  - {name: chair-e3, center: [12.2, 12.7], size: [0.45, 0.45], z: [0, 0.9]}
   # Room F
   - {name: sofa-f, center: [18.5, 12.9], size: [2.0, 0.9], z: [0, 0.5]}
 
 cylinders:
   - {name: bin-a, center: [7.5, 5.4], radius: 0.2, z: [0, 0.5]}
   - {name: plant-e, center: [15.0, 11.9], radius: 0.25, z: [0, 1.2]}
-  - {name: bin-e, center: [11.7, 11.6], radius: 0.2, z: [0, 0.5]}
+  - {name: bin-e, center: [11.8, 11.6], radius: 0.2, z: [0, 0.5]}
   - {name: bin-e2, center: [14.1, 9.9], radius: 0.2, z: [0, 0.5]}
   - {name: pillar, center: [0.45, 7.1], radius: 0.15, z: [0, 2.5]}
 
@@ -83,4 +83,4 @@ nodes:
   10: [18.0, 7.1]
   11: [18.0, 4.6]
   12: [20.5, 1.8]
-  13: [22.5, 0.8]
+  13: [22.9, 1.8]

@@ -1,0 +1,16 @@
+# The paper's Scenario 1: from node 1 in room A, through door A, along the corridor, through door E
+# and across the cluttered room E to node 6.
+name: scenario1
+description: Room A -> door A -> corridor -> door E -> cluttered room E (nodes 1 to 6)
+world: world.yaml
+chart: ../../statecharts/ateks.yaml
+seed: 0
+start: {node: 1, theta_deg: 45}
+time_limit: 300
+mission:
+  - {kind: move_in_room, node: 2}
+  - {kind: doorway_passing, door: door-a}
+  - {kind: turn}                                  # toward the next leg's goal
+  - {kind: follow_corridor, corridor: main, node: 4}
+  - {kind: doorway_passing, door: door-e}
+  - {kind: move_in_room, node: 6}

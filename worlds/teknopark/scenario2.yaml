@@ -1,0 +1,18 @@
+# The paper's Scenario 2: from node 7 in room F, through door F, west along the corridor, through
+# door C, past the table in room C (whose leg triggers collision avoidance) and parking at node 13.
+name: scenario2
+description: Room F -> door F -> corridor -> door C -> past table C -> park by the wall (nodes 7 to 13)
+world: world.yaml
+chart: ../../statecharts/ateks.yaml
+seed: 0
+start: {node: 7, theta_deg: -70}
+time_limit: 300
+mission:
+  - {kind: move_in_room, node: 8}
+  - {kind: doorway_passing, door: door-f}
+  - {kind: turn}
+  - {kind: follow_corridor, corridor: main, toward: start, node: 10}
+  - {kind: doorway_passing, door: door-c}
+  - {kind: move_in_room, node: 11}
+  - {kind: move_in_room, node: 12, min_distance: 0.4}
+  - {kind: move_in_room, node: 13, park: outer, park_gap: 0.3, min_distance: 0.1}
