@@ -100,3 +100,26 @@ def bench_perception(world_path: Path = DEFAULT_WORLD, repeats: int = 100) -> di
         "speedup": slow / fast,
         "points_per_frame": float(np.mean([len(c) for c in clouds])),
     }
+
+
+def bench_scenario(scenario_path: Path | None = None) -> dict[str, float]:
+    """Real-time factors of Scenario 1: full resolution, with the Rerun recording, at 160x120."""
+    import tempfile
+
+    from ateks.scenario import load_scenario
+    from ateks.session import Outputs, run_scenario
+
+    scenario = load_scenario(scenario_path or DEFAULT_WORLD.with_name("scenario1.yaml"))
+    figures = {}
+    with tempfile.TemporaryDirectory() as folder:
+        cases = (
+            ("rtf_full", None, Outputs()),
+            ("rtf_recording", None, Outputs(rerun=Path(folder) / "run.rrd")),
+            ("rtf_160x120", (160, 120), Outputs()),
+        )
+        for name, kinect, outputs in cases:
+            start = time.perf_counter()
+            result, _ = run_scenario(scenario, kinect=kinect, outputs=outputs)
+            figures[name] = float(result.time[-1]) / (time.perf_counter() - start)
+        figures["sim_seconds"] = float(result.time[-1])
+    return figures

@@ -47,6 +47,70 @@ def check(files: Annotated[list[Path], typer.Argument(help="world, chart or scen
         _report(InputError(problems))
 
 
+def _resolution(text: str | None) -> tuple[int, int] | None:
+    if text is None:
+        return None
+    try:
+        width, height = (int(part) for part in text.lower().split("x"))
+    except ValueError:
+        err.print(f"--kinect takes WIDTHxHEIGHT, e.g. 160x120; got {text!r}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    return width, height
+
+
+@app.command()
+def run(
+    scenario: Annotated[Path, typer.Argument(help="scenario file")],
+    rerun: Annotated[Path | None, typer.Option("--rerun", help="Rerun recording (.rrd)")] = None,
+    plots: Annotated[Path | None, typer.Option("--plots", help="directory for the figures")] = None,
+    json_file: Annotated[Path | None, typer.Option("--json", help="metrics file")] = None,
+    seed: Annotated[
+        int | None, typer.Option("--seed", help="overrides the scenario's seed")
+    ] = None,
+    kinect: Annotated[str | None, typer.Option("--kinect", help="Kinect resolution WxH")] = None,
+    output: Annotated[Path, typer.Option("--out", help="base folder of the defaults")] = Path(
+        "runs"
+    ),
+):
+    """Fly a scenario; exit 0 when the mission is accomplished, 1 when it failed, 2 for bad input.
+
+    Without --rerun/--plots/--json, all three go to OUT/<scenario>-<seed>/.
+    """
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from ateks.scenario import load_scenario
+    from ateks.session import Outputs, run_scenario
+
+    resolution = _resolution(kinect)
+    try:
+        loaded = load_scenario(scenario)
+    except InputError as error:
+        _report(error)
+    used_seed = loaded.spec.seed if seed is None else seed
+    outputs = Outputs.default(loaded, used_seed, output)
+    if rerun or plots or json_file:
+        outputs = Outputs(rerun, plots, json_file)
+    limit = loaded.spec.time_limit
+    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.fields[sim]}"),
+                  TimeElapsedColumn(), console=err, transient=True) as bar:  # fmt: skip
+        task = bar.add_task(f"{loaded.spec.name} seed {used_seed}", total=limit, sim="")
+        result, metrics = run_scenario(
+            loaded, seed=used_seed, kinect=resolution, outputs=outputs,
+            progress=lambda t: bar.update(task, completed=t, sim=f"{t:6.1f} s simulated"),
+        )  # fmt: skip
+    for path in (outputs.rerun, outputs.plots, outputs.json):
+        if path is not None:
+            out.print(f"wrote {path}", markup=False)
+    if metrics is not None:
+        out.print(f"simulated {metrics.sim_time:.1f} s in {metrics.wall_time:.1f} s "
+                  f"({metrics.real_time_factor:.1f}x real time), path {metrics.path_length:.1f} m, "
+                  f"contacts {metrics.contacts['count']}", markup=False)  # fmt: skip
+    if not result.success:
+        err.print(f"mission failed: {result.reason}", markup=False)
+        raise typer.Exit(1)
+    out.print("mission accomplished", markup=False)
+
+
 @app.command()
 def draw(
     world: Annotated[Path, typer.Argument(help="world file")],
@@ -159,5 +223,9 @@ def bench_perception(repeats: Annotated[int, typer.Option(min=5)] = 100):
     _print_figures(run(repeats=repeats))
 
 
-def main() -> None:
-    app()
+@bench_app.command("scenario")
+def bench_scenario():
+    """Real-time factor of Scenario 1 at 640x480, with the Rerun recording, and at 160x120."""
+    from ateks.bench import bench_scenario as run
+
+    _print_figures(run())

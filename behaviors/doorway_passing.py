@@ -39,7 +39,7 @@ class DoorwayParams(BaseModel):
     lookahead: float = Field(0.6, gt=0, description="pure-pursuit carrot along the door axis [m]")
     pass_speed: float = Field(0.35, gt=0, description="speed through the door [m/s]")
     rear_clearance: float = Field(
-        0.15, ge=0, description="how far the chair's rear must clear the door before it is done [m]"
+        0.45, ge=0, description="how far the chair's rear must clear the door before it is done [m]"
     )
     turn_gain: float = Field(1.2, gt=0, description="turn rate per radian while aligning [1/s]")
     sonar_reliability: dict[str, float] = Field(
@@ -88,7 +88,10 @@ class DoorwayPassing(Behavior):
             return Command(*self._pass(observation, along), outcome="doorway_passing_accomplished")
         if self.phase == "approach":
             close = pose.distance_to(*first) <= self.params.approach_radius
-            if close or along >= 0:
+            lateral = float(
+                np.dot([pose.x - first[0], pose.y - first[1]], [-self.axis[1], self.axis[0]])
+            )
+            if close or (along >= 0 and abs(lateral) <= self.params.approach_radius / 2):
                 self.phase = "align"
             else:
                 return Command(*self._approach(observation, first))

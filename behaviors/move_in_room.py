@@ -47,6 +47,8 @@ class MoveInRoomParams(BaseModel):
     turn_penalty: float = Field(0.6, ge=0, description="metres of free way a radian off costs")
     hold_penalty: float = Field(0.3, ge=0, description="metres a radian off the last heading costs")
     min_speed_share: float = Field(0.2, ge=0, le=1, description="slowest share of Vmax moving")
+    slow_distance: float = Field(1.0, gt=0, description="free way ahead below which it slows [m]")
+    ease_off: float = Field(0.3, gt=0, description="gentlest braking while the way is free [m/s^2]")
     field_weight: float = Field(0.5, ge=0, description="paper's sector repulsion scale (1: paper)")
     near_reach: float = Field(0.5, gt=0, description="gap at which remembered obstacles push [m]")
     near_weight: float = Field(1.0, ge=0, description="scale of the near-field push (0: off)")
@@ -68,6 +70,7 @@ class MoveInRoom(Behavior):
         self.waypoints = [*leg.control_points, world.nodes[leg.node]]
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
         self.heading: float | None = None
+        self.last: tuple[float, float] | None = None  # (time, v) of the previous command
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
@@ -85,15 +88,20 @@ class MoveInRoom(Behavior):
         push = self.params.field_weight * percept.repulsion + self.params.near_weight * near
         force = resultant(pull, push, self.perception)
         _, w = velocity_command(force, self.perception)
-        v = self._speed(force, obstacles)
+        v, ahead = self._speed(force, obstacles)
+        if self.last is not None and ahead >= self.params.slow_distance:  # ease off, do not brake
+            last_time, last_v = self.last
+            v = max(v, last_v - self.params.ease_off * (observation.time - last_time))
         v, w = limit(v, w, self.perception)
+        self.last = (observation.time, v)
         outcome = None
         if len(self.waypoints) == 1 and goal_reached(pose, *goal, self.perception.epsilon):
             outcome = "start_parking" if self.context.leg.park else "move_in_room_accomplished"
         return Command(v, w, outcome=outcome)
 
-    def _speed(self, force: np.ndarray, obstacles: np.ndarray) -> float:
-        """Vmax times the resultant's forward share, slowed as the free way straight ahead shrinks.
+    def _speed(self, force: np.ndarray, obstacles: np.ndarray) -> tuple[float, float]:
+        """Vmax times the resultant's forward share, slowed as the free way straight ahead shrinks;
+        also returns that free way.
 
         Unlike the paper's plain ratio (v from the forward force alone), obstacles beside the path
         steer the chair without stalling it: only what blocks the way ahead slows it down.
@@ -102,10 +110,10 @@ class MoveInRoom(Behavior):
         if norm < 1e-9:
             return 0.0
         half_width = self.perception.footprint_width / 2 + self.params.margin
-        ahead = free_distances(obstacles, np.zeros(1), half_width, self.params.lookahead)[0]
+        ahead = free_distances(obstacles, np.zeros(1), half_width, self.params.slow_distance)[0]
         forward = max(float(force[0]) / norm, 0.0)
-        return self.perception.v_max * forward * min(1.0, max(self.params.min_speed_share,
-                                                             ahead / self.params.lookahead))  # fmt: skip
+        share = max(self.params.min_speed_share, ahead / self.params.slow_distance)
+        return self.perception.v_max * forward * min(1.0, share), ahead
 
     def _free_heading(self, goal_robot: np.ndarray, obstacles: np.ndarray) -> float:
         """The goal's bearing if the way there is free, else the best open heading near it."""

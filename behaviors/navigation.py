@@ -9,7 +9,7 @@ import numpy as np
 
 from ateks.behavior import BehaviorContext
 from ateks.geometry import Pose2D, wrap_angle
-from ateks.mission import Leg
+from ateks.mission import Leg, door_control_points
 from ateks.perception import PerceptionParams
 from ateks.sim.world import WorldFile
 
@@ -49,9 +49,8 @@ def leg_goal(world: WorldFile, leg: Leg, pose: Pose2D) -> Point:
     """Where a leg ends, for behaviors that turn toward it (Fig. 10's heading adjustment)."""
     if leg.control_points:
         return leg.control_points[-1]
-    if leg.door is not None:
-        door = next(d for d in world.doors if d.name == leg.door)
-        return door.center
+    if leg.door is not None:  # the near control point: the chair lines up before the door
+        return door_control_points(world, leg.door, (pose.x, pose.y))[0]
     if leg.corridor is not None:
         return corridor_end(world, leg)[1]
     if leg.node is not None:

@@ -12,5 +12,6 @@ mission:
   - {kind: doorway_passing, door: door-a}
   - {kind: turn}                                  # toward the next leg's goal
   - {kind: follow_corridor, corridor: main, node: 4}
+  - {kind: turn}                                  # Fig. 10: face the door before passing it
   - {kind: doorway_passing, door: door-e}
   - {kind: move_in_room, node: 6}

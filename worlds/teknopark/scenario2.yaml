@@ -12,7 +12,7 @@ mission:
   - {kind: doorway_passing, door: door-f}
   - {kind: turn}
   - {kind: follow_corridor, corridor: main, toward: start, node: 10}
-  - {kind: doorway_passing, door: door-c}
-  - {kind: move_in_room, node: 11}
-  - {kind: move_in_room, node: 12, min_distance: 0.4}
+  - {kind: turn}                                  # face door C before passing it
+  - {kind: doorway_passing, door: door-c}         # ends at node 11
+  - {kind: move_in_room, node: 12, min_distance: 0.4}   # past the leg of table C
   - {kind: move_in_room, node: 13, park: outer, park_gap: 0.3, min_distance: 0.1}

@@ -61,7 +61,7 @@ cylinders:
 tables:
   - {name: desk-a, center: [6.5, 1.2], size: [1.4, 0.7]}
   - {name: table-b, center: [12.0, 2.5], size: [1.8, 0.9]}
-  - {name: table-c, center: [18.0, 2.6], size: [1.2, 0.8]}
+  - {name: table-c, center: [18.4, 2.8], size: [1.2, 0.8]}
   - {name: table-d, center: [5.5, 12.0], size: [1.6, 0.8]}
   - {name: table-e, center: [9.4, 12.6], size: [1.6, 0.8]}
   - {name: table-f, center: [23.0, 11.0], size: [0.8, 1.2]}
@@ -81,6 +81,6 @@ nodes:
   8: [22.0, 9.6]
   9: [22.0, 7.1]
   10: [18.0, 7.1]
-  11: [18.0, 4.6]
-  12: [20.5, 1.8]
+  11: [18.0, 4.9]
+  12: [20.6, 2.4]
   13: [22.9, 1.8]

@@ -1,0 +1,222 @@
+"""Run metrics: what a user compares between runs, computed from a :class:`RunResult` and the world."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from ateks.chart.loader import Chart
+from ateks.geometry import Pose2D, wrap_angle
+from ateks.runner import RunResult, StateInterval
+from ateks.sim.obstacles import compile_obstacles
+from ateks.sim.raycast import footprint_distance
+from ateks.sim.world import WorldFile
+
+#: A transition counts as between moving behaviors when the chair was commanded at least this fast.
+MOVING = 0.1
+
+
+@dataclass
+class Transition:
+    time: float
+    source: str
+    target: str
+    v_before: float
+    v_min_after: float
+
+    @property
+    def kept_speed(self) -> bool:
+        """Commanded v stayed at or above half its value before, through the next second."""
+        return self.v_min_after >= 0.5 * self.v_before - 1e-9
+
+
+@dataclass
+class Metrics:
+    success: bool
+    reason: str
+    sim_time: float
+    wall_time: float
+    real_time_factor: float
+    path_length: float
+    nodes_reached: dict[str, float]
+    contacts: dict
+    min_clearance: float
+    max_abs_v: float
+    max_abs_w: float
+    rms_tracking_error_v: float
+    rms_tracking_error_w: float
+    transitions: list[dict]
+    corridor: dict
+    parking_heading_error_deg: float | None
+    collision_avoidance: list[dict] = field(default_factory=list)
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def mission_leaves(chart: Chart) -> set[str]:
+    """Leaf states inside the top-level regions that can end the mission (not the safety layer)."""
+    nodes, spec = chart.nodes, chart.spec
+    roots = [r for r in spec.states if any(nodes[c].spec.final for c in nodes[r].children)]
+    if not spec.parallel:
+        roots = list(spec.states)
+    inside = set()
+    for state, node in nodes.items():
+        top = state
+        while nodes[top].parent is not None:
+            top = nodes[top].parent
+        if top in roots and not node.children and not node.spec.final:
+            inside.add(state)
+    return inside
+
+
+def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_time: float,
+                    epsilon: float = 0.5, footprint: tuple[float, float] = (1.10, 0.65),
+                    parking_states: tuple[str, ...] = ("parking",),
+                    corridor_states: tuple[str, ...] = ("follow_corridor",),
+                    avoidance_states: tuple[str, ...] = ("avoiding",)) -> Metrics:  # fmt: skip
+    """All metrics of one run; state names select what counts as parking, corridor, avoidance."""
+    t, pose = result.time, result.pose
+    sim_time = float(t[-1]) if len(t) else 0.0
+    steps = np.diff(pose[:, :2], axis=0)
+    reached = {}
+    for name, (x, y) in world.nodes.items():
+        inside = np.flatnonzero(np.hypot(pose[:, 0] - x, pose[:, 1] - y) <= epsilon)
+        if len(inside):
+            reached[name] = round(float(t[inside[0]]), 2)
+    contacts = {"count": len(result.contacts)}
+    if result.contacts:
+        first = result.contacts[0]
+        contacts.update(
+            first_time=first.time, first_place=[first.x, first.y], obstacle=first.obstacle
+        )
+    return Metrics(
+        success=result.success,
+        reason=result.reason,
+        sim_time=sim_time,
+        wall_time=wall_time,
+        real_time_factor=sim_time / wall_time if wall_time > 0 else math.inf,
+        path_length=float(np.hypot(steps[:, 0], steps[:, 1]).sum()) if len(steps) else 0.0,
+        nodes_reached=dict(sorted(reached.items(), key=lambda item: item[1])),
+        contacts=contacts,
+        min_clearance=min_clearance(pose, world, footprint),
+        max_abs_v=float(np.abs(result.command[:, 0]).max()) if len(t) else 0.0,
+        max_abs_w=float(np.abs(result.command[:, 1]).max()) if len(t) else 0.0,
+        rms_tracking_error_v=_rms(result.command[:, 0] - result.measured[:, 0]),
+        rms_tracking_error_w=_rms(result.command[:, 1] - result.measured[:, 1]),
+        transitions=[
+            asdict(tr) | {"kept_speed": tr.kept_speed}
+            for tr in moving_transitions(result, mission_leaves(chart))
+        ],  # fmt: skip
+        corridor=corridor_quality(result, world, corridor_states),
+        parking_heading_error_deg=parking_error(result, world, parking_states),
+        collision_avoidance=[
+            {
+                "time": round(i.start, 2),
+                "duration": round(i.end - i.start, 2),
+                "place": _place(result, i.start),
+            }
+            for i in result.intervals
+            if i.state in avoidance_states
+        ],  # fmt: skip
+    )
+
+
+def _rms(values: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(values**2))) if len(values) else 0.0
+
+
+def _place(result: RunResult, time: float) -> list[float]:
+    k = int(np.searchsorted(result.time, time - 1e-9))
+    k = min(k, len(result.time) - 1)
+    return [round(float(result.pose[k, 0]), 2), round(float(result.pose[k, 1]), 2)]
+
+
+def min_clearance(pose: np.ndarray, world: WorldFile, footprint: tuple[float, float]) -> float:
+    """Smallest distance between the chair's true footprint outline and any obstacle footprint."""
+    obstacles = compile_obstacles(world)
+    if len(obstacles) == 0 or len(pose) == 0:
+        return math.inf
+    length, width = footprint
+    xs, ys = np.linspace(-length / 2, length / 2, 9), np.linspace(-width / 2, width / 2, 5)
+    outline = np.array(
+        [(x, y) for x in xs for y in (ys[0], ys[-1])]
+        + [(x, y) for x in (xs[0], xs[-1]) for y in ys]
+    )
+    everything = np.arange(len(obstacles))
+    best = math.inf
+    for x, y, theta in pose[:: max(1, len(pose) // 2000)]:
+        for point in Pose2D(x, y, theta).to_parent(outline):
+            best = min(best, float(footprint_distance(obstacles, everything, point).min()))
+    return best
+
+
+def moving_transitions(result: RunResult, leaves: set[str]) -> list[Transition]:
+    """Hand-overs between mission states while the chair moves, with the speed kept after them."""
+    intervals = sorted((i for i in result.intervals if i.state in leaves and i.end > i.start),
+                       key=lambda i: i.start)  # fmt: skip
+    found = []
+    v = result.command[:, 0]
+    for before, after in zip(intervals, intervals[1:], strict=False):
+        k = int(np.searchsorted(result.time, after.start - 1e-9))
+        if k == 0 or k >= len(v):
+            continue
+        v_before = float(v[k - 1])
+        window = (result.time >= after.start - 1e-9) & (result.time <= after.start + 1.0 + 1e-9)
+        if v_before < MOVING or _mean_speed(result, after) < MOVING:
+            continue
+        found.append(Transition(round(after.start, 2), before.state, after.state, v_before,
+                                float(v[window].min())))  # fmt: skip
+    return found
+
+
+def _mean_speed(result: RunResult, interval: StateInterval) -> float:
+    inside = (result.time >= interval.start - 1e-9) & (result.time < interval.end - 1e-9)
+    return float(np.abs(result.command[inside, 0]).mean()) if inside.any() else 0.0
+
+
+def corridor_quality(result: RunResult, world: WorldFile, states: tuple[str, ...]) -> dict:
+    """Lateral deviation from the nearest corridor centreline and w sign changes while following it."""
+    mask = np.zeros(len(result.time), bool)
+    for interval in result.intervals:
+        if interval.state in states:
+            mask |= (result.time >= interval.start - 1e-9) & (result.time < interval.end - 1e-9)
+    if not mask.any() or not world.corridors:
+        return {}
+    points = result.pose[mask, :2]
+    offsets = []
+    for corridor in world.corridors:
+        (ax, ay), (bx, by) = corridor.centerline
+        length = math.hypot(bx - ax, by - ay)
+        ux, uy = (bx - ax) / length, (by - ay) / length
+        offsets.append((points[:, 0] - ax) * -uy + (points[:, 1] - ay) * ux)
+    lateral = min(offsets, key=lambda o: float(np.mean(np.abs(o))))
+    w = result.command[mask, 1]
+    nonzero = w[w != 0]
+    changes = int(np.sum(np.sign(nonzero[1:]) != np.sign(nonzero[:-1]))) if len(nonzero) > 1 else 0
+    travelled = float(np.hypot(*np.diff(points, axis=0).T).sum()) if len(points) > 1 else 0.0
+    return {"lateral_std": float(np.std(lateral)), "lateral_max": float(np.max(np.abs(lateral))),
+            "w_sign_changes": changes, "distance": travelled}  # fmt: skip
+
+
+def parking_error(result: RunResult, world: WorldFile, states: tuple[str, ...]) -> float | None:
+    """Final heading error [deg] against the nearest straight face, if the run parked."""
+    if not any(i.state in states for i in result.intervals) or len(result.time) == 0:
+        return None
+    x, y, theta = result.pose[-1]
+    best = None
+    for name in {o.name for o in (*world.walls, *world.boxes, *world.tables) if o.name}:
+        from ateks.sim.world import object_faces
+
+        for (ax, ay), (bx, by) in object_faces(world, name):
+            length = math.hypot(bx - ax, by - ay)
+            t = min(max(((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / length**2, 0.0), 1.0)
+            distance = math.hypot(x - ax - t * (bx - ax), y - ay - t * (by - ay))
+            error = (
+                abs(math.degrees(float(wrap_angle(2 * (theta - math.atan2(by - ay, bx - ax)))))) / 2
+            )
+            if best is None or distance < best[0]:
+                best = (distance, error)
+    return None if best is None else best[1]

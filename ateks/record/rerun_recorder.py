@@ -1,0 +1,233 @@
+"""A run as a Rerun recording: the map, the chair, its sensors and perception, velocities, the chart.
+
+Everything goes on the ``sim`` timeline (simulated seconds), one row per tick, sent in column batches
+(``send_columns`` of about 100 ticks is 12-20x faster than per-frame ``log``). The default blueprint
+opens a 3D view of the world, v and w plots, the chart's state timeline and the event log. The
+file is written as the run goes: whatever happened before a crash or Ctrl-C is in it.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from ateks.chart.loader import Chart
+from ateks.perception import PerceptionParams
+from ateks.perception.grid import cell_centres
+from ateks.record.tick import TickRecord
+from ateks.sim.obstacles import KINECT_VISIBLE, RECT, compile_obstacles
+from ateks.sim.simulation import SimSpec
+from ateks.sim.world import WorldFile
+
+BATCH = 100
+TIMELINE = "sim"
+#: Entities written once per tick (the read-back test checks them).
+PER_TICK = (
+    "world/chair",
+    "world/chair/kinect/points",
+    "world/chair/sonar",
+    "world/chair/grid",
+    "world/chair/sectors",
+    "world/chair/forces",
+    "plots/v/command",
+    "plots/v/measured",
+    "plots/w/command",
+    "plots/w/measured",
+)
+
+
+def blueprint(regions: list[str]) -> rrb.Blueprint:
+    """World view on the left; velocities, the chart's states and the events on the right."""
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(name="World", origin="/world"),
+            rrb.Vertical(
+                rrb.TimeSeriesView(name="Linear velocity v [m/s]", origin="/plots/v"),
+                rrb.TimeSeriesView(name="Angular velocity w [rad/s]", origin="/plots/w"),
+                rrb.StateTimelineView(
+                    name="Chart", origin="/chart", contents=[f"/chart/{r}" for r in regions]
+                ),  # fmt: skip
+                rrb.TextLogView(name="Events", origin="/events"),
+                row_shares=[2, 2, 1, 1],
+            ),
+            column_shares=[3, 2],
+        ),
+        collapse_panels=True,
+    )
+
+
+class RerunRecorder:
+    """Receives ticks from the runner and writes them to an ``.rrd`` file."""
+
+    def __init__(self, path: str | Path, world: WorldFile, chart: Chart, spec: SimSpec,
+                 perception: PerceptionParams, *, cloud_stride: int = 100):  # fmt: skip
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.chart = chart
+        self.spec = spec
+        self.perception = perception
+        self.cloud_stride = max(1, cloud_stride)
+        self.regions = list(chart.spec.states) if chart.spec.parallel else ["mission"]
+        self.stream = rr.RecordingStream("ateks", recording_id=None)
+        self.stream.save(self.path, default_blueprint=blueprint(self.regions))
+        self._pending: list[TickRecord] = []
+        self._path_xy: list[tuple[float, float]] = []
+        self._log_static(world)
+
+    def _log_static(self, world: WorldFile) -> None:
+        log = self.stream.log
+        obstacles = compile_obstacles(world)
+        rects = np.flatnonzero(obstacles.kind == RECT)
+        circles = np.flatnonzero(obstacles.kind != RECT)
+        colours = np.where(
+            (obstacles.flags & KINECT_VISIBLE)[:, None] > 0, [[90, 90, 110]], [[120, 180, 255]]
+        )
+        z0, z1 = obstacles.z[:, 0], obstacles.z[:, 1]
+        log("world/map/boxes", rr.Boxes3D(
+            centers=np.column_stack((obstacles.center[rects], (z0[rects] + z1[rects]) / 2)),
+            half_sizes=np.column_stack((obstacles.half[rects], (z1[rects] - z0[rects]) / 2)),
+            rotation_axis_angles=[rr.RotationAxisAngle([0, 0, 1], radians=math.atan2(s, c))
+                                  for c, s in zip(obstacles.cos[rects], obstacles.sin[rects], strict=True)],
+            colors=colours[rects], labels=[obstacles.labels[k] for k in rects], show_labels=False,
+        ), static=True)  # fmt: skip
+        if len(circles):
+            log("world/map/cylinders", rr.Cylinders3D(
+                lengths=z1[circles] - z0[circles], radii=obstacles.half[circles, 0],
+                centers=np.column_stack((obstacles.center[circles], (z0[circles] + z1[circles]) / 2)),
+                colors=colours[circles], labels=[obstacles.labels[k] for k in circles], show_labels=False,
+            ), static=True)  # fmt: skip
+        names = list(world.nodes)
+        log("world/map/nodes", rr.Points3D([(*world.nodes[n], 0.0) for n in names], labels=names,
+                                           radii=0.08, colors=[220, 40, 40]), static=True)  # fmt: skip
+        if world.doors:
+            log("world/map/doors", rr.Points3D([(*d.center, 0.0) for d in world.doors],
+                                               labels=[d.name for d in world.doors], radii=0.06,
+                                               colors=[40, 160, 40]), static=True)  # fmt: skip
+        chair = self.spec.chair
+        log("world/chair/footprint", rr.Boxes3D(half_sizes=[[chair.length / 2, chair.width / 2, 0.4]],
+                                                centers=[[0, 0, 0.4]], colors=[[230, 160, 30]]),
+            static=True)  # fmt: skip
+        to_robot = self.spec.kinect.mount.camera_to_robot_matrix()
+        log("world/chair/kinect", rr.Transform3D(translation=to_robot[:3, 3], mat3x3=to_robot[:3, :3]),
+            static=True)  # fmt: skip
+
+    def record(self, tick: TickRecord) -> None:
+        self._pending.append(tick)
+        self._path_xy.append((tick.true_pose.x, tick.true_pose.y))
+        for event in tick.events:
+            self.stream.set_time(TIMELINE, duration=tick.time)
+            self.stream.log(
+                "events", rr.TextLog(f"{event.event}  (from {event.origin})", level="INFO")
+            )
+        if len(self._pending) >= BATCH:
+            self._flush()
+
+    def _flush(self) -> None:
+        ticks, self._pending = self._pending, []
+        if not ticks:
+            return
+        send = self.stream.send_columns
+        times = [rr.TimeColumn(TIMELINE, duration=[t.time for t in ticks])]
+        poses = np.array([(t.true_pose.x, t.true_pose.y, t.true_pose.theta) for t in ticks])
+        send("world/chair", times, rr.Transform3D.columns(
+            translation=np.column_stack((poses[:, :2], np.zeros(len(ticks)))),
+            rotation_axis_angle=[rr.RotationAxisAngle([0, 0, 1], radians=th) for th in poses[:, 2]],
+        ))  # fmt: skip
+        for name, values in (("plots/v/command", [t.v_cmd for t in ticks]),
+                             ("plots/v/measured", [t.measured_v for t in ticks]),
+                             ("plots/w/command", [t.w_cmd for t in ticks]),
+                             ("plots/w/measured", [t.measured_w for t in ticks])):  # fmt: skip
+            send(name, times, rr.Scalars.columns(scalars=values))
+        clouds = [t.frame.cloud[:: self.cloud_stride] for t in ticks]
+        send("world/chair/kinect/points", times, rr.Points3D.columns(
+            positions=np.concatenate(clouds).reshape(-1, 3)).partition([len(c) for c in clouds]))  # fmt: skip
+        self._send_sensors(ticks, times)
+        for region in self.regions:
+            send(f"chart/{region}", times, rr.StateChange.columns(
+                state=[self._state_of(region, t.active_states) for t in ticks]))  # fmt: skip
+
+    def _send_sensors(self, ticks: list[TickRecord], times) -> None:
+        """Sonar cones, grid cells, sector fan and force arrows, in the chair's frame."""
+        send = self.stream.send_columns
+        mounts = self.spec.sonar.mount_array()
+        half_cone = math.radians(self.spec.sonar.cone_deg) / 2
+        cones, cone_counts = [], []
+        centres = cell_centres(self.perception).reshape(-1, 2)
+        cell = np.array([self.perception.cell_uy / 2, self.perception.cell_ux / 2, 0.01])
+        grid_colours, fans, fan_counts, arrows = [], [], [], []
+        for tick in ticks:
+            echoes = 0
+            for (mx, my, yaw), reading in zip(mounts, tick.frame.sonar, strict=True):
+                if not math.isfinite(reading):
+                    continue
+                arc = yaw + np.linspace(-half_cone, half_cone, 5)
+                outline = [(mx, my)] + [
+                    (mx + reading * math.cos(a), my + reading * math.sin(a)) for a in arc
+                ]
+                cones.append(
+                    np.column_stack(
+                        (np.array(outline + [(mx, my)]), np.full(len(outline) + 1, 0.4))
+                    )
+                )
+                echoes += 1
+            cone_counts.append(echoes)
+            percept = tick.percepts.get(self.perception)
+            occupied = percept.occupied.reshape(-1)
+            grid_colours.append(
+                np.where(occupied[:, None], [[220, 50, 50, 160]], [[120, 120, 120, 40]])
+            )
+            table = percept.sectors
+            used = np.flatnonzero(table.count)
+            for k in used:
+                r = table.mean_range[k]
+                fans.append(np.array([[0, 0, 0.02], [r * math.cos(table.bisector[k]),
+                                                     r * math.sin(table.bisector[k]), 0.02]]))  # fmt: skip
+            fan_counts.append(len(used))
+            arrows.append(percept.repulsion)
+        send(
+            "world/chair/sonar", times, rr.LineStrips3D.columns(strips=cones).partition(cone_counts)
+        )
+        n = len(ticks)
+        send("world/chair/grid", times, rr.Boxes3D.columns(
+            centers=np.tile(np.column_stack((centres, np.zeros(len(centres)))), (n, 1)),
+            half_sizes=np.tile(cell, (n * len(centres), 1)),
+            colors=np.concatenate(grid_colours)).partition([len(centres)] * n))  # fmt: skip
+        send(
+            "world/chair/sectors", times, rr.LineStrips3D.columns(strips=fans).partition(fan_counts)
+        )
+        vectors = np.array([(a[0], a[1], 0.0) for a in arrows])
+        send("world/chair/forces", times, rr.Arrows3D.columns(
+            origins=np.tile([0.0, 0.0, 0.05], (n, 1)), vectors=vectors, colors=np.tile([230, 40, 40], (n, 1)),
+        ))  # fmt: skip
+
+    def _state_of(self, region: str, active: tuple[str, ...]) -> str:
+        """The region's active states, outermost first, as ``move_in_room/parking``."""
+        nodes = self.chart.nodes
+        inside = []
+        for state in active:
+            parent, chain = nodes[state].parent, []
+            while parent is not None:
+                chain.append(parent)
+                parent = nodes[parent].parent
+            if (self.chart.spec.parallel and chain and chain[-1] == region and state != region) or (
+                not self.chart.spec.parallel
+            ):
+                inside.append(state)
+        return "/".join(inside) or "-"
+
+    def close(self, result) -> None:
+        """Flush the last batch, draw the whole path and finish the file."""
+        self._flush()
+        if self._path_xy:
+            path = np.column_stack((np.array(self._path_xy), np.full(len(self._path_xy), 0.02)))
+            self.stream.log(
+                "world/path", rr.LineStrips3D([path], colors=[[30, 100, 230]]), static=True
+            )
+        self.stream.set_time(TIMELINE, duration=float(result.time[-1]) if len(result.time) else 0.0)
+        self.stream.log("events", rr.TextLog(f"run ended: {result.reason}",
+                                             level="INFO" if result.success else "ERROR"))  # fmt: skip
+        self.stream.disconnect()

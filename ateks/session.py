@@ -1,0 +1,109 @@
+"""One scenario run with its outputs: the Rerun recording, the figures, the metrics file.
+
+The report is written by a recorder, so it is written from the runner's ``finally``: a run that
+crashes or is interrupted with Ctrl-C still leaves a valid recording and the metrics of what ran.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from ateks.plant import SimulatedPlant
+from ateks.record.metrics import Metrics, compute_metrics, mission_leaves
+from ateks.record.plots import save_run_figures
+from ateks.record.rerun_recorder import RerunRecorder
+from ateks.record.tick import TickRecord
+from ateks.runner import Runner, RunResult
+from ateks.scenario import Scenario
+from ateks.sim import KinectSpec, Simulation
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """Where a run writes; ``None`` leaves that output out."""
+
+    rerun: Path | None = None
+    plots: Path | None = None
+    json: Path | None = None
+
+    @classmethod
+    def default(cls, scenario: Scenario, seed: int, base: Path = Path("runs")) -> Outputs:
+        folder = base / f"{scenario.spec.name}-{seed}"
+        return cls(folder / "run.rrd", folder / "plots", folder / "metrics.json")
+
+
+class ReportRecorder:
+    """Writes metrics (JSON) and the paper's figures when the run closes, however it closed."""
+
+    def __init__(self, scenario: Scenario, outputs: Outputs):
+        self.scenario = scenario
+        self.outputs = outputs
+        self.started = time.perf_counter()
+        self.metrics: Metrics | None = None
+
+    def record(self, tick: TickRecord) -> None:
+        pass
+
+    def close(self, result: RunResult) -> None:
+        wall = time.perf_counter() - self.started
+        if len(result.time) == 0:
+            return
+        scenario = self.scenario
+        chair = scenario.spec.sim.chair
+        self.metrics = compute_metrics(result, scenario.world, scenario.chart, wall_time=wall,
+                                       epsilon=scenario.perception.epsilon,
+                                       footprint=(chair.length, chair.width))  # fmt: skip
+        if self.outputs.json is not None:
+            self.outputs.json.parent.mkdir(parents=True, exist_ok=True)
+            report = {
+                "scenario": scenario.spec.name,
+                "file": scenario.file,
+                **self.metrics.as_dict(),
+            }
+            self.outputs.json.write_text(json.dumps(report, indent=2) + "\n")
+        if self.outputs.plots is not None:
+            save_run_figures(result, scenario.world, mission_leaves(scenario.chart), self.outputs.plots,
+                             scenario.spec.name, epsilon=scenario.perception.epsilon)  # fmt: skip
+
+
+class ProgressRecorder:
+    """Calls ``update(simulated_time)`` every tick (the CLI's progress bar)."""
+
+    def __init__(self, update: Callable[[float], None]):
+        self.update = update
+
+    def record(self, tick: TickRecord) -> None:
+        self.update(tick.time)
+
+    def close(self, result: RunResult) -> None:
+        pass
+
+
+def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[int, int] | None = None,
+                 outputs: Outputs = Outputs(), progress: Callable[[float], None] | None = None,
+                 cloud_stride: int = 100) -> tuple[RunResult, Metrics | None]:  # fmt: skip
+    """Fly a scenario in the simulator and write the requested outputs."""
+    spec = scenario.spec.sim
+    if kinect is not None:
+        width, height = kinect
+        spec = spec.model_copy(update={"kinect": KinectSpec.model_validate(
+            {**spec.kinect.model_dump(), "width": width, "height": height})})  # fmt: skip
+    seed = scenario.spec.seed if seed is None else seed
+    simulation = Simulation(scenario.world, spec, seed=seed)
+    report = ReportRecorder(scenario, outputs)
+    recorders: list = []
+    if outputs.rerun is not None:
+        recorders.append(RerunRecorder(outputs.rerun, scenario.world, scenario.chart, spec,
+                                       scenario.perception, cloud_stride=cloud_stride))  # fmt: skip
+    if progress is not None:
+        recorders.append(ProgressRecorder(progress))
+    recorders.append(report)
+    runner = Runner(scenario.chart, SimulatedPlant(simulation), scenario.mission, scenario.start,
+                    world=scenario.world, perception=scenario.perception, recorders=tuple(recorders),
+                    time_limit=scenario.spec.time_limit)  # fmt: skip
+    result = runner.run()
+    return result, report.metrics

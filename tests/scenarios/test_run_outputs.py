@@ -1,0 +1,116 @@
+"""`ateks run`: outputs, exit codes, and what survives a failure or an interrupt."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import rerun.chunk as rc
+from typer.testing import CliRunner
+
+from ateks.cli import app
+from ateks.record.rerun_recorder import PER_TICK
+from ateks.resources import REPO_ROOT
+from ateks.scenario import load_scenario
+from ateks.session import Outputs, run_scenario
+
+SCENARIO1 = REPO_ROOT / "worlds" / "teknopark" / "scenario1.yaml"
+RERUN = Path(sys.executable).with_name("rerun")
+
+
+def rows_per_entity(path):
+    rows = {}
+    for chunk in rc.RrdReader(str(path)).stream():
+        if "sim" in chunk.timeline_names:
+            rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
+    return rows
+
+
+def verify(path):
+    done = subprocess.run([str(RERUN), "rrd", "verify", str(path)], capture_output=True, text=True)
+    return done.returncode, done.stdout + done.stderr
+
+
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("runs")
+    result = CliRunner().invoke(app, ["run", str(SCENARIO1), "--out", str(out)])
+    return result, out / "scenario1-0"
+
+
+def test_cli_run_writes_recording_figures_and_metrics(cli_run):
+    result, folder = cli_run
+    assert result.exit_code == 0, result.output
+    assert "mission accomplished" in result.output
+    metrics = json.loads((folder / "metrics.json").read_text())
+    assert metrics["success"] and metrics["contacts"]["count"] == 0
+    for key in ("sim_time", "wall_time", "real_time_factor", "path_length", "nodes_reached",
+                "min_clearance", "rms_tracking_error_v", "transitions", "corridor"):  # fmt: skip
+        assert key in metrics
+    for figure in ("position.png", "behavior_outputs.png", "measured_velocities.png"):
+        assert (folder / "plots" / figure).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_recording_has_every_entity_one_row_per_tick(cli_run):
+    _, folder = cli_run
+    metrics = json.loads((folder / "metrics.json").read_text())
+    ticks = round(metrics["sim_time"] / 0.1) + 1
+    rows = rows_per_entity(folder / "run.rrd")
+    for entity in (*PER_TICK, "/chart/mission", "/chart/safety"):
+        path = entity if entity.startswith("/") else f"/{entity}"
+        assert rows.get(path) == ticks, f"{path}: {rows.get(path)} rows for {ticks} ticks"
+    assert rows.get("/events", 0) >= 10  # one per chart event
+    static = {c.entity_path for c in rc.RrdReader(str(folder / "run.rrd")).stream() if c.is_static}
+    assert {
+        "/world/map/boxes",
+        "/world/map/nodes",
+        "/world/path",
+        "/world/chair/footprint",
+    } <= static
+    code, output = verify(folder / "run.rrd")
+    assert code == 0, output
+
+
+def test_bad_scenario_exits_2_with_its_line(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(SCENARIO1.read_text().replace("kind: move_in_room, node: 2", "kind: move_in_room, node: 99")
+                   .replace("world: world.yaml", f"world: {SCENARIO1.parent / 'world.yaml'}")
+                   .replace("chart: ../../statecharts/ateks.yaml",
+                            f"chart: {REPO_ROOT / 'statecharts' / 'ateks.yaml'}"))  # fmt: skip
+    result = CliRunner().invoke(app, ["run", str(bad), "--out", str(tmp_path)])
+    assert result.exit_code == 2
+    assert f"{bad}:" in result.output and "no node '99'" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_failed_mission_exits_1_and_keeps_its_outputs(tmp_path):
+    short = tmp_path / "short.yaml"
+    short.write_text(SCENARIO1.read_text().replace("time_limit: 300", "time_limit: 3")
+                     .replace("world: world.yaml", f"world: {SCENARIO1.parent / 'world.yaml'}")
+                     .replace("chart: ../../statecharts/ateks.yaml",
+                              f"chart: {REPO_ROOT / 'statecharts' / 'ateks.yaml'}"))  # fmt: skip
+    result = CliRunner().invoke(
+        app, ["run", str(short), "--out", str(tmp_path), "--kinect", "160x120"]
+    )
+    assert result.exit_code == 1
+    assert "mission failed: timeout" in result.output
+    folder = tmp_path / "scenario1-0"
+    assert json.loads((folder / "metrics.json").read_text())["reason"].startswith("timeout")
+    assert verify(folder / "run.rrd")[0] == 0
+
+
+def test_interrupted_run_still_leaves_a_valid_recording_and_metrics(tmp_path):
+    scenario = load_scenario(SCENARIO1)
+    outputs = Outputs(tmp_path / "run.rrd", None, tmp_path / "metrics.json")
+
+    def interrupt(t):
+        if t >= 2.0:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_scenario(scenario, outputs=outputs, progress=interrupt, kinect=(160, 120))
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["reason"] == "interrupted" and metrics["sim_time"] == pytest.approx(2.0)
+    assert verify(tmp_path / "run.rrd")[0] == 0
+    assert rows_per_entity(tmp_path / "run.rrd")["/world/chair"] == 21
