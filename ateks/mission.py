@@ -44,7 +44,9 @@ class Leg(BaseModel):
     perception: dict[str, Any] = Field(
         default_factory=dict, description="PerceptionParams overrides"
     )
-    params: dict[str, Any] = Field(default_factory=dict, description="behavior params overrides")
+    params: dict[str, dict[str, Any]] = Field(
+        default_factory=dict, description="params overrides per behavior name, for this leg only"
+    )
 
     @model_validator(mode="after")
     def _one_turn_spec(self) -> Leg:

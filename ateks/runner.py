@@ -244,6 +244,9 @@ class Runner:
         behavior = None
         if bound is not None:
             cls, params = bound
+            leg = self._cursor.current
+            if leg is not None and cls.name in leg.params:
+                params = cls.Params.model_validate({**params.model_dump(), **leg.params[cls.name]})
             behavior = cls(params)
             context = BehaviorContext(
                 state=state, start_time=self._time, mission=self._cursor, world=self.world,

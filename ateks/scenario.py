@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ateks.behavior import Behavior
 from ateks.chart.loader import Chart, load_chart
@@ -18,7 +18,7 @@ from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
 from ateks.sim.simulation import SimSpec
 from ateks.sim.world import WorldFile, load_world
-from ateks.yamlsource import YamlDocument, load_yaml, validate
+from ateks.yamlsource import YamlDocument, load_yaml, validate, validation_diagnostics
 
 
 class StartPose(BaseModel):
@@ -77,6 +77,26 @@ class Scenario:
     start: Pose2D
 
 
+def _leg_params_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) -> list:
+    """Each leg's ``params`` must name behaviors of the chart and validate against their Params."""
+    problems = []
+    bound = {cls.name: (cls, params) for cls, params in chart.behaviors.values()}
+    for index, leg in enumerate(mission.legs):
+        for name, overrides in leg.params.items():
+            base = ("mission", index, "params", name)
+            if name not in bound:
+                known = ", ".join(sorted(bound))
+                problems.append(doc.diagnostic(base, f"chart {chart.name!r} runs no behavior {name!r} "
+                                                     f"(it runs: {known})", key=True))  # fmt: skip
+                continue
+            cls, params = bound[name]
+            try:
+                cls.Params.model_validate({**params.model_dump(), **overrides})
+            except ValidationError as exc:
+                problems.extend(validation_diagnostics(doc, exc, cls.Params, base=base))
+    return problems
+
+
 def load_scenario(
     path: str | Path, behaviors: Mapping[str, type[Behavior]] | None = None
 ) -> Scenario:
@@ -110,6 +130,7 @@ def check_scenario_document(
     mission = MissionPlan(legs=spec.mission)
     for (index, key), message in mission.problems(world):
         problems.append(doc.diagnostic(("mission", index, key), message))
+    problems.extend(_leg_params_problems(doc, mission, chart))
     routed = {outcome for node in chart.nodes.values() for outcome in node.spec.outcomes}
     for index, leg in enumerate(mission.legs):
         if leg.event() not in routed:

@@ -41,7 +41,7 @@ class MoveInRoomParams(BaseModel):
     )
     waypoint_radius: float = Field(0.4, gt=0, description="an intermediate point is passed [m]")
     lookahead: float = Field(
-        2.0, gt=0, description="free way that opens a heading at full speed [m]"
+        2.0, gt=0, description="free way that makes a heading count as open [m]"
     )
     margin: float = Field(0.15, ge=0, description="extra half-width kept free along a heading [m]")
     turn_penalty: float = Field(0.6, ge=0, description="metres of free way a radian off costs")

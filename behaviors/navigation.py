@@ -35,13 +35,16 @@ def require_leg(context: BehaviorContext) -> Leg:
 
 
 def corridor_end(world: WorldFile, leg: Leg) -> tuple[Point, Point]:
-    """(start, end) of the stretch of corridor a leg follows: to its node, or to the named end."""
+    """(start, end) of the stretch of corridor a leg follows: to the leg's node or door (projected
+    on the centreline), or to the named end."""
     corridor = next(c for c in world.corridors if c.name == leg.corridor)
     a, b = corridor.centerline
     if leg.toward == "start":
         a, b = b, a
     if leg.node is not None:
         b = project_on_line(world.nodes[leg.node], a, b)
+    elif leg.door is not None:
+        b = project_on_line(next(d for d in world.doors if d.name == leg.door).center, a, b)
     return a, b
 
 
@@ -49,10 +52,10 @@ def leg_goal(world: WorldFile, leg: Leg, pose: Pose2D) -> Point:
     """Where a leg ends, for behaviors that turn toward it (Fig. 10's heading adjustment)."""
     if leg.control_points:
         return leg.control_points[-1]
-    if leg.door is not None:  # the near control point: the chair lines up before the door
-        return door_control_points(world, leg.door, (pose.x, pose.y))[0]
     if leg.corridor is not None:
         return corridor_end(world, leg)[1]
+    if leg.door is not None:  # the near control point: the chair lines up before the door
+        return door_control_points(world, leg.door, (pose.x, pose.y))[0]
     if leg.node is not None:
         return world.nodes[leg.node]
     return (pose.x + math.cos(pose.theta), pose.y + math.sin(pose.theta))

@@ -109,3 +109,20 @@ def test_schema_command_writes_json_schemas(tmp_path):
         assert "properties" in schema
     chart_schema = json.loads((tmp_path / "chart.schema.json").read_text())
     assert {"states", "chart", "parallel"} <= set(chart_schema["properties"])
+
+
+def test_leg_params_override_one_behavior_for_one_leg(tmp_path):
+    mission = [{"kind": "turn", "heading_deg": 90, "params": {"turn": {"seconds": 1.5}}},
+               {"kind": "turn", "heading_deg": 0}]  # fmt: skip
+    scenario = load_scenario(write_scenario(tmp_path, mission), paper_registry())
+    assert scenario.mission.legs[0].params == {"turn": {"seconds": 1.5}}
+
+
+def test_leg_params_are_checked_against_the_chart_and_the_behavior(tmp_path):
+    mission = [{"kind": "turn", "heading_deg": 90,
+                "params": {"turn": {"seconds": "soon"}, "teleport": {"x": 1}}}]  # fmt: skip
+    with pytest.raises(InputError) as caught:
+        load_scenario(write_scenario(tmp_path, mission), paper_registry())
+    found = {(d.path, d.message.split(" (")[0]) for d in caught.value.diagnostics}
+    assert ("mission.0.params.teleport", "chart 'ateks' runs no behavior 'teleport'") in found
+    assert any(path == "mission.0.params.turn.seconds" for path, _ in found)

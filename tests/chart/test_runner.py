@@ -179,3 +179,14 @@ def test_mission_time_limit():
     result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=3.0).run()
     assert not result.success and result.reason.startswith("timeout")
     assert result.time[-1] == pytest.approx(3.0)
+
+
+def test_leg_params_apply_to_that_legs_behavior_only():
+    mission = MissionPlan(legs=[Leg(kind="turn", heading_deg=90, params={"turn": {"w": 0.2}}),
+                                Leg(kind="turn", heading_deg=0)])  # fmt: skip
+    result = run(mission=mission)
+    turns = [i for i in result.intervals if i.state == "turn"]
+    assert len(turns) == 2
+    for interval, expected in zip(turns, (0.2, 0.4), strict=True):
+        inside = (result.time >= interval.start) & (result.time < interval.end - 1e-9)
+        assert np.allclose(result.command[inside, 1], expected)

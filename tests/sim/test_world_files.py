@@ -24,7 +24,7 @@ def diagnostics_of(path):
 
 def test_teknopark_is_valid_and_has_the_scenario_nodes(teknopark_path):
     world = load_world(teknopark_path)
-    assert set(world.nodes) == {str(n) for n in range(1, 14)}
+    assert {str(n) for n in range(1, 14)} <= set(world.nodes)
     corridor = world.corridors[0]
     (x0, _), (x1, _) = corridor.centerline
     assert abs(x1 - x0) >= 15 and 1.8 <= corridor.width <= 2.4

@@ -84,3 +84,4 @@ nodes:
   11: [18.0, 4.9]
   12: [20.6, 2.4]
   13: [22.9, 1.8]
+  14: [11.5, 4.3]                 # room B, for the tutorial's mission
