@@ -6,8 +6,6 @@ cloud -> occupancy grid counts (eq. 6) -> sector table (eq. 7, Table II) -> repu
 
 from ateks.perception.forces import (
     attraction,
-    circulation,
-    circulation_side,
     footprint_clearance,
     free_distances,
     goal_in_robot_frame,
@@ -35,8 +33,6 @@ __all__ = [
     "attraction",
     "bisectors",
     "cell_centres",
-    "circulation",
-    "circulation_side",
     "footprint_clearance",
     "free_distances",
     "goal_in_robot_frame",

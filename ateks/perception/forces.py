@@ -94,38 +94,6 @@ def resultant(
     return params.attraction_weight * np.asarray(goal_force) + params.repulsion_weight * push
 
 
-def circulation_side(goal_force: np.ndarray, repulsion: np.ndarray, sectors: SectorTable) -> float:
-    """Which way to go round an obstacle that stands between the chair and its goal: +1 left, -1 right.
-
-    The side the goal lies on relative to the push; when the goal is straight behind the obstacle,
-    the side with fewer occupied cells.
-    """
-    cross = float(repulsion[0] * goal_force[1] - repulsion[1] * goal_force[0])
-    if abs(cross) > 0.05 * float(np.hypot(*repulsion)):
-        return -1.0 if cross > 0 else 1.0
-    left = float(np.sum(sectors.count[sectors.bisector > 0]))
-    right = float(np.sum(sectors.count[sectors.bisector < 0]))
-    return 1.0 if left <= right else -1.0
-
-
-def circulation(goal_force: np.ndarray, repulsion: np.ndarray, side: float) -> np.ndarray:
-    """A tangential force that turns the chair round an obstacle instead of stalling in front of it.
-
-    Not in the paper: plain potential fields have a local minimum where the repulsion cancels the
-    attraction. When the two oppose, this adds the repulsion rotated by 90 degrees toward ``side``,
-    scaled by how directly they oppose; it vanishes when they do not.
-    """
-    push = np.asarray(repulsion, dtype=float)
-    norm = float(np.hypot(*push))
-    if norm < 1e-9:
-        return np.zeros(2)
-    opposition = -float(np.dot(push, goal_force)) / norm
-    if opposition <= 0:
-        return np.zeros(2)
-    tangent = np.array([-push[1], push[0]]) * side
-    return tangent * min(norm, 1.0) / norm * opposition
-
-
 def velocity_command(force: np.ndarray, params: PerceptionParams) -> tuple[float, float]:
     """Resultant force to (v, w) by ratios of Vmax and wmax, both clipped to their limits.
 
