@@ -14,7 +14,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.perception import PerceptionParams
-from ateks.sim.world import WorldFile
+from ateks.sim.world import NodeName, WorldFile
 from ateks.yamlsource import Loc
 
 Point = tuple[float, float]
@@ -26,7 +26,7 @@ class Leg(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     kind: str = Field(pattern=r"^[a-z][a-z0-9_]*$", description="behavior kind: start_<kind> event")
-    node: str | None = Field(None, description="goal node name")
+    node: NodeName | None = Field(None, description="goal node name")
     door: str | None = Field(None, description="door to pass")
     corridor: str | None = Field(None, description="corridor to follow")
     toward: Literal["start", "end"] = Field("end", description="which corridor end to reach")
@@ -53,13 +53,6 @@ class Leg(BaseModel):
         if self.heading_deg is not None and self.turn_by_deg is not None:
             raise ValueError("give heading_deg or turn_by_deg, not both")
         return self
-
-    @model_validator(mode="before")
-    @classmethod
-    def _node_as_text(cls, value: Any) -> Any:
-        if isinstance(value, dict) and isinstance(value.get("node"), int | float):
-            return {**value, "node": str(value["node"])}
-        return value
 
     def perception_params(self, base: PerceptionParams) -> PerceptionParams:
         """``base`` with this leg's perception overrides applied (validated)."""

@@ -17,7 +17,7 @@ from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
 from ateks.sim.simulation import SimSpec
-from ateks.sim.world import WorldFile, load_world
+from ateks.sim.world import NodeName, WorldFile, load_world
 from ateks.yamlsource import YamlDocument, load_yaml, validate, validation_diagnostics
 
 
@@ -26,17 +26,10 @@ class StartPose(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    node: str | None = None
+    node: NodeName | None = None
     x: float | None = None
     y: float | None = None
     theta_deg: float = 0.0
-
-    @model_validator(mode="before")
-    @classmethod
-    def _node_as_text(cls, value: Any) -> Any:
-        if isinstance(value, dict) and isinstance(value.get("node"), int | float):
-            return {**value, "node": str(value["node"])}
-        return value
 
     @model_validator(mode="after")
     def _node_or_xy(self) -> StartPose:

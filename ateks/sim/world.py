@@ -11,13 +11,21 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 from ateks.diagnostics import InputError
 from ateks.yamlsource import Loc, YamlDocument, load_yaml, validate
 
 Point = tuple[float, float]
 Positive = Annotated[float, Field(gt=0)]
+
+
+def _number_as_text(value: Any) -> Any:
+    return str(value) if isinstance(value, int | float) and not isinstance(value, bool) else value
+
+
+#: A node's name; YAML reads ``node: 6`` as a number, so numbers are taken as their text.
+NodeName = Annotated[str, BeforeValidator(_number_as_text)]
 
 
 class _Strict(BaseModel):
@@ -147,14 +155,7 @@ class WorldFile(_Strict):
     tables: list[Table] = []
     glass: list[Glass] = []
     corridors: list[Corridor] = []
-    nodes: dict[str, Point] = {}
-
-    @field_validator("nodes", mode="before")
-    @classmethod
-    def _node_names_as_text(cls, value: Any) -> Any:
-        if isinstance(value, dict):
-            return {str(key): item for key, item in value.items()}
-        return value
+    nodes: dict[NodeName, Point] = {}
 
 
 def object_faces(world: WorldFile, name: str) -> list[tuple[Point, Point]]:
