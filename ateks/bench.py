@@ -112,10 +112,10 @@ def bench_scenario(scenario_path: Path | None = None) -> dict[str, float]:
     scenario = load_scenario(scenario_path or DEFAULT_WORLD.with_name("scenario1.yaml"))
     figures = {}
     with tempfile.TemporaryDirectory() as folder:
-        cases = (
+        cases = (  # the first run also loads the compiled kernels; the full run comes after it
+            ("rtf_160x120", (160, 120), Outputs()),
             ("rtf_full", None, Outputs()),
             ("rtf_recording", None, Outputs(rerun=Path(folder) / "run.rrd")),
-            ("rtf_160x120", (160, 120), Outputs()),
         )
         for name, kinect, outputs in cases:
             start = time.perf_counter()

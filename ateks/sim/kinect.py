@@ -106,7 +106,7 @@ def _unit_normal(seed, index):
     return (np.float64(total) / 65536.0 - 2.0) * 1.7320508075688772
 
 
-@numba.njit(cache=True, nogil=True, parallel=True)
+@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y, cam_z, yaw,
             kind, cx, cy, hx, hy, pc, ps, zmin, zmax, near, ang_mid, ang_half,
             min_depth, max_depth, noise_seed, noise, quant_step, out):  # fmt: skip
@@ -134,7 +134,10 @@ def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y
                 candidates[u, n_candidates[u]] = k
                 n_candidates[u] += 1
     row_count = np.zeros(height, np.int64)
-    for v in numba.prange(height):
+    half = (height + 1) // 2
+    for k in numba.prange(height):
+        # Interleave the top and bottom of the image so each thread gets sky, walls and floor.
+        v = k // 2 if k % 2 == 0 else half + k // 2
         n = v * width
         for u in range(width):
             f = dir_f[v, u]
@@ -185,12 +188,10 @@ def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y
             n += 1
         row_count[v] = n - v * width
     total = 0
-    for v in range(height):
+    for v in range(height):  # rows move down only, so compacting in order never overwrites
         start = v * width
-        for i in range(row_count[v]):
-            out[total + i, 0] = out[start + i, 0]
-            out[total + i, 1] = out[start + i, 1]
-            out[total + i, 2] = out[start + i, 2]
+        if total != start:
+            out[total : total + row_count[v]] = out[start : start + row_count[v]]
         total += row_count[v]
     return total
 
