@@ -156,10 +156,6 @@ class Behavior:
         """The chart left this behavior's state."""
 
 
-class UnknownBehavior(KeyError):
-    """A chart names a behavior no installed plugin provides."""
-
-
 class PluginError(RuntimeError):
     """An installed entry point does not load or is not a Behavior."""
 

@@ -54,14 +54,6 @@ class RunResult:
     intervals: list[StateInterval]
     contacts: list[Contact]
 
-    @property
-    def final_pose(self) -> Pose2D:
-        x, y, theta = self.pose[-1]
-        return Pose2D(float(x), float(y), float(theta))
-
-    def visited(self, state: str) -> bool:
-        return any(interval.state == state for interval in self.intervals)
-
 
 class Fault(RuntimeError):
     """A behavior or the chart failed during a run; the run ends with this reason."""

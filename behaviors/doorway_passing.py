@@ -82,7 +82,7 @@ class DoorwayPassing(Behavior):
         pose = observation.pose
         if self.points is None:
             self._setup(pose)
-        first, second = self.points
+        first = self.points[0]
         along = float(np.dot([pose.x - first[0], pose.y - first[1]], self.axis))
         if along >= self.finish:
             return Command(*self._pass(observation, along), outcome="doorway_passing_accomplished")

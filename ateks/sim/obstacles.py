@@ -34,13 +34,6 @@ class Obstacles:
     def __len__(self) -> int:
         return len(self.kind)
 
-    @property
-    def bounding_radius(self) -> np.ndarray:
-        """Radius of a circle around each primitive's centre that contains it."""
-        return np.where(
-            self.kind == RECT, np.hypot(self.half[:, 0], self.half[:, 1]), self.half[:, 0]
-        )
-
     def visible_to(self, flag: int) -> np.ndarray:
         """Indices of the primitives a sensor with ``flag`` can see."""
         return np.flatnonzero(self.flags & flag)

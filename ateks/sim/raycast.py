@@ -46,10 +46,6 @@ class RayHits:
     normal_x: np.ndarray
     normal_y: np.ndarray
 
-    @property
-    def hit(self) -> np.ndarray:
-        return np.isfinite(self.t_in)
-
 
 def cast(
     obstacles: Obstacles, prims: np.ndarray, origins: np.ndarray, directions: np.ndarray

@@ -53,9 +53,6 @@ class HeightBand(_Strict):
             raise ValueError("z_max must be above z_min")
         return self
 
-    def contains(self, z: float) -> bool:
-        return self.z_min <= z <= self.z_max
-
 
 def _band(z_min: float, z_max: float) -> HeightBand:
     return HeightBand(z_min=z_min, z_max=z_max)
