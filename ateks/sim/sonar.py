@@ -14,7 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.geometry import Pose2D
 from ateks.sim.obstacles import SONAR_VISIBLE, Obstacles
-from ateks.sim.raycast import cast, nearby
+from ateks.sim.raycast import first_hits, nearby
 
 
 class SonarMount(BaseModel):
@@ -97,19 +97,16 @@ class SonarRing:
         prims = nearby(self.obstacles, self.audible, np.array([pose.x, pose.y]), self.reach)
         origins = pose.to_parent(self.mounts[self.ray_mount, :2])
         yaw = self.ray_yaw + pose.theta
-        directions = np.column_stack((np.cos(yaw), np.sin(yaw)))
         ranges = np.full(len(self.mounts), np.nan)
         if len(prims):
-            hits = cast(self.obstacles, prims, origins, directions)
-            t = hits.t_in
+            o = self.obstacles
+            limit = -1.0
             if spec.specular_limit_deg is not None:
-                incidence = -(
-                    directions[:, 0:1] * hits.normal_x + directions[:, 1:2] * hits.normal_y
-                )
-                t = np.where(
-                    incidence >= math.cos(math.radians(spec.specular_limit_deg)), t, np.inf
-                )
-            per_ray = t.min(axis=1)
+                limit = math.cos(math.radians(spec.specular_limit_deg))
+            per_ray = first_hits(o.kind[prims].astype(np.int64), o.center[prims, 0], o.center[prims, 1],
+                                 o.half[prims, 0], o.half[prims, 1], o.cos[prims], o.sin[prims],
+                                 origins[:, 0].copy(), origins[:, 1].copy(), np.cos(yaw), np.sin(yaw),
+                                 limit)  # fmt: skip
             per_sonar = per_ray.reshape(len(self.mounts), spec.sub_rays).min(axis=1)
             ranges = np.where(np.isfinite(per_sonar), per_sonar, np.nan)
         if spec.noise_sigma > 0:
