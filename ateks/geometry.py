@@ -27,6 +27,33 @@ def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
     return wrapped
 
 
+def segment_distance(point: tuple[float, float], a: tuple[float, float],
+                     b: tuple[float, float]) -> float:  # fmt: skip
+    """Distance from ``point`` to the segment from ``a`` to ``b``.
+
+    >>> segment_distance((1.0, 1.0), (0.0, 0.0), (2.0, 0.0))
+    1.0
+    """
+    (ax, ay), (bx, by) = a, b
+    length_sq = (bx - ax) ** 2 + (by - ay) ** 2
+    t = (
+        0.0
+        if length_sq == 0
+        else ((point[0] - ax) * (bx - ax) + (point[1] - ay) * (by - ay)) / length_sq
+    )
+    t = min(max(t, 0.0), 1.0)
+    return math.hypot(point[0] - ax - t * (bx - ax), point[1] - ay - t * (by - ay))
+
+
+def footprint_outline(length: float, width: float, along: int = 9, across: int = 5) -> np.ndarray:
+    """Points spread along the outline of a ``length`` x ``width`` rectangle centred on the origin."""
+    xs = np.linspace(-length / 2, length / 2, along)
+    ys = np.linspace(-width / 2, width / 2, across)
+    sides = [(x, y) for x in xs for y in (ys[0], ys[-1])]
+    ends = [(x, y) for x in (xs[0], xs[-1]) for y in ys[1:-1]]
+    return np.array(sides + ends)
+
+
 @dataclass(frozen=True, slots=True)
 class Pose2D:
     """A planar pose: position (x, y) in metres and heading theta in radians."""

@@ -17,7 +17,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.geometry import Pose2D, wrap_angle
+from ateks.geometry import Pose2D, footprint_outline, segment_distance, wrap_angle
 from ateks.sim.obstacles import Obstacles, compile_obstacles
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.world import object_faces
@@ -105,15 +105,7 @@ def parking_line(faces, node: tuple[float, float], gap: float, width: float,
     """Where the chair's centre runs when parked beside the face nearest ``node``: ``gap`` plus half
     the chair's width off the face, heading along it (``facing`` = +1) or against it (-1)."""
 
-    def distance(face):
-        (ax, ay), (bx, by) = face
-        t = ((node[0] - ax) * (bx - ax) + (node[1] - ay) * (by - ay)) / (
-            (bx - ax) ** 2 + (by - ay) ** 2
-        )
-        t = min(max(t, 0.0), 1.0)
-        return math.hypot(node[0] - ax - t * (bx - ax), node[1] - ay - t * (by - ay))
-
-    a, b = min(faces, key=distance)
+    a, b = min(faces, key=lambda face: segment_distance(node, *face))
     foot = project_on_line(node, a, b)
     length = math.hypot(b[0] - a[0], b[1] - a[1])
     dx, dy = (b[0] - a[0]) / length, (b[1] - a[1]) / length
@@ -127,14 +119,9 @@ def parking_line(faces, node: tuple[float, float], gap: float, width: float,
 
 def footprint_is_free(obstacles: Obstacles, pose: Pose2D, length: float, width: float) -> bool:
     """No obstacle footprint comes within 2 cm of the chair's outline at ``pose``."""
-    xs = np.linspace(-length / 2, length / 2, 7)
-    ys = np.linspace(-width / 2, width / 2, 5)
-    outline = [(x, y) for x in xs for y in (ys[0], ys[-1])] + [
-        (x, y) for x in (xs[0], xs[-1]) for y in ys
-    ]
     everything = np.arange(len(obstacles))
     return all(footprint_distance(obstacles, everything, p).min() > 0.02
-               for p in pose.to_parent(np.array(outline)))  # fmt: skip
+               for p in pose.to_parent(footprint_outline(length, width, along=7)))  # fmt: skip
 
 
 class Parking(Behavior):

@@ -45,3 +45,11 @@ def test_mount_tilt_looks_down_at_the_floor():
     depth = 1.0 / math.sin(tilt)  # the optical axis meets the floor here
     point = t @ np.array([0.0, 0.0, depth, 1.0])
     np.testing.assert_allclose(point[:3], [1.0 / math.tan(tilt), 0.0, 0.0], atol=1e-12)
+
+
+def test_docstring_examples_hold():
+    import doctest
+
+    import ateks.geometry
+
+    assert doctest.testmod(ateks.geometry).failed == 0

@@ -8,11 +8,11 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ateks.chart.loader import Chart
-from ateks.geometry import Pose2D, wrap_angle
+from ateks.geometry import Pose2D, footprint_outline, segment_distance, wrap_angle
 from ateks.runner import RunResult, StateInterval
 from ateks.sim.obstacles import compile_obstacles
 from ateks.sim.raycast import footprint_distance
-from ateks.sim.world import WorldFile
+from ateks.sim.world import WorldFile, object_faces
 
 #: A transition counts as between moving behaviors when the chair was commanded at least this fast.
 MOVING = 0.1
@@ -139,12 +139,7 @@ def min_clearance(pose: np.ndarray, world: WorldFile, footprint: tuple[float, fl
     obstacles = compile_obstacles(world)
     if len(obstacles) == 0 or len(pose) == 0:
         return math.inf
-    length, width = footprint
-    xs, ys = np.linspace(-length / 2, length / 2, 9), np.linspace(-width / 2, width / 2, 5)
-    outline = np.array(
-        [(x, y) for x in xs for y in (ys[0], ys[-1])]
-        + [(x, y) for x in (xs[0], xs[-1]) for y in ys]
-    )
+    outline = footprint_outline(*footprint)
     everything = np.arange(len(obstacles))
     best = math.inf
     for x, y, theta in pose[:: max(1, len(pose) // 2000)]:
@@ -207,13 +202,9 @@ def parking_error(result: RunResult, world: WorldFile, states: tuple[str, ...]) 
         return None
     x, y, theta = result.pose[-1]
     best = None
-    for name in {o.name for o in (*world.walls, *world.boxes, *world.tables) if o.name}:
-        from ateks.sim.world import object_faces
-
+    for name in sorted({o.name for o in (*world.walls, *world.boxes, *world.tables) if o.name}):
         for (ax, ay), (bx, by) in object_faces(world, name):
-            length = math.hypot(bx - ax, by - ay)
-            t = min(max(((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / length**2, 0.0), 1.0)
-            distance = math.hypot(x - ax - t * (bx - ax), y - ay - t * (by - ay))
+            distance = segment_distance((x, y), (ax, ay), (bx, by))
             error = (
                 abs(math.degrees(float(wrap_angle(2 * (theta - math.atan2(by - ay, bx - ax)))))) / 2
             )
