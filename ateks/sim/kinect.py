@@ -17,7 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.geometry import MountPose, Pose2D
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, Obstacles
-from ateks.sim.raycast import footprint_distance
+from ateks.sim.raycast import entry_exit, footprint_distance
 
 
 class KinectSpec(BaseModel):
@@ -47,42 +47,6 @@ class KinectSpec(BaseModel):
 def depth_sigma(depth):
     """Axial noise of Nguyen et al. 2012: 0.0012 + 0.0019 (z - 0.4)^2 metres."""
     return 0.0012 + 0.0019 * (depth - 0.4) ** 2
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _entry_exit(kind, lx, ly, hx, hy, pc, ps, dx, dy):
-    """Entry and exit distances of a horizontal ray through one footprint (inf, inf on a miss).
-
-    ``(lx, ly)`` is the ray origin in the primitive's own frame (rectangles) or relative to its
-    centre (circles); it is the same for every pixel of a frame, so the caller computes it once.
-    """
-    if kind == 0:
-        ux = dx * pc + dy * ps
-        uy = -dx * ps + dy * pc
-        lo, hi = -math.inf, math.inf
-        if ux != 0.0:
-            a = (-hx - lx) / ux
-            b = (hx - lx) / ux
-            lo, hi = max(lo, min(a, b)), min(hi, max(a, b))
-        elif abs(lx) > hx:
-            return math.inf, math.inf
-        if uy != 0.0:
-            a = (-hy - ly) / uy
-            b = (hy - ly) / uy
-            lo, hi = max(lo, min(a, b)), min(hi, max(a, b))
-        elif abs(ly) > hy:
-            return math.inf, math.inf
-        if lo > hi or hi <= 0.0:
-            return math.inf, math.inf
-        return max(lo, 0.0), hi
-    b = lx * dx + ly * dy
-    disc = b * b - (lx * lx + ly * ly - hx * hx)
-    if disc < 0.0:
-        return math.inf, math.inf
-    root = math.sqrt(disc)
-    if -b + root <= 0.0:
-        return math.inf, math.inf
-    return max(-b - root, 0.0), -b + root
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -156,7 +120,7 @@ def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y
                 k = candidates[u, c]
                 if near[k] >= best:
                     break
-                t_in, t_out = _entry_exit(kind[k], local_x[k], local_y[k], hx[k], hy[k], pc[k],
+                t_in, t_out, _ = entry_exit(kind[k], local_x[k], local_y[k], hx[k], hy[k], pc[k],
                                           ps[k], dx, dy)  # fmt: skip
                 if t_in >= best:
                     continue

@@ -1,11 +1,13 @@
 """2D ray casting against the obstacle primitives, with range culling.
 
 Rays are ``origin + t * direction`` with unit directions, so ``t`` is the horizontal distance.
-The Kinect has its own per-pixel kernel (``ateks.sim.kinect``); the sonar rays use
-:func:`first_hits`. Both cull by :func:`footprint_distance` first.
+The Kinect's per-pixel kernel (``ateks.sim.kinect``) and the sonar rays (:func:`first_hits`)
+share :func:`entry_exit`, and both cull by :func:`footprint_distance` first.
 """
 
 from __future__ import annotations
+
+import math
 
 import numba
 import numpy as np
@@ -34,6 +36,54 @@ def nearby(
     return candidates[footprint_distance(obstacles, candidates, origin) <= reach]
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def entry_exit(kind, lx, ly, hx, hy, pc, ps, dx, dy):
+    """Entry and exit distances of a horizontal ray through one footprint, and the cosine of the
+    ray's incidence on the entry face ((inf, inf, 0) on a miss; a ray starting inside enters at 0
+    head-on).
+
+    ``(lx, ly)`` is the ray origin in the primitive's own frame (rectangles) or relative to its
+    centre (circles): the caller computes it once per origin (the Kinect, once per frame).
+    """
+    if kind == 0:
+        ux = dx * pc + dy * ps
+        uy = -dx * ps + dy * pc
+        lo, hi, facing = -math.inf, math.inf, 1.0
+        if ux != 0.0:
+            a = (-hx - lx) / ux
+            b = (hx - lx) / ux
+            if min(a, b) > lo:
+                lo, facing = min(a, b), abs(ux)
+            hi = min(hi, max(a, b))
+        elif abs(lx) > hx:
+            return math.inf, math.inf, 0.0
+        if uy != 0.0:
+            a = (-hy - ly) / uy
+            b = (hy - ly) / uy
+            if min(a, b) > lo:
+                lo, facing = min(a, b), abs(uy)
+            hi = min(hi, max(a, b))
+        elif abs(ly) > hy:
+            return math.inf, math.inf, 0.0
+        if lo > hi or hi <= 0.0:
+            return math.inf, math.inf, 0.0
+        if lo < 0.0:
+            return 0.0, hi, 1.0
+        return lo, hi, facing
+    b = lx * dx + ly * dy
+    disc = b * b - (lx * lx + ly * ly - hx * hx)
+    if disc < 0.0:
+        return math.inf, math.inf, 0.0
+    root = math.sqrt(disc)
+    if -b + root <= 0.0:
+        return math.inf, math.inf, 0.0
+    lo = -b - root
+    if lo <= 0.0:
+        return 0.0, -b + root, 1.0
+    px, py = lx + lo * dx, ly + lo * dy
+    return lo, -b + root, -(dx * px + dy * py) / math.hypot(px, py)
+
+
 @numba.njit(cache=True, nogil=True)
 def first_hits(kind, cx, cy, hx, hy, pc, ps, ox, oy, dx, dy, cos_limit):  # fmt: skip
     """Per ray (origins ``ox, oy``, unit directions ``dx, dy``): the entry distance of the nearest
@@ -46,38 +96,8 @@ def first_hits(kind, cx, cy, hx, hy, pc, ps, ox, oy, dx, dy, cos_limit):  # fmt:
             rx = ox[r] - cx[k]
             ry = oy[r] - cy[k]
             if kind[k] == 0:
-                lx = rx * pc[k] + ry * ps[k]
-                ly = -rx * ps[k] + ry * pc[k]
-                ux = dx[r] * pc[k] + dy[r] * ps[k]
-                uy = -dx[r] * ps[k] + dy[r] * pc[k]
-                lo, hi, facing = -np.inf, np.inf, 1.0
-                if ux != 0.0:
-                    a, b = (-hx[k] - lx) / ux, (hx[k] - lx) / ux
-                    if min(a, b) > lo:
-                        lo, facing = min(a, b), abs(ux)
-                    hi = min(hi, max(a, b))
-                elif abs(lx) > hx[k]:
-                    continue
-                if uy != 0.0:
-                    a, b = (-hy[k] - ly) / uy, (hy[k] - ly) / uy
-                    if min(a, b) > lo:
-                        lo, facing = min(a, b), abs(uy)
-                    hi = min(hi, max(a, b))
-                elif abs(ly) > hy[k]:
-                    continue
-                if lo > hi or hi <= 0.0:
-                    continue
-                if lo < 0.0:
-                    lo, facing = 0.0, 1.0
-            else:
-                b = rx * dx[r] + ry * dy[r]
-                disc = b * b - (rx * rx + ry * ry - hx[k] * hx[k])
-                if disc < 0.0 or -b + np.sqrt(disc) <= 0.0:
-                    continue
-                lo = max(-b - np.sqrt(disc), 0.0)
-                px, py = rx + lo * dx[r], ry + lo * dy[r]
-                norm = np.hypot(px, py)
-                facing = 1.0 if norm == 0.0 else -(dx[r] * px + dy[r] * py) / norm
-            if lo < out[r] and facing >= cos_limit:
-                out[r] = lo
+                rx, ry = rx * pc[k] + ry * ps[k], -rx * ps[k] + ry * pc[k]
+            t_in, _, facing = entry_exit(kind[k], rx, ry, hx[k], hy[k], pc[k], ps[k], dx[r], dy[r])
+            if t_in < out[r] and facing >= cos_limit:
+                out[r] = t_in
     return out

@@ -19,6 +19,17 @@ SCENARIO1 = REPO_ROOT / "worlds" / "teknopark" / "scenario1.yaml"
 RERUN = Path(sys.executable).with_name("rerun")
 
 
+def relocated(tmp_path, name, old, new):
+    """Scenario 1 copied to ``tmp_path`` with its files named absolutely and ``old`` -> ``new``."""
+    text = (SCENARIO1.read_text().replace(old, new)
+            .replace("world: world.yaml", f"world: {SCENARIO1.parent / 'world.yaml'}")
+            .replace("chart: ../../statecharts/ateks.yaml",
+                     f"chart: {REPO_ROOT / 'statecharts' / 'ateks.yaml'}"))  # fmt: skip
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
 def rows_per_entity(path):
     rows = {}
     for chunk in rc.RrdReader(str(path)).stream():
@@ -73,11 +84,9 @@ def test_recording_has_every_entity_one_row_per_tick(cli_run):
 
 
 def test_bad_scenario_exits_2_with_its_line(tmp_path):
-    bad = tmp_path / "bad.yaml"
-    bad.write_text(SCENARIO1.read_text().replace("kind: move_in_room, node: 2", "kind: move_in_room, node: 99")
-                   .replace("world: world.yaml", f"world: {SCENARIO1.parent / 'world.yaml'}")
-                   .replace("chart: ../../statecharts/ateks.yaml",
-                            f"chart: {REPO_ROOT / 'statecharts' / 'ateks.yaml'}"))  # fmt: skip
+    bad = relocated(
+        tmp_path, "bad.yaml", "kind: move_in_room, node: 2", "kind: move_in_room, node: 99"
+    )
     result = CliRunner().invoke(app, ["run", str(bad), "--out", str(tmp_path)])
     assert result.exit_code == 2
     assert f"{bad}:" in result.output and "no node '99'" in result.output
@@ -85,11 +94,7 @@ def test_bad_scenario_exits_2_with_its_line(tmp_path):
 
 
 def test_failed_mission_exits_1_and_keeps_its_outputs(tmp_path):
-    short = tmp_path / "short.yaml"
-    short.write_text(SCENARIO1.read_text().replace("time_limit: 300", "time_limit: 3")
-                     .replace("world: world.yaml", f"world: {SCENARIO1.parent / 'world.yaml'}")
-                     .replace("chart: ../../statecharts/ateks.yaml",
-                              f"chart: {REPO_ROOT / 'statecharts' / 'ateks.yaml'}"))  # fmt: skip
+    short = relocated(tmp_path, "short.yaml", "time_limit: 300", "time_limit: 3")
     result = CliRunner().invoke(
         app, ["run", str(short), "--out", str(tmp_path), "--kinect", "160x120"]
     )
