@@ -119,9 +119,10 @@ def parking_line(faces, node: tuple[float, float], gap: float, width: float,
 
 def footprint_is_free(obstacles: Obstacles, pose: Pose2D, length: float, width: float) -> bool:
     """No obstacle footprint comes within 2 cm of the chair's outline at ``pose``."""
-    everything = np.arange(len(obstacles))
-    return all(footprint_distance(obstacles, everything, p).min() > 0.02
-               for p in pose.to_parent(footprint_outline(length, width, along=7)))  # fmt: skip
+    if len(obstacles) == 0:
+        return True
+    outline = pose.to_parent(footprint_outline(length, width, along=7))
+    return bool(footprint_distance(obstacles, np.arange(len(obstacles)), outline).min() > 0.02)
 
 
 class Parking(Behavior):

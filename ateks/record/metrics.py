@@ -8,7 +8,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ateks.chart.loader import Chart
-from ateks.geometry import Pose2D, footprint_outline, segment_distance, wrap_angle
+from ateks.geometry import footprint_outline, segment_distance, wrap_angle
 from ateks.runner import RunResult, StateInterval
 from ateks.sim.obstacles import compile_obstacles
 from ateks.sim.raycast import footprint_distance
@@ -142,9 +142,12 @@ def min_clearance(pose: np.ndarray, world: WorldFile, footprint: tuple[float, fl
     outline = footprint_outline(*footprint)
     everything = np.arange(len(obstacles))
     best = math.inf
-    for x, y, theta in pose[:: max(1, len(pose) // 2000)]:
-        for point in Pose2D(x, y, theta).to_parent(outline):
-            best = min(best, float(footprint_distance(obstacles, everything, point).min()))
+    samples = pose[:: max(1, len(pose) // 2000)]
+    for chunk in np.array_split(samples, max(1, len(samples) // 200)):
+        c, s = np.cos(chunk[:, 2:3]), np.sin(chunk[:, 2:3])
+        world_points = np.stack((chunk[:, :1] + c * outline[:, 0] - s * outline[:, 1],
+                                 chunk[:, 1:2] + s * outline[:, 0] + c * outline[:, 1]), axis=-1)  # fmt: skip
+        best = min(best, float(footprint_distance(obstacles, everything, world_points).min()))
     return best
 
 

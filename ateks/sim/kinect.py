@@ -1,10 +1,12 @@
 """A 2.5D Kinect v1: depth pixels ray-cast against prisms (2D footprints with height bands).
 
 Per tick, each image column gets the short list of primitives inside its azimuth span (an exact
-angular-overlap test); each pixel then intersects its own 3D ray with those prisms (side, top or
-bottom face) and with the floor, nearest first. Depth is planar Z; noise follows Nguyen et al.
-(2012) and disparity quantisation (both applied inside the render loop; rows render in parallel). Points come back in the optical camera frame (x right, y down,
-z forward), float32, invalid pixels dropped.
+angular-overlap test), ordered by a lower bound on how near each can be along that column's rays;
+each pixel then intersects its own 3D ray with those prisms (side, top or bottom face) and with the
+floor, and stops at the first primitive that cannot beat the nearest hit so far. Rays are scaled to
+unit depth, so ray parameters are planar depths. Noise (Nguyen et al. 2012) and disparity
+quantisation run as a separate, vectorised pass over each row; rows render in parallel. Points come
+back in the optical camera frame (x right, y down, z forward), float32, invalid pixels dropped.
 """
 
 from __future__ import annotations
@@ -70,13 +72,65 @@ def _unit_normal(seed, index):
     return (np.float64(total) / 65536.0 - 2.0) * 1.7320508075688772
 
 
-@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y, cam_z, yaw,
-            kind, cx, cy, hx, hy, pc, ps, zmin, zmax, near, ang_mid, ang_half,
-            min_depth, max_depth, noise_seed, noise, quant_step, out):  # fmt: skip
-    height, width = dir_f.shape
+@numba.njit(cache=True, nogil=True)
+def _column_candidates(col_mid, col_half, yaw, kind, local_x, local_y, hx, hy, pc, ps, near,
+                       near_angle, ang_mid, ang_half):  # fmt: skip
+    """Per image column, the primitives inside its azimuth span, nearest lower bound first.
+
+    The bound is how near the primitive can come along any ray of the column. The distance from a
+    point outside a convex footprint to its boundary is unimodal along the visible side, so over a
+    wedge of directions the nearest is the footprint's nearest point when the wedge holds its
+    direction, otherwise the entry along one of the wedge's two edge rays. Returns the candidate
+    indices, their squared bounds and the count per column.
+    """
+    width = col_mid.shape[0]
     n_prims = kind.shape[0]
-    cy_, sy_ = math.cos(yaw), math.sin(yaw)
+    candidates = np.empty((width, n_prims), np.int32)
+    bound2 = np.empty((width, n_prims))
+    counts = np.zeros(width, np.int32)
+    for u in range(width):
+        mid = col_mid[u] + yaw
+        half = col_half[u]
+        lo_x, lo_y = math.cos(mid - half), math.sin(mid - half)
+        hi_x, hi_y = math.cos(mid + half), math.sin(mid + half)
+        for k in range(n_prims):
+            if abs(_angle_between(mid, ang_mid[k])) > half + ang_half[k] + 1e-9:
+                continue
+            if near[k] == 0.0 or abs(_angle_between(mid, near_angle[k])) <= half + 1e-9:
+                bound = near[k]
+            else:
+                t_lo = entry_exit(kind[k], local_x[k], local_y[k], hx[k], hy[k], pc[k], ps[k],
+                                  lo_x, lo_y)[0]  # fmt: skip
+                t_hi = entry_exit(kind[k], local_x[k], local_y[k], hx[k], hy[k], pc[k], ps[k],
+                                  hi_x, hi_y)[0]  # fmt: skip
+                bound = max(near[k], min(t_lo, t_hi))
+            c = counts[u]
+            while c > 0 and bound2[u, c - 1] > bound * bound:
+                candidates[u, c] = candidates[u, c - 1]
+                bound2[u, c] = bound2[u, c - 1]
+                c -= 1
+            candidates[u, c] = k
+            bound2[u, c] = bound * bound
+            counts[u] += 1
+    return candidates, bound2, counts
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _angle_between(a, b):
+    """``a - b`` wrapped to [-pi, pi)."""
+    return (a - b + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
+def _render(xn, yn, rot, floor_depth, col_mid, col_half, cam_x, cam_y, cam_z, yaw,
+            kind, cx, cy, hx, hy, pc, ps, zmin, zmax, near, near_angle, ang_mid, ang_half,
+            min_depth, max_depth, noise_seed, noise, quant_step, depths, scratch):  # fmt: skip
+    """Renders every row into its own slot of ``scratch``; returns the point count per row.
+
+    ``rot`` turns a camera-frame ray (xn, yn, 1) into the world frame, so a ray's parameter is depth.
+    """
+    height, width = yn.shape[0], xn.shape[0]
+    n_prims = kind.shape[0]
     local_x = np.empty(n_prims)
     local_y = np.empty(n_prims)
     for k in range(n_prims):
@@ -88,38 +142,31 @@ def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y
         else:
             local_x[k] = rx
             local_y[k] = ry
-    candidates = np.empty((width, n_prims), np.int32)
-    n_candidates = np.zeros(width, np.int32)
-    for u in range(width):
-        mid = col_mid[u] + yaw
-        for k in range(n_prims):
-            diff = (mid - ang_mid[k] + math.pi) % (2.0 * math.pi) - math.pi
-            if abs(diff) <= col_half[u] + ang_half[k] + 1e-9:
-                candidates[u, n_candidates[u]] = k
-                n_candidates[u] += 1
+    candidates, bound2, n_candidates = _column_candidates(
+        col_mid, col_half, yaw, kind, local_x, local_y, hx, hy, pc, ps, near, near_angle,
+        ang_mid, ang_half,
+    )  # fmt: skip
     row_count = np.zeros(height, np.int64)
     half = (height + 1) // 2
     for k in numba.prange(height):
         # Interleave the top and bottom of the image so each thread gets sky, walls and floor.
         v = k // 2 if k % 2 == 0 else half + k // 2
-        n = v * width
+        y_n = yn[v]
+        row_x = y_n * rot[0, 1] + rot[0, 2]
+        row_y = y_n * rot[1, 1] + rot[1, 2]
+        row_z = y_n * rot[2, 1] + rot[2, 2]
+        row = depths[v]
         for u in range(width):
-            f = dir_f[v, u]
-            l_ = dir_l[v, u]
-            dx = cy_ * f - sy_ * l_
-            dy = sy_ * f + cy_ * l_
-            s = slope[v, u]
-            best = max_depth * hscale[v, u]
-            found = False
-            if s < 0.0:
-                t_floor = -cam_z / s
-                if t_floor < best:
-                    best = t_floor
-                    found = True
+            dx = xn[u] * rot[0, 0] + row_x
+            dy = xn[u] * rot[1, 0] + row_y
+            s = xn[u] * rot[2, 0] + row_z
+            best = min(max_depth, floor_depth[v, u])
+            found = best < max_depth
+            horizontal2 = dx * dx + dy * dy
             for c in range(n_candidates[u]):
-                k = candidates[u, c]
-                if near[k] >= best:
+                if bound2[u, c] >= best * best * horizontal2:
                     break
+                k = candidates[u, c]
                 t_in, t_out, _ = entry_exit(kind[k], local_x[k], local_y[k], hx[k], hy[k], pc[k],
                                           ps[k], dx, dy)  # fmt: skip
                 if t_in >= best:
@@ -137,31 +184,64 @@ def _render(dir_f, dir_l, slope, hscale, xn, yn, col_mid, col_half, cam_x, cam_y
                 if t < best:
                     best = t
                     found = True
-            if not found:
-                continue
-            depth = best / hscale[v, u]
-            if noise:
-                depth += depth_sigma(depth) * _unit_normal(noise_seed, v * width + u)
-            if quant_step > 0.0:
-                depth = 1.0 / (round(1.0 / (depth * quant_step)) * quant_step)
+            row[u] = best if found else math.inf
+        if noise:
+            _add_noise(row, noise_seed, v * width)
+        if quant_step > 0.0:
+            _quantize(row, quant_step)
+        n = v * width
+        for u in range(width):
+            depth = row[u]
             if depth < min_depth or depth > max_depth:
                 continue
-            out[n, 0] = depth * xn[v, u]
-            out[n, 1] = depth * yn[v, u]
-            out[n, 2] = depth
+            scratch[n, 0] = depth * xn[u]
+            scratch[n, 1] = depth * y_n
+            scratch[n, 2] = depth
             n += 1
         row_count[v] = n - v * width
-    total = 0
-    for v in range(height):  # rows move down only, so compacting in order never overwrites
-        start = v * width
-        if total != start:
-            out[total : total + row_count[v]] = out[start : start + row_count[v]]
-        total += row_count[v]
-    return total
+    return row_count
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _add_noise(row, seed, first_index):
+    """Axial noise on every finite depth of one row; a branch-free loop the compiler vectorises."""
+    for u in range(row.shape[0]):
+        depth = row[u]
+        noisy = depth + depth_sigma(depth) * _unit_normal(seed, first_index + u)
+        row[u] = noisy if depth < math.inf else depth
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _quantize(row, step):
+    """Rounds every finite depth of one row to the nearest disparity level (depth = 1 / (k step))."""
+    for u in range(row.shape[0]):
+        depth = row[u]
+        level = math.floor(1.0 / (depth * step) + 0.5)
+        row[u] = 1.0 / (level * step) if depth < math.inf else depth
+
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def _gather(scratch, row_count, width):
+    """Packs each row's points (at the start of its slot in ``scratch``) into one new array."""
+    height = row_count.shape[0]
+    offsets = np.zeros(height + 1, np.int64)
+    for v in range(height):
+        offsets[v + 1] = offsets[v] + row_count[v]
+    out = np.empty((offsets[height], 3), np.float32)
+    for v in numba.prange(height):
+        src, dst = v * width, offsets[v]
+        for i in range(row_count[v]):
+            out[dst + i, 0] = scratch[src + i, 0]
+            out[dst + i, 1] = scratch[src + i, 1]
+            out[dst + i, 2] = scratch[src + i, 2]
+    return out
 
 
 class Kinect:
-    """Renders point clouds from a pose in a world; deterministic for a given generator."""
+    """Renders point clouds from a pose in a world; deterministic for a given generator.
+
+    It keeps per-frame work buffers, so one instance must not render from two threads at once.
+    """
 
     def __init__(self, spec: KinectSpec, obstacles: Obstacles, rng: np.random.Generator):
         self.spec = spec
@@ -172,22 +252,20 @@ class Kinect:
         w, h = spec.width, spec.height
         fx = (w / 2) / math.tan(math.radians(spec.hfov_deg) / 2)
         fy = (h / 2) / math.tan(math.radians(spec.vfov_deg) / 2)
-        u, v = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
-        self.xn = (u - w / 2) / fx
-        self.yn = (v - h / 2) / fy
-        rays = (
-            np.stack((self.xn, self.yn, np.ones_like(self.xn)), axis=-1) @ self.to_robot[:3, :3].T
-        )
-        horizontal = np.hypot(rays[..., 0], rays[..., 1])
-        self.dir_f = rays[..., 0] / horizontal
-        self.dir_l = rays[..., 1] / horizontal
-        self.slope = rays[..., 2] / horizontal
-        self.hscale = horizontal
+        self.xn = (np.arange(w) + 0.5 - w / 2) / fx
+        self.yn = (np.arange(h) + 0.5 - h / 2) / fy
+        xn, yn = np.meshgrid(self.xn, self.yn)
+        rays = np.stack((xn, yn, np.ones_like(xn)), axis=-1) @ self.to_robot[:3, :3].T
+        down = rays[..., 2] < 0
+        self.floor_depth = np.full((h, w), np.inf)
+        self.floor_depth[down] = -spec.mount.z / rays[down, 2]
         azimuth = np.arctan2(rays[..., 1], rays[..., 0])
         lo, hi = azimuth.min(axis=0), azimuth.max(axis=0)
         self.col_mid = (lo + hi) / 2
         self.col_half = (hi - lo) / 2
-        self.reach = spec.max_range * float(horizontal.max())
+        self.reach = spec.max_range * float(np.hypot(rays[..., 0], rays[..., 1]).max())
+        self._depths = np.empty((h, w))
+        self._scratch = np.empty((h * w, 3), np.float32)
 
     def camera_origin(self, pose: Pose2D) -> tuple[float, float, float]:
         """World position of the optical centre."""
@@ -205,18 +283,20 @@ class Kinect:
         order = np.argsort(near[close], kind="stable")
         prims, near = self.visible[close][order], near[close][order]
         ang_mid, ang_half = _angular_extent(obs, prims, origin, near)
-        out = np.empty((self.spec.width * self.spec.height, 3), np.float32)
-        n = _render(
-            self.dir_f, self.dir_l, self.slope, self.hscale, self.xn, self.yn,
-            self.col_mid, self.col_half, ox, oy, oz, pose.theta,
+        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ self.to_robot[:3, :3]
+        rows = _render(
+            self.xn, self.yn, rot, self.floor_depth, self.col_mid, self.col_half,
+            ox, oy, oz, pose.theta,
             obs.kind[prims].astype(np.int64), obs.center[prims, 0], obs.center[prims, 1],
             obs.half[prims, 0], obs.half[prims, 1], obs.cos[prims], obs.sin[prims],
-            obs.z[prims, 0], obs.z[prims, 1], near, ang_mid, ang_half,
-            self.spec.min_range, self.spec.max_range,
+            obs.z[prims, 0], obs.z[prims, 1], near, _nearest_point_angle(obs, prims, origin),
+            ang_mid, ang_half, self.spec.min_range, self.spec.max_range,
             np.uint64(self.rng.integers(2**63)), self.spec.noise,
-            self.spec.disparity_step if self.spec.quantization else 0.0, out,
+            self.spec.disparity_step if self.spec.quantization else 0.0,
+            self._depths, self._scratch,
         )  # fmt: skip
-        return out[:n]
+        return _gather(self._scratch, rows, self.spec.width)
 
 
 def _angular_extent(
@@ -246,3 +326,16 @@ def _angular_extent(
         rel = (np.arctan2(py, px) - mid[rects][:, None] + math.pi) % (2 * math.pi) - math.pi
         half[rects] = np.abs(rel).max(axis=1)
     return mid, half
+
+
+def _nearest_point_angle(obs: Obstacles, prims: np.ndarray, origin: np.ndarray) -> np.ndarray:
+    """Azimuth from ``origin`` to each primitive's nearest footprint point."""
+    rel = origin - obs.center[prims]
+    c, s = obs.cos[prims], obs.sin[prims]
+    is_rect = obs.kind[prims] == RECT
+    half = obs.half[prims]
+    lx = np.where(is_rect, np.clip(rel[:, 0] * c + rel[:, 1] * s, -half[:, 0], half[:, 0]), 0.0)
+    ly = np.where(is_rect, np.clip(-rel[:, 0] * s + rel[:, 1] * c, -half[:, 1], half[:, 1]), 0.0)
+    wx = lx * c - ly * s - rel[:, 0]
+    wy = lx * s + ly * c - rel[:, 1]
+    return np.arctan2(wy, wx)

@@ -15,15 +15,20 @@ import numpy as np
 from ateks.sim.obstacles import RECT, Obstacles
 
 
-def footprint_distance(obstacles: Obstacles, prims: np.ndarray, point: np.ndarray) -> np.ndarray:
-    """Distance from ``point`` to each primitive's footprint (0 inside it)."""
-    rel = np.asarray(point, float) - obstacles.center[prims]
+def footprint_distance(obstacles: Obstacles, prims: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Distance from each point to each primitive's footprint (0 inside it).
+
+    ``points`` is one point (2,) or any stack of them (..., 2); the result has shape (..., P)
+    for P = ``len(prims)``.
+    """
+    rel = np.asarray(points, float)[..., None, :] - obstacles.center[prims]
+    rx, ry = rel[..., 0], rel[..., 1]
     half = obstacles.half[prims]
     cs, sn = obstacles.cos[prims], obstacles.sin[prims]
-    lx = np.abs(rel[:, 0] * cs + rel[:, 1] * sn) - half[:, 0]
-    ly = np.abs(-rel[:, 0] * sn + rel[:, 1] * cs) - half[:, 1]
+    lx = np.abs(rx * cs + ry * sn) - half[:, 0]
+    ly = np.abs(-rx * sn + ry * cs) - half[:, 1]
     to_rect = np.hypot(np.maximum(lx, 0.0), np.maximum(ly, 0.0))
-    to_circle = np.maximum(np.hypot(rel[:, 0], rel[:, 1]) - half[:, 0], 0.0)
+    to_circle = np.maximum(np.hypot(rx, ry) - half[:, 0], 0.0)
     return np.where(obstacles.kind[prims] == RECT, to_rect, to_circle)
 
 
@@ -38,12 +43,14 @@ def nearby(
 
 @numba.njit(cache=True, nogil=True, inline="always")
 def entry_exit(kind, lx, ly, hx, hy, pc, ps, dx, dy):
-    """Entry and exit distances of a horizontal ray through one footprint, and the cosine of the
-    ray's incidence on the entry face ((inf, inf, 0) on a miss; a ray starting inside enters at 0
-    head-on).
+    """Entry and exit parameters of a horizontal ray through one footprint, and the cosine of the
+    ray's incidence on the entry face times the direction's length ((inf, inf, 0) on a miss; a ray
+    starting inside enters at 0 head-on).
 
     ``(lx, ly)`` is the ray origin in the primitive's own frame (rectangles) or relative to its
     centre (circles): the caller computes it once per origin (the Kinect, once per frame).
+    ``(dx, dy)`` need not be a unit vector: the parameters are in multiples of its length (the
+    Kinect passes rays scaled to unit depth, the sonar unit vectors, so its cosine is exact).
     """
     if kind == 0:
         ux = dx * pc + dy * ps
@@ -70,18 +77,20 @@ def entry_exit(kind, lx, ly, hx, hy, pc, ps, dx, dy):
         if lo < 0.0:
             return 0.0, hi, 1.0
         return lo, hi, facing
+    length2 = dx * dx + dy * dy
     b = lx * dx + ly * dy
-    disc = b * b - (lx * lx + ly * ly - hx * hx)
+    disc = b * b - length2 * (lx * lx + ly * ly - hx * hx)
     if disc < 0.0:
         return math.inf, math.inf, 0.0
     root = math.sqrt(disc)
     if -b + root <= 0.0:
         return math.inf, math.inf, 0.0
-    lo = -b - root
+    lo = (-b - root) / length2
+    hi = (-b + root) / length2
     if lo <= 0.0:
-        return 0.0, -b + root, 1.0
+        return 0.0, hi, 1.0
     px, py = lx + lo * dx, ly + lo * dy
-    return lo, -b + root, -(dx * px + dy * py) / math.hypot(px, py)
+    return lo, hi, -(dx * px + dy * py) / math.hypot(px, py)
 
 
 @numba.njit(cache=True, nogil=True)
