@@ -102,24 +102,32 @@ def bench_perception(world_path: Path = DEFAULT_WORLD, repeats: int = 100) -> di
     }
 
 
-def bench_scenario(scenario_path: Path | None = None) -> dict[str, float]:
-    """Real-time factors of Scenario 1: full resolution, with the Rerun recording, at 160x120."""
+def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[str, float]:
+    """Real-time factors of Scenario 1: full resolution, with the Rerun recording, at 160x120.
+
+    Each figure is the median over ``repeats`` runs, taken in turns so that a slow spell of the
+    machine touches every case alike; an untimed run first loads the compiled kernels.
+    """
     import tempfile
 
     from ateks.scenario import load_scenario
     from ateks.session import Outputs, run_scenario
 
     scenario = load_scenario(scenario_path or DEFAULT_WORLD.with_name("scenario1.yaml"))
-    figures = {}
+    run_scenario(scenario, kinect=(160, 120), outputs=Outputs())
+    samples: dict[str, list[float]] = {"rtf_full": [], "rtf_recording": [], "rtf_160x120": []}
     with tempfile.TemporaryDirectory() as folder:
-        cases = (  # the first run also loads the compiled kernels; the full run comes after it
-            ("rtf_160x120", (160, 120), Outputs()),
+        cases = (
             ("rtf_full", None, Outputs()),
             ("rtf_recording", None, Outputs(rerun=Path(folder) / "run.rrd")),
+            ("rtf_160x120", (160, 120), Outputs()),
         )
-        for name, kinect, outputs in cases:
-            start = time.perf_counter()
-            result, _ = run_scenario(scenario, kinect=kinect, outputs=outputs)
-            figures[name] = float(result.time[-1]) / (time.perf_counter() - start)
-        figures["sim_seconds"] = float(result.time[-1])
+        for _ in range(repeats):
+            for name, kinect, outputs in cases:
+                start = time.perf_counter()
+                result, _ = run_scenario(scenario, kinect=kinect, outputs=outputs)
+                samples[name].append(float(result.time[-1]) / (time.perf_counter() - start))
+    figures = {name: float(np.median(values)) for name, values in samples.items()}
+    figures["rtf_full_min"] = min(samples["rtf_full"])
+    figures["sim_seconds"] = float(result.time[-1])
     return figures

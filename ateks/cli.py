@@ -224,8 +224,9 @@ def bench_perception(repeats: Annotated[int, typer.Option(min=5)] = 100):
 
 
 @bench_app.command("scenario")
-def bench_scenario():
-    """Real-time factor of Scenario 1 at 640x480, with the Rerun recording, and at 160x120."""
+def bench_scenario(repeats: Annotated[int, typer.Option(min=1)] = 3):
+    """Real-time factor of Scenario 1 at 640x480, with the Rerun recording, and at 160x120
+    (medians over ``--repeats`` runs)."""
     from ateks.bench import bench_scenario as run
 
-    _print_figures(run())
+    _print_figures(run(repeats=repeats))

@@ -117,15 +117,21 @@ def _column_candidates(col_mid, col_half, yaw, kind, local_x, local_y, hx, hy, p
 
 @numba.njit(cache=True, nogil=True, inline="always")
 def _angle_between(a, b):
-    """``a - b`` wrapped to [-pi, pi)."""
-    return (a - b + math.pi) % (2.0 * math.pi) - math.pi
+    """``a - b`` wrapped to [-pi, pi); the inputs are within a turn or two, so no modulo."""
+    d = a - b
+    while d >= math.pi:
+        d -= 2.0 * math.pi
+    while d < -math.pi:
+        d += 2.0 * math.pi
+    return d
 
 
 @numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
 def _render(xn, yn, rot, floor_depth, col_mid, col_half, cam_x, cam_y, cam_z, yaw,
             kind, cx, cy, hx, hy, pc, ps, zmin, zmax, near, near_angle, ang_mid, ang_half,
-            min_depth, max_depth, noise_seed, noise, quant_step, depths, scratch):  # fmt: skip
-    """Renders every row into its own slot of ``scratch``; returns the point count per row.
+            min_depth, max_depth, noise_seed, noise, quant_step, depths):  # fmt: skip
+    """Renders the depth image into ``depths`` (inf where nothing is seen); returns the number of
+    depths in range per row.
 
     ``rot`` turns a camera-frame ray (xn, yn, 1) into the world frame, so a ray's parameter is depth.
     """
@@ -189,16 +195,10 @@ def _render(xn, yn, rot, floor_depth, col_mid, col_half, cam_x, cam_y, cam_z, ya
             _add_noise(row, noise_seed, v * width)
         if quant_step > 0.0:
             _quantize(row, quant_step)
-        n = v * width
+        valid = 0
         for u in range(width):
-            depth = row[u]
-            if depth < min_depth or depth > max_depth:
-                continue
-            scratch[n, 0] = depth * xn[u]
-            scratch[n, 1] = depth * y_n
-            scratch[n, 2] = depth
-            n += 1
-        row_count[v] = n - v * width
+            valid += min_depth <= row[u] <= max_depth
+        row_count[v] = valid
     return row_count
 
 
@@ -221,26 +221,29 @@ def _quantize(row, step):
 
 
 @numba.njit(cache=True, nogil=True, parallel=True)
-def _gather(scratch, row_count, width):
-    """Packs each row's points (at the start of its slot in ``scratch``) into one new array."""
-    height = row_count.shape[0]
+def _points(depths, xn, yn, row_count, min_depth, max_depth):
+    """The camera-frame points of every depth in range, row by row, in one new array."""
+    height, width = depths.shape
     offsets = np.zeros(height + 1, np.int64)
     for v in range(height):
         offsets[v + 1] = offsets[v] + row_count[v]
     out = np.empty((offsets[height], 3), np.float32)
     for v in numba.prange(height):
-        src, dst = v * width, offsets[v]
-        for i in range(row_count[v]):
-            out[dst + i, 0] = scratch[src + i, 0]
-            out[dst + i, 1] = scratch[src + i, 1]
-            out[dst + i, 2] = scratch[src + i, 2]
+        n = offsets[v]
+        for u in range(width):
+            depth = depths[v, u]
+            if min_depth <= depth <= max_depth:
+                out[n, 0] = depth * xn[u]
+                out[n, 1] = depth * yn[v]
+                out[n, 2] = depth
+                n += 1
     return out
 
 
 class Kinect:
     """Renders point clouds from a pose in a world; deterministic for a given generator.
 
-    It keeps per-frame work buffers, so one instance must not render from two threads at once.
+    It keeps a depth-image buffer between frames, so one instance must not render from two threads at once.
     """
 
     def __init__(self, spec: KinectSpec, obstacles: Obstacles, rng: np.random.Generator):
@@ -265,7 +268,6 @@ class Kinect:
         self.col_half = (hi - lo) / 2
         self.reach = spec.max_range * float(np.hypot(rays[..., 0], rays[..., 1]).max())
         self._depths = np.empty((h, w))
-        self._scratch = np.empty((h * w, 3), np.float32)
 
     def camera_origin(self, pose: Pose2D) -> tuple[float, float, float]:
         """World position of the optical centre."""
@@ -294,9 +296,10 @@ class Kinect:
             ang_mid, ang_half, self.spec.min_range, self.spec.max_range,
             np.uint64(self.rng.integers(2**63)), self.spec.noise,
             self.spec.disparity_step if self.spec.quantization else 0.0,
-            self._depths, self._scratch,
+            self._depths,
         )  # fmt: skip
-        return _gather(self._scratch, rows, self.spec.width)
+        return _points(self._depths, self.xn, self.yn, rows, self.spec.min_range,
+                       self.spec.max_range)  # fmt: skip
 
 
 def _angular_extent(
