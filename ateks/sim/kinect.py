@@ -77,11 +77,12 @@ def _column_candidates(col_mid, col_half, yaw, kind, local_x, local_y, hx, hy, p
                        near_angle, ang_mid, ang_half):  # fmt: skip
     """Per image column, the primitives inside its azimuth span, nearest lower bound first.
 
-    The bound is how near the primitive can come along any ray of the column. The distance from a
-    point outside a convex footprint to its boundary is unimodal along the visible side, so over a
-    wedge of directions the nearest is the footprint's nearest point when the wedge holds its
-    direction, otherwise the entry along one of the wedge's two edge rays. Returns the candidate
-    indices, their squared bounds and the count per column.
+    The bound is how near the primitive can come along any ray of the column. The directions in
+    which a convex footprint is entered within distance r are those of its convex part inside the
+    disc of radius r, one interval, so the entry distance is quasi-convex in the direction: over the
+    column's wedge its minimum is at the footprint's nearest point if the wedge holds that point's
+    direction, otherwise on one of the wedge's two edge rays. Returns the candidate indices, their
+    squared bounds and the count per column.
     """
     width = col_mid.shape[0]
     n_prims = kind.shape[0]
@@ -243,7 +244,8 @@ def _points(depths, xn, yn, row_count, min_depth, max_depth):
 class Kinect:
     """Renders point clouds from a pose in a world; deterministic for a given generator.
 
-    It keeps a depth-image buffer between frames, so one instance must not render from two threads at once.
+    It keeps a depth-image buffer between frames, so one instance must not render from two threads
+    at once.
     """
 
     def __init__(self, spec: KinectSpec, obstacles: Obstacles, rng: np.random.Generator):
