@@ -9,6 +9,7 @@ file is written as the run goes: whatever happened before a crash or Ctrl-C is i
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +17,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from ateks.chart.loader import Chart
-from ateks.perception import PerceptionParams
+from ateks.perception import Percept, PerceptionParams
 from ateks.perception.grid import cell_centres
 from ateks.record.tick import TickRecord
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, compile_obstacles
@@ -38,6 +39,25 @@ PER_TICK = (
     "plots/w/command",
     "plots/w/measured",
 )
+
+
+@dataclass(frozen=True, slots=True)
+class _Row:
+    """What a batch needs of one tick. The full cloud is left behind at once: a batch of ticks
+    holding their clouds would keep about 250 MB alive."""
+
+    time: float
+    x: float
+    y: float
+    theta: float
+    v_cmd: float
+    w_cmd: float
+    measured_v: float
+    measured_w: float
+    active_states: tuple[str, ...]
+    cloud: np.ndarray
+    sonar: np.ndarray
+    percept: Percept
 
 
 def blueprint(regions: list[str]) -> rrb.Blueprint:
@@ -74,7 +94,7 @@ class RerunRecorder:
         self.regions = list(chart.spec.states) if chart.spec.parallel else ["mission"]
         self.stream = rr.RecordingStream("ateks", recording_id=None)
         self.stream.save(self.path, default_blueprint=blueprint(self.regions))
-        self._pending: list[TickRecord] = []
+        self._pending: list[_Row] = []
         self._path_xy: list[tuple[float, float]] = []
         self._log_static(world)
 
@@ -116,8 +136,13 @@ class RerunRecorder:
             static=True)  # fmt: skip
 
     def record(self, tick: TickRecord) -> None:
-        self._pending.append(tick)
-        self._path_xy.append((tick.true_pose.x, tick.true_pose.y))
+        pose = tick.true_pose
+        self._pending.append(_Row(
+            tick.time, pose.x, pose.y, pose.theta, tick.v_cmd, tick.w_cmd, tick.measured_v,
+            tick.measured_w, tick.active_states, tick.frame.cloud[:: self.cloud_stride].copy(),
+            tick.frame.sonar, tick.percepts.get(self.perception),
+        ))  # fmt: skip
+        self._path_xy.append((pose.x, pose.y))
         for event in tick.events:
             self.stream.set_time(TIMELINE, duration=tick.time)
             self.stream.log(
@@ -132,7 +157,7 @@ class RerunRecorder:
             return
         send = self.stream.send_columns
         times = [rr.TimeColumn(TIMELINE, duration=[t.time for t in ticks])]
-        poses = np.array([(t.true_pose.x, t.true_pose.y, t.true_pose.theta) for t in ticks])
+        poses = np.array([(t.x, t.y, t.theta) for t in ticks])
         send("world/chair", times, rr.Transform3D.columns(
             translation=np.column_stack((poses[:, :2], np.zeros(len(ticks)))),
             rotation_axis_angle=[rr.RotationAxisAngle([0, 0, 1], radians=th) for th in poses[:, 2]],
@@ -142,7 +167,7 @@ class RerunRecorder:
                              ("plots/w/command", [t.w_cmd for t in ticks]),
                              ("plots/w/measured", [t.measured_w for t in ticks])):  # fmt: skip
             send(name, times, rr.Scalars.columns(scalars=values))
-        clouds = [t.frame.cloud[:: self.cloud_stride] for t in ticks]
+        clouds = [t.cloud for t in ticks]
         send("world/chair/kinect/points", times, rr.Points3D.columns(
             positions=np.concatenate(clouds).reshape(-1, 3)).partition([len(c) for c in clouds]))  # fmt: skip
         self._send_sensors(ticks, times)
@@ -150,7 +175,7 @@ class RerunRecorder:
             send(f"chart/{region}", times, rr.StateChange.columns(
                 state=[self._state_of(region, t.active_states) for t in ticks]))  # fmt: skip
 
-    def _send_sensors(self, ticks: list[TickRecord], times) -> None:
+    def _send_sensors(self, ticks: list[_Row], times) -> None:
         """Sonar cones, grid cells, sector fan and force arrows, in the chair's frame."""
         send = self.stream.send_columns
         mounts = self.spec.sonar.mount_array()
@@ -161,7 +186,7 @@ class RerunRecorder:
         grid_colours, fans, fan_counts, arrows = [], [], [], []
         for tick in ticks:
             echoes = 0
-            for (mx, my, yaw), reading in zip(mounts, tick.frame.sonar, strict=True):
+            for (mx, my, yaw), reading in zip(mounts, tick.sonar, strict=True):
                 if not math.isfinite(reading):
                     continue
                 arc = yaw + np.linspace(-half_cone, half_cone, 5)
@@ -175,7 +200,7 @@ class RerunRecorder:
                 )
                 echoes += 1
             cone_counts.append(echoes)
-            percept = tick.percepts.get(self.perception)
+            percept = tick.percept
             occupied = percept.occupied.reshape(-1)
             grid_colours.append(
                 np.where(occupied[:, None], [[220, 50, 50, 160]], [[120, 120, 120, 40]])
