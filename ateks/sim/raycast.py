@@ -55,28 +55,30 @@ def entry_exit(kind, lx, ly, hx, hy, pc, ps, dx, dy):
     if kind == 0:
         ux = dx * pc + dy * ps
         uy = -dx * ps + dy * pc
-        lo, hi, facing = -math.inf, math.inf, 1.0
         if ux != 0.0:
-            a = (-hx - lx) / ux
-            b = (hx - lx) / ux
-            if min(a, b) > lo:
-                lo, facing = min(a, b), abs(ux)
-            hi = min(hi, max(a, b))
+            inverse = 1.0 / ux  # one division instead of two: this runs for every Kinect pixel
+            a = (-hx - lx) * inverse
+            b = (hx - lx) * inverse
+            x_in, x_out = min(a, b), max(a, b)
         elif abs(lx) > hx:
             return math.inf, math.inf, 0.0
+        else:
+            x_in, x_out = -math.inf, math.inf
         if uy != 0.0:
-            a = (-hy - ly) / uy
-            b = (hy - ly) / uy
-            if min(a, b) > lo:
-                lo, facing = min(a, b), abs(uy)
-            hi = min(hi, max(a, b))
+            inverse = 1.0 / uy
+            a = (-hy - ly) * inverse
+            b = (hy - ly) * inverse
+            y_in, y_out = min(a, b), max(a, b)
         elif abs(ly) > hy:
             return math.inf, math.inf, 0.0
+        else:
+            y_in, y_out = -math.inf, math.inf
+        lo, hi = max(x_in, y_in), min(x_out, y_out)
         if lo > hi or hi <= 0.0:
             return math.inf, math.inf, 0.0
         if lo < 0.0:
             return 0.0, hi, 1.0
-        return lo, hi, facing
+        return lo, hi, abs(uy) if y_in > x_in else abs(ux)
     length2 = dx * dx + dy * dy
     b = lx * dx + ly * dy
     disc = b * b - length2 * (lx * lx + ly * ly - hx * hx)
@@ -90,7 +92,7 @@ def entry_exit(kind, lx, ly, hx, hy, pc, ps, dx, dy):
     if lo <= 0.0:
         return 0.0, hi, 1.0
     px, py = lx + lo * dx, ly + lo * dy
-    return lo, hi, -(dx * px + dy * py) / math.hypot(px, py)
+    return lo, hi, -(dx * px + dy * py) / math.sqrt(px * px + py * py)
 
 
 @numba.njit(cache=True, nogil=True)
