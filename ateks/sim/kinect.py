@@ -118,12 +118,10 @@ def _column_candidates(col_mid, col_half, yaw, kind, local_x, local_y, hx, hy, p
 
 @numba.njit(cache=True, nogil=True, inline="always")
 def _angle_between(a, b):
-    """``a - b`` wrapped to [-pi, pi); the inputs are within a turn or two, so no modulo."""
+    """``a - b`` wrapped to [-pi, pi); the costly modulo only runs when the difference is outside."""
     d = a - b
-    while d >= math.pi:
-        d -= 2.0 * math.pi
-    while d < -math.pi:
-        d += 2.0 * math.pi
+    if d >= math.pi or d < -math.pi:
+        d = (d + math.pi) % (2.0 * math.pi) - math.pi
     return d
 
 
