@@ -65,3 +65,13 @@ def test_culled_render_matches_brute_force_in_the_teknopark_world(seed):
         cloud = kinect.render(pose)
         assert len(cloud) == np.isfinite(expected).sum(), pose
         np.testing.assert_allclose(cloud[:, 2], expected[np.isfinite(expected)], atol=2e-5)
+
+
+def test_a_wound_heading_renders_the_same_frame():
+    """Headings from the physics accumulate whole turns; the frame must not depend on them."""
+    obstacles = compile_obstacles(load_world(DEFAULT_WORLD))
+    kinect = Kinect(KinectSpec(noise=False), obstacles, np.random.default_rng(0))
+    plain = kinect.render(Pose2D(4.0, 7.1, 0.3))
+    wound = kinect.render(Pose2D(4.0, 7.1, 0.3 + 20 * math.pi))
+    assert len(plain) == len(wound) > 100_000
+    np.testing.assert_allclose(plain, wound, atol=1e-4)
