@@ -42,6 +42,20 @@ def nearby(
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
+def _slab(half, origin, direction):
+    """Parameters where a ray along one axis enters and leaves the slab |x| <= ``half``
+    ((inf, -inf), an empty interval, for a ray parallel to it and outside)."""
+    if direction != 0.0:
+        inverse = 1.0 / direction  # one division instead of two: this runs for every Kinect pixel
+        a = (-half - origin) * inverse
+        b = (half - origin) * inverse
+        return min(a, b), max(a, b)
+    if abs(origin) > half:
+        return math.inf, -math.inf
+    return -math.inf, math.inf
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
 def entry_exit(kind, lx, ly, hx, hy, pc, ps, dx, dy):
     """Entry and exit parameters of a horizontal ray through one footprint, and the cosine of the
     ray's incidence on the entry face times the direction's length ((inf, inf, 0) on a miss; a ray
@@ -55,24 +69,8 @@ def entry_exit(kind, lx, ly, hx, hy, pc, ps, dx, dy):
     if kind == 0:
         ux = dx * pc + dy * ps
         uy = -dx * ps + dy * pc
-        if ux != 0.0:
-            inverse = 1.0 / ux  # one division instead of two: this runs for every Kinect pixel
-            a = (-hx - lx) * inverse
-            b = (hx - lx) * inverse
-            x_in, x_out = min(a, b), max(a, b)
-        elif abs(lx) > hx:
-            return math.inf, math.inf, 0.0
-        else:
-            x_in, x_out = -math.inf, math.inf
-        if uy != 0.0:
-            inverse = 1.0 / uy
-            a = (-hy - ly) * inverse
-            b = (hy - ly) * inverse
-            y_in, y_out = min(a, b), max(a, b)
-        elif abs(ly) > hy:
-            return math.inf, math.inf, 0.0
-        else:
-            y_in, y_out = -math.inf, math.inf
+        x_in, x_out = _slab(hx, lx, ux)
+        y_in, y_out = _slab(hy, ly, uy)
         lo, hi = max(x_in, y_in), min(x_out, y_out)
         if lo > hi or hi <= 0.0:
             return math.inf, math.inf, 0.0
