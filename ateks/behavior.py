@@ -31,10 +31,10 @@ from pydantic import BaseModel, ConfigDict
 
 from ateks.geometry import Pose2D
 from ateks.perception import GridCounts, Percept, PerceptionParams, grid_counts, perceive
+from ateks.readings import Readings
 
 if TYPE_CHECKING:
     from ateks.mission import Leg, MissionCursor
-    from ateks.sim.simulation import SensorFrame
     from ateks.sim.world import WorldFile
 
 ENTRY_POINT_GROUP = "ateks.behaviors"
@@ -68,7 +68,7 @@ class PerceptionCache:
     """Computes each (params, reach, reliability) percept of a tick at most once, and the grid
     pass over the cloud once per params (it does not depend on reach or sonar weights)."""
 
-    def __init__(self, frame: SensorFrame, kinect_to_robot: np.ndarray, sonar_mounts: np.ndarray):
+    def __init__(self, frame: Readings, kinect_to_robot: np.ndarray, sonar_mounts: np.ndarray):
         self.frame = frame
         self.kinect_to_robot = kinect_to_robot
         self.sonar_mounts = sonar_mounts
@@ -94,14 +94,27 @@ class PerceptionCache:
 
 @dataclass(frozen=True)
 class Observation:
-    """What a behavior gets each tick: the pose estimate, the raw sensor frame, perception, and
-    ``remembered``: near-field obstacle cells seen recently, robot frame (see NearFieldMemory)."""
+    """What a behavior gets each tick: the pose estimate, the sensor readings, perception, and
+    ``remembered``: near-field obstacle cells seen recently, robot frame (see NearFieldMemory).
+
+    It holds what a real chair knows and nothing else: no true pose, no obstacle list.
+    """
 
     time: float
     pose: Pose2D
-    frame: SensorFrame
+    readings: Readings
     percepts: PerceptionCache
     remembered: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+
+    @property
+    def measured_v(self) -> float:
+        """Linear velocity from the wheel encoders [m/s]."""
+        return self.readings.measured_v
+
+    @property
+    def measured_w(self) -> float:
+        """Angular velocity from the wheel encoders [rad/s]."""
+        return self.readings.measured_w
 
     def perceive(self, params: PerceptionParams, reach: float | None = None,
                  sonar_reliability: np.ndarray | None = None) -> Percept:  # fmt: skip

@@ -230,3 +230,63 @@ def bench_scenario(repeats: Annotated[int, typer.Option(min=1)] = 3):
     from ateks.bench import bench_scenario as run
 
     _print_figures(run(repeats=repeats))
+
+
+def _pair(text: str | None, option: str) -> tuple[float, float] | None:
+    if text is None:
+        return None
+    try:
+        low, high = (float(part) for part in text.split(","))
+    except ValueError:
+        err.print(f"{option} takes LOW,HIGH, e.g. 0.80,1.0; got {text!r}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    if not 0 < low <= high:
+        err.print(f"{option} needs 0 < LOW <= HIGH; got {text!r}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    return low, high
+
+
+@bench_app.command("nav")
+def bench_nav(
+    set_name: Annotated[str, typer.Option("--set", help="office or clutter")] = "office",
+    count: Annotated[int, typer.Option(min=1, help="missions to fly")] = 20,
+    seed: Annotated[int, typer.Option(min=0, help="seed of the first mission")] = 0,
+    pose_noise: Annotated[
+        bool, typer.Option("--pose-noise", help="positioning noise of 10 cm and 3 degrees")
+    ] = False,
+    kinect: Annotated[str | None, typer.Option("--kinect", help="Kinect resolution WxH")] = None,
+    door_width: Annotated[
+        str | None, typer.Option("--door-width", help="office door widths LOW,HIGH [m]")
+    ] = None,
+    density: Annotated[
+        float | None, typer.Option("--density", min=0, help="clutter obstacles per m^2")
+    ] = None,
+    min_side_margin: Annotated[
+        float | None, typer.Option("--min-side-margin", help="clutter: least free width per side [m]")
+    ] = None,
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly COUNT generated missions; print success, contact and stuck rates, then each failure
+    with its reason and the command that re-flies it."""
+    from ateks.navbench import NavCase, run_bench, summarise
+
+    if set_name not in ("office", "clutter"):
+        err.print(f"--set takes office or clutter; got {set_name!r}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    cases = [NavCase(set_name, seed + i, pose_noise, _resolution(kinect),
+                     _pair(door_width, "--door-width"), density, min_side_margin)
+             for i in range(count)]  # fmt: skip
+    done = []
+
+    def report(outcome) -> None:
+        done.append(outcome)
+        verdict = "ok" if outcome.success else ("CONTACT" if outcome.contact else "failed")
+        err.print(f"[{len(done)}/{count}] seed {outcome.case.seed}: {verdict} "
+                  f"{outcome.sim_time:.1f} s", markup=False)  # fmt: skip
+
+    outcomes = run_bench(cases, jobs, report)
+    _print_figures(summarise(outcomes))
+    for outcome in outcomes:
+        if not outcome.success:
+            out.print(f"failure: seed {outcome.case.seed}: {outcome.reason}", markup=False)
+            out.print(f"  re-fly: {outcome.case.command()}", markup=False)

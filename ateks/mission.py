@@ -8,7 +8,7 @@ when no leg is left it raises ``target_reached``. A leg's target names something
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -104,10 +104,12 @@ class MissionPlan(BaseModel):
 
 @dataclass
 class MissionCursor:
-    """Where Decide is in the plan: the current leg and what comes next."""
+    """Where Decide is in the plan: the current leg, what comes next, and ``memo``: what the
+    phases of one leg share (a door's side, how often it backed out), cleared for each new leg."""
 
     plan: MissionPlan
     index: int = -1
+    memo: dict[str, Any] = field(default_factory=dict)
 
     @property
     def current(self) -> Leg | None:
@@ -122,6 +124,7 @@ class MissionCursor:
     def advance(self) -> Leg | None:
         """Move to the next leg; None (and stay past the end) when the plan is done."""
         self.index = min(self.index + 1, len(self.plan.legs))
+        self.memo = {}
         return self.current
 
 

@@ -12,13 +12,14 @@ from typing import Protocol
 import numpy as np
 
 from ateks.geometry import MountPose, Pose2D, wrap_angle
+from ateks.readings import PlantFrame, Readings
 from ateks.sim.physics import Contact
 from ateks.sim.simulation import SensorFrame, Simulation
 from ateks.sim.sonar import SonarSpec
 
 
 class Plant(Protocol):
-    """Something that takes (v, w) for one control period and returns the next sensor frame."""
+    """Something that takes (v, w) for one control period and returns what its sensors report."""
 
     control_period: float
     kinect_to_robot: np.ndarray
@@ -27,9 +28,9 @@ class Plant(Protocol):
     sonar_mounts: np.ndarray
     sonar_names: tuple[str, ...]
 
-    def reset(self, pose: Pose2D) -> SensorFrame: ...
+    def reset(self, pose: Pose2D) -> PlantFrame: ...
 
-    def step(self, v: float, w: float) -> SensorFrame: ...
+    def step(self, v: float, w: float) -> PlantFrame: ...
 
     @property
     def contacts(self) -> list[Contact]: ...
@@ -48,11 +49,11 @@ class SimulatedPlant:
         self.sonar_mounts = spec.sonar.mount_array()
         self.sonar_names = tuple(m.name for m in spec.sonar.mounts)
 
-    def reset(self, pose: Pose2D) -> SensorFrame:
-        return self.simulation.reset(pose)
+    def reset(self, pose: Pose2D) -> PlantFrame:
+        return plant_frame(self.simulation.reset(pose))
 
-    def step(self, v: float, w: float) -> SensorFrame:
-        return self.simulation.step(v, w)
+    def step(self, v: float, w: float) -> PlantFrame:
+        return plant_frame(self.simulation.step(v, w))
 
     @property
     def contacts(self) -> list[Contact]:
@@ -77,11 +78,11 @@ class KinematicPlant:
     def contacts(self) -> list[Contact]:
         return []
 
-    def reset(self, pose: Pose2D) -> SensorFrame:
+    def reset(self, pose: Pose2D) -> PlantFrame:
         self.time, self.pose, self._v, self._w = 0.0, pose, 0.0, 0.0
         return self._frame()
 
-    def step(self, v: float, w: float) -> SensorFrame:
+    def step(self, v: float, w: float) -> PlantFrame:
         dt, p = self.control_period, self.pose
         if abs(w) < 1e-9:
             x, y = p.x + v * dt * math.cos(p.theta), p.y + v * dt * math.sin(p.theta)
@@ -94,8 +95,8 @@ class KinematicPlant:
         self._v, self._w = v, w
         return self._frame()
 
-    def _frame(self) -> SensorFrame:
-        return SensorFrame(
+    def _frame(self) -> PlantFrame:
+        return plant_frame(SensorFrame(
             time=self.time,
             true_pose=self.pose,
             pose_estimate=self.pose,
@@ -103,4 +104,11 @@ class KinematicPlant:
             sonar=np.full(len(self.sonar_mounts), np.nan),
             measured_v=self._v,
             measured_w=self._w,
-        )
+        ))
+
+
+def plant_frame(frame: SensorFrame) -> PlantFrame:
+    """A simulator frame split into what the sensors report and the truth."""
+    readings = Readings(frame.time, frame.pose_estimate, frame.cloud, frame.sonar,
+                        frame.measured_v, frame.measured_w)  # fmt: skip
+    return PlantFrame(readings, frame.true_pose)

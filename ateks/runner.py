@@ -21,6 +21,7 @@ from ateks.localization import PoseFilter
 from ateks.mission import MissionCursor, MissionPlan
 from ateks.perception import NearFieldMemory, PerceptionParams
 from ateks.plant import Plant
+from ateks.readings import PlantFrame
 from ateks.record.tick import ChartEvent, Recorder, TickRecord
 from ateks.sim.physics import Contact
 from ateks.sim.world import WorldFile
@@ -118,6 +119,8 @@ class Runner:
         self._memory = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                        self.plant.kinect_hfov)  # fmt: skip
         self._time = 0.0
+        self._sending: tuple[str | None, str] | None = None
+        self._failure: str | None = None
         success, reason = False, "interrupted"
         result: RunResult | None = None
         try:
@@ -132,22 +135,24 @@ class Runner:
                 recorder.close(result)
         return result
 
-    def _loop(self, frame) -> tuple[bool, str]:
+    def _loop(self, frame: PlantFrame) -> tuple[bool, str]:
         index = 0
         seen_contacts = 0
         while True:
-            self._time = frame.time
-            percepts = PerceptionCache(frame, self.plant.kinect_to_robot, self.plant.sonar_mounts)
-            pose = self._filter.update(frame.pose_estimate, frame.measured_v, frame.measured_w,
+            readings = frame.readings
+            self._time = readings.time
+            percepts = PerceptionCache(readings, self.plant.kinect_to_robot, self.plant.sonar_mounts)
+            pose = self._filter.update(readings.pose_fix, readings.measured_v, readings.measured_w,
                                        self.plant.control_period)  # fmt: skip
-            self._memory.update(frame.time, pose, percepts.get(self.perception).near_points)
-            observation = Observation(frame.time, pose, frame, percepts,
+            self._memory.update(readings.time, pose, percepts.get(self.perception).near_points)
+            observation = Observation(readings.time, pose, readings, percepts,
                                       self._memory.robot_points(pose))  # fmt: skip
             events, command, driver = self._tick(observation)
+            truth = frame.truth if frame.truth is not None else readings.pose_fix
             tick = TickRecord(
-                index, frame.time, frame.true_pose, pose, command.v, command.w,
-                frame.measured_v, frame.measured_w, tuple(self._runtime.active()), driver,
-                tuple(events), frame, percepts,
+                index, readings.time, truth, pose, command.v, command.w,
+                readings.measured_v, readings.measured_w, tuple(self._runtime.active()), driver,
+                tuple(events), readings, percepts,
             )  # fmt: skip
             self._history.add(tick)
             for recorder in self.recorders:
@@ -160,9 +165,9 @@ class Runner:
             if self._runtime.finished:
                 failed = self._runtime.failed_finals()
                 if failed:
-                    return False, f"the chart ended in failure state {failed[0]!r}"
+                    return False, self._failure or f"the chart ended in failure state {failed[0]!r}"
                 return True, "mission accomplished"
-            if frame.time >= self.time_limit - 1e-9:
+            if readings.time >= self.time_limit - 1e-9:
                 return False, f"timeout: mission time limit of {self.time_limit:g} s reached"
             frame = self.plant.step(command.v, command.w)
             index += 1
@@ -187,6 +192,7 @@ class Runner:
                 if origin in self._active:
                     events.append(ChartEvent(self._time, outcome, origin))
                     self._history.events.append(events[-1])
+                    self._sending = (origin, outcome)
                     self._runtime.send(outcome, origin=origin)
             pending = []
         else:
@@ -231,7 +237,23 @@ class Runner:
                 best, chosen, driver = rank, active.command, state
         return Command(chosen.v, chosen.w), driver
 
+    def _failure_reason(self, state: str) -> str:
+        """Why the chart entered failure state ``state``: the event, where it came from, the leg."""
+        origin, event = self._sending or (None, "?")
+        reason = f"failure state {state!r} after {event!r}"
+        if origin is not None:
+            reason += f" in {origin!r}"
+        leg = self._cursor.current
+        if leg is not None:
+            target = next((f"{key} {getattr(leg, key)}" for key in ("door", "corridor", "node")
+                           if getattr(leg, key) is not None), "")  # fmt: skip
+            reason += f" on leg {self._cursor.index} ({f'{leg.kind} {target}'.strip()})"
+        return reason
+
     def _enter(self, state: str) -> None:
+        spec = self.chart.nodes[state].spec
+        if spec.final and spec.result == "failure" and self._failure is None:
+            self._failure = self._failure_reason(state)
         bound = self.chart.behaviors.get(state)
         behavior = None
         if bound is not None:

@@ -5,8 +5,10 @@ obstacles that just left the view) violates the active leg's minimum distance, o
 than that distance plus the chair's stopping distance at its measured speed;
 then it raises ``collision_imminent``. In ``avoid`` mode it overrides every mission command (a
 higher priority): it brakes, then picks the escape motion (turn, creep or back off) whose swept
-footprint keeps the most clearance, and raises ``path_clear`` once the readings have stayed clear
-for a few ticks.
+footprint keeps the most clearance (``ateks.perception.swept_clearances``, the one clearance model),
+and raises ``path_clear`` once the readings have stayed clear for a few ticks. In ``escape`` mode
+(the chart enters it when avoiding takes too long) it reverses straight, the way the chair came,
+for up to ``escape_distance``; ``escape_failed`` when even that is not safe.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.perception import footprint_clearance
+from ateks.perception import footprint_clearance, swept_clearances
 from behaviors.navigation import leg_perception, limit
 
 #: Minimum distances by leg kind where the leg does not set its own (the paper: doorway passing,
@@ -28,7 +30,7 @@ KIND_MIN_DISTANCE = {"doorway_passing": 0.03, "parking": 0.04, "turn": 0.04}
 class CollisionParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    mode: Literal["watch", "avoid"] = "watch"
+    mode: Literal["watch", "avoid", "escape"] = "watch"
     min_distance: float = Field(0.25, ge=0, description="default minimum distance [m]")
     kind_min_distance: dict[str, float] = Field(
         default_factory=lambda: dict(KIND_MIN_DISTANCE),
@@ -42,6 +44,7 @@ class CollisionParams(BaseModel):
     creep_speed: float = Field(0.1, ge=0, description="speed of the escape candidates [m/s]")
     horizon: float = Field(1.0, gt=0, description="how far ahead escape motions are checked [s]")
     clear_cap: float = Field(0.6, gt=0, description="clearance beyond which escapes rank equal [m]")
+    escape_distance: float = Field(1.0, gt=0, description="how far escape mode backs out [m]")
 
 
 class CollisionAvoidance(Behavior):
@@ -51,12 +54,14 @@ class CollisionAvoidance(Behavior):
 
     @classmethod
     def declared_outcomes(cls, params: CollisionParams) -> tuple[str, ...]:
-        return ("collision_imminent",) if params.mode == "watch" else ("path_clear",)
+        return {"watch": ("collision_imminent",), "avoid": ("path_clear",),
+                "escape": ("path_clear", "escape_failed")}[params.mode]  # fmt: skip
 
     def start(self, context):
         super().start(context)
         self.clear_for = 0
         self.escape: int | None = None
+        self.backed_from = None
 
     def _min_distance(self) -> float:
         leg = self.context.leg
@@ -80,7 +85,7 @@ class CollisionAvoidance(Behavior):
         # for the clearance all round, but only the Kinect and its memory say what lies ahead.
         ahead = min(footprint_clearance(seen, perception)[1], percept.kinect_ahead)
         minimum = self._min_distance()
-        stopping = self._stopping_distance(observation.frame.measured_v)
+        stopping = self._stopping_distance(observation.measured_v)
         if self.params.mode == "watch":
             if clearance < minimum or ahead < minimum + stopping:
                 return Command(0.0, 0.0, outcome="collision_imminent")
@@ -88,29 +93,32 @@ class CollisionAvoidance(Behavior):
         margin = self.params.clear_margin
         clear = clearance >= minimum + margin and ahead >= minimum + margin + stopping
         self.clear_for = self.clear_for + 1 if clear else 0
-        escape = self._escape(obstacles, perception, observation.frame.measured_v, minimum)
+        if self.params.mode == "escape":
+            return self._back_out(observation, obstacles, perception, minimum)
+        escape = self._escape(obstacles, perception, observation.measured_v, minimum)
         v, w = limit(*escape, perception)
         outcome = "path_clear" if self.clear_for >= self.params.clear_ticks else None
         return Command(v, w, outcome=outcome)
 
     def _escape(self, obstacles: np.ndarray, perception, speed: float,
                 minimum: float) -> tuple[float, float]:  # fmt: skip
-        """An escape motion judged by sweeping the footprint along it for the next second.
+        """An escape motion judged by sweeping the footprint along it for ``horizon`` seconds.
 
-        While the chair still rolls it only brakes. Then, of the candidates (creep, turn, back off)
+        While the chair still rolls faster than an escape it only brakes. Then, of the candidates
         that keep ``minimum`` clearance all along, it prefers creeping forward; when none does, only
-        a motion that gains clearance. A turn in place swings the rear, so it is checked like any
-        other motion.
+        a motion that gains clearance. In a doorway leg the chair may stand in a frame whose jambs
+        no sensor sees from so close, so it only moves along its axis there: forward or back.
         """
-        if abs(speed) > 0.05 or len(obstacles) == 0:
-            return 0.0, 0.0
         p = self.params
-        candidates = np.array([(0.0, 0.0), (0.0, p.turn_rate), (0.0, -p.turn_rate),
+        if abs(speed) > p.creep_speed + 0.05 or len(obstacles) == 0:
+            return 0.0, 0.0
+        candidates = np.array([(0.0, 0.0), (p.creep_speed, 0.0), (-p.creep_speed, 0.0),
+                               (0.0, p.turn_rate), (0.0, -p.turn_rate),
                                (p.creep_speed, p.turn_rate), (p.creep_speed, -p.turn_rate),
-                               (p.creep_speed, 0.0), (-p.creep_speed, 0.0)])  # fmt: skip
-        clearances = np.array(
-            [self._swept_clearance(v, w, obstacles, perception) for v, w in candidates]
-        )
+                               (-p.creep_speed, p.turn_rate), (-p.creep_speed, -p.turn_rate)])  # fmt: skip
+        if self._in_doorway():
+            candidates = candidates[:3]
+        clearances = swept_clearances(obstacles, candidates, p.horizon, perception)
         safe = clearances >= minimum
         safe[0] = False  # standing still is always safe, and never clears the way
         if safe.any():  # keep moving where it is safe, forward first
@@ -121,26 +129,26 @@ class CollisionAvoidance(Behavior):
             score = np.where(clearances > clearances[0] + 1e-3, clearances, -np.inf)
             score[0] = clearances[0]
         best = int(np.argmax(score))
-        if self.escape is not None and safe[self.escape]:
+        if self.escape is not None and self.escape < len(candidates) and safe[self.escape]:
             best = self.escape  # keep going the way it started while that stays safe
         self.escape = best if safe[best] else None
         return float(candidates[best, 0]), float(candidates[best, 1])
 
-    def _swept_clearance(self, v: float, w: float, points: np.ndarray, perception) -> float:
-        """Smallest footprint clearance to ``points`` along the arc (v, w) over the horizon."""
-        half_l, half_w = perception.footprint_length / 2, perception.footprint_width / 2
-        worst = np.inf
-        for t in np.linspace(0.0, self.params.horizon, 6)[1:]:
-            theta = w * t
-            if abs(w) < 1e-9:
-                dx, dy = v * t, 0.0
-            else:
-                dx, dy = v / w * np.sin(theta), v / w * (1 - np.cos(theta))
-            c, s = np.cos(theta), np.sin(theta)
-            rx, ry = points[:, 0] - dx, points[:, 1] - dy
-            lx, ly = c * rx + s * ry, -s * rx + c * ry
-            gap = np.hypot(
-                np.maximum(np.abs(lx) - half_l, 0.0), np.maximum(np.abs(ly) - half_w, 0.0)
-            )
-            worst = min(worst, float(gap.min()))
-        return worst
+    def _in_doorway(self) -> bool:
+        leg = self.context.leg
+        return leg is not None and leg.kind == "doorway_passing"
+
+    def _back_out(self, observation: Observation, obstacles: np.ndarray, perception,
+                  minimum: float) -> Command:  # fmt: skip
+        """Escape mode: reverse straight, the way the chair came, while that stays safe."""
+        p = self.params
+        if self.backed_from is None:
+            self.backed_from = observation.pose
+        backed = observation.pose.distance_to(self.backed_from.x, self.backed_from.y)
+        reverse = np.array([(-p.creep_speed, 0.0)])
+        safe = swept_clearances(obstacles, reverse, p.horizon, perception)[0] >= minimum / 2
+        if self.clear_for >= p.clear_ticks or backed >= p.escape_distance:
+            return Command(0.0, 0.0, outcome="path_clear")
+        if not safe:
+            return Command(0.0, 0.0, outcome="escape_failed")
+        return Command(-p.creep_speed, 0.0)

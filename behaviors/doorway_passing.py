@@ -1,136 +1,274 @@
-"""Doorway Passing: through a named door via control points 1 m before and after its centre.
+"""Doorway Passing, one phase per chart state: approach, align, pass, back out.
 
-Three phases, as in the paper: approach the first control point with potential fields read only up
-to dmax-dp; turn in place toward the door axis (Fig. 10's heading adjustment); pass,
-pulled along the door axis while the walls and jambs push only across it, the side sonars weighted
-as the most reliable readings. Ends with ``doorway_passing_accomplished`` at the second point.
+The paper's two control points sit ``control_offset`` before and after the door centre on the door
+normal; perception reads only up to dmax-dp. Each phase is a control law, and the chart
+(``statecharts/ateks.yaml``) says what follows it, so a user can time a phase out or route a
+recovery in YAML:
+
+- ``approach``: potential fields to the near control point, outside the frame -> ``at_control_point``.
+- ``align``: turn in place there onto the door axis -> ``aligned``.
+- ``pass``: follow the door axis, never rotating in place; the jambs are measured from sensing
+  (Kinect, its near-field memory and the sonars), so an error of the pose estimate does not move
+  the line the chair follows -> ``doorway_passing_accomplished`` once the rear clears the door;
+  ``misaligned`` when the chair's corners would reach a jamb, ``blocked`` when something stands in
+  the frame.
+- ``back_out``: reverse along the axis to the near control point -> ``backed_out``, or
+  ``gave_up`` after ``max_attempts`` back-outs on one leg.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.geometry import Pose2D
+from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import door_control_points
 from ateks.perception import attraction, goal_in_robot_frame, resultant, velocity_command
-from behaviors.navigation import (
-    bearing_to,
-    leg_perception,
-    limit,
-    require_leg,
-    require_world,
-    sonar_weights,
-)
+from behaviors.navigation import leg_perception, limit, require_leg, require_world, sonar_weights
 
 SIDE_TRUST = {"left": 1.0, "right": 1.0, "rear_left_side": 1.0, "rear_right_side": 1.0,
               "front_left": 0.6, "front_right": 0.6, "front": 0.3}  # fmt: skip
+PHASE_OUTCOMES = {
+    "approach": ("at_control_point",),
+    "align": ("aligned",),
+    "pass": ("doorway_passing_accomplished", "misaligned", "blocked"),
+    "back_out": ("backed_out", "gave_up"),
+}
 
 
 class DoorwayParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
+    phase: Literal["approach", "align", "pass", "back_out"] = "approach"
     control_offset: float = Field(1.0, gt=0, description="control points before/after the door [m]")
-    approach_radius: float = Field(0.2, gt=0, description="the first control point is reached [m]")
-    align_tolerance_deg: float = Field(8.0, gt=0, description="heading error allowed when passing")
-    lookahead: float = Field(0.6, gt=0, description="pure-pursuit carrot along the door axis [m]")
-    pass_speed: float = Field(0.35, gt=0, description="speed through the door [m/s]")
-    rear_clearance: float = Field(
-        0.45, ge=0, description="how far the chair's rear must clear the door before it is done [m]"
-    )
+    approach_radius: float = Field(0.12, gt=0, description="the near control point is reached [m]")
+    approach_speed: float = Field(0.35, gt=0, description="fastest approach [m/s]")
+    align_tolerance_deg: float = Field(1.5, gt=0, description="heading error that counts as aligned")
+    settle_rate: float = Field(0.04, gt=0, description="turn rate that counts as stopped [rad/s]")
     turn_gain: float = Field(1.2, gt=0, description="turn rate per radian while aligning [1/s]")
+    pass_speed: float = Field(0.25, gt=0, description="speed along the door axis [m/s]")
+    lateral_gain: float = Field(2.5, ge=0, description="heading wanted per metre off the axis")
+    heading_gain: float = Field(1.5, gt=0, description="turn rate per radian of heading error")
+    jamb_margin: float = Field(0.01, ge=0, description="least corner-to-jamb gap when passing [m]")
+    blocked_distance: float = Field(0.15, gt=0, description="obstacle ahead that blocks [m]")
+    sensed_gain: float = Field(0.2, gt=0, le=1, description="low-pass gain of the sensed centre")
+    sensed_jump: float = Field(0.06, gt=0, description="sensed centre change dropped as noise [m]")
+    sense_until: float = Field(0.25, description="front's distance to the door plane where "
+                               "measuring the opening stops [m]")
+    rear_clearance: float = Field(0.45, ge=0, description="rear's distance past the door when done [m]")
+    back_speed: float = Field(0.15, gt=0, description="reverse speed when backing out [m/s]")
+    max_attempts: int = Field(3, ge=1, description="back-outs on one leg before giving up")
     sonar_reliability: dict[str, float] = Field(
         default_factory=lambda: dict(SIDE_TRUST), description="reliability per sonar name"
     )
 
 
+@dataclass(frozen=True)
+class DoorAxis:
+    """The door from the building plan: centre, width, and the axis from the near side."""
+
+    centre: np.ndarray
+    width: float
+    axis: np.ndarray  # unit, from the near control point to the far one
+    offset: float  # control points' distance from the centre
+
+    @property
+    def across(self) -> np.ndarray:
+        return np.array([-self.axis[1], self.axis[0]])
+
+    def along(self, pose: Pose2D) -> float:
+        """Signed distance of the chair's centre past the door centre along the axis."""
+        return float(np.dot([pose.x, pose.y] - self.centre, self.axis))
+
+    def lateral(self, pose: Pose2D) -> float:
+        return float(np.dot([pose.x, pose.y] - self.centre, self.across))
+
+    def heading_error(self, pose: Pose2D) -> float:
+        return float(wrap_angle(pose.theta - math.atan2(self.axis[1], self.axis[0])))
+
+    def near_point(self) -> tuple[float, float]:
+        point = self.centre - self.offset * self.axis
+        return float(point[0]), float(point[1])
+
+
+def door_axis(context, pose: Pose2D, offset: float) -> DoorAxis:
+    """The current leg's door, oriented from the side the chair is on (or the leg's points)."""
+    leg = require_leg(context)
+    if leg.door is None:
+        raise ValueError("a doorway_passing leg needs a door")
+    world = require_world(context)
+    door = next(d for d in world.doors if d.name == leg.door)
+    if len(leg.control_points) >= 2:
+        near, far = np.array(leg.control_points[0]), np.array(leg.control_points[-1])
+    else:
+        near, far = (np.array(p) for p in door_control_points(world, leg.door, (pose.x, pose.y), offset))
+    axis = (far - near) / np.linalg.norm(far - near)
+    return DoorAxis(np.array(door.center, float), door.width, axis, float(np.linalg.norm(far - near) / 2))
+
+
+def sensed_centre_offset(points: np.ndarray, pose: Pose2D, door: DoorAxis) -> float | None:
+    """How far the sensed opening's centre lies across the axis from the plan's door centre.
+
+    ``points`` are robot-frame obstacle points. Those in a slab around the door plane are jambs;
+    the nearest on each side of the centre bound the opening. With one side seen, the plan's width
+    places the other. None when neither jamb is seen.
+    """
+    if len(points) == 0:
+        return None
+    world = pose.to_parent(points) - door.centre
+    along, across = world @ door.axis, world @ door.across
+    near_plane = (np.abs(along) < 0.1) & (np.abs(across) < door.width / 2 + 0.4)
+    left = across[near_plane & (across > 0.05)]
+    right = across[near_plane & (across < -0.05)]
+    half = door.width / 2
+    if len(left) and len(right):
+        return float((left.min() + right.max()) / 2)
+    if len(left):
+        return float(left.min() - half)
+    if len(right):
+        return float(right.max() + half)
+    return None
+
+
 class DoorwayPassing(Behavior):
     name = "doorway_passing"
-    outcomes = ("doorway_passing_accomplished",)
+    outcomes = tuple(o for group in PHASE_OUTCOMES.values() for o in group)
     Params = DoorwayParams
+
+    @classmethod
+    def declared_outcomes(cls, params: DoorwayParams) -> tuple[str, ...]:
+        return PHASE_OUTCOMES[params.phase]
 
     def start(self, context):
         super().start(context)
-        leg = require_leg(context)
-        if leg.door is None:
-            raise ValueError("a doorway_passing leg needs a door")
-        self.world = require_world(context)
+        require_leg(context)
         self.perception = leg_perception(context)
-        self.reach = leg.max_distance or self.perception.d_max_doorway
+        self.reach = context.leg.max_distance or self.perception.d_max_doorway
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
-        self.points: tuple | None = None
-        self.phase = "approach"
-
-    def _setup(self, pose: Pose2D) -> None:
-        leg = self.context.leg
-        if len(leg.control_points) >= 2:
-            self.points = (tuple(leg.control_points[0]), tuple(leg.control_points[-1]))
-        else:
-            self.points = door_control_points(self.world, leg.door, (pose.x, pose.y),
-                                              self.params.control_offset)  # fmt: skip
-        (ax, ay), (bx, by) = self.points
-        length = math.hypot(bx - ax, by - ay)
-        self.axis = np.array([(bx - ax) / length, (by - ay) / length])
-        self.length = length
-        rear_out = length / 2 + self.perception.footprint_length / 2 + self.params.rear_clearance
-        self.finish = max(length - self.perception.epsilon, rear_out)
+        self.door: DoorAxis | None = None
+        self.blocked_since: float | None = None
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
-        if self.points is None:
-            self._setup(pose)
-        first = self.points[0]
-        along = float(np.dot([pose.x - first[0], pose.y - first[1]], self.axis))
-        if along >= self.finish:
-            return Command(*self._pass(observation, along), outcome="doorway_passing_accomplished")
-        if self.phase == "approach":
-            close = pose.distance_to(*first) <= self.params.approach_radius
-            lateral = float(
-                np.dot([pose.x - first[0], pose.y - first[1]], [-self.axis[1], self.axis[0]])
-            )
-            if close or (along >= 0 and abs(lateral) <= self.params.approach_radius / 2):
-                self.phase = "align"
-            else:
-                return Command(*self._approach(observation, first))
-        if (
-            self.phase == "pass"
-            and along < 0.3
-            and abs(bearing_to(pose, self._carrot(along)))
-            > math.radians(3 * self.params.align_tolerance_deg)
-        ):  # knocked off course before the frame (by the safety layer, say): align again
-            self.phase = "align"
-        if self.phase == "align":
-            error = bearing_to(pose, self._carrot(along))
-            if abs(error) > math.radians(self.params.align_tolerance_deg):
-                return Command(*limit(0.0, self.params.turn_gain * error, self.perception))
-            self.phase = "pass"
-        return Command(*self._pass(observation, along))
+        if self.door is None:
+            self.door = self._resolve_door(pose)
+        phase = self.params.phase
+        if phase == "approach":
+            return self._approach(observation)
+        if phase == "align":
+            return self._align(observation)
+        if phase == "pass":
+            return self._pass(observation)
+        return self._back_out(observation)
 
-    def _carrot(self, along: float) -> tuple[float, float]:
-        """The pure-pursuit target: ``lookahead`` further along the door axis."""
-        first = self.points[0]
-        ahead = min(max(along, 0.0) + self.params.lookahead, self.length + self.params.lookahead)
-        return (first[0] + self.axis[0] * ahead, first[1] + self.axis[1] * ahead)
+    def _resolve_door(self, pose: Pose2D) -> DoorAxis:
+        """The axis as the leg first met it: later phases keep the side the leg started on."""
+        memo = self.context.mission.memo
+        if "door_near_side" not in memo:
+            memo["door_near_side"] = door_axis(self.context, pose, self.params.control_offset)
+        return memo["door_near_side"]
 
-    def _approach(self, observation: Observation, goal) -> tuple[float, float]:
+    def _sensed_points(self, observation: Observation) -> np.ndarray:
         percept = observation.perceive(self.perception, self.reach, self.reliability)
-        pull = attraction(goal_in_robot_frame(observation.pose, *goal))
+        return np.concatenate((observation.remembered, percept.near_points, percept.sonar_points))
+
+    def _lateral(self, observation: Observation) -> float:
+        """The chair's offset from the sensed opening's centre line.
+
+        The opening is measured while the chair's front is still ``sense_until`` short of the door
+        plane (the Kinect and its memory see both jambs from there), low-pass filtered with
+        readings far off the running value dropped; inside the frame the measurement is held, and
+        the pose estimate, smooth over so short a run, carries it through.
+        """
+        memo = self.context.mission.memo
+        offset = memo.get("door_centre_offset", 0.0)
+        pose, door, p = observation.pose, self.door, self.params
+        front_to_plane = -(door.along(pose) + self.perception.footprint_length / 2)
+        if front_to_plane > p.sense_until:
+            sensed = sensed_centre_offset(self._sensed_points(observation), pose, door)
+            seen = memo.get("door_centre_seen", 0)
+            if sensed is not None and (seen < 3 or abs(sensed - offset) < p.sensed_jump):
+                offset += (1.0 if seen == 0 else p.sensed_gain) * (sensed - offset)
+                memo["door_centre_seen"] = seen + 1
+            memo["door_centre_offset"] = offset
+        return door.lateral(pose) - offset
+
+    # approach ----------------------------------------------------------------------------------
+    def _approach(self, observation: Observation) -> Command:
+        pose, door, p = observation.pose, self.door, self.params
+        goal = door.near_point()
+        distance = pose.distance_to(*goal)
+        on_axis = door.along(pose) >= -door.offset and abs(door.lateral(pose)) <= p.approach_radius
+        if distance <= p.approach_radius or on_axis and door.along(pose) < -0.5:
+            return Command(0.0, 0.0, outcome="at_control_point")
+        if distance < 1.5:
+            self._lateral(observation)
+        percept = observation.perceive(self.perception, self.reach, self.reliability)
+        pull = attraction(goal_in_robot_frame(pose, *goal))
         force = resultant(pull, percept.repulsion, self.perception)
-        return limit(*velocity_command(force, self.perception), self.perception)
-
-    def _pass(self, observation: Observation, along: float) -> tuple[float, float]:
-        """Pure pursuit of a carrot on the door axis; repulsion kept only across the axis."""
-        pose = observation.pose
-        carrot = self._carrot(along)
-        percept = observation.perceive(self.perception, self.reach, self.reliability)
-        c, s = math.cos(pose.theta), math.sin(pose.theta)
-        across_world = np.array([-self.axis[1], self.axis[0]])
-        across_robot = np.array([across_world[0] * c + across_world[1] * s,
-                                 -across_world[0] * s + across_world[1] * c])  # fmt: skip
-        sideways = float(np.dot(percept.repulsion, across_robot)) * across_robot
-        force = resultant(attraction(goal_in_robot_frame(pose, *carrot)), sideways, self.perception)
         v, w = velocity_command(force, self.perception)
-        return limit(min(v, self.params.pass_speed), w, self.perception)
+        v = min(v, p.approach_speed, max(0.08, 0.6 * distance))
+        return Command(*limit(v, w, self.perception))
+
+    # align -------------------------------------------------------------------------------------
+    def _align(self, observation: Observation) -> Command:
+        pose, p = observation.pose, self.params
+        lateral = self._lateral(observation)
+        wanted = -math.atan(p.lateral_gain * lateral / 2)
+        error = float(wrap_angle(self.door.heading_error(pose) - wanted))
+        if (abs(error) <= math.radians(p.align_tolerance_deg)
+                and abs(observation.measured_w) <= p.settle_rate):  # fmt: skip
+            return Command(0.0, 0.0, outcome="aligned")
+        rate = -p.turn_gain * error
+        rate = math.copysign(max(abs(rate), 0.05), rate) if abs(error) > math.radians(0.5) else 0.0
+        return Command(*limit(0.0, rate, self.perception))
+
+    # pass --------------------------------------------------------------------------------------
+    def _corner_gap(self, lateral: float, heading: float) -> float:
+        """Gap between the chair's widest corner and a jamb, were the chair in the frame now."""
+        half_l = self.perception.footprint_length / 2
+        half_w = self.perception.footprint_width / 2
+        extent = abs(lateral) + half_w * math.cos(heading) + half_l * abs(math.sin(heading))
+        return self.door.width / 2 - extent
+
+    def _pass(self, observation: Observation) -> Command:
+        pose, door, p = observation.pose, self.door, self.params
+        along = door.along(pose)
+        half_l = self.perception.footprint_length / 2
+        if along - half_l >= p.rear_clearance:
+            return Command(0.0, 0.0, outcome="doorway_passing_accomplished")
+        lateral = self._lateral(observation)
+        heading = door.heading_error(pose)
+        front_to_plane = -(along + half_l)
+        in_frame = front_to_plane < 0.15 and along - half_l < 0.05
+        if in_frame and self._corner_gap(lateral, heading) < p.jamb_margin:
+            return Command(0.0, 0.0, outcome="misaligned")
+        percept = observation.perceive(self.perception, self.reach, self.reliability)
+        if percept.kinect_ahead < p.blocked_distance or percept.sonar_ahead < p.blocked_distance:
+            self.blocked_since = self.blocked_since if self.blocked_since is not None else observation.time
+            if observation.time - self.blocked_since >= 1.0:
+                return Command(0.0, 0.0, outcome="blocked")
+            return Command(0.0, 0.0)
+        self.blocked_since = None
+        wanted = -max(min(p.lateral_gain * lateral, 0.3), -0.3)
+        w = p.heading_gain * (wanted - heading)
+        return Command(*limit(p.pass_speed, w, self.perception))
+
+    # back out ----------------------------------------------------------------------------------
+    def _back_out(self, observation: Observation) -> Command:
+        pose, door, p = observation.pose, self.door, self.params
+        if door.along(pose) <= -door.offset:
+            memo = self.context.mission.memo
+            memo["door_back_outs"] = memo.get("door_back_outs", 0) + 1
+            outcome = "gave_up" if memo["door_back_outs"] >= p.max_attempts else "backed_out"
+            return Command(0.0, 0.0, outcome=outcome)
+        heading = door.heading_error(pose)
+        lateral = door.lateral(pose)
+        # Reversing, a turn to the left swings the rear right: steer the rear back onto the axis.
+        w = p.heading_gain * (-heading + max(min(p.lateral_gain * lateral, 0.3), -0.3)) * 0.5
+        return Command(*limit(-p.back_speed, w, self.perception))

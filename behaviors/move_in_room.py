@@ -108,7 +108,7 @@ class MoveInRoom(Behavior):
         """
         norm = float(np.hypot(*force))
         if norm < 1e-9:
-            return 0.0
+            return 0.0, 0.0
         half_width = self.perception.footprint_width / 2 + self.params.margin
         ahead = free_distances(obstacles, np.zeros(1), half_width, self.params.slow_distance)[0]
         forward = max(float(force[0]) / norm, 0.0)

@@ -199,7 +199,7 @@ class Parking(Behavior):
         heading_error = float(wrap_angle(m.line.theta - pose.theta))
         if (
             abs(heading_error) <= math.radians(p.heading_tolerance_deg)
-            and abs(observation.frame.measured_w) <= p.settle_rate
+            and abs(observation.measured_w) <= p.settle_rate
         ):
             return Command(0.0, 0.0, outcome="parking_accomplished")
         return Command(*limit(0.0, p.k_alpha * heading_error, self.limits))
@@ -218,7 +218,7 @@ class Parking(Behavior):
         if rho <= p.position_tolerance:
             if (
                 abs(heading_error) <= math.radians(p.heading_tolerance_deg)
-                and abs(observation.frame.measured_w) <= p.settle_rate
+                and abs(observation.measured_w) <= p.settle_rate
             ):
                 return Command(0.0, 0.0, outcome="parking_accomplished")
             return Command(*limit(0.0, p.k_alpha * heading_error, self.limits))

@@ -58,7 +58,7 @@ class Turn(Behavior):
             self.target = self._target(observation)
         error = float(wrap_angle(self.target - observation.pose.theta))
         tolerance = math.radians(self.params.tolerance_deg)
-        if abs(error) <= tolerance and abs(observation.frame.measured_w) <= self.params.settle_rate:
+        if abs(error) <= tolerance and abs(observation.measured_w) <= self.params.settle_rate:
             return Command(0.0, 0.0, outcome="turn_accomplished")
         rate = self.params.gain * error
         if abs(error) > tolerance / 2:

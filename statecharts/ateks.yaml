@@ -2,9 +2,12 @@
 #
 # mission: Start Mission -> Decide -> {Turn | Move In Room | Doorway Passing | Follow Corridor}
 #          -> Decide ... -> Mission Accomplished. Move In Room is compound: it approaches its node
-#          and, when the leg asks for it, parks (the paper's Parking sub-state).
+#          and, when the leg asks for it, parks (the paper's Parking sub-state). Doorway Passing is
+#          compound too: approach, align, pass, back out (and align again), each with a timeout.
 # safety:  collision avoidance watches every reading against the active leg's minimum distance and,
-#          when one is violated, takes over with a higher priority until the way is clear.
+#          when one is violated, takes over with a higher priority until the way is clear; when that
+#          takes too long it backs out the way the chair came, and fails the mission if even that
+#          is not safe.
 chart: ateks
 description: ATEKS high-level controller (Fig. 5) with a collision-avoidance safety region
 parallel: true
@@ -59,10 +62,48 @@ states:
           timeout: mission_failed
       doorway_passing:
         description: Doorway Passing
-        behavior: doorway_passing
-        timeout: 120
+        initial: door_approach
+        timeout: 180
+        states:
+          door_approach:
+            description: Approach the near control point
+            behavior: doorway_passing
+            params: {phase: approach}
+            timeout: 60
+            outcomes:
+              at_control_point: door_align
+              timeout: mission_failed
+          door_align:
+            description: Align on the door axis, outside the frame
+            behavior: doorway_passing
+            params: {phase: align}
+            timeout: 30
+            outcomes:
+              aligned: door_pass
+              timeout: door_back_out
+          door_pass:
+            description: Pass along the axis, never turning in place
+            behavior: doorway_passing
+            params: {phase: pass}
+            timeout: 40
+            outcomes:
+              doorway_passing_accomplished: door_done
+              misaligned: door_back_out
+              blocked: door_back_out
+              timeout: door_back_out
+          door_back_out:
+            description: Back out to the near control point
+            behavior: doorway_passing
+            params: {phase: back_out}
+            timeout: 30
+            outcomes:
+              backed_out: door_align
+              gave_up: mission_failed
+              timeout: mission_failed
+          door_done:
+            final: true
         outcomes:
-          doorway_passing_accomplished: decide
+          done: decide
           timeout: mission_failed
       follow_corridor:
         description: Follow Corridor
@@ -92,5 +133,20 @@ states:
         description: Collision Avoidance
         behavior: collision_avoidance
         params: {mode: avoid}
+        timeout: 15
         outcomes:
           path_clear: watching
+          timeout: escaping
+      escaping:
+        description: Escape (back out the way the chair came)
+        behavior: collision_avoidance
+        params: {mode: escape}
+        timeout: 20
+        outcomes:
+          path_clear: watching
+          escape_failed: safety_failed
+          timeout: safety_failed
+      safety_failed:
+        description: Safety failed (no safe motion clears the way)
+        final: true
+        result: failure

@@ -57,12 +57,17 @@ class ChartRuntime:
 
     @property
     def finished(self) -> bool:
-        """The mission is over: every top-level region that has a final state is in it."""
+        """The mission is over: a failure final state is active anywhere, or every top-level
+        region that has a successful final state is in a final state."""
         spec, nodes = self.chart.spec, self.chart.nodes
+        if self.failed_finals():
+            return True
         active = set(self.active())
         if not spec.parallel:
             return any(nodes[s].spec.final for s in active if nodes[s].parent is None)
-        regions = [r for r in spec.states if any(nodes[c].spec.final for c in nodes[r].children)]
+        regions = [r for r in spec.states
+                   if any(nodes[c].spec.final and nodes[c].spec.result != "failure"
+                          for c in nodes[r].children)]  # fmt: skip
         return bool(regions) and all(
             any(c in active and nodes[c].spec.final for c in nodes[r].children) for r in regions
         )

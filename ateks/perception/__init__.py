@@ -4,6 +4,7 @@ cloud -> occupancy grid counts (eq. 6) -> sector table (eq. 7, Table II) -> repu
 (eq. 3-4) + goal attraction (eq. 5) -> (v, w). See docs/perception.md for the symbol mapping.
 """
 
+from ateks.perception.clearance import swept_clearances
 from ateks.perception.forces import (
     attraction,
     footprint_clearance,
@@ -46,5 +47,6 @@ __all__ = [
     "sector_repulsion",
     "sector_table",
     "sonar_points",
+    "swept_clearances",
     "velocity_command",
 ]

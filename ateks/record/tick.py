@@ -10,7 +10,7 @@ from ateks.geometry import Pose2D
 if TYPE_CHECKING:
     from ateks.behavior import PerceptionCache
     from ateks.runner import RunResult
-    from ateks.sim.simulation import SensorFrame
+    from ateks.readings import Readings
 
 
 @dataclass(frozen=True, slots=True)
@@ -37,7 +37,7 @@ class TickRecord:
     active_states: tuple[str, ...]
     driver: str | None
     events: tuple[ChartEvent, ...]
-    frame: SensorFrame
+    frame: Readings
     percepts: PerceptionCache
 
 

@@ -1,0 +1,36 @@
+"""What a plant reports each control period, in core types: a simulator and a real chair alike."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ateks.geometry import Pose2D
+
+
+@dataclass(frozen=True, slots=True)
+class Readings:
+    """What the chair's own sensors report in one tick: never the simulator's truth.
+
+    A real chair (a ROS 2 bridge, say) fills the same fields from its drivers.
+    """
+
+    time: float
+    pose_fix: Pose2D
+    cloud: np.ndarray
+    sonar: np.ndarray
+    measured_v: float
+    measured_w: float
+
+
+@dataclass(frozen=True, slots=True)
+class PlantFrame:
+    """One period's readings, plus the true pose where the plant knows it (a simulator does).
+
+    The runner hands behaviors the readings only; the truth goes to the tick record, for metrics
+    and the recording.
+    """
+
+    readings: Readings
+    truth: Pose2D | None = None
