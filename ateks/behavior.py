@@ -30,7 +30,14 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from ateks.geometry import Pose2D
-from ateks.perception import GridCounts, Percept, PerceptionParams, grid_counts, perceive
+from ateks.perception import (
+    GridCounts,
+    Percept,
+    PerceptionParams,
+    grid_counts,
+    perceive,
+    sonar_cone_points,
+)
 from ateks.readings import Readings
 
 if TYPE_CHECKING:
@@ -105,6 +112,13 @@ class Observation:
     readings: Readings
     percepts: PerceptionCache
     remembered: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+
+    def sensed_points(self, params: PerceptionParams, sonar_cone_deg: float = 20.0) -> np.ndarray:
+        """Everything sensed as robot-frame obstacle points, for the clearance model: the Kinect's
+        near field, its memory, and each sonar echo spread across its cone."""
+        near = self.percepts.get(params).near_points
+        cones = sonar_cone_points(self.readings.sonar, self.percepts.sonar_mounts, sonar_cone_deg)
+        return np.concatenate((self.remembered, near, cones))
 
     @property
     def measured_v(self) -> float:

@@ -8,7 +8,7 @@ recovery in YAML:
 - ``approach``: potential fields to the near control point, outside the frame -> ``at_control_point``.
 - ``align``: turn in place there onto the door axis -> ``aligned``.
 - ``pass``: follow the door axis, never rotating in place; the jambs are measured from sensing
-  (Kinect, its near-field memory and the sonars), so an error of the pose estimate does not move
+  (the Kinect and its near-field memory), so an error of the pose estimate does not move
   the line the chair follows -> ``doorway_passing_accomplished`` once the rear clears the door;
   ``misaligned`` when the chair's corners would reach a jamb, ``blocked`` when something stands in
   the frame.
@@ -111,12 +111,14 @@ def door_axis(context, pose: Pose2D, offset: float) -> DoorAxis:
     return DoorAxis(np.array(door.center, float), door.width, axis, float(np.linalg.norm(far - near) / 2))
 
 
-def sensed_centre_offset(points: np.ndarray, pose: Pose2D, door: DoorAxis) -> float | None:
+def sensed_centre_offset(points: np.ndarray, pose: Pose2D, door: DoorAxis,
+                         width_tolerance: float = 0.08) -> float | None:  # fmt: skip
     """How far the sensed opening's centre lies across the axis from the plan's door centre.
 
-    ``points`` are robot-frame obstacle points. Those in a slab around the door plane are jambs;
-    the nearest on each side of the centre bound the opening. With one side seen, the plan's width
-    places the other. None when neither jamb is seen.
+    ``points`` are robot-frame obstacle points. Those in a slab around the door plane are wall;
+    the nearest on each side of the centre bound the opening. It counts only when both sides are
+    seen and the gap between them is the plan's width: the nearest wall point in view on one side
+    is not its jamb when the jamb itself is out of view. None when it does not count.
     """
     if len(points) == 0:
         return None
@@ -125,14 +127,11 @@ def sensed_centre_offset(points: np.ndarray, pose: Pose2D, door: DoorAxis) -> fl
     near_plane = (np.abs(along) < 0.1) & (np.abs(across) < door.width / 2 + 0.4)
     left = across[near_plane & (across > 0.05)]
     right = across[near_plane & (across < -0.05)]
-    half = door.width / 2
-    if len(left) and len(right):
-        return float((left.min() + right.max()) / 2)
-    if len(left):
-        return float(left.min() - half)
-    if len(right):
-        return float(right.max() + half)
-    return None
+    if not (len(left) and len(right)):
+        return None
+    if abs(left.min() - right.max() - door.width) > width_tolerance:
+        return None
+    return float((left.min() + right.max()) / 2)
 
 
 class DoorwayPassing(Behavior):
@@ -173,9 +172,11 @@ class DoorwayPassing(Behavior):
             memo["door_near_side"] = door_axis(self.context, pose, self.params.control_offset)
         return memo["door_near_side"]
 
-    def _sensed_points(self, observation: Observation) -> np.ndarray:
+    def _jamb_points(self, observation: Observation) -> np.ndarray:
+        """The Kinect's near field and its memory: they say where an edge is. A sonar echo does
+        not (it is placed on its cone's axis), so it would put a jamb inside the opening."""
         percept = observation.perceive(self.perception, self.reach, self.reliability)
-        return np.concatenate((observation.remembered, percept.near_points, percept.sonar_points))
+        return np.concatenate((observation.remembered, percept.near_points))
 
     def _lateral(self, observation: Observation) -> float:
         """The chair's offset from the sensed opening's centre line.
@@ -190,7 +191,7 @@ class DoorwayPassing(Behavior):
         pose, door, p = observation.pose, self.door, self.params
         front_to_plane = -(door.along(pose) + self.perception.footprint_length / 2)
         if front_to_plane > p.sense_until:
-            sensed = sensed_centre_offset(self._sensed_points(observation), pose, door)
+            sensed = sensed_centre_offset(self._jamb_points(observation), pose, door)
             seen = memo.get("door_centre_seen", 0)
             if sensed is not None and (seen < 3 or abs(sensed - offset) < p.sensed_jump):
                 offset += (1.0 if seen == 0 else p.sensed_gain) * (sensed - offset)

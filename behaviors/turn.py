@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import wrap_angle
+from ateks.perception import swept_clearances
 from behaviors.navigation import bearing_to, leg_goal, leg_perception, limit, require_world
 
 
@@ -26,6 +28,9 @@ class TurnParams(BaseModel):
     settle_rate: float = Field(
         0.03, gt=0, description="measured rate below which it has stopped [rad/s]"
     )
+    min_clearance: float = Field(0.05, ge=0, description="swept footprint's least gap [m]")
+    horizon: float = Field(1.5, gt=0, description="how far ahead a motion is swept [s]")
+    creep_speed: float = Field(0.1, gt=0, description="speed of the arcs and creeps [m/s]")
 
 
 class Turn(Behavior):
@@ -64,6 +69,21 @@ class Turn(Behavior):
         if abs(error) > tolerance / 2:
             rate = math.copysign(max(abs(rate), self.params.min_rate), error)
         else:
-            rate = 0.0
-        v, w = limit(0.0, rate, self.limits)
+            return Command(0.0, 0.0)
+        v, w = self._clear_motion(observation, *limit(0.0, rate, self.limits))
         return Command(v, w)
+
+    def _clear_motion(self, observation: Observation, v: float, w: float) -> tuple[float, float]:
+        """Turn in place where the swept footprint stays clear; else the first clear arc or creep
+        (forward or back) that makes room; else stand. Near a corridor's end wall a chair cannot
+        spin, but it can arc away from the wall while it turns."""
+        p = self.params
+        turn = math.copysign(max(abs(w), 0.15), w)
+        candidates = np.array([(v, w), (p.creep_speed, turn), (-p.creep_speed, turn),
+                               (p.creep_speed, 0.0), (-p.creep_speed, 0.0)])  # fmt: skip
+        points = observation.sensed_points(self.limits)
+        clearances = swept_clearances(points, candidates, p.horizon, self.limits)
+        clear = np.flatnonzero(clearances >= p.min_clearance)
+        if len(clear) == 0:
+            return 0.0, 0.0
+        return float(candidates[clear[0], 0]), float(candidates[clear[0], 1])

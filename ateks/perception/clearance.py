@@ -7,9 +7,28 @@ disagree about what is safe.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ateks.perception.params import PerceptionParams
+
+
+def sonar_cone_points(ranges: np.ndarray, mounts: np.ndarray, cone_deg: float,
+                      spread: int = 5) -> np.ndarray:  # fmt: skip
+    """Each echo as ``spread`` robot-frame points across its cone at the echo's range.
+
+    An echo says how near something is, not where in the cone: the clearance model must assume it
+    may be anywhere across it (a wall beside the chair returns one echo, yet spans the whole cone).
+    """
+    ranges = np.asarray(ranges, float)
+    echo = np.isfinite(ranges) & (ranges >= 0)
+    if not echo.any():
+        return np.zeros((0, 2))
+    r, m = ranges[echo][:, None], np.asarray(mounts, float)[echo]
+    yaw = m[:, 2:3] + np.linspace(-0.5, 0.5, spread)[None] * math.radians(cone_deg)
+    points = np.stack((m[:, 0:1] + r * np.cos(yaw), m[:, 1:2] + r * np.sin(yaw)), axis=-1)
+    return points.reshape(-1, 2)
 
 
 def swept_clearances(points: np.ndarray, commands: np.ndarray, horizon: float,
