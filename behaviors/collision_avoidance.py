@@ -24,7 +24,7 @@ from behaviors.navigation import leg_perception, limit
 
 #: Minimum distances by leg kind where the leg does not set its own (the paper: doorway passing,
 #: moving in a room and following a corridor need different spaces).
-KIND_MIN_DISTANCE = {"doorway_passing": 0.03, "parking": 0.04, "turn": 0.04}
+KIND_MIN_DISTANCE = {"doorway_passing": 0.03, "parking": 0.04, "turn": 0.04, "move_in_room": 0.12}
 
 
 class CollisionParams(BaseModel):
@@ -119,15 +119,19 @@ class CollisionAvoidance(Behavior):
         if self._in_doorway():
             candidates = candidates[:3]
         clearances = swept_clearances(obstacles, candidates, p.horizon, perception)
+        now = clearances[0]
         safe = clearances >= minimum
         safe[0] = False  # standing still is always safe, and never clears the way
         if safe.any():  # keep moving where it is safe, forward first
             score = np.where(
                 safe, np.minimum(clearances, p.clear_cap) + 2.0 * candidates[:, 0], -np.inf
             )
-        else:  # nothing is safe: only a motion that gains clearance
-            score = np.where(clearances > clearances[0] + 1e-3, clearances, -np.inf)
-            score[0] = clearances[0]
+        else:  # already too close: a motion that never comes closer and ends further away
+            final = swept_clearances(obstacles, candidates, p.horizon, perception, steps=1)
+            gains = (clearances >= now - 0.005) & (final > now + 0.01)
+            gains[0] = False
+            score = np.where(gains, final, -np.inf)
+            score[0] = -1.0
         best = int(np.argmax(score))
         if self.escape is not None and self.escape < len(candidates) and safe[self.escape]:
             best = self.escape  # keep going the way it started while that stays safe
