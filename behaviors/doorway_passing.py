@@ -33,6 +33,8 @@ from behaviors.navigation import leg_perception, limit, require_leg, require_wor
 
 SIDE_TRUST = {"left": 1.0, "right": 1.0, "rear_left_side": 1.0, "rear_right_side": 1.0,
               "front_left": 0.6, "front_right": 0.6, "front": 0.3}  # fmt: skip
+#: Sonars facing left and right at one point of the chair: inside a frame both hear the jambs.
+SIDE_PAIRS = (("left", "right"), ("rear_left_side", "rear_right_side"))
 PHASE_OUTCOMES = {
     "approach": ("at_control_point",),
     "align": ("aligned",),
@@ -151,6 +153,9 @@ class DoorwayPassing(Behavior):
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
         self.door: DoorAxis | None = None
         self.blocked_since: float | None = None
+        names = context.sonar_names
+        self.side_pairs = [(names.index(a), names.index(b)) for a, b in SIDE_PAIRS
+                           if a in names and b in names]  # fmt: skip
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
@@ -243,7 +248,9 @@ class DoorwayPassing(Behavior):
         half_l = self.perception.footprint_length / 2
         if along - half_l >= p.rear_clearance:
             return Command(0.0, 0.0, outcome="doorway_passing_accomplished")
-        lateral = self._lateral(observation)
+        lateral = self._in_frame_lateral(observation)
+        if lateral is None:
+            lateral = self._lateral(observation)
         heading = door.heading_error(pose)
         front_to_plane = -(along + half_l)
         in_frame = front_to_plane < 0.15 and along - half_l < 0.05
@@ -259,6 +266,18 @@ class DoorwayPassing(Behavior):
         wanted = -max(min(p.lateral_gain * lateral, 0.3), -0.3)
         w = p.heading_gain * (wanted - heading)
         return Command(*limit(p.pass_speed, w, self.perception))
+
+    def _in_frame_lateral(self, observation: Observation) -> float | None:
+        """Inside the frame a left and a right sonar both hear a jamb: half the difference of
+        their ranges is the chair's offset from the opening's centre, whatever the pose estimate
+        says (the paper's side sonars, the most reliable readings in a doorway)."""
+        sonar = observation.readings.sonar
+        reach = self.door.width / 2
+        for left, right in self.side_pairs:
+            a, b = sonar[left], sonar[right]
+            if np.isfinite(a) and np.isfinite(b) and a < reach and b < reach:
+                return float((b - a) / 2)
+        return None
 
     # back out ----------------------------------------------------------------------------------
     def _back_out(self, observation: Observation) -> Command:

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ateks.geometry import segment_distance
 from ateks.generate.files import Generated, Range
+from ateks.geometry import segment_distance
 
 Point = tuple[float, float]
 OUTER, INNER = 0.2, 0.1

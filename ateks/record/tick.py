@@ -9,8 +9,8 @@ from ateks.geometry import Pose2D
 
 if TYPE_CHECKING:
     from ateks.behavior import PerceptionCache
-    from ateks.runner import RunResult
     from ateks.readings import Readings
+    from ateks.runner import RunResult
 
 
 @dataclass(frozen=True, slots=True)

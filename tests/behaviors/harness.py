@@ -46,15 +46,19 @@ def solo_chart(behavior: str, kind: str, *, safety: bool) -> dict:
     return {"chart": f"solo_{behavior}", "parallel": True, "states": states}
 
 
-def fly(world: dict, legs: list[dict], start: Pose2D, behavior: str, *, safety: bool = False,
-        seed: int = 0, time_limit: float = 60.0, spec: SimSpec | None = None,
-        on_tick=None) -> tuple[RunResult, Simulation]:  # fmt: skip
-    """Run ``legs`` (all of the behavior's kind) in ``world`` from ``start``."""
-    kind = legs[0]["kind"]
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "chart.yaml"
-        path.write_text(json.dumps(solo_chart(behavior, kind, safety=safety)))
-        chart = load_chart(path)
+def fly(world: dict, legs: list[dict], start: Pose2D, behavior: str | None = None, *,
+        safety: bool = False, chart: Path | None = None, seed: int = 0, time_limit: float = 60.0,
+        spec: SimSpec | None = None, on_tick=None) -> tuple[RunResult, Simulation]:  # fmt: skip
+    """Run ``legs`` in ``world`` from ``start``: with ``behavior``, in a tiny chart around it (all
+    legs of its kind); with ``chart``, in that chart file (the shipped one, say)."""
+    if chart is not None:
+        loaded = load_chart(chart)
+    else:
+        with tempfile.TemporaryDirectory() as folder:
+            path = Path(folder) / "chart.yaml"
+            path.write_text(json.dumps(solo_chart(behavior, legs[0]["kind"], safety=safety)))
+            loaded = load_chart(path)
+    chart = loaded
     world_file = WorldFile.model_validate({"name": "test", **world})
     simulation = Simulation(world_file, spec or SimSpec(), seed=seed)
     recorders = (on_tick,) if on_tick is not None else ()

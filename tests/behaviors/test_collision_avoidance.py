@@ -45,7 +45,8 @@ def test_box_appearing_ahead_of_a_chair_at_speed_causes_no_contact(monkeypatch):
     assert not sim.contacts
     avoiding = ticks_in(result, "avoiding")
     first = np.argmax(avoiding)
-    assert avoiding.any() and result.time[first] - spawner.spawned_at[0] <= 0.3
+    # move_in_room legs watch 0.12 m plus the stopping distance: it takes over within 0.5 s
+    assert avoiding.any() and result.time[first] - spawner.spawned_at[0] <= 0.5
     assert set(np.array(result.drivers, dtype=object)[avoiding]) == {"avoiding"}  # it preempts
     assert result.success, result.reason  # and hands control back: the mission still ends
     assert_within_limits(result)

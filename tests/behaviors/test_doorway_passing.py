@@ -1,29 +1,41 @@
+"""Doorway passing in the shipped chart: approach, align, pass, back out, each a chart state."""
+
 import math
 
 import numpy as np
 import pytest
 
 from ateks.geometry import Pose2D
+from ateks.resources import DEFAULT_CHART
 from tests.behaviors.conftest import assert_within_limits
 from tests.behaviors.harness import fly, ticks_in
 
-WORLD = {
-    "walls": [{"points": [[-4, 0], [4, 0]], "thickness": 0.1},
-              {"points": [[-4, -4], [4, -4], [4, 4], [-4, 4], [-4, -4]]}],
-    "doors": [{"name": "d", "center": [0.0, 0.0], "width": 0.90}],
-}  # fmt: skip
+
+def door_world(width: float = 0.90, door_x: float = 0.0, **extra) -> dict:
+    return {
+        "walls": [{"points": [[-4, 0], [4, 0]], "thickness": 0.1},
+                  {"points": [[-4, -4], [4, -4], [4, 4], [-4, 4], [-4, -4]]}],
+        "doors": [{"name": "d", "center": [door_x, 0.0], "width": width}],
+        **extra,
+    }  # fmt: skip
+
+
+LEG = [{"kind": "doorway_passing", "door": "d"}]
+
+
+def pass_door(world, start, **options):
+    return fly(world, LEG, start, chart=DEFAULT_CHART, **options)
 
 
 @pytest.mark.parametrize(
     "start",
     [Pose2D(0.0, -2.5, math.pi / 2),  # straight on
-     Pose2D(-1.5, -2.5, math.radians(45)),  # 45 degrees from the left
-     Pose2D(1.6, -2.2, math.radians(135)),  # 45 degrees from the right
+     Pose2D(-1.5, -2.5, math.radians(45)),  # 45 degrees off the axis, from the left
+     Pose2D(1.6, -2.2, math.radians(135)),  # 45 degrees off the axis, from the right
      Pose2D(-1.8, -1.5, 0.0)],  # alongside the wall
 )  # fmt: skip
 def test_passes_a_90_cm_door_without_contact(start):
-    result, sim = fly(WORLD, [{"kind": "doorway_passing", "door": "d"}], start, "doorway_passing",
-                      safety=True)  # fmt: skip
+    result, sim = pass_door(door_world(), start)
     assert result.success, result.reason
     assert not sim.contacts
     assert sim.pose.y - 0.55 > 0.05  # the whole chair is through
@@ -32,10 +44,38 @@ def test_passes_a_90_cm_door_without_contact(start):
     assert_within_limits(result)
 
 
-def test_turns_toward_the_far_control_point_before_the_door():
-    start = Pose2D(-1.5, -2.5, math.radians(45))
-    result, _ = fly(WORLD, [{"kind": "doorway_passing", "door": "d"}], start, "doorway_passing")
-    passing = ticks_in(result, "act")
-    turning = passing & (np.abs(result.command[:, 0]) < 1e-9) & (np.abs(result.command[:, 1]) > 0.1)
-    assert turning.any()
-    assert result.pose[turning, 1].max() < -0.5  # it turned on the near side of the door
+def test_aligns_outside_the_frame_and_never_turns_in_place_inside_it():
+    result, _ = pass_door(door_world(), Pose2D(-1.5, -2.5, math.radians(45)))
+    assert result.success, result.reason
+    align = ticks_in(result, "door_align")
+    assert align.any()
+    assert result.pose[align, 1].max() < -0.8  # the chair's front is outside the frame
+    frame = (result.pose[:, 1] > -0.6) & (result.pose[:, 1] < 0.6)
+    spinning = frame & (np.abs(result.command[:, 0]) < 1e-9) & (np.abs(result.command[:, 1]) > 0.05)
+    assert not spinning.any()
+
+
+def test_a_door_next_to_the_end_wall_is_passed_without_contact():
+    world = door_world(0.9)
+    world["walls"].append({"points": [[0.6, 0], [0.6, 4]]})  # a wall 0.55 m beside the door centre
+    result, sim = pass_door(world, Pose2D(0.0, -2.5, math.pi / 2))
+    assert not sim.contacts
+    assert result.success, result.reason
+
+
+def test_a_blocked_door_backs_out_and_fails_cleanly():
+    world = door_world(0.9, cylinders=[{"center": [0.0, 0.45], "radius": 0.2, "z": [0, 1.0]}])
+    result, sim = pass_door(world, Pose2D(0.0, -2.5, math.pi / 2), time_limit=200)
+    assert not sim.contacts
+    assert not result.success
+    assert "door_back_out" in result.reason and "door d" in result.reason, result.reason
+    assert ticks_in(result, "door_back_out").any()
+    assert (result.command[ticks_in(result, "door_back_out"), 0] < 0).any()  # it reversed
+
+
+def test_a_door_narrower_than_the_chair_fails_within_the_leg_timeout():
+    result, sim = pass_door(door_world(0.6), Pose2D(0.0, -2.5, math.pi / 2), time_limit=400)
+    assert not sim.contacts
+    assert not result.success
+    assert result.reason.startswith("failure state"), result.reason
+    assert result.time[-1] < 180 + 1  # the doorway_passing state's own timeout bounds it

@@ -50,10 +50,35 @@ class MoveInRoom(Behavior):
                        outcome="start_parking" if leg.park else "move_in_room_accomplished")  # fmt: skip
 
 
+class DoorwayParams(ScriptParams):
+    phase: Literal["approach", "align", "pass", "back_out"] = "approach"
+
+
+class DoorwayPassing(Behavior):
+    """Each phase drives (v, w) for ``seconds`` and ends in its way forward."""
+
+    name = "doorway_passing"
+    Params = DoorwayParams
+    forward = {"approach": "at_control_point", "align": "aligned",
+               "pass": "doorway_passing_accomplished", "back_out": "backed_out"}  # fmt: skip
+    outcomes = (*forward.values(), "misaligned", "blocked", "gave_up")
+
+    @classmethod
+    def declared_outcomes(cls, params):
+        return {"approach": ("at_control_point",), "align": ("aligned",),
+                "pass": ("doorway_passing_accomplished", "misaligned", "blocked"),
+                "back_out": ("backed_out", "gave_up")}[params.phase]  # fmt: skip
+
+    def step(self, observation):
+        done = observation.time - self.context.start_time >= self.params.seconds - 1e-9
+        outcome = self.forward[self.params.phase] if done else None
+        return Command(self.params.v, self.params.w, outcome=outcome)
+
+
 class SafetyParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    mode: Literal["watch", "avoid"] = "watch"
+    mode: Literal["watch", "avoid", "escape"] = "watch"
 
 
 class CollisionAvoidance(Behavior):
@@ -67,7 +92,8 @@ class CollisionAvoidance(Behavior):
 
     @classmethod
     def declared_outcomes(cls, params):
-        return ("collision_imminent",) if params.mode == "watch" else ("path_clear",)
+        return {"watch": ("collision_imminent",), "avoid": ("path_clear",),
+                "escape": ("path_clear", "escape_failed")}[params.mode]  # fmt: skip
 
     def step(self, observation):
         if self.params.mode == "watch":
@@ -85,7 +111,7 @@ def paper_registry(**overrides) -> dict[str, type[Behavior]]:
         "turn": scripted("turn", "turn_accomplished", v=0.0, w=0.4),
         "move_in_room": MoveInRoom,
         "parking": scripted("parking", "parking_accomplished", v=0.1, w=0.1),
-        "doorway_passing": scripted("doorway_passing", "doorway_passing_accomplished"),
+        "doorway_passing": DoorwayPassing,
         "follow_corridor": scripted("follow_corridor", "follow_corridor_accomplished", v=0.5),
         "collision_avoidance": CollisionAvoidance,
     }

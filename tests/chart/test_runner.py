@@ -12,7 +12,7 @@ from ateks.mission import Leg, MissionPlan
 from ateks.plant import KinematicPlant
 from ateks.resources import REPO_ROOT
 from ateks.runner import Runner
-from tests.chart.scripted import CollisionAvoidance, paper_registry
+from tests.chart.scripted import CollisionAvoidance, DoorwayPassing, paper_registry
 
 PAPER_CHART = REPO_ROOT / "statecharts" / "ateks.yaml"
 MISSION = MissionPlan(legs=[
@@ -43,7 +43,7 @@ def test_paper_chart_flies_every_leg_in_order_and_accomplishes():
     assert mission_events(result) == [
         "mission_started",
         "start_move_in_room", "move_in_room_accomplished",
-        "start_doorway_passing", "doorway_passing_accomplished",
+        "start_doorway_passing", "at_control_point", "aligned", "doorway_passing_accomplished",
         "start_turn", "turn_accomplished",
         "start_follow_corridor", "follow_corridor_accomplished",
         "start_move_in_room", "start_parking", "parking_accomplished",
@@ -67,7 +67,7 @@ def test_transitions_cost_no_tick():
     assert "decide" not in result.drivers
     doorway = next(i for i in result.intervals if i.state == "doorway_passing")
     tick = int(np.argmin(np.abs(result.time - doorway.start)))
-    assert result.drivers[tick] == "doorway_passing"
+    assert result.drivers[tick] == "door_approach"  # the compound's first phase drives at once
     assert result.command[tick, 0] == pytest.approx(0.4)
 
 
@@ -85,9 +85,8 @@ def test_safety_region_preempts_the_mission_command():
     assert ("collision_imminent", "watching") in events and ("path_clear", "avoiding") in events
 
 
-class Stuck(Behavior):
-    name = "doorway_passing"
-    outcomes = ("doorway_passing_accomplished",)
+class Stuck(DoorwayPassing):
+    """Every phase drives on and never finishes."""
 
     def step(self, observation):
         return Command(0.1, 0.0)
@@ -95,10 +94,11 @@ class Stuck(Behavior):
 
 def test_timeout_ends_in_the_failure_state(tmp_path):
     chart = tmp_path / "chart.yaml"
-    chart.write_text(PAPER_CHART.read_text().replace("timeout: 120", "timeout: 2"))
+    chart.write_text(PAPER_CHART.read_text().replace("timeout: 180", "timeout: 2"))
     result = run(chart_path=chart, doorway_passing=Stuck)
     assert not result.success
-    assert result.reason == "the chart ended in failure state 'mission_failed'"
+    assert result.reason == ("failure state 'mission_failed' after 'timeout' in 'doorway_passing' "
+                             "on leg 1 (doorway_passing door door-a)")  # fmt: skip
     doorway = next(i for i in result.intervals if i.state == "doorway_passing")
     assert doorway.end - doorway.start == pytest.approx(2.0)
     assert ("timeout", "doorway_passing") in [(e.event, e.origin) for e in result.events]

@@ -1,0 +1,76 @@
+"""World generators: ordinary files that pass `ateks check`, deterministic, as wide as promised."""
+
+import math
+
+import pytest
+
+from ateks.generate import (
+    ClutterParams,
+    NotPassable,
+    OfficeParams,
+    generate_clutter,
+    generate_office,
+)
+from ateks.generate.route import clearance_map, widest_route
+from ateks.navbench import NavCase, summarise
+from ateks.scenario import load_scenario
+from ateks.sim.world import WorldFile
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_office_files_load_and_doors_stay_in_the_range(tmp_path, seed):
+    generated = generate_office(seed, OfficeParams(door_width=(0.80, 0.85)))
+    _, scenario_path = generated.write(tmp_path)
+    scenario = load_scenario(scenario_path)
+    assert all(0.80 <= d.width <= 0.85 for d in scenario.world.doors)
+    kinds = [leg.kind for leg in scenario.mission.legs]
+    assert kinds[:2] == ["move_in_room", "doorway_passing"]
+    assert kinds[-2:] == ["doorway_passing", "move_in_room"]
+
+
+def test_generators_are_deterministic():
+    assert generate_office(3).world == generate_office(3).world
+    assert generate_clutter(3).world == generate_clutter(3).world
+    assert generate_office(3).world != generate_office(4).world
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_clutter_rooms_leave_the_margin_they_report(tmp_path, seed):
+    params = ClutterParams(density=0.35, min_side_margin=0.2)
+    generated = generate_clutter(seed, params)
+    _, scenario_path = generated.write(tmp_path)
+    scenario = load_scenario(scenario_path)
+    assert generated.stats["side_margin"] >= 0.2
+    assert math.isclose(generated.stats["narrowest_gap"], 2 * generated.stats["side_margin"] + 0.65,
+                        abs_tol=0.002)
+    start, goal = scenario.world.nodes["start"], scenario.world.nodes["goal"]
+    assert math.dist(start, goal) == pytest.approx(params.leg_length, abs=1e-3)
+
+
+def test_widest_route_finds_the_gap_between_two_pillars():
+    world = WorldFile.model_validate({"name": "gap", "cylinders": [
+        {"center": [2.0, -0.75], "radius": 0.25}, {"center": [2.0, 0.75], "radius": 0.25}],
+        "walls": [{"points": [[0, -1.5], [4, -1.5]]}, {"points": [[0, 1.5], [4, 1.5]]}]})  # fmt: skip
+    clearance = clearance_map(world, (0.0, -1.4), (4.0, 1.4))
+    bottleneck, route = widest_route(clearance, (0.3, 0.0), (3.7, 0.0))
+    assert bottleneck == pytest.approx(0.5, abs=0.04)  # half the 1.0 m gap between the pillars
+    assert abs(route[len(route) // 2][1]) < 0.1  # through the middle of the gap
+
+
+def test_an_impassable_density_is_a_clear_error():
+    with pytest.raises(NotPassable, match="min_side_margin"):
+        generate_clutter(0, ClutterParams(density=3.0, attempts=3))
+
+
+def test_bench_command_refiles_one_case_and_rates_add_up():
+    case = NavCase("clutter", 7, pose_noise=True, kinect=(160, 120), density=0.3)
+    assert case.command() == ("ateks bench nav --set clutter --count 1 --seed 7 --pose-noise "
+                              "--kinect 160x120 --density 0.3")  # fmt: skip
+    from ateks.navbench import NavOutcome
+
+    outcomes = [NavOutcome(case, True, False, "ok", 10.0, {}),
+                NavOutcome(case, False, True, "collision", 5.0, {}),
+                NavOutcome(case, False, False, "failure state", 7.0, {})]  # fmt: skip
+    rates = summarise(outcomes)
+    assert rates["success_rate"] + rates["contact_rate"] + rates["stuck_rate"] == pytest.approx(1)
+    assert rates["mean_time_s"] == 10.0
