@@ -42,7 +42,7 @@ from ateks.readings import Readings
 
 if TYPE_CHECKING:
     from ateks.mission import Leg, MissionCursor
-    from ateks.sim.world import WorldFile
+    from ateks.plan import BuildingPlan
 
 ENTRY_POINT_GROUP = "ateks.behaviors"
 
@@ -113,11 +113,12 @@ class Observation:
     percepts: PerceptionCache
     remembered: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
-    def sensed_points(self, params: PerceptionParams, sonar_cone_deg: float = 20.0) -> np.ndarray:
+    def sensed_points(self, params: PerceptionParams) -> np.ndarray:
         """Everything sensed as robot-frame obstacle points, for the clearance model: the Kinect's
         near field, its memory, and each sonar echo spread across its cone."""
         near = self.percepts.get(params).near_points
-        cones = sonar_cone_points(self.readings.sonar, self.percepts.sonar_mounts, sonar_cone_deg)
+        mounts = self.percepts.sonar_mounts
+        cones = sonar_cone_points(self.readings.sonar, mounts, params.sonar_cone_deg)
         return np.concatenate((self.remembered, near, cones))
 
     @property
@@ -138,12 +139,12 @@ class Observation:
 
 @dataclass
 class BehaviorContext:
-    """What a behavior is told when it starts: where it runs, the world and the mission."""
+    """What a behavior is told when it starts: where it runs, the building plan and the mission."""
 
     state: str
     start_time: float
     mission: MissionCursor
-    world: WorldFile | None = None
+    plan: BuildingPlan | None = None
     perception: PerceptionParams = field(default_factory=PerceptionParams)
     sonar_names: tuple[str, ...] = ()
 

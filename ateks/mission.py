@@ -14,6 +14,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.perception import PerceptionParams
+from ateks.plan import BuildingPlan
 from ateks.sim.world import NodeName, WorldFile
 from ateks.yamlsource import Loc
 
@@ -128,21 +129,11 @@ class MissionCursor:
         return self.current
 
 
-def door_control_points(world: WorldFile, door_name: str, approach_from: Point,
+def door_control_points(plan: BuildingPlan, door_name: str, approach_from: Point,
                         offset: float = 1.0) -> tuple[Point, Point]:  # fmt: skip
     """The paper's two control points ``offset`` before and after a door, ordered from the chair."""
-    from ateks.sim.world import door_wall_cuts
-
-    index = next(i for i, d in enumerate(world.doors) if d.name == door_name)
-    door = world.doors[index]
-    if door.normal is not None:
-        nx, ny = door.normal
-    else:
-        cuts, _ = door_wall_cuts(world)
-        w, s, _ = cuts[index][0]
-        (ax, ay), (bx, by) = world.walls[w].points[s], world.walls[w].points[s + 1]
-        length = math.hypot(bx - ax, by - ay)
-        nx, ny = -(by - ay) / length, (bx - ax) / length
+    door = plan.doors[door_name]
+    nx, ny = door.normal
     cx, cy = door.center
     a = (cx + offset * nx, cy + offset * ny)
     b = (cx - offset * nx, cy - offset * ny)

@@ -12,7 +12,7 @@ import os
 import tempfile
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Literal
 
@@ -76,7 +76,8 @@ def fly(case: NavCase) -> NavOutcome:
 
     generated = case.generate()
     if case.pose_noise:
-        generated.scenario["sim"] = {"positioning": dict(POSE_NOISE)}
+        generated = replace(generated, scenario={**generated.scenario,
+                                                 "sim": {"positioning": dict(POSE_NOISE)}})  # fmt: skip
     with tempfile.TemporaryDirectory(prefix="ateks-nav-") as folder:
         _, scenario_path = generated.write(Path(folder))
         scenario = load_scenario(scenario_path)

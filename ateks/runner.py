@@ -20,6 +20,7 @@ from ateks.geometry import Pose2D
 from ateks.localization import PoseFilter
 from ateks.mission import MissionCursor, MissionPlan
 from ateks.perception import NearFieldMemory, PerceptionParams
+from ateks.plan import BuildingPlan
 from ateks.plant import Plant
 from ateks.readings import PlantFrame
 from ateks.record.tick import ChartEvent, Recorder, TickRecord
@@ -104,7 +105,7 @@ class Runner:
         self.plant = plant
         self.mission = mission
         self.start_pose = start
-        self.world = world
+        self.plan = BuildingPlan.from_world(world) if world is not None else None
         self.perception = perception or PerceptionParams()
         self.recorders = recorders
         self.time_limit = time_limit
@@ -263,7 +264,7 @@ class Runner:
                 params = cls.Params.model_validate({**params.model_dump(), **leg.params[cls.name]})
             behavior = cls(params)
             context = BehaviorContext(
-                state=state, start_time=self._time, mission=self._cursor, world=self.world,
+                state=state, start_time=self._time, mission=self._cursor, plan=self.plan,
                 perception=self.perception, sonar_names=self.plant.sonar_names,
             )  # fmt: skip
             try:

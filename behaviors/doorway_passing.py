@@ -29,7 +29,7 @@ from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import door_control_points
 from ateks.perception import attraction, goal_in_robot_frame, resultant, velocity_command
-from behaviors.navigation import leg_perception, limit, require_leg, require_world, sonar_weights
+from behaviors.navigation import leg_perception, limit, require_leg, require_plan, sonar_weights
 
 SIDE_TRUST = {"left": 1.0, "right": 1.0, "rear_left_side": 1.0, "rear_right_side": 1.0,
               "front_left": 0.6, "front_right": 0.6, "front": 0.3}  # fmt: skip
@@ -103,12 +103,12 @@ def door_axis(context, pose: Pose2D, offset: float) -> DoorAxis:
     leg = require_leg(context)
     if leg.door is None:
         raise ValueError("a doorway_passing leg needs a door")
-    world = require_world(context)
-    door = next(d for d in world.doors if d.name == leg.door)
+    plan = require_plan(context)
+    door = plan.doors[leg.door]
     if len(leg.control_points) >= 2:
         near, far = np.array(leg.control_points[0]), np.array(leg.control_points[-1])
     else:
-        near, far = (np.array(p) for p in door_control_points(world, leg.door, (pose.x, pose.y), offset))
+        near, far = (np.array(p) for p in door_control_points(plan, leg.door, (pose.x, pose.y), offset))
     axis = (far - near) / np.linalg.norm(far - near)
     return DoorAxis(np.array(door.center, float), door.width, axis, float(np.linalg.norm(far - near) / 2))
 
@@ -210,7 +210,7 @@ class DoorwayPassing(Behavior):
         goal = door.near_point()
         distance = pose.distance_to(*goal)
         on_axis = door.along(pose) >= -door.offset and abs(door.lateral(pose)) <= p.approach_radius
-        if distance <= p.approach_radius or on_axis and door.along(pose) < -0.5:
+        if distance <= p.approach_radius or (on_axis and door.along(pose) < -0.5):
             return Command(0.0, 0.0, outcome="at_control_point")
         if distance < 1.5:
             self._lateral(observation)

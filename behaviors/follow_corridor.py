@@ -12,7 +12,7 @@ import math
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from behaviors.navigation import corridor_end, leg_perception, limit, require_leg, require_world
+from behaviors.navigation import corridor_end, leg_perception, limit, require_leg, require_plan
 
 
 class CorridorParams(BaseModel):
@@ -38,7 +38,7 @@ class FollowCorridor(Behavior):
         leg = require_leg(context)
         if leg.corridor is None:
             raise ValueError("a follow_corridor leg needs a corridor")
-        self.start_point, self.end_point = corridor_end(require_world(context), leg)
+        self.start_point, self.end_point = corridor_end(require_plan(context), leg)
         dx = self.end_point[0] - self.start_point[0]
         dy = self.end_point[1] - self.start_point[1]
         self.length = math.hypot(dx, dy)

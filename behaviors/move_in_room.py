@@ -26,7 +26,7 @@ from ateks.perception import (
     resultant,
     velocity_command,
 )
-from behaviors.navigation import leg_perception, limit, require_leg, require_world, sonar_weights
+from behaviors.navigation import leg_perception, limit, require_leg, require_plan, sonar_weights
 
 FRONT_SONARS = {"front": 0.5, "front_left": 0.5, "front_right": 0.5, "left": 0.3, "right": 0.3}
 HEADINGS = np.radians(np.arange(-90.0, 90.1, 5.0))
@@ -62,12 +62,12 @@ class MoveInRoom(Behavior):
     def start(self, context):
         super().start(context)
         leg = require_leg(context)
-        world = require_world(context)
+        plan = require_plan(context)
         if leg.node is None:
             raise ValueError("a move_in_room leg needs a node")
         self.perception = leg_perception(context)
         self.reach = leg.max_distance or self.perception.d_max
-        self.waypoints = [*leg.control_points, world.nodes[leg.node]]
+        self.waypoints = [*leg.control_points, plan.nodes[leg.node]]
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
         self.heading: float | None = None
         self.last: tuple[float, float] | None = None  # (time, v) of the previous command

@@ -11,7 +11,7 @@ from ateks.behavior import BehaviorContext
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import Leg, door_control_points
 from ateks.perception import PerceptionParams
-from ateks.sim.world import WorldFile
+from ateks.plan import BuildingPlan
 
 Point = tuple[float, float]
 
@@ -22,10 +22,10 @@ def leg_perception(context: BehaviorContext) -> PerceptionParams:
     return leg.perception_params(context.perception) if leg is not None else context.perception
 
 
-def require_world(context: BehaviorContext) -> WorldFile:
-    if context.world is None:
-        raise ValueError(f"state {context.state!r} needs a world to resolve its mission targets")
-    return context.world
+def require_plan(context: BehaviorContext) -> BuildingPlan:
+    if context.plan is None:
+        raise ValueError(f"state {context.state!r} needs a building plan to resolve its mission targets")
+    return context.plan
 
 
 def require_leg(context: BehaviorContext) -> Leg:
@@ -34,30 +34,30 @@ def require_leg(context: BehaviorContext) -> Leg:
     return context.leg
 
 
-def corridor_end(world: WorldFile, leg: Leg) -> tuple[Point, Point]:
+def corridor_end(plan: BuildingPlan, leg: Leg) -> tuple[Point, Point]:
     """(start, end) of the stretch of corridor a leg follows: to the leg's node or door (projected
     on the centreline), or to the named end."""
-    corridor = next(c for c in world.corridors if c.name == leg.corridor)
+    corridor = plan.corridors[leg.corridor]
     a, b = corridor.centerline
     if leg.toward == "start":
         a, b = b, a
     if leg.node is not None:
-        b = project_on_line(world.nodes[leg.node], a, b)
+        b = project_on_line(plan.nodes[leg.node], a, b)
     elif leg.door is not None:
-        b = project_on_line(next(d for d in world.doors if d.name == leg.door).center, a, b)
+        b = project_on_line(plan.doors[leg.door].center, a, b)
     return a, b
 
 
-def leg_goal(world: WorldFile, leg: Leg, pose: Pose2D) -> Point:
+def leg_goal(plan: BuildingPlan, leg: Leg, pose: Pose2D) -> Point:
     """Where a leg ends, for behaviors that turn toward it (Fig. 10's heading adjustment)."""
     if leg.control_points:
         return leg.control_points[-1]
     if leg.corridor is not None:
-        return corridor_end(world, leg)[1]
+        return corridor_end(plan, leg)[1]
     if leg.door is not None:  # the near control point: the chair lines up before the door
-        return door_control_points(world, leg.door, (pose.x, pose.y))[0]
+        return door_control_points(plan, leg.door, (pose.x, pose.y))[0]
     if leg.node is not None:
-        return world.nodes[leg.node]
+        return plan.nodes[leg.node]
     return (pose.x + math.cos(pose.theta), pose.y + math.sin(pose.theta))
 
 

@@ -2,9 +2,11 @@
 
 The parking line runs beside the face of the leg's ``park`` object nearest to the leg's node, the
 chair's side ``park_gap`` from the face. The planner looks for the shortest straight run plus one
-circular arc that ends on that line heading along it (either way), checked against the world's
-obstacles; the chair drives it, settles along the line and, if needed, turns the last degrees in
-place. Where no such path exists it falls back to a polar pose controller (Siegwart et al.,
+circular arc that ends on that line heading along it (either way), checked against what the chair
+knows: the building plan's walls and what it has sensed. The face is the plan's where ``park``
+names a wall; any other object is found from sensing, the line through the sensed points nearest
+the node (until it is seen, the chair drives toward the node and looks round). The chair drives the
+path, settles along the line and, if needed, turns the last degrees in place. Where no such path exists it falls back to a polar pose controller (Siegwart et al.,
 *Autonomous Mobile Robots*, 3.6) toward the spot beside the node. Ends with ``parking_accomplished``.
 """
 
@@ -17,11 +19,10 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.geometry import Pose2D, footprint_outline, segment_distance, wrap_angle
-from ateks.sim.obstacles import Obstacles, compile_obstacles
-from ateks.sim.raycast import footprint_distance
-from ateks.sim.world import object_faces
-from behaviors.navigation import leg_perception, limit, project_on_line, require_leg, require_world
+from ateks.geometry import Pose2D, segment_distance, wrap_angle
+from behaviors.navigation import leg_perception, limit, project_on_line, require_leg, require_plan
+
+Segment = tuple[tuple[float, float], tuple[float, float]]
 
 
 class ParkingParams(BaseModel):
@@ -42,6 +43,9 @@ class ParkingParams(BaseModel):
     k_alpha: float = Field(1.0, gt=0, description="fallback controller: rate per radian of bearing")
     k_beta: float = Field(-0.3, lt=0, description="fallback controller: rate per radian of heading")
     settle_rate: float = Field(0.03, gt=0, description="measured rate below which it is still")
+    sense_reach: float = Field(2.0, gt=0, description="how far from the node a sensed face may be [m]")
+    sense_spread: float = Field(0.6, gt=0, description="sensed points that make one face [m]")
+    scan_rate: float = Field(0.2, gt=0, description="turn rate while looking for the object [rad/s]")
 
 
 @dataclass(frozen=True)
@@ -117,12 +121,37 @@ def parking_line(faces, node: tuple[float, float], gap: float, width: float,
     return Pose2D(foot[0] + nx * offset, foot[1] + ny * offset, float(wrap_angle(heading)))
 
 
-def footprint_is_free(obstacles: Obstacles, pose: Pose2D, length: float, width: float) -> bool:
-    """No obstacle footprint comes within 2 cm of the chair's outline at ``pose``."""
-    if len(obstacles) == 0:
+def footprint_is_free(points: np.ndarray, pose: Pose2D, length: float, width: float) -> bool:
+    """No world-frame obstacle point comes within 2 cm of the chair's footprint at ``pose``."""
+    if len(points) == 0:
         return True
-    outline = pose.to_parent(footprint_outline(length, width, along=7))
-    return bool(footprint_distance(obstacles, np.arange(len(obstacles)), outline).min() > 0.02)
+    local = pose.to_local(points)
+    gap = np.hypot(np.maximum(np.abs(local[:, 0]) - length / 2, 0.0),
+                   np.maximum(np.abs(local[:, 1]) - width / 2, 0.0))  # fmt: skip
+    return bool(gap.min() > 0.02)
+
+
+def sensed_face(points: np.ndarray, node: tuple[float, float], reach: float,
+                spread: float, min_points: int = 8) -> Segment | None:  # fmt: skip
+    """The face an object shows the node, from world-frame sensed points: the principal line of
+    the points within ``spread`` of the point nearest the node (None when too few are seen)."""
+    if len(points) == 0:
+        return None
+    distance = np.hypot(points[:, 0] - node[0], points[:, 1] - node[1])
+    if distance.min() > reach:
+        return None
+    nearest = points[int(np.argmin(distance))]
+    face = points[np.hypot(*(points - nearest).T) <= spread]
+    if len(face) < min_points:
+        return None
+    centre = face.mean(axis=0)
+    _, vectors = np.linalg.eigh(np.cov((face - centre).T))
+    direction = vectors[:, -1]
+    along = (face - centre) @ direction
+    across = float((nearest - centre) @ np.array([-direction[1], direction[0]]))
+    base = centre + across * np.array([-direction[1], direction[0]])  # through the nearest point
+    a, b = base + along.min() * direction, base + along.max() * direction
+    return (float(a[0]), float(a[1])), (float(b[0]), float(b[1]))
 
 
 class Parking(Behavior):
@@ -135,19 +164,30 @@ class Parking(Behavior):
         leg = require_leg(context)
         if leg.park is None or leg.node is None:
             raise ValueError("a parking leg needs `node` and `park` (the object to park beside)")
-        self.world = require_world(context)
-        self.faces = object_faces(self.world, leg.park)
+        self.plan = require_plan(context)
+        self.faces = self.plan.wall_faces(leg.park)
         self.limits = leg_perception(context)
         self.maneuver: Maneuver | None = None
         self.fallback: Pose2D | None = None
         self.phase = "plan"
 
-    def _plan(self, pose: Pose2D) -> None:
+    def _known_points(self, observation: Observation) -> np.ndarray:
+        """What the chair knows is there, world frame, within 5 m: the plan's walls and what the
+        Kinect has seen. Sonar echoes are left out: spread over its cone, an oblique echo off the
+        very wall the chair parks by lies in front of that wall and would block every path."""
+        pose = observation.pose
+        near = observation.perceive(self.limits).near_points
+        sensed = pose.to_parent(np.concatenate((observation.remembered, near)))
+        walls = self.plan.wall_points()
+        known = np.vstack((sensed, walls))
+        return known[np.hypot(known[:, 0] - pose.x, known[:, 1] - pose.y) < 5.0]
+
+    def _plan(self, observation: Observation) -> None:
         """The shortest collision-free straight-plus-arc onto either facing of the parking line;
         when there is none, the pose controller toward the spot beside the node."""
-        leg, p, limits = self.context.leg, self.params, self.limits
-        obstacles = compile_obstacles(self.world)
-        node = self.world.nodes[leg.node]
+        leg, p, limits, pose = self.context.leg, self.params, self.limits, observation.pose
+        obstacles = self._known_points(observation)
+        node = self.plan.nodes[leg.node]
         options = []
         for facing in (1, -1):
             line = parking_line(self.faces, node, leg.park_gap, limits.footprint_width, facing)
@@ -175,8 +215,15 @@ class Parking(Behavior):
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
+        if not self.faces:
+            face = sensed_face(pose.to_parent(observation.sensed_points(self.limits)),
+                               self.plan.nodes[self.context.leg.node], self.params.sense_reach,
+                               self.params.sense_spread)  # fmt: skip
+            if face is None:
+                return self._seek(observation)
+            self.faces = [face]
         if self.phase == "plan":
-            self._plan(pose)
+            self._plan(observation)
         if self.phase == "fallback":
             return self._fallback(observation)
         m, p = self.maneuver, self.params
@@ -203,6 +250,14 @@ class Parking(Behavior):
         ):
             return Command(0.0, 0.0, outcome="parking_accomplished")
         return Command(*limit(0.0, p.k_alpha * heading_error, self.limits))
+
+    def _seek(self, observation: Observation) -> Command:
+        """Not seen the object yet: drive toward the node, and look round once there."""
+        pose, p = observation.pose, self.params
+        node = self.plan.nodes[self.context.leg.node]
+        if pose.distance_to(*node) > self.limits.epsilon:
+            return Command(*self._pursue(pose, Pose2D(*node, 0.0)))
+        return Command(*limit(0.0, p.scan_rate, self.limits))
 
     def _pursue(self, pose: Pose2D, carrot: Pose2D) -> tuple[float, float]:
         local = pose.to_local(np.array([[carrot.x, carrot.y]]))[0]

@@ -14,7 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import wrap_angle
 from ateks.perception import swept_clearances
-from behaviors.navigation import bearing_to, leg_goal, leg_perception, limit, require_world
+from behaviors.navigation import bearing_to, leg_goal, leg_perception, limit, require_plan
 
 
 class TurnParams(BaseModel):
@@ -56,7 +56,7 @@ class Turn(Behavior):
         upcoming = self.context.mission.upcoming
         if upcoming is None:
             raise ValueError("a turn leg needs heading_deg or turn_by_deg when no leg follows it")
-        return pose.theta + bearing_to(pose, leg_goal(require_world(self.context), upcoming, pose))
+        return pose.theta + bearing_to(pose, leg_goal(require_plan(self.context), upcoming, pose))
 
     def step(self, observation: Observation) -> Command:
         if self.target is None:

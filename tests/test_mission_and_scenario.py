@@ -7,6 +7,7 @@ from typer.testing import CliRunner
 from ateks.cli import app
 from ateks.diagnostics import InputError
 from ateks.mission import Leg, MissionCursor, MissionPlan, door_control_points
+from ateks.plan import BuildingPlan
 from ateks.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.sim.world import load_world
@@ -37,9 +38,9 @@ def test_leg_perception_overrides_are_validated():
 
 def test_door_control_points_lie_one_metre_either_side_ordered_from_the_chair():
     world = load_world(TEKNOPARK)
-    before, after = door_control_points(world, "door-a", approach_from=(4.0, 4.4))
+    before, after = door_control_points(BuildingPlan.from_world(world), "door-a", approach_from=(4.0, 4.4))
     assert before == pytest.approx((4.0, 5.0)) and after == pytest.approx((4.0, 7.0))
-    before, after = door_control_points(world, "door-a", approach_from=(4.0, 7.1))
+    before, after = door_control_points(BuildingPlan.from_world(world), "door-a", approach_from=(4.0, 7.1))
     assert before == pytest.approx((4.0, 7.0))
 
 

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ateks.generate.files import Generated, Range
+from ateks.generate.files import Generated, Range, scenario_data
 from ateks.generate.route import clearance_map, widest_route
 from ateks.sim.world import WorldFile
 
@@ -106,13 +106,8 @@ def generate_clutter(seed: int, params: ClutterParams | None = None) -> Generate
                             f"narrowest gap of the best route {gap:.2f} m ({margin:.2f} m per side)")  # fmt: skip
     start, goal = world["nodes"]["start"], world["nodes"]["goal"]
     heading = math.degrees(math.atan2(goal[1] - start[1], goal[0] - start[0]))
-    scenario = {
-        "name": f"clutter-{seed}",
-        "description": f"across a cluttered room: narrowest gap {gap:.2f} m",
-        "seed": seed,
-        "start": {"node": "start", "theta_deg": round(heading, 1)},
-        "time_limit": params.time_limit,
-        "mission": [{"kind": "move_in_room", "node": "goal"}],
-    }
+    scenario = scenario_data(f"clutter-{seed}", f"across a cluttered room: narrowest gap {gap:.2f} m",
+                             seed, heading, params.time_limit,
+                             [{"kind": "move_in_room", "node": "goal"}])  # fmt: skip
     return Generated(world, scenario, {"narrowest_gap": round(gap, 3),
                                        "side_margin": round(margin, 3)})  # fmt: skip

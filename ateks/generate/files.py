@@ -38,6 +38,14 @@ def _dump(data: dict, header: str) -> str:
     return comment + yaml.dump(data, Dumper=_FlowLists, sort_keys=False, width=100)
 
 
+def scenario_data(name: str, description: str, seed: int, heading_deg: float, time_limit: float,
+                  mission: list[dict]) -> dict[str, Any]:  # fmt: skip
+    """A generated scenario's data: it starts at the world's ``start`` node."""
+    return {"name": name, "description": description, "seed": seed,
+            "start": {"node": "start", "theta_deg": round(heading_deg, 1)},
+            "time_limit": time_limit, "mission": mission}  # fmt: skip
+
+
 @dataclass(frozen=True)
 class Generated:
     """A world file's data, a scenario's data (without its file paths) and facts about them."""

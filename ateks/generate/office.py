@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ateks.generate.files import Generated, Range
+from ateks.generate.files import Generated, Range, scenario_data
 from ateks.geometry import segment_distance
 
 Point = tuple[float, float]
@@ -118,8 +118,7 @@ def generate_office(seed: int, params: OfficeParams | None = None) -> Generated:
     width = float(rng.uniform(*params.corridor_width))
     south_n, north_n = (int(rng.integers(params.rooms_per_side[0], params.rooms_per_side[1] + 1))
                         for _ in range(2))  # fmt: skip
-    length = float(max(south_n, north_n) * rng.uniform(params.room_width[0], params.room_width[1]))
-    length = max(length, params.room_width[0] * max(south_n, north_n))
+    length = float(max(south_n, north_n) * rng.uniform(*params.room_width))
     south_depth, north_depth = (float(rng.uniform(*params.room_depth)) for _ in range(2))
     rooms = (_side_rooms(rng, params, length, south_n, -1, 0.0, south_depth, "s")
              + _side_rooms(rng, params, length, north_n, 1, width, north_depth, "n"))  # fmt: skip
@@ -185,13 +184,7 @@ def generate_office(seed: int, params: OfficeParams | None = None) -> Generated:
         "nodes": {k: list(v) for k, v in nodes.items()},
     }  # fmt: skip
     heading = float(rng.uniform(-180.0, 180.0))
-    scenario = {
-        "name": f"office-{seed}",
-        "description": f"room {first.name} -> room {second.name}",
-        "seed": seed,
-        "start": {"node": "start", "theta_deg": round(heading, 1)},
-        "time_limit": params.time_limit,
-        "mission": mission,
-    }
+    scenario = scenario_data(f"office-{seed}", f"room {first.name} -> room {second.name}", seed,
+                             heading, params.time_limit, mission)  # fmt: skip
     return Generated(world, scenario, {"narrowest_door": round(narrowest, 3),
                                        "corridor_width": round(width, 3)})  # fmt: skip

@@ -7,12 +7,13 @@ from ateks.behavior import BehaviorContext, Command, Observation, PerceptionCach
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.perception import PerceptionParams
+from ateks.plan import BuildingPlan
+from ateks.readings import Readings
 from ateks.resources import DEFAULT_WORLD
 from ateks.sim import SonarSpec
-from ateks.sim.simulation import SensorFrame
 from ateks.sim.world import load_world
 
-WORLD = load_world(DEFAULT_WORLD)
+PLAN = BuildingPlan.from_world(load_world(DEFAULT_WORLD))
 SONAR = SonarSpec()
 LIMITS = PerceptionParams()
 LEGS = {
@@ -39,21 +40,26 @@ CLOUDS = {
 
 
 def frame(pose, cloud, sonar):
-    return SensorFrame(time=0.0, true_pose=pose, pose_estimate=pose, cloud=cloud, sonar=sonar,
-                       measured_v=0.0, measured_w=0.0)  # fmt: skip
+    return Readings(time=0.0, pose_fix=pose, cloud=cloud, sonar=sonar, measured_v=0.0,
+                    measured_w=0.0)  # fmt: skip
+
+
+#: Every mode or phase a chart state can pick for a behavior.
+MODES = {
+    "collision_avoidance": [{"mode": m} for m in ("watch", "avoid", "escape")],
+    "doorway_passing": [{"phase": p} for p in ("approach", "align", "pass", "back_out")],
+}
 
 
 @pytest.mark.parametrize("name", sorted(LEGS))
 @pytest.mark.parametrize("cloud", sorted(CLOUDS))
 def test_commands_stay_finite_and_bounded_without_sensors(name, cloud):
     cls = registry()[name]
-    for params in (
-        ({"mode": "watch"}, {"mode": "avoid"}) if name == "collision_avoidance" else ({},)
-    ):
+    for params in MODES.get(name, [{}]):
         plan = MissionPlan(legs=[LEGS[name], Leg(kind="move_in_room", node="3")])
         cursor = MissionCursor(plan, index=0)
         behavior = cls(cls.Params(**params))
-        behavior.start(BehaviorContext(state="s", start_time=0.0, mission=cursor, world=WORLD,
+        behavior.start(BehaviorContext(state="s", start_time=0.0, mission=cursor, plan=PLAN,
                                        sonar_names=tuple(m.name for m in SONAR.mounts)))  # fmt: skip
         for i, pose in enumerate(
             [Pose2D(1.5, 1.5, 0.8), Pose2D(4.0, 4.4, 1.5), Pose2D(4.0, 7.1, 0.0)]

@@ -190,3 +190,24 @@ def test_leg_params_apply_to_that_legs_behavior_only():
     for interval, expected in zip(turns, (0.2, 0.4), strict=True):
         inside = (result.time >= interval.start) & (result.time < interval.end - 1e-9)
         assert np.allclose(result.command[inside, 1], expected)
+
+
+class NeverClears(CollisionAvoidance):
+    """Avoiding never clears the way, and escaping finds no safe motion."""
+
+    def step(self, observation):
+        if self.params.mode == "avoid":
+            return Command(0.0, 0.0)
+        if self.params.mode == "escape":
+            return Command(0.0, 0.0, outcome="escape_failed")
+        return super().step(observation)
+
+
+def test_a_safety_failure_ends_the_run_with_its_reason_while_the_mission_is_underway():
+    result = run(safety=NeverClears, doorway_passing=Stuck)  # the mission is still underway
+    assert not result.success
+    assert result.reason.startswith("failure state 'safety_failed' after 'escape_failed' in "
+                                    "'escaping' on leg"), result.reason  # fmt: skip
+    avoiding = next(i for i in result.intervals if i.state == "avoiding")
+    assert avoiding.end - avoiding.start == pytest.approx(15.0)  # the chart's avoid timeout
+    assert result.time[-1] < 60  # ended by the failure state, not the time limit

@@ -1,0 +1,105 @@
+"""The building plan: what a real chair may know of a building before it drives in it.
+
+Walls (with glass partitions), doors with their normals, corridors and mission nodes; never the
+furniture, which a behavior knows only from sensing. The runner derives the plan from the world
+file and hands behaviors the plan, so a behavior cannot lean on the simulator's obstacle list.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from ateks.sim.world import WorldFile
+
+Point = tuple[float, float]
+Segment = tuple[Point, Point]
+
+
+@dataclass(frozen=True)
+class PlanWall:
+    """A wall polyline (or glass partition) as drawn in the plan, openings not cut."""
+
+    name: str | None
+    points: tuple[Point, ...]
+    thickness: float
+
+    def faces(self) -> list[Segment]:
+        """Both faces of each segment, half the thickness off the centre line."""
+        faces: list[Segment] = []
+        for a, b in zip(self.points, self.points[1:], strict=False):
+            dx, dy = b[0] - a[0], b[1] - a[1]
+            length = math.hypot(dx, dy)
+            if length < 1e-9:
+                continue
+            nx, ny = -dy / length * self.thickness / 2, dx / length * self.thickness / 2
+            faces.append(((a[0] + nx, a[1] + ny), (b[0] + nx, b[1] + ny)))
+            faces.append(((a[0] - nx, a[1] - ny), (b[0] - nx, b[1] - ny)))
+        return faces
+
+
+@dataclass(frozen=True)
+class PlanDoor:
+    """A door: its centre, width and unit normal (from the world file or its wall)."""
+
+    name: str
+    center: Point
+    width: float
+    normal: Point
+
+
+@dataclass(frozen=True)
+class PlanCorridor:
+    name: str
+    centerline: tuple[Point, Point]
+    width: float
+
+
+@dataclass(frozen=True)
+class BuildingPlan:
+    """Walls, doors, corridors and nodes of one building."""
+
+    name: str
+    walls: tuple[PlanWall, ...]
+    doors: dict[str, PlanDoor]
+    corridors: dict[str, PlanCorridor]
+    nodes: dict[str, Point]
+
+    @classmethod
+    def from_world(cls, world: WorldFile) -> BuildingPlan:
+        """The plan of a world file: its walls, glass, doors, corridors and nodes."""
+        from ateks.sim.world import door_wall_cuts
+
+        cuts, _ = door_wall_cuts(world)
+        doors = {}
+        for index, door in enumerate(world.doors):
+            if door.normal is not None:
+                normal = door.normal
+            else:
+                w, s, _ = cuts[index][0]
+                (ax, ay), (bx, by) = world.walls[w].points[s], world.walls[w].points[s + 1]
+                length = math.hypot(bx - ax, by - ay)
+                normal = (-(by - ay) / length, (bx - ax) / length)
+            doors[door.name] = PlanDoor(door.name, door.center, door.width, normal)
+        walls = tuple(PlanWall(item.name, tuple(item.points), item.thickness)
+                      for item in (*world.walls, *world.glass))  # fmt: skip
+        corridors = {c.name: PlanCorridor(c.name, c.centerline, c.width) for c in world.corridors}
+        return cls(world.name, walls, doors, corridors, dict(world.nodes))
+
+    def wall_faces(self, name: str) -> list[Segment]:
+        """The faces of the plan's wall ``name``; empty when the plan has no such wall."""
+        return [face for wall in self.walls if wall.name == name for face in wall.faces()]
+
+    def wall_points(self, spacing: float = 0.05) -> np.ndarray:
+        """Points every ``spacing`` metres along every wall face, (N, 2) world frame."""
+        chunks = []
+        for wall in self.walls:
+            for (ax, ay), (bx, by) in wall.faces():
+                count = max(2, math.ceil(math.hypot(bx - ax, by - ay) / spacing) + 1)
+                t = np.linspace(0.0, 1.0, count)[:, None]
+                chunks.append(np.hstack((ax + t * (bx - ax), ay + t * (by - ay))))
+        return np.vstack(chunks) if chunks else np.zeros((0, 2))
