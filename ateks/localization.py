@@ -1,8 +1,12 @@
 """Pose estimate for the behaviors: wheel odometry corrected by the positioning fixes.
 
 The positioning system (the paper's IÇKON) is unbiased but noisy; encoders are smooth but drift.
-A complementary filter keeps the smoothness of one and the absolute reference of the other, so
-heading noise drops from the fix's 0.5 degrees to about 0.15.
+A complementary filter keeps the smoothness of one and the absolute reference of the other. With
+white fix noise the estimate's noise is the fix's times sqrt(gain / (2 - gain)); the gain that
+balances fix noise against encoder drift is about drift-per-fix over fix noise (the steady-state
+Kalman gain when the one is much smaller than the other), so a noisier fix gets a smaller gain:
+0.15 for the default fix (2 cm, 0.5 degrees), 0.03 for a real indoor fix of 10 cm and 3 degrees,
+which the filter brings down to about 1.2 cm and 0.3 degrees.
 """
 
 from __future__ import annotations
@@ -11,16 +15,32 @@ import math
 
 from ateks.geometry import Pose2D, wrap_angle
 
+#: Encoder drift the filter assumes between two fixes: 3 mm and 0.075 degrees (about 1 % of the
+#: distance driven and 0.2 % of the angle turned at full speed and 10 fixes a second).
+ODOMETRY_DRIFT = (0.003, math.radians(0.075))
+
 
 class PoseFilter:
-    """Predict with measured (v, w), then move a fraction ``gain`` toward each new fix."""
+    """Predict with measured (v, w), then move a fraction ``gain`` of the position error and
+    ``heading_gain`` of the heading error toward each new fix."""
 
-    def __init__(self, gain: float = 0.15):
-        if not 0 < gain <= 1:
-            raise ValueError("gain must lie in (0, 1]")
+    def __init__(self, gain: float = 0.15, heading_gain: float | None = None):
+        heading_gain = gain if heading_gain is None else heading_gain
+        if not (0 < gain <= 1 and 0 < heading_gain <= 1):
+            raise ValueError("gains must lie in (0, 1]")
         self.gain = gain
+        self.heading_gain = heading_gain
         self.pose: Pose2D | None = None
         self._last_fix: Pose2D | None = None
+
+    @classmethod
+    def for_fix_noise(cls, sigma_xy: float, sigma_theta: float) -> PoseFilter:
+        """The filter for fixes of the given noise (per axis [m], heading [rad]); exact fixes
+        (zero noise) are taken as they come."""
+        def balanced(drift: float, noise: float) -> float:
+            return 1.0 if noise <= drift else drift / noise
+
+        return cls(balanced(ODOMETRY_DRIFT[0], sigma_xy), balanced(ODOMETRY_DRIFT[1], sigma_theta))
 
     def update(self, fix: Pose2D, v: float, w: float, dt: float) -> Pose2D:
         """The filtered pose after a period ``dt`` driven at measured (v, w) and the latest fix."""
@@ -34,11 +54,11 @@ class PoseFilter:
             float(wrap_angle(self.pose.theta + w * dt)),
         )
         if fix != self._last_fix:
-            g = self.gain
+            g, h = self.gain, self.heading_gain
             predicted = Pose2D(
                 predicted.x + g * (fix.x - predicted.x),
                 predicted.y + g * (fix.y - predicted.y),
-                float(wrap_angle(predicted.theta + g * wrap_angle(fix.theta - predicted.theta))),
+                float(wrap_angle(predicted.theta + h * wrap_angle(fix.theta - predicted.theta))),
             )
             self._last_fix = fix
         self.pose = predicted

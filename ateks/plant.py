@@ -27,6 +27,8 @@ class Plant(Protocol):
     kinect_hfov: float
     sonar_mounts: np.ndarray
     sonar_names: tuple[str, ...]
+    #: Noise of the pose fixes (per axis [m], heading [rad]), as the positioning system states it.
+    fix_sigma: tuple[float, float]
 
     def reset(self, pose: Pose2D) -> PlantFrame: ...
 
@@ -48,6 +50,8 @@ class SimulatedPlant:
         self.kinect_hfov = math.radians(spec.kinect.hfov_deg)
         self.sonar_mounts = spec.sonar.mount_array()
         self.sonar_names = tuple(m.name for m in spec.sonar.mounts)
+        fix = spec.positioning
+        self.fix_sigma = (fix.sigma_xy, math.radians(fix.sigma_theta_deg))
 
     def reset(self, pose: Pose2D) -> PlantFrame:
         return plant_frame(self.simulation.reset(pose))
@@ -70,6 +74,7 @@ class KinematicPlant:
         self.kinect_hfov = math.radians(57.0)
         self.sonar_mounts = SonarSpec().mount_array()
         self.sonar_names = tuple(m.name for m in SonarSpec().mounts)
+        self.fix_sigma = (0.0, 0.0)
         self.time = 0.0
         self.pose = Pose2D()
         self._v = self._w = 0.0

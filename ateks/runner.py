@@ -116,7 +116,7 @@ class Runner:
         self._history = _History()
         self._active: dict[str, _Active] = {}
         self._cursor = MissionCursor(self.mission)
-        self._filter = PoseFilter()
+        self._filter = PoseFilter.for_fix_noise(*self.plant.fix_sigma)
         self._memory = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                        self.plant.kinect_hfov)  # fmt: skip
         self._time = 0.0

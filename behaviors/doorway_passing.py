@@ -57,6 +57,9 @@ class DoorwayParams(BaseModel):
     lateral_gain: float = Field(2.5, ge=0, description="heading wanted per metre off the axis")
     heading_gain: float = Field(1.5, gt=0, description="turn rate per radian of heading error")
     jamb_margin: float = Field(0.01, ge=0, description="least corner-to-jamb gap when passing [m]")
+    misaligned_ticks: int = Field(3, ge=1, description="ticks the corners must be too close")
+    steer_zone: float = Field(0.6, ge=0, description="front's distance to the door plane from "
+                              "which the heading is bounded by the jambs [m]")
     blocked_distance: float = Field(0.15, gt=0, description="obstacle ahead that blocks [m]")
     sensed_gain: float = Field(0.2, gt=0, le=1, description="low-pass gain of the sensed centre")
     sensed_jump: float = Field(0.06, gt=0, description="sensed centre change dropped as noise [m]")
@@ -153,6 +156,7 @@ class DoorwayPassing(Behavior):
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
         self.door: DoorAxis | None = None
         self.blocked_since: float | None = None
+        self.tight_ticks = 0
         names = context.sonar_names
         self.side_pairs = [(names.index(a), names.index(b)) for a, b in SIDE_PAIRS
                            if a in names and b in names]  # fmt: skip
@@ -254,7 +258,9 @@ class DoorwayPassing(Behavior):
         heading = door.heading_error(pose)
         front_to_plane = -(along + half_l)
         in_frame = front_to_plane < 0.15 and along - half_l < 0.05
-        if in_frame and self._corner_gap(lateral, heading) < p.jamb_margin:
+        tight = in_frame and self._corner_gap(lateral, heading) < p.jamb_margin
+        self.tight_ticks = self.tight_ticks + 1 if tight else 0
+        if self.tight_ticks >= p.misaligned_ticks:
             return Command(0.0, 0.0, outcome="misaligned")
         percept = observation.perceive(self.perception, self.reach, self.reliability)
         if percept.kinect_ahead < p.blocked_distance or percept.sonar_ahead < p.blocked_distance:
@@ -263,9 +269,18 @@ class DoorwayPassing(Behavior):
                 return Command(0.0, 0.0, outcome="blocked")
             return Command(0.0, 0.0)
         self.blocked_since = None
-        wanted = -max(min(p.lateral_gain * lateral, 0.3), -0.3)
+        bound = self._heading_bound(lateral) if front_to_plane < p.steer_zone else 0.3
+        wanted = -max(min(p.lateral_gain * lateral, bound), -bound)
         w = p.heading_gain * (wanted - heading)
         return Command(*limit(p.pass_speed, w, self.perception))
+
+    def _heading_bound(self, lateral: float) -> float:
+        """The largest heading off the axis that keeps the corners ``jamb_margin`` from the jambs
+        at this offset: near the frame, correcting the offset must not swing a corner in."""
+        half_l = self.perception.footprint_length / 2
+        room = self.door.width / 2 - self.params.jamb_margin - abs(lateral)
+        room -= self.perception.footprint_width / 2
+        return math.asin(min(max(room / half_l, 0.0), 1.0))
 
     def _in_frame_lateral(self, observation: Observation) -> float | None:
         """Inside the frame a left and a right sonar both hear a jamb: half the difference of

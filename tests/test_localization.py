@@ -1,6 +1,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from ateks.geometry import Pose2D
 from ateks.localization import PoseFilter
@@ -22,3 +23,22 @@ def test_filter_is_smoother_than_the_fixes_and_does_not_drift():
     assert np.std(filtered[:, 1]) < 0.5 * np.std(raw[:, 0])
     assert np.std(filtered[:, 2]) < 0.5 * np.std(raw[:, 1])
     assert abs(np.mean(filtered[:, 0])) < 0.01  # no drift along the track
+
+
+def test_a_noisier_fix_gets_a_smaller_gain_and_a_real_indoor_fix_is_smoothed_fivefold():
+    default = PoseFilter.for_fix_noise(0.02, math.radians(0.5))
+    assert default.gain == pytest.approx(0.15) and default.heading_gain == pytest.approx(0.15)
+    noisy = PoseFilter.for_fix_noise(0.1, math.radians(3.0))
+    assert noisy.gain < default.gain and noisy.heading_gain < default.heading_gain
+    assert PoseFilter.for_fix_noise(0.0, 0.0).gain == 1.0  # exact fixes are taken as they come
+    rng = np.random.default_rng(1)
+    errors = []
+    for i in range(600):
+        truth_x = 0.05 * (i + 1)
+        fix = Pose2D(truth_x + 0.1 * rng.standard_normal(), 0.1 * rng.standard_normal(),
+                     math.radians(3.0) * rng.standard_normal())  # fmt: skip
+        estimate = noisy.update(fix, 0.5, 0.0, 0.1)
+        errors.append((estimate.y, estimate.theta))
+    errors = np.array(errors[100:])
+    assert np.std(errors[:, 0]) < 0.1 / 5
+    assert np.std(errors[:, 1]) < math.radians(3.0) / 5

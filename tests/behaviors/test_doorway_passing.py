@@ -7,6 +7,7 @@ import pytest
 
 from ateks.geometry import Pose2D
 from ateks.resources import DEFAULT_CHART
+from ateks.sim import SimSpec
 from tests.behaviors.conftest import assert_within_limits
 from tests.behaviors.harness import fly, ticks_in
 
@@ -53,6 +54,15 @@ def test_aligns_outside_the_frame_and_never_turns_in_place_inside_it():
     frame = (result.pose[:, 1] > -0.6) & (result.pose[:, 1] < 0.6)
     spinning = frame & (np.abs(result.command[:, 0]) < 1e-9) & (np.abs(result.command[:, 1]) > 0.05)
     assert not spinning.any()
+
+
+def test_a_pose_estimate_10_cm_off_still_passes_an_85_cm_door():
+    spec = SimSpec.model_validate({"positioning": {"sigma_xy": 0.1, "sigma_theta_deg": 3.0}})
+    for seed in range(3):
+        result, sim = pass_door(door_world(0.85), Pose2D(0.3, -2.5, math.pi / 2), spec=spec,
+                                seed=seed, time_limit=120)  # fmt: skip
+        assert not sim.contacts, (seed, result.reason)
+        assert result.success, (seed, result.reason)
 
 
 def test_a_door_next_to_the_end_wall_is_passed_without_contact():
