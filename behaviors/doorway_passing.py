@@ -6,7 +6,7 @@ normal; perception reads only up to dmax-dp. Each phase is a control law, and th
 recovery in YAML:
 
 - ``approach``: potential fields to the near control point, outside the frame -> ``at_control_point``.
-- ``align``: turn in place there onto the door axis -> ``aligned``.
+- ``align``: turn in place there to face the opening's centre -> ``aligned``.
 - ``pass``: follow the door axis, never rotating in place; the jambs are measured from sensing
   (the Kinect and its near-field memory), so an error of the pose estimate does not move
   the line the chair follows -> ``doorway_passing_accomplished`` once the rear clears the door;
@@ -57,8 +57,10 @@ class DoorwayParams(BaseModel):
     lateral_gain: float = Field(2.5, ge=0, description="heading wanted per metre off the axis")
     heading_gain: float = Field(1.5, gt=0, description="turn rate per radian of heading error")
     jamb_margin: float = Field(0.01, ge=0, description="least corner-to-jamb gap when passing [m]")
+    pair_tolerance: float = Field(0.04, gt=0, description="how far a side sonar pair's ranges may "
+                                  "add up off the opening less the chair's width [m]")
     misaligned_ticks: int = Field(3, ge=1, description="ticks the corners must be too close")
-    steer_zone: float = Field(0.6, ge=0, description="front's distance to the door plane from "
+    steer_zone: float = Field(0.15, ge=0, description="front's distance to the door plane from "
                               "which the heading is bounded by the jambs [m]")
     blocked_distance: float = Field(0.15, gt=0, description="obstacle ahead that blocks [m]")
     sensed_gain: float = Field(0.2, gt=0, le=1, description="low-pass gain of the sensed centre")
@@ -229,7 +231,8 @@ class DoorwayPassing(Behavior):
     def _align(self, observation: Observation) -> Command:
         pose, p = observation.pose, self.params
         lateral = self._lateral(observation)
-        wanted = -math.atan(p.lateral_gain * lateral / 2)
+        # Face the opening's centre: driving straight at it takes the offset out by the plane.
+        wanted = -math.atan2(lateral, max(-self.door.along(pose), 0.3))
         error = float(wrap_angle(self.door.heading_error(pose) - wanted))
         if (abs(error) <= math.radians(p.align_tolerance_deg)
                 and abs(observation.measured_w) <= p.settle_rate):  # fmt: skip
@@ -285,12 +288,14 @@ class DoorwayPassing(Behavior):
     def _in_frame_lateral(self, observation: Observation) -> float | None:
         """Inside the frame a left and a right sonar both hear a jamb: half the difference of
         their ranges is the chair's offset from the opening's centre, whatever the pose estimate
-        says (the paper's side sonars, the most reliable readings in a doorway)."""
+        says (the paper's side sonars, the most reliable readings in a doorway). The pair counts
+        only when its two ranges add up to the opening less the chair's width, i.e. both hear the
+        jambs square on, not the wall beside the door at a slant."""
         sonar = observation.readings.sonar
-        reach = self.door.width / 2
+        expected = self.door.width - self.perception.footprint_width
         for left, right in self.side_pairs:
             a, b = sonar[left], sonar[right]
-            if np.isfinite(a) and np.isfinite(b) and a < reach and b < reach:
+            if np.isfinite(a) and np.isfinite(b) and abs(a + b - expected) < self.params.pair_tolerance:
                 return float((b - a) / 2)
         return None
 
@@ -303,7 +308,13 @@ class DoorwayPassing(Behavior):
             outcome = "gave_up" if memo["door_back_outs"] >= p.max_attempts else "backed_out"
             return Command(0.0, 0.0, outcome=outcome)
         heading = door.heading_error(pose)
-        lateral = door.lateral(pose)
-        # Reversing, a turn to the left swings the rear right: steer the rear back onto the axis.
-        w = p.heading_gain * (-heading + max(min(p.lateral_gain * lateral, 0.3), -0.3)) * 0.5
+        lateral = self._in_frame_lateral(observation)
+        if lateral is None:
+            lateral = self._lateral(observation)
+        front_to_plane = -(door.along(pose) + self.perception.footprint_length / 2)
+        bound = self._heading_bound(lateral) if front_to_plane < p.steer_zone else 0.3
+        # Reversing, a turn to the left swings the rear right: steer the rear back onto the axis,
+        # within the heading the jambs allow while the front is still near the frame.
+        wanted = max(min(p.lateral_gain * lateral, bound), -bound)
+        w = 0.5 * p.heading_gain * (wanted - heading)
         return Command(*limit(-p.back_speed, w, self.perception))
