@@ -102,7 +102,9 @@ class PerceptionCache:
 @dataclass(frozen=True)
 class Observation:
     """What a behavior gets each tick: the pose estimate, the sensor readings, perception, and
-    ``remembered``: near-field obstacle cells seen recently, robot frame (see NearFieldMemory).
+    ``remembered``: near-field obstacle cells seen recently, robot frame (see NearFieldMemory);
+    ``echoes``: sonar echoes of recent ticks, kept the same way. An echo says how near, not
+    exactly where (it sits on its cone's axis), so it counts for clearance, never for an edge.
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """
@@ -112,14 +114,15 @@ class Observation:
     readings: Readings
     percepts: PerceptionCache
     remembered: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    echoes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     def sensed_points(self, params: PerceptionParams) -> np.ndarray:
         """Everything sensed as robot-frame obstacle points, for the clearance model: the Kinect's
-        near field, its memory, and each sonar echo spread across its cone."""
+        near field, its memory, each sonar echo spread across its cone, and recent echoes."""
         near = self.percepts.get(params).near_points
         mounts = self.percepts.sonar_mounts
         cones = sonar_cone_points(self.readings.sonar, mounts, params.sonar_cone_deg)
-        return np.concatenate((self.remembered, near, cones))
+        return np.concatenate((self.remembered, near, cones, self.echoes))
 
     @property
     def measured_v(self) -> float:

@@ -119,6 +119,8 @@ class Runner:
         self._filter = PoseFilter.for_fix_noise(*self.plant.fix_sigma)
         self._memory = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                        self.plant.kinect_hfov)  # fmt: skip
+        self._echoes = NearFieldMemory(self.perception, self.plant.kinect_mount,
+                                       self.plant.kinect_hfov)  # fmt: skip
         self._time = 0.0
         self._sending: tuple[str | None, str] | None = None
         self._failure: str | None = None
@@ -145,9 +147,12 @@ class Runner:
             percepts = PerceptionCache(readings, self.plant.kinect_to_robot, self.plant.sonar_mounts)
             pose = self._filter.update(readings.pose_fix, readings.measured_v, readings.measured_w,
                                        self.plant.control_period)  # fmt: skip
-            self._memory.update(readings.time, pose, percepts.get(self.perception).near_points)
+            percept = percepts.get(self.perception)
+            self._memory.update(readings.time, pose, percept.near_points)
+            self._echoes.update(readings.time, pose, percept.sonar_points)
             observation = Observation(readings.time, pose, readings, percepts,
-                                      self._memory.robot_points(pose))  # fmt: skip
+                                      self._memory.robot_points(pose),
+                                      self._echoes.robot_points(pose))  # fmt: skip
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix
             tick = TickRecord(

@@ -75,10 +75,22 @@ class CollisionAvoidance(Behavior):
         speed = max(speed, 0.0)
         return speed * self.params.reaction_time + speed * speed / (2 * self.params.deceleration)
 
+    def _stopping_sweep(self, observation: Observation, points: np.ndarray, perception) -> float:
+        """Least gap of the footprint swept along the measured (v, w) until the chair could stop:
+        a corner that runs at an obstacle beside the path is caught as early as the front."""
+        v, w = observation.measured_v, observation.measured_w
+        if abs(v) < 1e-3:
+            return np.inf
+        horizon = self._stopping_distance(abs(v)) / abs(v)
+        return float(swept_clearances(points, np.array([(v, w)]), horizon, perception)[0])
+
     def step(self, observation: Observation) -> Command | None:
         perception = leg_perception(self.context)
         percept = observation.perceive(perception)
-        seen = np.concatenate((observation.remembered, percept.near_points))
+        # Remembered echoes keep a thin obstacle that every sensor has lost sight of; in a doorway
+        # leg they would be the jambs, placed on the cones' axes, inside the opening.
+        echoes = observation.echoes if not self._in_doorway() else np.zeros((0, 2))
+        seen = np.concatenate((observation.remembered, percept.near_points, echoes))
         obstacles = np.concatenate((seen, percept.sonar_points))
         clearance = min(footprint_clearance(obstacles, perception)[0], percept.clearance)
         # A sonar echo is placed on its cone's axis, so it says how near, not where: it counts
@@ -87,7 +99,8 @@ class CollisionAvoidance(Behavior):
         minimum = self._min_distance()
         stopping = self._stopping_distance(observation.measured_v)
         if self.params.mode == "watch":
-            if clearance < minimum or ahead < minimum + stopping:
+            if (clearance < minimum or ahead < minimum + stopping
+                    or self._stopping_sweep(observation, seen, perception) < minimum):  # fmt: skip
                 return Command(0.0, 0.0, outcome="collision_imminent")
             return None
         margin = self.params.clear_margin

@@ -81,10 +81,11 @@ class MoveInRoom(Behavior):
         goal = self.waypoints[0]
         percept = observation.perceive(self.perception, self.reach, self.reliability)
         goal_robot = goal_in_robot_frame(pose, *goal)
-        obstacles = np.concatenate((observation.remembered, percept.sonar_points))
+        obstacles = np.concatenate((observation.remembered, percept.sonar_points, observation.echoes))
         heading = self._free_heading(goal_robot, obstacles)
         pull = np.array([math.cos(heading), math.sin(heading)])
-        near = near_repulsion(observation.remembered, self.perception, self.params.near_reach)
+        remembered = np.concatenate((observation.remembered, observation.echoes))
+        near = near_repulsion(remembered, self.perception, self.params.near_reach)
         push = self.params.field_weight * percept.repulsion + self.params.near_weight * near
         force = resultant(pull, push, self.perception)
         _, w = velocity_command(force, self.perception)

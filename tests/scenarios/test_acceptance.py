@@ -10,7 +10,7 @@ from ateks.scenario import load_scenario
 from ateks.session import run_scenario
 
 SEEDS = range(10)
-RECOVERY_STATES = {"door_back_out", "door_align"}
+RECOVERY_STATES = {"door_back_out", "door_align", "avoiding", "escaping", "watching"}
 SCENARIOS = {name: load_scenario(REPO_ROOT / "worlds" / "teknopark" / f"{name}.yaml")
              for name in ("scenario1", "scenario2")}  # fmt: skip
 _runs: dict = {}
@@ -40,9 +40,11 @@ def test_accomplished_without_contact_within_limits(name, seed):
 def test_no_velocity_loss_at_transitions_between_moving_behaviors(name, seed):
     _, metrics = flown(name, seed)
     assert metrics.transitions, "the scenario hands over between moving behaviors"
-    # A recovery (backing out of a door) stops on purpose: it is not a hand-over.
+    # A recovery (backing out of a door, a safety takeover and its hand-back) stops on purpose:
+    # it is not a hand-over between the mission's moving behaviors.
     lost = [t for t in metrics.transitions
-            if not t["kept_speed"] and t["target"] not in RECOVERY_STATES]  # fmt: skip
+            if not t["kept_speed"]
+            and not {t["source"], t["target"]} & RECOVERY_STATES]  # fmt: skip
     assert not lost
 
 
