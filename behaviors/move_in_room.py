@@ -6,7 +6,8 @@ out of local minima in clutter: the attraction points along the free heading nea
 (a VFH-style profile of the near-field obstacle memory, which also covers what the Kinect no longer
 sees), remembered obstacles beside the chair push it away, and the speed is Vmax times the resultant's
 forward share, cut only by what blocks the way straight ahead. Ends inside the eps neighbourhood of
-the node: ``start_parking`` when the leg asks to park there, else ``move_in_room_accomplished``.
+the node: ``start_parking`` when the leg asks to park there, else ``move_in_room_accomplished``;
+``no_progress`` when the way left has not shrunk by ``progress_distance`` in ``progress_time``.
 """
 
 from __future__ import annotations
@@ -52,11 +53,13 @@ class MoveInRoomParams(BaseModel):
     field_weight: float = Field(0.5, ge=0, description="paper's sector repulsion scale (1: paper)")
     near_reach: float = Field(0.5, gt=0, description="gap at which remembered obstacles push [m]")
     near_weight: float = Field(1.0, ge=0, description="scale of the near-field push (0: off)")
+    progress_distance: float = Field(0.5, gt=0, description="progress that resets the stall clock [m]")
+    progress_time: float = Field(40.0, gt=0, description="time without progress that fails the leg [s]")
 
 
 class MoveInRoom(Behavior):
     name = "move_in_room"
-    outcomes = ("move_in_room_accomplished", "start_parking")
+    outcomes = ("move_in_room_accomplished", "start_parking", "no_progress")
     Params = MoveInRoomParams
 
     def start(self, context):
@@ -71,6 +74,7 @@ class MoveInRoom(Behavior):
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
         self.heading: float | None = None
         self.last: tuple[float, float] | None = None  # (time, v) of the previous command
+        self.best: tuple[float, float] | None = None  # (time, way left) of the last progress
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
@@ -98,7 +102,20 @@ class MoveInRoom(Behavior):
         outcome = None
         if len(self.waypoints) == 1 and goal_reached(pose, *goal, self.perception.epsilon):
             outcome = "start_parking" if self.context.leg.park else "move_in_room_accomplished"
+        elif self._stalled(observation):
+            outcome = "no_progress"
         return Command(v, w, outcome=outcome)
+
+    def _stalled(self, observation: Observation) -> bool:
+        """The way left to the node has not shrunk by ``progress_distance`` in ``progress_time``:
+        a pocket or a gap narrower than the chair, which no amount of waiting opens."""
+        pose, points = observation.pose, self.waypoints
+        left = pose.distance_to(*points[0]) + sum(
+            math.dist(a, b) for a, b in zip(points, points[1:], strict=False)
+        )
+        if self.best is None or left <= self.best[1] - self.params.progress_distance:
+            self.best = (observation.time, left)
+        return observation.time - self.best[0] >= self.params.progress_time
 
     def _speed(self, force: np.ndarray, obstacles: np.ndarray) -> tuple[float, float]:
         """Vmax times the resultant's forward share, slowed as the free way straight ahead shrinks;

@@ -48,6 +48,7 @@ states:
             outcomes:
               move_in_room_accomplished: room_done
               start_parking: parking
+              no_progress: mission_failed
           parking:
             description: Parking
             behavior: parking

@@ -1,3 +1,5 @@
+import math
+
 import pytest
 
 from ateks.geometry import Pose2D
@@ -30,3 +32,17 @@ def test_blocked_goal_direction_goes_round_the_side_with_more_room():
     assert result.success, result.reason
     assert result.pose[:, 1].min() < -0.8  # the right, where nothing stands
     assert not sim.contacts
+
+
+def test_a_goal_behind_a_closed_wall_ends_in_a_clean_failure_without_contact():
+    from ateks.resources import DEFAULT_CHART
+
+    world = {"walls": [{"points": [[-4, -4], [4, -4], [4, 4], [-4, 4], [-4, -4]]},
+                       {"points": [[-4, 0.5], [4, 0.5]]}],  # a dead end: nothing gets past it
+             "nodes": {"beyond": [0.0, 2.5]}}  # fmt: skip
+    result, sim = fly(world, [{"kind": "move_in_room", "node": "beyond"}],
+                      Pose2D(0.0, -2.5, math.pi / 2), chart=DEFAULT_CHART, time_limit=200)  # fmt: skip
+    assert not sim.contacts
+    assert not result.success
+    assert result.reason.startswith("failure state 'mission_failed' after 'no_progress'"), result.reason
+    assert result.time[-1] < 100  # the stall clock, not the time limit, ended it

@@ -39,7 +39,7 @@ class MoveInRoom(Behavior):
     """Reaches its node after a while; asks for parking when the leg names something to park by."""
 
     name = "move_in_room"
-    outcomes = ("move_in_room_accomplished", "start_parking")
+    outcomes = ("move_in_room_accomplished", "start_parking", "no_progress")
     Params = ScriptParams
 
     def step(self, observation):
