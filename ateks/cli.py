@@ -346,3 +346,24 @@ def generate_clutter_cmd(
         err.print(str(exc), markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     _write_generated(generated, output)
+
+
+@bench_app.command("teknopark")
+def bench_teknopark(
+    seeds: Annotated[int, typer.Option(min=1, help="seeds 0..N-1 of each scenario")] = 20,
+    pose_noise: Annotated[
+        bool, typer.Option("--pose-noise", help="positioning noise of 10 cm and 3 degrees")
+    ] = False,
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly Scenarios 1 and 2 over many seeds; print accomplished and contact rates per scenario."""
+    from ateks.navbench import teknopark_rates
+
+    rows = teknopark_rates(seeds, pose_noise, jobs)
+    for name in ("scenario1", "scenario2"):
+        runs = [row for row in rows if row[0] == name]
+        _print_figures({f"{name}_accomplished_rate": sum(r[3] for r in runs) / len(runs),
+                        f"{name}_contact_rate": sum(r[4] for r in runs) / len(runs)})  # fmt: skip
+    for name, seed, _, success, _, reason in rows:
+        if not success:
+            out.print(f"failure: {name} seed {seed}: {reason}", markup=False)

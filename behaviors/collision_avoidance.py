@@ -30,7 +30,9 @@ KIND_MIN_DISTANCE = {"doorway_passing": 0.03, "parking": 0.04, "turn": 0.04, "mo
 class CollisionParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    mode: Literal["watch", "avoid", "escape"] = "watch"
+    mode: Literal["watch", "avoid", "escape"] = Field(
+        "watch", description="what this chart state does: watch, avoid or escape"
+    )
     min_distance: float = Field(0.25, ge=0, description="default minimum distance [m]")
     kind_min_distance: dict[str, float] = Field(
         default_factory=lambda: dict(KIND_MIN_DISTANCE),

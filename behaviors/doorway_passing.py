@@ -46,7 +46,9 @@ PHASE_OUTCOMES = {
 class DoorwayParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    phase: Literal["approach", "align", "pass", "back_out"] = "approach"
+    phase: Literal["approach", "align", "pass", "back_out"] = Field(
+        "approach", description="the phase this chart state runs"
+    )
     control_offset: float = Field(1.0, gt=0, description="control points before/after the door [m]")
     approach_radius: float = Field(0.12, gt=0, description="the near control point is reached [m]")
     approach_speed: float = Field(0.35, gt=0, description="fastest approach [m/s]")
