@@ -14,6 +14,7 @@ import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 from ateks.diagnostics import InputError
+from ateks.plan import PlanWall
 from ateks.yamlsource import Loc, YamlDocument, load_yaml, validate
 
 Point = tuple[float, float]
@@ -163,16 +164,8 @@ def object_faces(world: WorldFile, name: str) -> list[tuple[Point, Point]]:
     """
     faces: list[tuple[Point, Point]] = []
     for thick in (*world.walls, *world.glass):
-        if thick.name != name:
-            continue
-        for a, b in zip(thick.points, thick.points[1:], strict=False):
-            dx, dy = b[0] - a[0], b[1] - a[1]
-            length = math.hypot(dx, dy)
-            if length < 1e-9:
-                continue
-            nx, ny = -dy / length * thick.thickness / 2, dx / length * thick.thickness / 2
-            faces.append(((a[0] + nx, a[1] + ny), (b[0] + nx, b[1] + ny)))
-            faces.append(((a[0] - nx, a[1] - ny), (b[0] - nx, b[1] - ny)))
+        if thick.name == name:
+            faces.extend(PlanWall(thick.name, tuple(thick.points), thick.thickness).faces())
     for rect in (*world.boxes, *world.tables):
         if rect.name != name:
             continue
