@@ -57,6 +57,7 @@ class DoorwayParams(BaseModel):
     turn_gain: float = Field(1.2, gt=0, description="turn rate per radian while aligning [1/s]")
     pass_speed: float = Field(0.25, gt=0, description="speed along the door axis [m/s]")
     lateral_gain: float = Field(2.5, ge=0, description="heading wanted per metre off the axis")
+    max_correction: float = Field(0.3, gt=0, description="largest heading off the axis [rad]")
     heading_gain: float = Field(1.5, gt=0, description="turn rate per radian of heading error")
     jamb_margin: float = Field(0.01, ge=0, description="least corner-to-jamb gap when passing [m]")
     pair_tolerance: float = Field(0.04, gt=0, description="how far a side sonar pair's ranges may "
@@ -257,9 +258,7 @@ class DoorwayPassing(Behavior):
         half_l = self.perception.footprint_length / 2
         if along - half_l >= p.rear_clearance:
             return Command(0.0, 0.0, outcome="doorway_passing_accomplished")
-        lateral = self._in_frame_lateral(observation)
-        if lateral is None:
-            lateral = self._lateral(observation)
+        lateral = self._offset_now(observation)
         heading = door.heading_error(pose)
         front_to_plane = -(along + half_l)
         in_frame = front_to_plane < 0.15 and along - half_l < 0.05
@@ -274,14 +273,26 @@ class DoorwayPassing(Behavior):
                 return Command(0.0, 0.0, outcome="blocked")
             return Command(0.0, 0.0)
         self.blocked_since = None
-        bound = self._heading_bound(lateral) if front_to_plane < p.steer_zone else 0.3
-        wanted = -max(min(p.lateral_gain * lateral, bound), -bound)
+        wanted = -self._correction(lateral, front_to_plane)
         w = p.heading_gain * (wanted - heading)
         return Command(*limit(p.pass_speed, w, self.perception))
 
+    def _offset_now(self, observation: Observation) -> float:
+        """The offset from the opening's centre: the side sonars' where they hear both jambs
+        square on, else the measured opening carried by the pose estimate."""
+        in_frame = self._in_frame_lateral(observation)
+        return in_frame if in_frame is not None else self._lateral(observation)
+
+    def _correction(self, lateral: float, front_to_plane: float) -> float:
+        """How far off the axis to head to take out ``lateral`` (driving forward), no further
+        than ``max_correction``, and in the frame no further than the jambs allow."""
+        p = self.params
+        bound = self._heading_bound(lateral) if front_to_plane < p.steer_zone else p.max_correction
+        return max(min(p.lateral_gain * lateral, bound), -bound)
+
     def _heading_bound(self, lateral: float) -> float:
         """The largest heading off the axis that keeps the corners ``jamb_margin`` from the jambs
-        at this offset: near the frame, correcting the offset must not swing a corner in."""
+        at this offset: in the frame, correcting the offset must not swing a corner in."""
         half_l = self.perception.footprint_length / 2
         room = self.door.width / 2 - self.params.jamb_margin - abs(lateral)
         room -= self.perception.footprint_width / 2
@@ -310,13 +321,9 @@ class DoorwayPassing(Behavior):
             outcome = "gave_up" if memo["door_back_outs"] >= p.max_attempts else "backed_out"
             return Command(0.0, 0.0, outcome=outcome)
         heading = door.heading_error(pose)
-        lateral = self._in_frame_lateral(observation)
-        if lateral is None:
-            lateral = self._lateral(observation)
         front_to_plane = -(door.along(pose) + self.perception.footprint_length / 2)
-        bound = self._heading_bound(lateral) if front_to_plane < p.steer_zone else 0.3
-        # Reversing, a turn to the left swings the rear right: steer the rear back onto the axis,
-        # within the heading the jambs allow while the front is still near the frame.
-        wanted = max(min(p.lateral_gain * lateral, bound), -bound)
+        # Reversing, a turn to the left swings the rear right: the heading that takes the offset
+        # out is the forward one mirrored, within what the jambs allow.
+        wanted = self._correction(self._offset_now(observation), front_to_plane)
         w = 0.5 * p.heading_gain * (wanted - heading)
         return Command(*limit(-p.back_speed, w, self.perception))
