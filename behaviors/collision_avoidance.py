@@ -1,8 +1,9 @@
 """Collision Avoidance: the safety layer that runs in a parallel region of the chart.
 
-In ``watch`` mode it has no opinion until a reading (Kinect, sonar, or the near-field memory of
-obstacles that just left the view) violates the active leg's minimum distance, or comes closer ahead
-than that distance plus the chair's stopping distance at its measured speed;
+In ``watch`` mode it has no opinion until a reading (Kinect, sonar, or the memories of Kinect cells
+and sonar echoes that just left every sensor) violates the active leg's minimum distance, comes
+closer ahead than that distance plus the chair's stopping distance at its measured speed, or comes
+within that distance of the footprint swept along the measured motion until the chair could stop;
 then it raises ``collision_imminent``. In ``avoid`` mode it overrides every mission command (a
 higher priority): it brakes, then picks the escape motion (turn, creep or back off) whose swept
 footprint keeps the most clearance (``ateks.perception.swept_clearances``, the one clearance model),
