@@ -105,6 +105,9 @@ class Observation:
     ``remembered``: near-field obstacle cells seen recently, robot frame (see NearFieldMemory);
     ``echoes``: sonar echoes of recent ticks, kept the same way. An echo says how near, not
     exactly where (it sits on its cone's axis), so it counts for clearance, never for an edge.
+    ``mapped``: the same Kinect cells as ``remembered`` kept for ``map_seconds`` (60 s), robot
+    frame, for planning routes; older cells have drifted with the pose estimate, so they are for
+    where to go, not for how close the chair is.
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """
@@ -115,6 +118,7 @@ class Observation:
     percepts: PerceptionCache
     remembered: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     echoes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    mapped: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     def sensed_points(self, params: PerceptionParams) -> np.ndarray:
         """Everything sensed as robot-frame obstacle points, for the clearance model: the Kinect's

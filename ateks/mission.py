@@ -19,6 +19,10 @@ from ateks.sim.world import NodeName, WorldFile
 from ateks.yamlsource import Loc
 
 Point = tuple[float, float]
+#: The collision check distance of a leg that sets none, by kind (the paper: doorway passing,
+#: moving in a room and following a corridor need different spaces), else ``DEFAULT_MIN_DISTANCE``.
+KIND_MIN_DISTANCE = {"doorway_passing": 0.03, "parking": 0.04, "turn": 0.04, "move_in_room": 0.12}
+DEFAULT_MIN_DISTANCE = 0.25
 
 
 class Leg(BaseModel):
@@ -39,7 +43,7 @@ class Leg(BaseModel):
     park_gap: float = Field(0.3, gt=0, description="gap to leave when parking [m]")
     control_points: list[Point] = Field(default_factory=list, description="explicit waypoints")
     min_distance: float | None = Field(
-        None, ge=0, description="collision check distance [m] (default: the safety behavior's)"
+        None, ge=0, description="collision check distance [m] (default: by kind, see docs)"
     )
     max_distance: float | None = Field(None, gt=0, description="perception distance override [m]")
     perception: dict[str, Any] = Field(
@@ -60,6 +64,14 @@ class Leg(BaseModel):
         if not self.perception:
             return base
         return PerceptionParams.model_validate({**base.model_dump(), **self.perception})
+
+    @property
+    def safety_distance(self) -> float:
+        """The gap the footprint keeps on this leg: the collision check's distance, which routes
+        planned for the leg keep too (one distance per leg, so no two layers disagree)."""
+        if self.min_distance is not None:
+            return self.min_distance
+        return KIND_MIN_DISTANCE.get(self.kind, DEFAULT_MIN_DISTANCE)
 
     def event(self) -> str:
         """The chart event Decide raises for this leg."""

@@ -121,6 +121,8 @@ class Runner:
                                        self.plant.kinect_hfov)  # fmt: skip
         self._echoes = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                        self.plant.kinect_hfov)  # fmt: skip
+        self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
+                                    self.plant.kinect_hfov, seconds=self.perception.map_seconds)
         self._time = 0.0
         self._sending: tuple[str | None, str] | None = None
         self._failure: str | None = None
@@ -150,9 +152,11 @@ class Runner:
             percept = percepts.get(self.perception)
             self._memory.update(readings.time, pose, percept.near_points)
             self._echoes.update(readings.time, pose, percept.sonar_points)
+            self._map.update(readings.time, pose, percept.near_points)
             observation = Observation(readings.time, pose, readings, percepts,
                                       self._memory.robot_points(pose),
-                                      self._echoes.robot_points(pose))  # fmt: skip
+                                      self._echoes.robot_points(pose),
+                                      self._map.robot_points(pose))  # fmt: skip
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix
             tick = TickRecord(

@@ -20,12 +20,9 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
+from ateks.mission import DEFAULT_MIN_DISTANCE
 from ateks.perception import footprint_clearance, swept_clearances
 from behaviors.navigation import leg_perception, limit
-
-#: Minimum distances by leg kind where the leg does not set its own (the paper: doorway passing,
-#: moving in a room and following a corridor need different spaces).
-KIND_MIN_DISTANCE = {"doorway_passing": 0.03, "parking": 0.04, "turn": 0.04, "move_in_room": 0.12}
 
 
 class CollisionParams(BaseModel):
@@ -34,10 +31,8 @@ class CollisionParams(BaseModel):
     mode: Literal["watch", "avoid", "escape"] = Field(
         "watch", description="what this chart state does: watch, avoid or escape"
     )
-    min_distance: float = Field(0.25, ge=0, description="default minimum distance [m]")
-    kind_min_distance: dict[str, float] = Field(
-        default_factory=lambda: dict(KIND_MIN_DISTANCE),
-        description="minimum distance per leg kind, when the leg sets none [m]",
+    min_distance: float = Field(
+        DEFAULT_MIN_DISTANCE, ge=0, description="minimum distance before the first leg [m]"
     )
     deceleration: float = Field(0.8, gt=0, description="braking the chair can count on [m/s^2]")
     reaction_time: float = Field(0.2, ge=0, description="sensing and control latency [s]")
@@ -70,9 +65,7 @@ class CollisionAvoidance(Behavior):
         leg = self.context.leg
         if leg is None:
             return self.params.min_distance
-        if leg.min_distance is not None:
-            return leg.min_distance
-        return self.params.kind_min_distance.get(leg.kind, self.params.min_distance)
+        return leg.safety_distance
 
     def _stopping_distance(self, speed: float) -> float:
         speed = max(speed, 0.0)

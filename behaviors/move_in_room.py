@@ -18,7 +18,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.geometry import wrap_angle
+from ateks.geometry import Pose2D, wrap_angle
 from ateks.perception import (
     free_distances,
     goal_in_robot_frame,
@@ -27,6 +27,8 @@ from ateks.perception import (
     resultant,
     velocity_command,
 )
+from ateks.plan import BuildingPlan
+from ateks.routing import ClearanceGrid, RouteCosts, carrot, plan_route
 from behaviors.navigation import leg_perception, limit, require_leg, require_plan, sonar_weights
 
 FRONT_SONARS = {"front": 0.5, "front_left": 0.5, "front_right": 0.5, "left": 0.3, "right": 0.3}
@@ -53,8 +55,21 @@ class MoveInRoomParams(BaseModel):
     field_weight: float = Field(0.5, ge=0, description="paper's sector repulsion scale (1: paper)")
     near_reach: float = Field(0.5, gt=0, description="gap at which remembered obstacles push [m]")
     near_weight: float = Field(1.0, ge=0, description="scale of the near-field push (0: off)")
+    arrive_margin: float = Field(
+        0.05, ge=0, description="how far inside eps the estimate ends the leg (the chair's error) [m]"
+    )
     progress_distance: float = Field(0.5, gt=0, description="progress that resets the stall clock [m]")
     progress_time: float = Field(40.0, gt=0, description="time without progress that fails the leg [s]")
+    route: bool = Field(True, description="plan a route through what was sensed (False: headings only)")
+    route_cell: float = Field(0.1, gt=0, description="cell of the route search grid [m]")
+    route_gap: float = Field(0.03, ge=0, description="gap a route keeps beyond the leg's min distance [m]")
+    route_comfort: float = Field(0.25, ge=0, description="further gap a route prefers [m]")
+    route_lookahead: float = Field(1.5, gt=0, description="how far along the route it steers [m]")
+    route_margin: float = Field(
+        5.0, ge=0, description="search area beyond the chair and node, inside the plan's walls [m]"
+    )
+    route_hold: float = Field(1.25, ge=1, description="how much dearer the route followed may be than the best before it switches")
+    replan_period: float = Field(1.0, gt=0, description="time between route searches [s]")
 
 
 class MoveInRoom(Behavior):
@@ -75,6 +90,10 @@ class MoveInRoom(Behavior):
         self.heading: float | None = None
         self.last: tuple[float, float] | None = None  # (time, v) of the previous command
         self.best: tuple[float, float] | None = None  # (time, way left) of the last progress
+        self.walls = _walls_without_doors(plan)
+        self.route: np.ndarray | None = None
+        self.grid: ClearanceGrid | None = None
+        self.planned_at = -math.inf
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
@@ -86,7 +105,9 @@ class MoveInRoom(Behavior):
         percept = observation.perceive(self.perception, self.reach, self.reliability)
         goal_robot = goal_in_robot_frame(pose, *goal)
         obstacles = np.concatenate((observation.remembered, percept.sonar_points, observation.echoes))
-        heading = self._free_heading(goal_robot, obstacles)
+        heading = self._route_heading(observation, goal, percept.near_points, obstacles)
+        if heading is None:
+            heading = self._free_heading(goal_robot, obstacles)
         pull = np.array([math.cos(heading), math.sin(heading)])
         remembered = np.concatenate((observation.remembered, observation.echoes))
         near = near_repulsion(remembered, self.perception, self.params.near_reach)
@@ -100,7 +121,8 @@ class MoveInRoom(Behavior):
         v, w = limit(v, w, self.perception)
         self.last = (observation.time, v)
         outcome = None
-        if len(self.waypoints) == 1 and goal_reached(pose, *goal, self.perception.epsilon):
+        arrived = max(self.perception.epsilon - self.params.arrive_margin, self.perception.epsilon / 2)
+        if len(self.waypoints) == 1 and goal_reached(pose, *goal, arrived):
             outcome = "start_parking" if self.context.leg.park else "move_in_room_accomplished"
         elif self._stalled(observation):
             outcome = "no_progress"
@@ -133,6 +155,66 @@ class MoveInRoom(Behavior):
         share = max(self.params.min_speed_share, ahead / self.params.slow_distance)
         return self.perception.v_max * forward * min(1.0, share), ahead
 
+    def _route_heading(self, observation: Observation, goal: tuple[float, float],
+                       near: np.ndarray, obstacles: np.ndarray) -> float | None:  # fmt: skip
+        """The bearing of the route's carrot, or None when the way to the goal is straight and
+        free of everything sensed (no search needed) or no route is known."""
+        p = self.params
+        pose = observation.pose
+        goal_robot = goal_in_robot_frame(pose, *goal)
+        distance = float(np.hypot(*goal_robot))
+        if not p.route:
+            return None
+        bearing = np.array([math.atan2(goal_robot[1], goal_robot[0])])
+        sensed = np.concatenate((observation.mapped, observation.remembered, near, obstacles))
+        if free_distances(sensed, bearing, self._blocked(), distance)[0] >= distance:
+            self.route, self.planned_at = None, -math.inf
+            return None
+        if observation.time >= self.planned_at + p.replan_period:
+            self._plan(pose, goal, np.concatenate((observation.mapped, observation.remembered, near)))
+            self.planned_at = observation.time
+        if self.route is None or self.grid is None:
+            return None
+        ahead = self._route_ahead(pose)
+        if len(ahead) < 2:
+            return None
+        target = carrot(self.grid, ahead, p.route_lookahead, self._blocked())
+        return float(wrap_angle(math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.theta))
+
+    def _blocked(self) -> float:
+        """Least clearance of the chair's centre on a route: half its width, the leg's min distance
+        (what the collision check keeps) and ``route_gap``."""
+        leg = require_leg(self.context)
+        return self.perception.footprint_width / 2 + leg.safety_distance + self.params.route_gap
+
+    def _route_ahead(self, pose: Pose2D) -> np.ndarray:
+        """The route from the chair on: its points past the nearest one, after the chair's own."""
+        if self.route is None:
+            return np.zeros((0, 2))
+        nearest = int(np.argmin(np.hypot(*(self.route - (pose.x, pose.y)).T)))
+        return np.vstack(((pose.x, pose.y), self.route[nearest + 1:]))
+
+    def _plan(self, pose: Pose2D, goal: tuple[float, float], sensed_robot: np.ndarray) -> None:
+        """Search a route from the chair to ``goal`` through the sensed cells and the plan's walls;
+        keep the route it follows while that is still open and not much dearer (switching between
+        two near-equal ways around an obstacle leaves the chair in front of it)."""
+        p = self.params
+        obstacles = np.concatenate((pose.to_parent(sensed_robot), self.walls))
+        corners = np.array([(pose.x, pose.y), goal])
+        lower, upper = corners.min(axis=0) - p.route_margin, corners.max(axis=0) + p.route_margin
+        if len(self.walls):  # nothing to search beyond the building's outer walls
+            lower = np.maximum(lower, np.minimum(self.walls.min(axis=0) - p.route_cell, corners.min(axis=0)))
+            upper = np.minimum(upper, np.maximum(self.walls.max(axis=0) + p.route_cell, corners.max(axis=0)))
+        self.grid = ClearanceGrid.build(obstacles, tuple(lower), tuple(upper), p.route_cell)
+        blocked = self._blocked()
+        costs = RouteCosts.build(self.grid, (pose.x, pose.y), blocked, blocked + p.route_comfort)
+        route = plan_route(costs, (pose.x, pose.y), goal)
+        kept = self._route_ahead(pose)
+        if (route is not None and len(kept) >= 2 and math.dist(kept[-1], goal) < 1e-9
+                and costs.of(kept) <= p.route_hold * costs.of(route)):  # fmt: skip
+            route = kept
+        self.route = route
+
     def _free_heading(self, goal_robot: np.ndarray, obstacles: np.ndarray) -> float:
         """The goal's bearing if the way there is free, else the best open heading near it."""
         p = self.params
@@ -151,3 +233,12 @@ class MoveInRoom(Behavior):
         best = float(HEADINGS[int(np.argmax(score))])
         self.heading = best
         return best
+
+
+def _walls_without_doors(plan: BuildingPlan) -> np.ndarray:
+    """Points along the plan's wall faces, doorways left open (the plan draws walls across them)."""
+    points = plan.wall_points()
+    for door in plan.doors.values():
+        if len(points):
+            points = points[np.hypot(*(points - door.center).T) > door.width / 2 + 0.05]
+    return points

@@ -3,7 +3,7 @@
 Not in the paper. The Kinect sees 57 degrees ahead and nothing nearer than about 0.8 m, and sonar
 cones are narrow at short range, so an obstacle the chair is turning past vanishes from every
 sensor just when its corner is closest. The memory keeps the fine near-field cells of recent frames
-in the world frame for ``memory_seconds``; cells that fall inside the part of the view where the
+in the world frame for ``memory_seconds`` (or the ``seconds`` it is made with); cells that fall inside the part of the view where the
 Kinect would see them again, and do not show up, are forgotten at once (free-space carving).
 """
 
@@ -21,8 +21,9 @@ class NearFieldMemory:
     """World-frame obstacle cells, each with the time it was last seen."""
 
     def __init__(self, params: PerceptionParams, mount: MountPose, hfov: float,
-                 visible_from: float = 1.0):  # fmt: skip
+                 visible_from: float = 1.0, seconds: float | None = None):  # fmt: skip
         self.params = params
+        self.seconds = params.memory_seconds if seconds is None else seconds
         self.mount = mount
         self.half_fov = hfov / 2 - math.radians(3.0)
         self.visible_from = visible_from
@@ -33,7 +34,7 @@ class NearFieldMemory:
     def update(self, time: float, pose: Pose2D, near_robot: np.ndarray) -> None:
         """Add this frame's near-field cells (robot frame); forget stale and carved-out ones."""
         cell = self.params.near_cell
-        keep = self.seen >= time - self.params.memory_seconds
+        keep = self.seen >= time - self.seconds
         if len(self.points):
             local = pose.to_local(self.points)
             dx, dy = local[:, 0] - self.mount.x, local[:, 1] - self.mount.y

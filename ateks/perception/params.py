@@ -41,6 +41,9 @@ class PerceptionParams(BaseModel):
     memory_seconds: float = Field(
         4.0, ge=0, description="how long unseen obstacles are remembered [s]"
     )
+    map_seconds: float = Field(
+        60.0, ge=0, description="how long unseen obstacles stay in the route map [s]"
+    )
     sonar_cone_deg: float = Field(
         20.0, gt=0, lt=180, description="sonar cone the clearance model spreads an echo across [deg]"
     )

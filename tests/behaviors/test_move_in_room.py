@@ -18,7 +18,7 @@ def test_reaches_a_node_five_metres_away_around_an_obstacle(seed):
     result, sim = fly(ROOM, [{"kind": "move_in_room", "node": "goal"}], Pose2D(0.0, 0.0, 0.0),
                       "move_in_room", safety=True, seed=seed)  # fmt: skip
     assert result.success, result.reason
-    assert sim.pose.distance_to(5.0, 0.0) <= 0.5
+    assert sim.pose.distance_to(5.0, 0.0) <= 0.5 + 0.05  # eps on the estimate, plus its error
     assert not sim.contacts
     assert abs(result.pose[:, 1]).max() > 0.6  # it went round the crate, not through it
     assert_within_limits(result)

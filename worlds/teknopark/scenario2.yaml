@@ -14,5 +14,8 @@ mission:
   - {kind: follow_corridor, corridor: main, toward: start, node: 10}
   - {kind: turn}                                  # face door C before passing it
   - {kind: doorway_passing, door: door-c}         # ends at node 11
-  - {kind: move_in_room, node: 12, min_distance: 0.4}   # past the leg of table C
+  # Past the leg of table C. The paper's run shows collision avoidance acting at the leg, so this
+  # leg steers by free headings as the paper does: a planned route would keep 0.4 m clear of the
+  # leg and the safety layer would never act.
+  - {kind: move_in_room, node: 12, min_distance: 0.4, params: {move_in_room: {route: false}}}
   - {kind: move_in_room, node: 13, park: outer, park_gap: 0.3, min_distance: 0.1}

@@ -1,0 +1,149 @@
+"""Routes through what the chair has sensed: a clearance grid and a least-cost search on it.
+
+Not in the paper. Potential fields and free-heading choice only look a few metres ahead, so in a
+cluttered room they lead the chair into pockets it cannot leave (local minima). A grid search over
+the obstacles seen so far (and the plan's walls) finds the way around them: the route keeps the
+chair's centre at least ``blocked`` from every obstacle and prefers ``comfort``. Unseen space counts
+as free, so the route is optimistic and is planned again as the chair sees more.
+
+Built on scipy's Euclidean distance transform and scikit-image's minimum-cost-path search (MCP), in
+the pose estimate's world frame.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import distance_transform_edt
+from skimage.graph import MCP_Geometric
+
+Point = tuple[float, float]
+#: Cost per metre of a cell with no clearance to spare, relative to open floor.
+TIGHT_COST = 8.0
+
+
+@dataclass(frozen=True)
+class ClearanceGrid:
+    """Distance from each cell centre to the nearest obstacle [m], rows along y, columns along x."""
+
+    origin: tuple[float, float]
+    cell: float
+    clearance: np.ndarray
+
+    @classmethod
+    def build(cls, obstacles: np.ndarray, lower: Point, upper: Point, cell: float) -> ClearanceGrid:
+        """The clearance of every cell centre of the box ``lower``..``upper`` to world-frame
+        ``obstacles`` (N, 2), inf when there are none.
+
+        The distance transform runs on a raster of half the cell whose centres include the
+        cells' centres, so a figure is off the true distance to a point by at most a quarter
+        cell times the square root of two (1.8 cm for 0.1 m cells).
+        """
+        cols = max(1, math.ceil((upper[0] - lower[0]) / cell))
+        rows = max(1, math.ceil((upper[1] - lower[1]) / cell))
+        fine = cell / 2
+        free = np.ones((2 * rows + 1, 2 * cols + 1), dtype=bool)
+        if len(obstacles):
+            col = np.floor((obstacles[:, 0] - lower[0] + fine / 2) / fine).astype(np.int64)
+            row = np.floor((obstacles[:, 1] - lower[1] + fine / 2) / fine).astype(np.int64)
+            inside = (col >= 0) & (col < free.shape[1]) & (row >= 0) & (row < free.shape[0])
+            free[row[inside], col[inside]] = False
+        if free.all():
+            clearance = np.full((rows, cols), np.inf)
+        else:
+            clearance = distance_transform_edt(free)[1::2, 1::2] * fine
+        return cls((float(lower[0]), float(lower[1])), float(cell), clearance)
+
+    def index(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(rows, cols) of world-frame points (N, 2), clipped into the grid."""
+        rows, cols = self.clearance.shape
+        col = np.floor((points[:, 0] - self.origin[0]) / self.cell).astype(np.int64)
+        row = np.floor((points[:, 1] - self.origin[1]) / self.cell).astype(np.int64)
+        return np.clip(row, 0, rows - 1), np.clip(col, 0, cols - 1)
+
+    def centres(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """World-frame centres of cells, (N, 2)."""
+        return np.column_stack((self.origin[0] + (cols + 0.5) * self.cell,
+                                self.origin[1] + (rows + 0.5) * self.cell))  # fmt: skip
+
+    def at(self, points: np.ndarray) -> np.ndarray:
+        """Clearance at world-frame points (N, 2)."""
+        return self.clearance[self.index(points)]
+
+    def segment_clearance(self, a: Point, b: Point) -> float:
+        """Smallest clearance met on the straight way from ``a`` to ``b``."""
+        steps = max(2, math.ceil(math.dist(a, b) / (self.cell / 2)) + 1)
+        t = np.linspace(0.0, 1.0, steps)[:, None]
+        points = np.asarray(a) + t * (np.asarray(b) - np.asarray(a))
+        return float(self.at(points).min())
+
+
+@dataclass(frozen=True)
+class RouteCosts:
+    """Cost per metre of each cell of a grid for a chair that needs ``blocked`` clearance and
+    prefers ``comfort``: inf nearer than ``blocked``, up to ``TIGHT_COST`` at ``blocked``, 1 from
+    ``comfort`` on. Cells within ``blocked`` of ``start`` are never walls (the chair may already
+    stand closer than it should; it must be able to get out)."""
+
+    grid: ClearanceGrid
+    costs: np.ndarray
+
+    @classmethod
+    def build(cls, grid: ClearanceGrid, start: Point, blocked: float, comfort: float) -> RouteCosts:
+        clearance = grid.clearance
+        tight = np.clip((comfort - clearance) / max(comfort - blocked, 1e-9), 0.0, 1.0)
+        costs = 1.0 + (TIGHT_COST - 1.0) * tight**2
+        walls = clearance < blocked
+        (start_row,), (start_col,) = grid.index(np.array([start]))
+        rows, cols = np.ogrid[: clearance.shape[0], : clearance.shape[1]]
+        reach = math.ceil(blocked / grid.cell)
+        around_start = (rows - start_row) ** 2 + (cols - start_col) ** 2 <= reach**2
+        walls &= ~(around_start & (clearance > 0))
+        costs[walls] = np.inf
+        return cls(grid, costs)
+
+    def of(self, route: np.ndarray) -> float:
+        """What driving along ``route`` (M, 2) costs: metres weighted by the cells crossed."""
+        if len(route) < 2:
+            return 0.0
+        total = 0.0
+        for a, b in zip(route[:-1], route[1:], strict=True):
+            length = float(np.hypot(*(b - a)))
+            steps = max(2, math.ceil(length / (self.grid.cell / 2)) + 1)
+            t = np.linspace(0.0, 1.0, steps)[:, None]
+            total += length * float(self.costs[self.grid.index(a + t * (b - a))].mean())
+        return total
+
+
+def plan_route(costs: RouteCosts, start: Point, goal: Point) -> np.ndarray | None:
+    """The least-cost route from ``start`` to ``goal`` as world-frame points (M, 2), or None when
+    the goal cannot be reached through cells that are not walls."""
+    grid = costs.grid
+    (start_row,), (start_col,) = grid.index(np.array([start]))
+    (goal_row,), (goal_col,) = grid.index(np.array([goal]))
+    if not math.isfinite(costs.costs[goal_row, goal_col]):
+        return None
+    search = MCP_Geometric(costs.costs, fully_connected=True)
+    cumulative, _ = search.find_costs([(start_row, start_col)], [(goal_row, goal_col)],
+                                      find_all_ends=False)  # fmt: skip
+    if not math.isfinite(cumulative[goal_row, goal_col]):
+        return None
+    cells = np.array(search.traceback((goal_row, goal_col)))
+    route = grid.centres(cells[:, 0], cells[:, 1])
+    route[0], route[-1] = start, goal
+    return route
+
+
+def carrot(grid: ClearanceGrid, route: np.ndarray, lookahead: float, blocked: float) -> Point:
+    """The farthest route point within ``lookahead`` (along the route) that the chair's centre
+    reaches in a straight line keeping ``blocked`` clearance; the route's second point if none."""
+    start = (float(route[0, 0]), float(route[0, 1]))
+    along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(route, axis=0).T))))
+    best = route[min(1, len(route) - 1)]
+    for point in route[1:][along[1:] <= lookahead]:
+        target = (float(point[0]), float(point[1]))
+        if grid.segment_clearance(start, target) >= min(blocked, grid.at(np.array([start]))[0]):
+            best = point
+    return float(best[0]), float(best[1])
