@@ -36,7 +36,12 @@ class CollisionParams(BaseModel):
     )
     deceleration: float = Field(0.8, gt=0, description="braking the chair can count on [m/s^2]")
     reaction_time: float = Field(0.2, ge=0, description="sensing and control latency [s]")
-    clear_margin: float = Field(0.1, ge=0, description="extra distance before handing back [m]")
+    clear_margin: float = Field(
+        0.1, ge=0, description="extra distance ahead before handing back [m]"
+    )
+    side_margin: float = Field(
+        0.02, ge=0, description="extra distance all round before handing back [m]"
+    )
     clear_ticks: int = Field(3, ge=1, description="ticks the readings must stay clear")
     turn_rate: float = Field(0.3, ge=0, description="turn rate of the escape candidates [rad/s]")
     creep_speed: float = Field(0.1, ge=0, description="speed of the escape candidates [m/s]")
@@ -99,8 +104,11 @@ class CollisionAvoidance(Behavior):
                     or self._stopping_sweep(observation, seen, perception) < minimum):  # fmt: skip
                 return Command(0.0, 0.0, outcome="collision_imminent")
             return None
+        # Ahead it wants room to spare; all round only a little more than the minimum: a wall
+        # beside a corridor or gap may never be further away than that.
         margin = self.params.clear_margin
-        clear = clearance >= minimum + margin and ahead >= minimum + margin + stopping
+        clear = (clearance >= minimum + self.params.side_margin
+                 and ahead >= minimum + margin + stopping)  # fmt: skip
         self.clear_for = self.clear_for + 1 if clear else 0
         if self.params.mode == "escape":
             return self._back_out(observation, obstacles, perception, minimum)

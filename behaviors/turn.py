@@ -1,7 +1,9 @@
 """Turn: rotate in place to a heading, by an angle (a U-turn is 180 degrees), or toward the next goal.
 
 Ends with ``turn_accomplished`` once the heading is within the tolerance and the chair has
-stopped rotating. The rate is proportional to the remaining angle, never above wmax.
+stopped rotating. The rate is proportional to the remaining angle, never above wmax. Where the
+swept footprint would touch something, it manoeuvres (arcs and creeps, forward and back, found by a
+small search) until the rest of the turn can be spun.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import wrap_angle
-from ateks.perception import swept_clearances
+from ateks.perception import points_after, swept_clearances
 from behaviors.navigation import bearing_to, leg_goal, leg_perception, limit, require_plan
 
 
@@ -31,6 +33,8 @@ class TurnParams(BaseModel):
     min_clearance: float = Field(0.05, ge=0, description="swept footprint's least gap [m]")
     horizon: float = Field(1.5, gt=0, description="how far ahead a motion is swept [s]")
     creep_speed: float = Field(0.1, gt=0, description="speed of the arcs and creeps [m/s]")
+    manoeuvre_depth: int = Field(3, ge=1, description="motions in a series where it cannot spin")
+    manoeuvre_beam: int = Field(8, ge=1, description="series kept per depth of that search")
 
 
 class Turn(Behavior):
@@ -45,6 +49,8 @@ class Turn(Behavior):
         super().start(context)
         self.limits = leg_perception(context)
         self.target: float | None = None
+        self.move: tuple[float, float] | None = None  # the manoeuvre under way when it cannot spin
+        self.move_until = -math.inf
 
     def _target(self, observation: Observation) -> float:
         leg = self.context.leg
@@ -70,20 +76,59 @@ class Turn(Behavior):
             rate = math.copysign(max(abs(rate), self.params.min_rate), error)
         else:
             return Command(0.0, 0.0)
-        v, w = self._clear_motion(observation, *limit(0.0, rate, self.limits))
+        v, w = self._clear_motion(observation, *limit(0.0, rate, self.limits), error)
         return Command(v, w)
 
-    def _clear_motion(self, observation: Observation, v: float, w: float) -> tuple[float, float]:
-        """Turn in place where the swept footprint stays clear; else the first clear arc or creep
-        (forward or back) that makes room; else stand. Near a corridor's end wall a chair cannot
-        spin, but it can arc away from the wall while it turns."""
+    def _clear_motion(self, observation: Observation, v: float, w: float,
+                      error: float) -> tuple[float, float]:  # fmt: skip
+        """Turn in place where the swept footprint stays clear. Where it cannot (a corridor's end
+        wall beside a door, furniture), manoeuvre: the first motion of the shortest clear series of
+        arcs and creeps, forward and back, after which the rest of the turn can be spun (else of
+        the series that turns most); a motion once begun is kept while it stays clear."""
         p = self.params
-        turn = math.copysign(max(abs(w), 0.15), w)
-        candidates = np.array([(v, w), (p.creep_speed, turn), (-p.creep_speed, turn),
-                               (p.creep_speed, 0.0), (-p.creep_speed, 0.0)])  # fmt: skip
         points = observation.sensed_points(self.limits)
-        clearances = swept_clearances(points, candidates, p.horizon, self.limits)
-        clear = np.flatnonzero(clearances >= p.min_clearance)
-        if len(clear) == 0:
-            return 0.0, 0.0
-        return float(candidates[clear[0], 0]), float(candidates[clear[0], 1])
+        if self._clear(points, [(v, w)], p.horizon)[0]:
+            self.move = None
+            return v, w
+        if (self.move is not None and observation.time < self.move_until
+                and self._clear(points, [self.move], p.horizon)[0]):  # fmt: skip
+            return self.move
+        self.move = self._manoeuvre(points, error)
+        self.move_until = observation.time + p.horizon
+        return self.move if self.move is not None else (0.0, 0.0)
+
+    def _manoeuvre(self, points: np.ndarray, error: float) -> tuple[float, float] | None:
+        """A breadth-first search over series of up to ``manoeuvre_depth`` motions of ``horizon``
+        each; returns the first motion of the best series, None when no motion is clear."""
+        p = self.params
+        sign = math.copysign(1.0, error)
+        rates = (self.limits.w_max, self.limits.w_max / 2, 0.0, -self.limits.w_max / 2)
+        moves = [(speed, sign * rate) for speed in (p.creep_speed, -p.creep_speed) for rate in rates]
+        spin = [(0.0, sign * self.limits.w_max)]
+        frontier = [(None, points, 0.0)]  # (first motion, points seen from there, turned so far)
+        best: tuple[float, tuple[float, float]] | None = None
+        for _ in range(p.manoeuvre_depth):
+            grown = []
+            for first, seen, turned in frontier:
+                for move, ok in zip(moves, self._clear(seen, moves, p.horizon), strict=True):
+                    if not ok:
+                        continue
+                    start = first or move
+                    done = turned + sign * move[1] * p.horizon
+                    after = points_after(seen, *move, p.horizon)
+                    left = abs(error) - done
+                    if left <= 0 or self._clear(after, spin, left / self.limits.w_max,
+                                                steps=max(2, math.ceil(left / 0.1)))[0]:  # fmt: skip
+                        return start
+                    if best is None or done > best[0]:
+                        best = (done, start)
+                    grown.append((start, after, done))
+            grown.sort(key=lambda node: -node[2])
+            frontier = grown[: p.manoeuvre_beam]
+        return None if best is None else best[1]
+
+    def _clear(self, points: np.ndarray, commands, horizon: float, steps: int = 6) -> np.ndarray:
+        if horizon <= 0:
+            return np.ones(len(commands), dtype=bool)
+        gaps = swept_clearances(points, np.array(commands, float), horizon, self.limits, steps)
+        return gaps >= self.params.min_clearance

@@ -4,7 +4,7 @@ cloud -> occupancy grid counts (eq. 6) -> sector table (eq. 7, Table II) -> repu
 (eq. 3-4) + goal attraction (eq. 5) -> (v, w). See docs/perception.md for the symbol mapping.
 """
 
-from ateks.perception.clearance import sonar_cone_points, swept_clearances
+from ateks.perception.clearance import points_after, sonar_cone_points, swept_clearances
 from ateks.perception.forces import (
     attraction,
     footprint_clearance,
@@ -41,6 +41,7 @@ __all__ = [
     "near_repulsion",
     "grid_counts",
     "perceive",
+    "points_after",
     "point_repulsion",
     "resultant",
     "sector_of_bearing",

@@ -55,3 +55,16 @@ def swept_clearances(points: np.ndarray, commands: np.ndarray, horizon: float,
     gap = np.hypot(np.maximum(np.abs(lx) - params.footprint_length / 2, 0.0),
                    np.maximum(np.abs(ly) - params.footprint_width / 2, 0.0))  # fmt: skip
     return gap.min(axis=(1, 2))
+
+
+def points_after(points: np.ndarray, v: float, w: float, duration: float) -> np.ndarray:
+    """Robot-frame ``points`` (N, 2) seen from where the chair is after driving (v, w) for
+    ``duration``: for judging a second motion that starts where the first one ends."""
+    theta = w * duration
+    if abs(w) < 1e-9:
+        dx, dy = v * duration, 0.0
+    else:
+        dx, dy = v / w * np.sin(theta), v / w * (1 - np.cos(theta))
+    c, s = np.cos(theta), np.sin(theta)
+    rx, ry = points[:, 0] - dx, points[:, 1] - dy
+    return np.column_stack((c * rx + s * ry, -s * rx + c * ry))

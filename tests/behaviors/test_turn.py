@@ -26,3 +26,18 @@ def test_turn_ends_within_two_degrees_and_never_exceeds_wmax(leg, start_heading,
     assert_within_limits(result)
     assert sim.pose.distance_to(0.0, 0.0) < 0.05  # in place
     assert not sim.contacts
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_turn_beside_a_corridor_end_wall_manoeuvres_without_contact(seed):
+    # The chair has just come through a door in the corridor's south wall, 0.11 m from the end
+    # wall: its centre is 0.56 m from that wall, under the 0.69 m a spin in place sweeps.
+    corridor = {"walls": [{"thickness": 0.2, "points": [[-6, 0], [1.66, 0], [1.66, 2.2], [-6, 2.2]]}],
+                "nodes": {"west": [-5.0, 1.1]}}  # fmt: skip
+    start = Pose2D(1.1 - 0.1, 1.1, math.pi / 2)
+    result, sim = fly(corridor, [{"kind": "turn", "heading_deg": 180}], start, "turn", seed=seed)
+    assert result.success, result.reason
+    error = math.degrees(math.remainder(sim.pose.theta - math.pi, 2 * math.pi))
+    assert abs(error) <= 2.0
+    assert not sim.contacts
+    assert_within_limits(result)
