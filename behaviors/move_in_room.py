@@ -2,9 +2,11 @@
 
 Attraction to the next waypoint (eq. 5), repulsion from the Kinect sectors within dmax and from the
 front sonars (eq. 3-4), w by the ratio of wmax. Additions to the paper keep it
-out of local minima in clutter: the attraction points along the free heading nearest the goal
-(a VFH-style profile of the near-field obstacle memory, which also covers what the Kinect no longer
-sees), remembered obstacles beside the chair push it away, and the speed is Vmax times the resultant's
+out of local minima in clutter: where the straight way to the goal is not free of what was sensed,
+the attraction points at a route searched through the obstacles seen during the leg
+(``ateks.routing``), else along the free heading nearest the goal (a VFH-style profile of the
+near-field obstacle memory, which also covers what the Kinect no longer sees); remembered obstacles
+beside the chair push it away, and the speed is Vmax times the resultant's
 forward share, cut only by what blocks the way straight ahead. Ends inside the eps neighbourhood of
 the node: ``start_parking`` when the leg asks to park there, else ``move_in_room_accomplished``;
 ``no_progress`` when the way left has not shrunk by ``progress_distance`` in ``progress_time``.
@@ -68,7 +70,9 @@ class MoveInRoomParams(BaseModel):
     route_margin: float = Field(
         5.0, ge=0, description="search area beyond the chair and node, inside the plan's walls [m]"
     )
-    route_hold: float = Field(1.25, ge=1, description="how much dearer the route followed may be than the best before it switches")
+    route_hold: float = Field(
+        1.25, ge=1, description="how much dearer the route followed may be than the best before it switches"
+    )
     replan_period: float = Field(1.0, gt=0, description="time between route searches [s]")
 
 
@@ -105,7 +109,7 @@ class MoveInRoom(Behavior):
         percept = observation.perceive(self.perception, self.reach, self.reliability)
         goal_robot = goal_in_robot_frame(pose, *goal)
         obstacles = np.concatenate((observation.remembered, percept.sonar_points, observation.echoes))
-        heading = self._route_heading(observation, goal, percept.near_points, obstacles)
+        heading = self._route_heading(observation, goal, goal_robot, percept.near_points, obstacles)
         if heading is None:
             heading = self._free_heading(goal_robot, obstacles)
         pull = np.array([math.cos(heading), math.sin(heading)])
@@ -156,15 +160,15 @@ class MoveInRoom(Behavior):
         return self.perception.v_max * forward * min(1.0, share), ahead
 
     def _route_heading(self, observation: Observation, goal: tuple[float, float],
-                       near: np.ndarray, obstacles: np.ndarray) -> float | None:  # fmt: skip
+                       goal_robot: np.ndarray, near: np.ndarray,
+                       obstacles: np.ndarray) -> float | None:  # fmt: skip
         """The bearing of the route's carrot, or None when the way to the goal is straight and
         free of everything sensed (no search needed) or no route is known."""
         p = self.params
-        pose = observation.pose
-        goal_robot = goal_in_robot_frame(pose, *goal)
-        distance = float(np.hypot(*goal_robot))
         if not p.route:
             return None
+        pose = observation.pose
+        distance = float(np.hypot(*goal_robot))
         bearing = np.array([math.atan2(goal_robot[1], goal_robot[0])])
         sensed = np.concatenate((observation.mapped, observation.remembered, near, obstacles))
         if free_distances(sensed, bearing, self._blocked(), distance)[0] >= distance:
