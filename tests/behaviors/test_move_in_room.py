@@ -46,3 +46,19 @@ def test_a_goal_behind_a_closed_wall_ends_in_a_clean_failure_without_contact():
     assert not result.success
     assert result.reason.startswith("failure state 'mission_failed' after 'no_progress'"), result.reason
     assert result.time[-1] < 100  # the stall clock, not the time limit, ended it
+
+
+
+def test_a_cluttered_room_that_traps_free_headings_is_crossed_by_the_route(tmp_path):
+    # Generated room 6: 15 m of cylinders and boxes, the best way 0.2 m or more per side. Steering
+    # by free headings alone (params route: false) walks into a pocket there and the leg ends in
+    # no_progress after 70 s; that run is left out here for its length.
+    from ateks.generate import generate_clutter
+    from ateks.scenario import load_scenario
+    from ateks.session import run_scenario
+
+    generated = generate_clutter(6)
+    _, scenario_path = generated.write(tmp_path)
+    result, _ = run_scenario(load_scenario(scenario_path), kinect=(160, 120))
+    assert not result.contacts
+    assert result.success, result.reason
