@@ -106,8 +106,11 @@ class MoveInRoom(Behavior):
         ):
             self.waypoints.pop(0)
         goal = self.waypoints[0]
-        percept = observation.perceive(self.perception, self.reach, self.reliability)
         goal_robot = goal_in_robot_frame(pose, *goal)
+        # What lies beyond the goal does not push: a node 0.7 m before a wall is reached, not a
+        # balance point between the wall's repulsion and the goal's attraction.
+        reach = min(self.reach, float(np.hypot(*goal_robot)) + self.perception.footprint_length / 2)
+        percept = observation.perceive(self.perception, reach, self.reliability)
         obstacles = np.concatenate((observation.remembered, percept.sonar_points, observation.echoes))
         heading = self._route_heading(observation, goal, goal_robot, percept.near_points, obstacles)
         if heading is None:
