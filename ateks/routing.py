@@ -39,7 +39,7 @@ class ClearanceGrid:
 
         The distance transform runs on a raster of half the cell whose centres include the
         cells' centres, so a figure is off the true distance to a point by at most a quarter
-        cell times the square root of two (1.8 cm for 0.1 m cells).
+        cell times the square root of two (3.5 cm for 0.1 m cells).
         """
         cols = max(1, math.ceil((upper[0] - lower[0]) / cell))
         rows = max(1, math.ceil((upper[1] - lower[1]) / cell))

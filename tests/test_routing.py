@@ -26,7 +26,7 @@ def point_clearance(route: np.ndarray, obstacles: np.ndarray) -> float:
     return float(np.min(np.hypot(*(dense[:, None, :] - obstacles[None]).transpose(2, 0, 1))))
 
 
-def test_clearance_is_within_two_centimetres_of_the_true_distance():
+def test_clearance_is_within_a_quarter_cell_times_root_two_of_the_true_distance():
     rng = np.random.default_rng(4)
     obstacles = rng.uniform(0.0, 4.0, (40, 2))
     grid = ClearanceGrid.build(obstacles, (0.0, 0.0), (4.0, 4.0), 0.1)
