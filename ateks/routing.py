@@ -142,8 +142,8 @@ def carrot(grid: ClearanceGrid, route: np.ndarray, lookahead: float, blocked: fl
     start = (float(route[0, 0]), float(route[0, 1]))
     along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(route, axis=0).T))))
     best = route[min(1, len(route) - 1)]
+    needed = min(blocked, float(grid.at(route[:1])[0]))  # a chair already closer may move off
     for point in route[1:][along[1:] <= lookahead]:
-        target = (float(point[0]), float(point[1]))
-        if grid.segment_clearance(start, target) >= min(blocked, grid.at(np.array([start]))[0]):
+        if grid.segment_clearance(start, (float(point[0]), float(point[1]))) >= needed:
             best = point
     return float(best[0]), float(best[1])

@@ -173,7 +173,7 @@ class MoveInRoom(Behavior):
         pose = observation.pose
         distance = float(np.hypot(*goal_robot))
         bearing = np.array([math.atan2(goal_robot[1], goal_robot[0])])
-        sensed = np.concatenate((observation.mapped, observation.remembered, near, obstacles))
+        sensed = np.concatenate((observation.mapped, near, obstacles))  # obstacles: memory, sonar
         if free_distances(sensed, bearing, self._blocked(), distance)[0] >= distance:
             self.route, self.planned_at = None, -math.inf
             return None

@@ -128,7 +128,5 @@ class Turn(Behavior):
         return None if best is None else best[1]
 
     def _clear(self, points: np.ndarray, commands, horizon: float, steps: int = 6) -> np.ndarray:
-        if horizon <= 0:
-            return np.ones(len(commands), dtype=bool)
         gaps = swept_clearances(points, np.array(commands, float), horizon, self.limits, steps)
         return gaps >= self.params.min_clearance
