@@ -106,8 +106,11 @@ class Observation:
     ``echoes``: sonar echoes of recent ticks, kept the same way. An echo says how near, not
     exactly where (it sits on its cone's axis), so it counts for clearance, never for an edge.
     ``mapped``: the same Kinect cells as ``remembered`` kept for ``map_seconds`` (60 s), robot
-    frame, for planning routes; older cells have drifted with the pose estimate, so they are for
-    where to go, not for how close the chair is.
+    frame, for planning routes; older cells have drifted with odometry, so they are for where to
+    go, not for how close the chair is.
+    ``odometry``: the encoders' pose (see :class:`ateks.localization.Odometry`), the frame the
+    memories are kept in: smooth where the estimate jumps with each fix, for holding something
+    sensed a few seconds ago in place relative to the chair. It is ``pose`` when not given.
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """
@@ -119,6 +122,11 @@ class Observation:
     remembered: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     echoes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     mapped: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    odometry: Pose2D | None = None
+
+    def __post_init__(self):
+        if self.odometry is None:
+            object.__setattr__(self, "odometry", self.pose)
 
     def sensed_points(self, params: PerceptionParams) -> np.ndarray:
         """Everything sensed as robot-frame obstacle points, for the clearance model: the Kinect's

@@ -20,6 +20,29 @@ from ateks.geometry import Pose2D, wrap_angle
 ODOMETRY_DRIFT = (0.003, math.radians(0.075))
 
 
+def drive(pose: Pose2D, v: float, w: float, dt: float) -> Pose2D:
+    """``pose`` after driving at (v, w) for ``dt``, on the chord at the mid-period heading."""
+    mid = pose.theta + w * dt / 2
+    return Pose2D(pose.x + v * dt * math.cos(mid), pose.y + v * dt * math.sin(mid),
+                  float(wrap_angle(pose.theta + w * dt)))  # fmt: skip
+
+
+class Odometry:
+    """The pose from the wheel encoders alone, started at the first fix.
+
+    It drifts (about 1 % of the distance driven) but never jumps, so what was seen a few seconds
+    ago and kept in its frame stays where it is relative to the chair, whatever a noisy fix does to
+    the estimate meanwhile: the frame of a ROS local costmap (``odom``), not of the map."""
+
+    def __init__(self):
+        self.pose: Pose2D | None = None
+
+    def update(self, fix: Pose2D, v: float, w: float, dt: float) -> Pose2D:
+        """The odometry pose after ``dt`` at measured (v, w); the first call starts at ``fix``."""
+        self.pose = fix if self.pose is None else drive(self.pose, v, w, dt)
+        return self.pose
+
+
 class PoseFilter:
     """Predict with measured (v, w), then move a fraction ``gain`` of the position error and
     ``heading_gain`` of the heading error toward each new fix."""
@@ -47,12 +70,7 @@ class PoseFilter:
         if self.pose is None:
             self.pose, self._last_fix = fix, fix
             return fix
-        mid = self.pose.theta + w * dt / 2
-        predicted = Pose2D(
-            self.pose.x + v * dt * math.cos(mid),
-            self.pose.y + v * dt * math.sin(mid),
-            float(wrap_angle(self.pose.theta + w * dt)),
-        )
+        predicted = drive(self.pose, v, w, dt)
         if fix != self._last_fix:
             g, h = self.gain, self.heading_gain
             predicted = Pose2D(

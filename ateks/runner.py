@@ -17,7 +17,7 @@ from ateks.chart.loader import Chart
 from ateks.chart.runtime import ChartRuntime
 from ateks.chart.schema import TIMEOUT
 from ateks.geometry import Pose2D
-from ateks.localization import PoseFilter
+from ateks.localization import Odometry, PoseFilter
 from ateks.mission import MissionCursor, MissionPlan
 from ateks.perception import NearFieldMemory, PerceptionParams
 from ateks.plan import BuildingPlan
@@ -117,6 +117,7 @@ class Runner:
         self._active: dict[str, _Active] = {}
         self._cursor = MissionCursor(self.mission)
         self._filter = PoseFilter.for_fix_noise(*self.plant.fix_sigma)
+        self._odometry = Odometry()
         self._memory = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                        self.plant.kinect_hfov)  # fmt: skip
         self._echoes = NearFieldMemory(self.perception, self.plant.kinect_mount,
@@ -147,16 +148,17 @@ class Runner:
             readings = frame.readings
             self._time = readings.time
             percepts = PerceptionCache(readings, self.plant.kinect_to_robot, self.plant.sonar_mounts)
-            pose = self._filter.update(readings.pose_fix, readings.measured_v, readings.measured_w,
-                                       self.plant.control_period)  # fmt: skip
+            motion = (readings.measured_v, readings.measured_w, self.plant.control_period)
+            pose = self._filter.update(readings.pose_fix, *motion)
+            odometry = self._odometry.update(readings.pose_fix, *motion)
             percept = percepts.get(self.perception)
-            self._memory.update(readings.time, pose, percept.near_points)
-            self._echoes.update(readings.time, pose, percept.sonar_points)
-            self._map.update(readings.time, pose, percept.near_points)
+            self._memory.update(readings.time, odometry, percept.near_points)
+            self._echoes.update(readings.time, odometry, percept.sonar_points)
+            self._map.update(readings.time, odometry, percept.near_points)
             observation = Observation(readings.time, pose, readings, percepts,
-                                      self._memory.robot_points(pose),
-                                      self._echoes.robot_points(pose),
-                                      self._map.robot_points(pose))  # fmt: skip
+                                      self._memory.robot_points(odometry),
+                                      self._echoes.robot_points(odometry),
+                                      self._map.robot_points(odometry), odometry)  # fmt: skip
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix
             tick = TickRecord(

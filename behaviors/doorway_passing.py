@@ -197,12 +197,15 @@ class DoorwayPassing(Behavior):
 
         The opening is measured while the chair's front is still ``sense_until`` short of the door
         plane (the Kinect and its memory see both jambs from there), low-pass filtered with
-        readings far off the running value dropped; inside the frame the measurement is held, and
-        the pose estimate, smooth over so short a run, carries it through.
+        readings far off the running value dropped; inside the frame the measurement is held.
+        The sensed centre is held in the odometry frame, like the memory it is measured from: a
+        fix that moves the estimate between the measurement and the frame does not move the
+        opening relative to the chair.
         """
         memo = self.context.mission.memo
-        offset = memo.get("door_centre_offset", 0.0)
-        pose, door, p = observation.pose, self.door, self.params
+        pose, odometry, door, p = observation.pose, observation.odometry, self.door, self.params
+        held = memo.get("door_centre_odometry")
+        offset = 0.0 if held is None else self._offset_of(held, observation)
         front_to_plane = -(door.along(pose) + self.perception.footprint_length / 2)
         if front_to_plane > p.sense_until:
             sensed = sensed_centre_offset(self._jamb_points(observation), pose, door)
@@ -210,8 +213,14 @@ class DoorwayPassing(Behavior):
             if sensed is not None and (seen < 3 or abs(sensed - offset) < p.sensed_jump):
                 offset += (1.0 if seen == 0 else p.sensed_gain) * (sensed - offset)
                 memo["door_centre_seen"] = seen + 1
-            memo["door_centre_offset"] = offset
+            centre = (door.centre + offset * door.across)[None]
+            memo["door_centre_odometry"] = odometry.to_parent(pose.to_local(centre))
         return door.lateral(pose) - offset
+
+    def _offset_of(self, held: np.ndarray, observation: Observation) -> float:
+        """How far a centre held in the odometry frame lies across the axis from the plan's."""
+        centre = observation.pose.to_parent(observation.odometry.to_local(held))[0]
+        return float(np.dot(centre - self.door.centre, self.door.across))
 
     # approach ----------------------------------------------------------------------------------
     def _approach(self, observation: Observation) -> Command:

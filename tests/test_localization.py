@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ateks.geometry import Pose2D
-from ateks.localization import PoseFilter
+from ateks.localization import Odometry, PoseFilter
 
 
 def test_filter_is_smoother_than_the_fixes_and_does_not_drift():
@@ -42,3 +42,14 @@ def test_a_noisier_fix_gets_a_smaller_gain_and_a_real_indoor_fix_is_smoothed_fiv
     errors = np.array(errors[100:])
     assert np.std(errors[:, 0]) < 0.1 / 5
     assert np.std(errors[:, 1]) < math.radians(3.0) / 5
+
+
+def test_odometry_follows_the_encoders_and_ignores_every_fix_after_the_first():
+    odometry = Odometry()
+    start = Pose2D(1.0, 2.0, math.pi / 2)
+    assert odometry.update(start, 0.5, 0.0, 0.1) == start
+    for _ in range(10):  # 1 s at 0.5 m/s north while the fixes jump about by 0.3 m
+        pose = odometry.update(Pose2D(5.0, -3.0, 0.0), 0.5, 0.0, 0.1)
+    assert (pose.x, pose.y, pose.theta) == pytest.approx((1.0, 2.5, math.pi / 2))
+    pose = odometry.update(Pose2D(0.0, 0.0, 0.0), 0.0, math.pi / 2, 1.0)  # a quarter turn left
+    assert pose.theta == pytest.approx(math.pi) and (pose.x, pose.y) == pytest.approx((1.0, 2.5))

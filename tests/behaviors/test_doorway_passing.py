@@ -56,13 +56,19 @@ def test_aligns_outside_the_frame_and_never_turns_in_place_inside_it():
     assert not spinning.any()
 
 
-def test_a_pose_estimate_10_cm_off_still_passes_an_85_cm_door():
+@pytest.mark.parametrize(
+    "start, seed",
+    [(Pose2D(0.3, -2.5, math.pi / 2), 4),
+     (Pose2D(-1.5, -2.5, math.radians(45)), 6),
+     (Pose2D(1.6, -2.2, math.radians(135)), 4)],
+)  # fmt: skip
+def test_a_pose_estimate_10_cm_off_still_passes_an_85_cm_door(start, seed):
+    """Seeds where the opening, held in the estimate's frame, moved with the next fixes and the
+    chair gave up at the jambs; held in the odometry frame, it stays put."""
     spec = SimSpec.model_validate({"positioning": {"sigma_xy": 0.1, "sigma_theta_deg": 3.0}})
-    for seed in range(3):
-        result, sim = pass_door(door_world(0.85), Pose2D(0.3, -2.5, math.pi / 2), spec=spec,
-                                seed=seed, time_limit=120)  # fmt: skip
-        assert not sim.contacts, (seed, result.reason)
-        assert result.success, (seed, result.reason)
+    result, sim = pass_door(door_world(0.85), start, spec=spec, seed=seed, time_limit=120)
+    assert not sim.contacts, result.reason
+    assert result.success, result.reason
 
 
 def test_a_door_next_to_the_end_wall_is_passed_without_contact():
