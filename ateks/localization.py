@@ -38,9 +38,26 @@ class Odometry:
         self.pose: Pose2D | None = None
 
     def update(self, fix: Pose2D, v: float, w: float, dt: float) -> Pose2D:
-        """The odometry pose after ``dt`` at measured (v, w); the first call starts at ``fix``."""
-        self.pose = fix if self.pose is None else drive(self.pose, v, w, dt)
+        """The odometry pose after ``dt`` at measured (v, w); the first call starts at ``fix``.
+        A non-finite encoder reading counts as standing still."""
+        self.pose = _first(fix) if self.pose is None else drive(self.pose, *_motion(v, w), dt)
         return self.pose
+
+
+def _finite(pose: Pose2D) -> bool:
+    return math.isfinite(pose.x) and math.isfinite(pose.y) and math.isfinite(pose.theta)
+
+
+def _first(fix: Pose2D) -> Pose2D:
+    if not _finite(fix):
+        raise ValueError(f"the first positioning fix is not finite ({fix}): nothing to start from")
+    return fix
+
+
+def _motion(v: float, w: float) -> tuple[float, float]:
+    """Measured (v, w), with a NaN or infinite reading taken as no motion rather than spread
+    into every later pose."""
+    return (v if math.isfinite(v) else 0.0), (w if math.isfinite(w) else 0.0)
 
 
 class PoseFilter:
@@ -66,12 +83,14 @@ class PoseFilter:
         return cls(balanced(ODOMETRY_DRIFT[0], sigma_xy), balanced(ODOMETRY_DRIFT[1], sigma_theta))
 
     def update(self, fix: Pose2D, v: float, w: float, dt: float) -> Pose2D:
-        """The filtered pose after a period ``dt`` driven at measured (v, w) and the latest fix."""
+        """The filtered pose after a period ``dt`` driven at measured (v, w) and the latest fix.
+        A fix that is not finite is no fix: the estimate carries on with odometry alone and takes
+        the next finite fix as it comes; a fix that does not change is no new fix either."""
         if self.pose is None:
-            self.pose, self._last_fix = fix, fix
+            self.pose = self._last_fix = _first(fix)
             return fix
-        predicted = drive(self.pose, v, w, dt)
-        if fix != self._last_fix:
+        predicted = drive(self.pose, *_motion(v, w), dt)
+        if fix != self._last_fix and _finite(fix):
             g, h = self.gain, self.heading_gain
             predicted = Pose2D(
                 predicted.x + g * (fix.x - predicted.x),

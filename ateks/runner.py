@@ -127,11 +127,13 @@ class Runner:
         self._time = 0.0
         self._sending: tuple[str | None, str] | None = None
         self._failure: str | None = None
+        self._fault: Fault | None = None
         success, reason = False, "interrupted"
         result: RunResult | None = None
         try:
             frame = self.plant.reset(self.start_pose)
             self._runtime = ChartRuntime(self.chart, self._enter, self._exit)
+            self._raise_fault()
             success, reason = self._loop(frame)
         except Fault as fault:
             success, reason = False, f"fault: {fault}"
@@ -149,8 +151,11 @@ class Runner:
             self._time = readings.time
             percepts = PerceptionCache(readings, self.plant.kinect_to_robot, self.plant.sonar_mounts)
             motion = (readings.measured_v, readings.measured_w, self.plant.control_period)
-            pose = self._filter.update(readings.pose_fix, *motion)
-            odometry = self._odometry.update(readings.pose_fix, *motion)
+            try:
+                pose = self._filter.update(readings.pose_fix, *motion)
+                odometry = self._odometry.update(readings.pose_fix, *motion)
+            except ValueError as exc:
+                raise Fault(f"localisation: {exc}") from exc
             percept = percepts.get(self.perception)
             self._memory.update(readings.time, odometry, percept.near_points)
             self._echoes.update(readings.time, odometry, percept.sonar_points)
@@ -206,6 +211,7 @@ class Runner:
                     self._history.events.append(events[-1])
                     self._sending = (origin, outcome)
                     self._runtime.send(outcome, origin=origin)
+                    self._raise_fault()
             pending = []
         else:
             raise Fault(f"the chart did not settle within {MAX_MICROSTEPS} steps in one tick "
@@ -224,6 +230,12 @@ class Runner:
                 f"behavior {behavior.name!r} returned {type(command).__name__}, not Command"
             )
         return command
+
+    def _raise_fault(self) -> None:
+        """Raise a fault a behavior's start or stop raised inside a transition: python-statemachine
+        turns exceptions in callbacks into error events, so it would not reach the run loop."""
+        if self._fault is not None:
+            raise self._fault
 
     def _expired_timeouts(self) -> list[tuple[str, str]]:
         expired = []
@@ -271,18 +283,20 @@ class Runner:
         if bound is not None:
             cls, params = bound
             leg = self._cursor.current
-            if leg is not None and cls.name in leg.params:
-                params = cls.Params.model_validate({**params.model_dump(), **leg.params[cls.name]})
-            behavior = cls(params)
             context = BehaviorContext(
                 state=state, start_time=self._time, mission=self._cursor, plan=self.plan,
                 perception=self.perception, sonar_names=self.plant.sonar_names,
             )  # fmt: skip
             try:
+                if leg is not None and cls.name in leg.params:
+                    params = cls.Params.model_validate({**params.model_dump(), **leg.params[cls.name]})
+                behavior = cls(params)
                 behavior.start(context)
             except Exception as exc:
-                raise Fault(f"behavior {cls.name!r} failed to start in state {state!r}: "
-                            f"{type(exc).__name__}: {exc}") from exc  # fmt: skip
+                self._fault = self._fault or Fault(
+                    f"behavior {cls.name!r} failed to start in state {state!r}: "
+                    f"{type(exc).__name__}: {exc}")  # fmt: skip
+                raise self._fault from exc
         self._active[state] = _Active(behavior, self._time)
 
     def _exit(self, state: str) -> None:
@@ -292,8 +306,10 @@ class Runner:
             try:
                 active.behavior.stop()
             except Exception as exc:
-                raise Fault(f"behavior {active.behavior.name!r} failed to stop in state "
-                            f"{state!r}: {type(exc).__name__}: {exc}") from exc  # fmt: skip
+                self._fault = self._fault or Fault(
+                    f"behavior {active.behavior.name!r} failed to stop in state {state!r}: "
+                    f"{type(exc).__name__}: {exc}")  # fmt: skip
+                raise self._fault from exc
 
     def _result(self, success: bool, reason: str) -> RunResult:
         rows = np.array(self._history.rows, dtype=float).reshape(-1, 11)

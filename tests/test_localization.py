@@ -53,3 +53,22 @@ def test_odometry_follows_the_encoders_and_ignores_every_fix_after_the_first():
     assert (pose.x, pose.y, pose.theta) == pytest.approx((1.0, 2.5, math.pi / 2))
     pose = odometry.update(Pose2D(0.0, 0.0, 0.0), 0.0, math.pi / 2, 1.0)  # a quarter turn left
     assert pose.theta == pytest.approx(math.pi) and (pose.x, pose.y) == pytest.approx((1.0, 2.5))
+
+
+def test_a_nan_fix_is_no_fix_and_the_next_finite_one_is_taken():
+    pose_filter = PoseFilter.for_fix_noise(0.1, math.radians(3.0))
+    pose_filter.update(Pose2D(0.0, 0.0, 0.0), 0.0, 0.0, 0.1)
+    for _ in range(20):  # 2 s of NaN fixes while driving east at 0.5 m/s
+        pose = pose_filter.update(Pose2D(math.nan, math.nan, math.nan), 0.5, 0.0, 0.1)
+    assert (pose.x, pose.y, pose.theta) == pytest.approx((1.0, 0.0, 0.0))  # odometry alone
+    pose = pose_filter.update(Pose2D(1.05 + 1.0, 0.0, 0.0), 0.5, 0.0, 0.1)  # a fix 1 m ahead
+    assert pose.x == pytest.approx(1.05 + pose_filter.gain * 1.0)
+    pose = pose_filter.update(Pose2D(2.1, 0.0, 0.0), math.nan, math.inf, 0.1)
+    assert all(map(math.isfinite, (pose.x, pose.y, pose.theta)))
+
+
+def test_no_finite_fix_to_start_from_is_an_error():
+    with pytest.raises(ValueError, match="not finite"):
+        PoseFilter().update(Pose2D(math.nan, 0.0, 0.0), 0.0, 0.0, 0.1)
+    with pytest.raises(ValueError, match="not finite"):
+        Odometry().update(Pose2D(0.0, math.inf, 0.0), 0.0, 0.0, 0.1)

@@ -140,6 +140,23 @@ def test_a_failing_behavior_is_a_fault_and_recorders_still_close():
     assert recorder.result is result and recorder.ticks == len(result.time) > 0
 
 
+class FailsToStart(Exploding):
+    def start(self, context):
+        raise KeyError("no such door")
+
+
+def test_a_behavior_that_fails_to_start_inside_a_transition_is_a_fault():
+    """python-statemachine turns an exception in an entry callback into an error event; the run
+    still ends with the behavior's fault, not with a KeyError or a chart left half-entered."""
+    recorder = Closing()
+    chart = load_chart(PAPER_CHART, paper_registry(collision_avoidance=Quiet, turn=FailsToStart))
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), recorders=(recorder,)).run()
+    assert not result.success
+    assert result.reason == ("fault: behavior 'turn' failed to start in state 'turn': "
+                             "KeyError: 'no such door'")  # fmt: skip
+    assert recorder.result is result
+
+
 def test_outcomes_only_fire_routes_of_the_state_that_raised_them(tmp_path):
     path = tmp_path / "regions.yaml"
     path.write_text(
