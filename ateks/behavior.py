@@ -177,6 +177,10 @@ class Behavior:
     Params: ClassVar[type[BaseModel]] = NoParams
     #: Default arbitration priority; the safety layer uses a higher one.
     priority: ClassVar[int] = 0
+    #: Leg fields (of :class:`ateks.mission.Leg`) this behavior cannot start without, when it
+    #: runs in a state that a leg's ``start_<kind>`` enters; ``ateks check`` rejects a leg that
+    #: lacks one, before the run.
+    leg_needs: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, params: BaseModel | None = None):
         self.params = params if params is not None else self.Params()

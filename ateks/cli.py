@@ -19,8 +19,8 @@ bench_app = typer.Typer(
 app.add_typer(bench_app, name="bench")
 chart_app = typer.Typer(no_args_is_help=True, help="Work with chart files.")
 app.add_typer(chart_app, name="chart")
-err = Console(stderr=True, highlight=False, soft_wrap=True)
-out = Console(highlight=False, soft_wrap=True)
+err = Console(stderr=True, highlight=False, soft_wrap=True, emoji=False)
+out = Console(highlight=False, soft_wrap=True, emoji=False)
 
 EXIT_BAD_INPUT = 2
 
@@ -44,7 +44,7 @@ def check(files: Annotated[list[Path], typer.Argument(help="world, chart or scen
         except InputError as error:
             problems.extend(error.diagnostics)
     if problems:
-        _report(InputError(problems))
+        _report(InputError(list(dict.fromkeys(problems))))  # a chart two files share: once
 
 
 def _resolution(text: str | None) -> tuple[int, int] | None:

@@ -15,10 +15,9 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
-from ateks.sim.world import NodeName, WorldFile
+from ateks.sim.world import NodeName, Point, WorldFile
 from ateks.yamlsource import Loc
 
-Point = tuple[float, float]
 #: The collision check distance of a leg that sets none, by kind (the paper: doorway passing,
 #: moving in a room and following a corridor need different spaces), else ``DEFAULT_MIN_DISTANCE``.
 KIND_MIN_DISTANCE = {"doorway_passing": 0.03, "parking": 0.04, "turn": 0.04, "move_in_room": 0.12}

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ateks.behavior import Behavior
 from ateks.chart.loader import Chart, load_chart
@@ -17,8 +17,14 @@ from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
 from ateks.sim.simulation import SimSpec
-from ateks.sim.world import NodeName, WorldFile, load_world
-from ateks.yamlsource import YamlDocument, load_yaml, validate, validation_diagnostics
+from ateks.sim.world import Coordinate, NodeName, WorldFile, load_world
+from ateks.yamlsource import (
+    YamlDocument,
+    load_yaml,
+    referenced_file,
+    validate,
+    validation_diagnostics,
+)
 
 
 class StartPose(BaseModel):
@@ -27,8 +33,8 @@ class StartPose(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     node: NodeName | None = None
-    x: float | None = None
-    y: float | None = None
+    x: Coordinate | None = None
+    y: Coordinate | None = None
     theta_deg: float = 0.0
 
     @model_validator(mode="after")
@@ -49,12 +55,22 @@ class ScenarioFile(BaseModel):
     chart: str = Field(description="chart file")
     seed: int = Field(0, ge=0)
     start: StartPose
-    time_limit: float = Field(600.0, gt=0, description="simulated seconds before the run fails")
+    time_limit: float = Field(600.0, gt=0, le=86_400, description="simulated seconds before the run fails")
     perception: dict[str, Any] = Field(
         default_factory=dict, description="PerceptionParams overrides"
     )
     sim: SimSpec = Field(default_factory=SimSpec, description="chair and sensor specs")
     mission: list[Leg] = Field(min_length=1)
+
+    @field_validator("name")
+    @classmethod
+    def _one_folder_name(cls, name: str) -> str:
+        """A run's outputs go to ``OUT/<name>-<seed>``: the name must not lead out of OUT."""
+        if (name in ("", ".", "..") or "/" in name or "\\" in name or not name.isprintable()
+                or len(name) > 100):  # fmt: skip
+            raise ValueError("the name is a run's folder name: printable, at most 100 "
+                             "characters, no / or \\, not . or ..")
+        return name
 
 
 @dataclass(frozen=True)
@@ -90,6 +106,34 @@ def _leg_params_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) 
     return problems
 
 
+def _entered_behaviors(chart: Chart, state: str) -> list[type[Behavior]]:
+    """The behaviors a transition into ``state`` starts: its own, then down its initial children
+    (every region of a parallel state)."""
+    node = chart.nodes[state]
+    found = [chart.behaviors[state][0]] if state in chart.behaviors else []
+    children = node.children if node.spec.parallel else (node.initial_child,) if node.children else ()
+    for child in children:
+        found.extend(_entered_behaviors(chart, child))
+    return found
+
+
+def _leg_target_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) -> list:
+    """Each leg gives what the behaviors its ``start_<kind>`` starts need (``leg_needs``)."""
+    entered: dict[str, set[type[Behavior]]] = {}
+    for node in chart.nodes.values():
+        for outcome, target in node.spec.outcomes.items():
+            if target in chart.nodes:
+                entered.setdefault(outcome, set()).update(_entered_behaviors(chart, target))
+    problems = []
+    for index, leg in enumerate(mission.legs):
+        for cls in sorted(entered.get(leg.event(), ()), key=lambda c: c.name):
+            missing = [need for need in cls.leg_needs if getattr(leg, need, None) is None]
+            if missing:
+                problems.append(doc.diagnostic(("mission", index), f"a {leg.kind!r} leg needs "
+                                f"{' and '.join(missing)} (for behavior {cls.name!r})"))  # fmt: skip
+    return problems
+
+
 def load_scenario(
     path: str | Path, behaviors: Mapping[str, type[Behavior]] | None = None
 ) -> Scenario:
@@ -100,30 +144,37 @@ def load_scenario(
 def check_scenario_document(
     doc: YamlDocument, behaviors: Mapping[str, type[Behavior]] | None = None
 ) -> Scenario:
-    spec = validate(doc, ScenarioFile)
-    base = Path(doc.file).parent
-    problems = []
-    world = chart = None
+    problems: list = []
+    try:
+        spec = validate(doc, ScenarioFile)
+    except InputError as error:
+        spec, problems = None, list(error.diagnostics)
+    # The world and chart are checked even when the scenario itself has problems, so that one
+    # `ateks check` lists everything at once.
+    data = doc.data if isinstance(doc.data, dict) else {}
+    paths = {}
     for key in ("world", "chart"):
-        if not (base / getattr(spec, key)).is_file():
-            problems.append(doc.diagnostic((key,), f"no such file: {base / getattr(spec, key)}"))
-    if problems:
+        if isinstance(data.get(key), str):
+            paths[key], found = referenced_file(doc, (key,), data[key])
+            problems.extend(found)
+    world = chart = None
+    if paths.get("world") is not None:
+        try:
+            world = load_world(paths["world"])
+        except InputError as error:
+            problems.extend(error.diagnostics)
+    if paths.get("chart") is not None:
+        try:
+            chart = load_chart(paths["chart"], behaviors)
+        except InputError as error:
+            problems.extend(error.diagnostics)
+    if problems or spec is None or world is None or chart is None:
         raise InputError(problems)
-    nested: list = []
-    try:
-        world = load_world(base / spec.world)
-    except InputError as error:
-        nested.extend(error.diagnostics)
-    try:
-        chart = load_chart(base / spec.chart, behaviors)
-    except InputError as error:
-        nested.extend(error.diagnostics)
-    if nested:
-        raise InputError(nested)
     mission = MissionPlan(legs=spec.mission)
     for (index, key), message in mission.problems(world):
         problems.append(doc.diagnostic(("mission", index, key), message))
     problems.extend(_leg_params_problems(doc, mission, chart))
+    problems.extend(_leg_target_problems(doc, mission, chart))
     routed = {outcome for node in chart.nodes.values() for outcome in node.spec.outcomes}
     for index, leg in enumerate(mission.legs):
         if leg.event() not in routed:

@@ -33,6 +33,8 @@ class Outputs:
     @classmethod
     def default(cls, scenario: Scenario, seed: int, base: Path = Path("runs")) -> Outputs:
         folder = base / f"{scenario.spec.name}-{seed}"
+        if folder.resolve().parent != base.resolve():
+            raise ValueError(f"run folder {folder} is not inside {base}")
         return cls(folder / "run.rrd", folder / "plots", folder / "metrics.json")
 
 

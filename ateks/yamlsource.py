@@ -7,6 +7,7 @@ reported as ``world.yaml:41:18: walls.3.thickness: ...``.
 
 from __future__ import annotations
 
+import math
 import types
 import typing
 from dataclasses import dataclass, field
@@ -58,30 +59,105 @@ def dotted(loc: Loc) -> str:
     return ".".join(str(part) for part in loc)
 
 
+#: What one file may ask of the reader, so that a hostile file costs a second, not gigabytes: its
+#: size, its values after every alias is expanded (a "billion laughs" file is a few hundred bytes),
+#: and how deep its collections nest.
+MAX_BYTES = 1_000_000
+MAX_VALUES = 50_000
+MAX_DEPTH = 64
+
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when PyYAML was built with it
 _SCALARS = yaml.SafeLoader("")
+_MAP, _SEQ, _MERGE = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq",
+                      "tag:yaml.org,2002:merge")  # fmt: skip
 
 
-def _mark(node: yaml.Node) -> tuple[int, int]:
+def _mark(node: yaml.Node | yaml.Event) -> tuple[int, int]:
     return node.start_mark.line + 1, node.start_mark.column + 1
+
+
+class _Refused(Exception):
+    """The file asks for more than the reader gives; carries where and why."""
+
+    def __init__(self, where: tuple[int, int], message: str):
+        super().__init__(message)
+        self.where = where
+
+
+def _check_bounds(text: str) -> None:
+    """One pass over the parse events, before anything is built: nesting depth, the number of
+    values with aliases expanded, and aliases used inside their own anchor (a cycle)."""
+    sizes: dict[str, int] = {}
+    open_anchors: list[tuple[str | None, int]] = []
+    total = 0
+    for event in yaml.parse(text, Loader=_LOADER):
+        if isinstance(event, yaml.AliasEvent):
+            if any(anchor == event.anchor for anchor, _ in open_anchors):
+                raise _Refused(_mark(event), f"alias *{event.anchor} inside its own anchor: "
+                                             "a structure that contains itself")  # fmt: skip
+            total += sizes.get(event.anchor, 0)
+        elif isinstance(event, yaml.ScalarEvent):
+            total += 1
+            if event.anchor is not None:
+                sizes[event.anchor] = 1
+        elif isinstance(event, yaml.CollectionStartEvent):
+            total += 1
+            open_anchors.append((event.anchor, total))
+            if len(open_anchors) > MAX_DEPTH:
+                raise _Refused(_mark(event), f"nested deeper than {MAX_DEPTH} levels")
+        elif isinstance(event, yaml.CollectionEndEvent):
+            anchor, first = open_anchors.pop()
+            if anchor is not None:
+                sizes[anchor] = total - first + 1
+        if total > MAX_VALUES:
+            raise _Refused(_mark(event), f"more than {MAX_VALUES} values with aliases expanded")
+
+
+def _scalar(node: yaml.ScalarNode, loc: Loc, doc: YamlDocument, errors: list[Diagnostic]) -> Any:
+    try:
+        value = _SCALARS.construct_object(node)
+        if not isinstance(value, float) or math.isfinite(value):
+            return value
+        problem = f"{node.value!r}: only finite numbers are allowed"
+    except yaml.constructor.ConstructorError as exc:
+        problem = exc.problem or "cannot be read"
+    except (ValueError, TypeError, OverflowError):
+        problem = f"{node.value!r} is not a valid {node.tag.rsplit(':', 1)[-1]}"
+    line, column = _mark(node)
+    errors.append(Diagnostic(doc.file, line, column, dotted(loc), problem))
+    return None
+
+
+def _merged(node: yaml.Node, loc: Loc, doc: YamlDocument, errors: list[Diagnostic]) -> list:
+    """The (key node, value node) pairs a ``<<`` merge key brings in, from one mapping or a list
+    of them; keys written in the mapping itself win over merged ones, as YAML 1.1 says."""
+    sources = node.value if isinstance(node, yaml.SequenceNode) else [node]
+    pairs: list = []
+    for source in sources:
+        if not isinstance(source, yaml.MappingNode):
+            line, column = _mark(source)
+            errors.append(Diagnostic(doc.file, line, column, dotted(loc),
+                                     "a << merge key takes a mapping or a list of mappings"))  # fmt: skip
+            continue
+        pairs.extend(pair for pair in source.value if pair[0].tag != _MERGE)
+    return pairs
 
 
 def _build(node: yaml.Node, loc: Loc, doc: YamlDocument, errors: list[Diagnostic]) -> Any:
     doc.value_positions[loc] = _mark(node)
+    if isinstance(node, yaml.MappingNode | yaml.SequenceNode) and node.tag not in (_MAP, _SEQ):
+        line, column = _mark(node)
+        errors.append(Diagnostic(doc.file, line, column, dotted(loc), f"tag {node.tag!r} is not "
+                                 "allowed: write a plain mapping or list"))  # fmt: skip
+        return None
     if isinstance(node, yaml.MappingNode):
+        own = [pair for pair in node.value if pair[0].tag != _MERGE]
+        merged = [pair for key_node, value_node in node.value if key_node.tag == _MERGE
+                  for pair in _merged(value_node, loc, doc, errors)]  # fmt: skip
         result: dict[Any, Any] = {}
-        for key_node, value_node in node.value:
-            if key_node.tag == "tag:yaml.org,2002:bool":
-                key = (
-                    key_node.value
-                )  # YAML 1.1 reads `on:` / `yes:` keys as booleans; keep the text
-            else:
-                key = _build(key_node, (*loc, "<key>"), doc, errors)
-                del doc.value_positions[(*loc, "<key>")]
-            if not isinstance(key, str | int | float | bool):
-                line, column = _mark(key_node)
-                errors.append(
-                    Diagnostic(doc.file, line, column, dotted(loc), "keys must be scalars")
-                )
+        for key_node, value_node in own:
+            key = _key(key_node, loc, doc, errors)
+            if key is None:
                 continue
             if key in result:
                 line, column = _mark(key_node)
@@ -91,23 +167,55 @@ def _build(node: yaml.Node, loc: Loc, doc: YamlDocument, errors: list[Diagnostic
                 continue
             doc.key_positions[(*loc, key)] = _mark(key_node)
             result[key] = _build(value_node, (*loc, key), doc, errors)
+        for key_node, value_node in merged:
+            key = _key(key_node, loc, doc, errors)
+            if key is not None and key not in result:
+                doc.key_positions[(*loc, key)] = _mark(key_node)
+                result[key] = _build(value_node, (*loc, key), doc, errors)
         return result
     if isinstance(node, yaml.SequenceNode):
         return [_build(item, (*loc, i), doc, errors) for i, item in enumerate(node.value)]
-    return _SCALARS.construct_object(node)
+    return _scalar(node, loc, doc, errors)
+
+
+def _key(node: yaml.Node, loc: Loc, doc: YamlDocument, errors: list[Diagnostic]) -> Any:
+    """A mapping key as plain data, or None (with an error) when it is not a scalar."""
+    if node.tag == "tag:yaml.org,2002:bool":
+        return node.value  # YAML 1.1 reads `on:` / `yes:` keys as booleans; keep the text
+    if isinstance(node, yaml.ScalarNode):
+        key = _scalar(node, (*loc, "<key>"), doc, errors)
+        if isinstance(key, str | int | float | bool):
+            return key
+    line, column = _mark(node)
+    errors.append(Diagnostic(doc.file, line, column, dotted(loc), "keys must be scalars"))
+    return None
+
+
+def _line_column(text: str, index: int) -> tuple[int, int]:
+    line = text.count("\n", 0, index) + 1
+    return line, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
 def parse_yaml(text: str, file: str) -> YamlDocument:
-    """Parse YAML text; raises :class:`InputError` for syntax errors and duplicate keys."""
+    """Parse YAML text within the reader's bounds; raises :class:`InputError` for syntax errors,
+    bad bytes, refused sizes, duplicate keys and values no safe loader builds, each located."""
     doc = YamlDocument(file=file, data=None)
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        _check_bounds(text)
+        root = yaml.compose(text, Loader=_LOADER)
+    except _Refused as refused:
+        raise InputError([Diagnostic(file, *refused.where, "", str(refused))]) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         raise InputError(
             [Diagnostic(file, line, column, "", f"YAML syntax: {exc.problem}")]
         ) from None
+    except yaml.reader.ReaderError as exc:
+        line, column = _line_column(text, exc.position)
+        code = exc.character if isinstance(exc.character, int) else ord(exc.character)
+        raise InputError([Diagnostic(file, line, column, "", f"character U+{code:04X} (a control "
+                                     "character) is not allowed in YAML")]) from None  # fmt: skip
     if root is None:
         raise InputError([Diagnostic(file, 1, 1, "", "the file is empty")])
     errors: list[Diagnostic] = []
@@ -118,15 +226,40 @@ def parse_yaml(text: str, file: str) -> YamlDocument:
 
 
 def load_yaml(path: str | Path) -> YamlDocument:
-    """Read and parse a YAML file; a missing or unreadable file is an :class:`InputError` too."""
+    """Read and parse a YAML file; a missing, unreadable, oversized or non-UTF-8 file, and a
+    directory, device or pipe, is an :class:`InputError` too."""
     path = Path(path)
+    if path.exists() and not path.is_file():
+        raise InputError([Diagnostic(str(path), 1, 1, "", "not a regular file")])
     try:
-        text = path.read_text(encoding="utf-8")
+        with path.open("rb") as stream:
+            data = stream.read(MAX_BYTES + 1)
     except OSError as exc:
         raise InputError(
             [Diagnostic(str(path), 1, 1, "", f"cannot read file: {exc.strerror}")]
         ) from None
+    if len(data) > MAX_BYTES:
+        raise InputError([Diagnostic(str(path), 1, 1, "", f"larger than {MAX_BYTES} bytes")])
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        before = data[: exc.start].decode("utf-8", "replace")
+        line, column = _line_column(before, len(before))
+        raise InputError([Diagnostic(str(path), line, column, "",
+                                     "not UTF-8 text (bytes no UTF-8 text contains)")]) from None  # fmt: skip
     return parse_yaml(text, str(path))
+
+
+def referenced_file(doc: YamlDocument, loc: Loc, name: str) -> tuple[Path | None, list[Diagnostic]]:
+    """The file a document names at ``loc``, by the one rule for references: relative to the
+    naming file's folder, a regular file ending in ``.yaml`` or ``.yml``. Checked before the file
+    is opened, so a scenario cannot have ``/etc/passwd`` parsed and echoed in an error."""
+    path = Path(doc.file).parent / name
+    if path.suffix.lower() not in (".yaml", ".yml"):
+        return None, [doc.diagnostic(loc, f"{name!r} is not a .yaml or .yml file")]
+    if not path.is_file():
+        return None, [doc.diagnostic(loc, f"no such file: {path}")]
+    return path, []
 
 
 def validate(doc: YamlDocument, model: type[ModelT], *, context: dict | None = None) -> ModelT:

@@ -148,6 +148,7 @@ class DoorwayPassing(Behavior):
     name = "doorway_passing"
     outcomes = tuple(o for group in PHASE_OUTCOMES.values() for o in group)
     Params = DoorwayParams
+    leg_needs = ("door",)
 
     @classmethod
     def declared_outcomes(cls, params: DoorwayParams) -> tuple[str, ...]:

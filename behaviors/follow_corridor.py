@@ -32,6 +32,7 @@ class FollowCorridor(Behavior):
     name = "follow_corridor"
     outcomes = ("follow_corridor_accomplished",)
     Params = CorridorParams
+    leg_needs = ("corridor",)
 
     def start(self, context):
         super().start(context)

@@ -80,6 +80,7 @@ class MoveInRoom(Behavior):
     name = "move_in_room"
     outcomes = ("move_in_room_accomplished", "start_parking", "no_progress")
     Params = MoveInRoomParams
+    leg_needs = ("node",)
 
     def start(self, context):
         super().start(context)

@@ -158,6 +158,7 @@ class Parking(Behavior):
     name = "parking"
     outcomes = ("parking_accomplished",)
     Params = ParkingParams
+    leg_needs = ("node", "park")
 
     def start(self, context):
         super().start(context)

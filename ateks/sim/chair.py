@@ -18,13 +18,13 @@ class ChairSpec(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    length: float = Field(1.10, gt=0, description="footprint along x [m]")
-    width: float = Field(0.65, gt=0, description="footprint along y [m]")
+    length: float = Field(1.10, ge=0.3, le=3.0, description="footprint along x [m]")
+    width: float = Field(0.65, ge=0.3, le=2.0, description="footprint along y [m]")
     height: float = Field(
-        1.30, gt=0, description="top of chair and user; higher obstacles clear it [m]"
+        1.30, ge=0.3, le=3.0, description="top of chair and user; higher obstacles clear it [m]"
     )
     mass: float = Field(150.0, ge=50, le=400, description="chair plus user [kg]")
-    track: float = Field(0.56, gt=0, description="distance between the drive wheels [m]")
+    track: float = Field(0.56, gt=0, le=2.0, description="distance between the drive wheels [m]")
     max_wheel_force: float = Field(300.0, gt=0, description="traction force limit per wheel [N]")
     kp: float = Field(600.0, ge=0, description="wheel PI proportional gain [N/(m/s)]")
     ki: float = Field(1500.0, ge=0, description="wheel PI integral gain [N/m]")

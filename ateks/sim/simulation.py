@@ -31,8 +31,8 @@ class SimSpec(BaseModel):
     kinect: KinectSpec = KinectSpec()
     sonar: SonarSpec = SonarSpec()
     positioning: PositioningSpec = PositioningSpec()
-    physics_rate_hz: float = Field(100.0, gt=0)
-    control_rate_hz: float = Field(10.0, gt=0)
+    physics_rate_hz: float = Field(100.0, ge=10, le=2000)
+    control_rate_hz: float = Field(10.0, ge=1, le=100)
 
     @property
     def substeps(self) -> int:

@@ -51,7 +51,7 @@ class SonarSpec(BaseModel):
     mounts: tuple[SonarMount, ...] = DEFAULT_RING
     height: float = Field(0.4, gt=0, description="height the sonars listen at [m]")
     cone_deg: float = Field(20.0, gt=0, lt=90)
-    sub_rays: int = Field(5, ge=5)
+    sub_rays: int = Field(5, ge=5, le=64)
     min_range: float = Field(0.02, ge=0)
     max_range: float = Field(5.0, gt=0)
     resolution: float = Field(0.01, gt=0)

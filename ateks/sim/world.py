@@ -17,8 +17,13 @@ from ateks.diagnostics import InputError
 from ateks.plan import PlanWall
 from ateks.yamlsource import Loc, YamlDocument, load_yaml, validate
 
-Point = tuple[float, float]
-Positive = Annotated[float, Field(gt=0)]
+#: A world is a building: coordinates within 10 km of its origin and sizes up to 1 km, so no value
+#: overflows the simulator's arithmetic or a figure's axes.
+MAX_COORDINATE = 10_000.0
+MAX_SIZE = 1_000.0
+Coordinate = Annotated[float, Field(ge=-MAX_COORDINATE, le=MAX_COORDINATE)]
+Point = tuple[Coordinate, Coordinate]
+Positive = Annotated[float, Field(gt=0, le=MAX_SIZE)]
 
 
 def _number_as_text(value: Any) -> Any:
