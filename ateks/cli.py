@@ -10,6 +10,7 @@ import typer
 from rich.console import Console
 
 from ateks.diagnostics import InputError
+from ateks.interrupts import StopRequest, stop_on_signals
 from ateks.resources import DEFAULT_WORLD
 
 app = typer.Typer(no_args_is_help=True, add_completion=False, help=__doc__)
@@ -72,10 +73,18 @@ def run(
         "runs"
     ),
 ):
-    """Fly a scenario; exit 0 when the mission is accomplished, 1 when it failed, 2 for bad input.
+    """Fly a scenario; exit 0 when the mission is accomplished, 1 when it failed, 2 for bad input,
+    130 after Ctrl-C and 143 after SIGTERM (the recording and metrics are written either way).
 
     Without --rerun/--plots/--json, all three go to OUT/<scenario>-<seed>/.
     """
+    with stop_on_signals() as stop:
+        code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop)
+    raise typer.Exit(code)
+
+
+def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path | None,
+         seed: int | None, kinect: str | None, output: Path, stop: StopRequest) -> int:  # fmt: skip
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from ateks.scenario import load_scenario
@@ -97,6 +106,7 @@ def run(
         result, metrics = run_scenario(
             loaded, seed=used_seed, kinect=resolution, outputs=outputs,
             progress=lambda t: bar.update(task, completed=t, sim=f"{t:6.1f} s simulated"),
+            stop_request=stop,
         )  # fmt: skip
     for path in (outputs.rerun, outputs.plots, outputs.json):
         if path is not None:
@@ -105,10 +115,14 @@ def run(
         out.print(f"simulated {metrics.sim_time:.1f} s in {metrics.wall_time:.1f} s "
                   f"({metrics.real_time_factor:.1f}x real time), path {metrics.path_length:.1f} m, "
                   f"contacts {metrics.contacts['count']}", markup=False)  # fmt: skip
+    if result.interrupted:
+        err.print(result.reason, markup=False)
+        return stop.exit_code
     if not result.success:
         err.print(f"mission failed: {result.reason}", markup=False)
-        raise typer.Exit(1)
+        return 1
     out.print("mission accomplished", markup=False)
+    return 0
 
 
 @app.command()

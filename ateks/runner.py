@@ -8,6 +8,7 @@ The highest-priority command of the active behaviors drives the plant.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -55,6 +56,7 @@ class RunResult:
     events: list[ChartEvent]
     intervals: list[StateInterval]
     contacts: list[Contact]
+    interrupted: bool = False
 
 
 class Fault(RuntimeError):
@@ -100,6 +102,7 @@ class Runner:
         recorders: tuple[Recorder, ...] = (),
         time_limit: float = 600.0,
         stop_on_contact: bool = True,
+        stop_request: Callable[[], str | None] | None = None,
     ):
         self.chart = chart
         self.plant = plant
@@ -110,6 +113,7 @@ class Runner:
         self.recorders = recorders
         self.time_limit = time_limit
         self.stop_on_contact = stop_on_contact
+        self.stop_request = stop_request
 
     def run(self) -> RunResult:
         """Fly the mission to a final state, the time limit, a contact or a fault."""
@@ -128,6 +132,7 @@ class Runner:
         self._sending: tuple[str | None, str] | None = None
         self._failure: str | None = None
         self._fault: Fault | None = None
+        self._interrupted = False
         success, reason = False, "interrupted"
         result: RunResult | None = None
         try:
@@ -137,6 +142,9 @@ class Runner:
             success, reason = self._loop(frame)
         except Fault as fault:
             success, reason = False, f"fault: {fault}"
+        except KeyboardInterrupt:
+            self._interrupted = True
+            raise
         finally:
             result = self._result(success, reason)
             for recorder in self.recorders:
@@ -147,6 +155,10 @@ class Runner:
         index = 0
         seen_contacts = 0
         while True:
+            why = self.stop_request() if self.stop_request is not None else None
+            if why is not None:
+                self._interrupted = True
+                return False, f"interrupted by {why}"
             readings = frame.readings
             self._time = readings.time
             percepts = PerceptionCache(readings, self.plant.kinect_to_robot, self.plant.sonar_mounts)
@@ -327,4 +339,5 @@ class Runner:
             events=list(self._history.events),
             intervals=sorted(intervals, key=lambda i: (i.start, self.chart.leaf_order(i.state))),
             contacts=list(self.plant.contacts),
+            interrupted=self._interrupted,
         )

@@ -52,24 +52,27 @@ class ReportRecorder:
 
     def close(self, result: RunResult) -> None:
         wall = time.perf_counter() - self.started
-        if len(result.time) == 0:
-            return
         scenario = self.scenario
+        if len(result.time) == 0:  # stopped before the first tick: say so, there is nothing else
+            self._write_json({"success": False, "reason": result.reason,
+                              "interrupted": result.interrupted})  # fmt: skip
+            return
         chair = scenario.spec.sim.chair
         self.metrics = compute_metrics(result, scenario.world, scenario.chart, wall_time=wall,
                                        epsilon=scenario.perception.epsilon,
                                        footprint=(chair.length, chair.width))  # fmt: skip
-        if self.outputs.json is not None:
-            self.outputs.json.parent.mkdir(parents=True, exist_ok=True)
-            report = {
-                "scenario": scenario.spec.name,
-                "file": scenario.file,
-                **self.metrics.as_dict(),
-            }
-            self.outputs.json.write_text(json.dumps(report, indent=2) + "\n")
+        self._write_json(self.metrics.as_dict())
         if self.outputs.plots is not None:
             save_run_figures(result, scenario.world, mission_leaves(scenario.chart), self.outputs.plots,
                              scenario.spec.name, epsilon=scenario.perception.epsilon)  # fmt: skip
+
+
+    def _write_json(self, metrics: dict) -> None:
+        if self.outputs.json is None:
+            return
+        self.outputs.json.parent.mkdir(parents=True, exist_ok=True)
+        report = {"scenario": self.scenario.spec.name, "file": self.scenario.file, **metrics}
+        self.outputs.json.write_text(json.dumps(report, indent=2) + "\n")
 
 
 class ProgressRecorder:
@@ -87,7 +90,9 @@ class ProgressRecorder:
 
 def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[int, int] | None = None,
                  outputs: Outputs = Outputs(), progress: Callable[[float], None] | None = None,
-                 cloud_stride: int = 100) -> tuple[RunResult, Metrics | None]:  # fmt: skip
+                 cloud_stride: int = 100,
+                 stop_request: Callable[[], str | None] | None = None,
+                 ) -> tuple[RunResult, Metrics | None]:  # fmt: skip
     """Fly a scenario in the simulator and write the requested outputs."""
     spec = scenario.spec.sim
     if kinect is not None:
@@ -106,6 +111,6 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
     recorders.append(report)
     runner = Runner(scenario.chart, SimulatedPlant(simulation), scenario.mission, scenario.start,
                     world=scenario.world, perception=scenario.perception, recorders=tuple(recorders),
-                    time_limit=scenario.spec.time_limit)  # fmt: skip
+                    time_limit=scenario.spec.time_limit, stop_request=stop_request)  # fmt: skip
     result = runner.run()
     return result, report.metrics

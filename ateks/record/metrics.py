@@ -51,6 +51,7 @@ class Metrics:
     corridor: dict
     parking_heading_error_deg: float | None
     collision_avoidance: list[dict] = field(default_factory=list)
+    interrupted: bool = False
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -95,6 +96,7 @@ def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_t
     return Metrics(
         success=result.success,
         reason=result.reason,
+        interrupted=result.interrupted,
         sim_time=sim_time,
         wall_time=wall_time,
         real_time_factor=sim_time / wall_time if wall_time > 0 else math.inf,

@@ -1,8 +1,10 @@
 """`ateks run`: outputs, exit codes, and what survives a failure or an interrupt."""
 
 import json
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -117,5 +119,28 @@ def test_interrupted_run_still_leaves_a_valid_recording_and_metrics(tmp_path):
         run_scenario(scenario, outputs=outputs, progress=interrupt, kinect=(160, 120))
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert metrics["reason"] == "interrupted" and metrics["sim_time"] == pytest.approx(2.0)
+    assert metrics["interrupted"] is True
     assert verify(tmp_path / "run.rrd")[0] == 0
     assert rows_per_entity(tmp_path / "run.rrd")["/world/chair"] == 21
+
+
+@pytest.mark.parametrize("signal_number, exit_code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_mid_run_exits_128_plus_it_and_leaves_outputs_marked_interrupted(
+        tmp_path, signal_number, exit_code):  # fmt: skip
+    process = subprocess.Popen(
+        [str(Path(sys.executable).with_name("ateks")), "run", str(SCENARIO1), "--kinect", "160x120", "--out",
+         str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    recording = tmp_path / "scenario1-0" / "run.rrd"
+    deadline = time.monotonic() + 120
+    while not (recording.exists() and recording.stat().st_size > 200_000):
+        assert time.monotonic() < deadline and process.poll() is None, process.communicate()
+        time.sleep(0.2)
+    process.send_signal(signal_number)
+    stdout, stderr = process.communicate(timeout=120)
+    assert process.returncode == exit_code, stderr
+    assert "Traceback" not in stderr and f"interrupted by {signal_number.name}" in stderr
+    metrics = json.loads((tmp_path / "scenario1-0" / "metrics.json").read_text())
+    assert metrics["interrupted"] is True and not metrics["success"]
+    assert 0 < metrics["sim_time"] < 60
+    assert verify(recording)[0] == 0
