@@ -203,26 +203,34 @@ class Behavior:
         """The chart left this behavior's state."""
 
 
-class PluginError(RuntimeError):
-    """An installed entry point does not load or is not a Behavior."""
-
-
 @cache
-def registry() -> Mapping[str, type[Behavior]]:
-    """Every behavior registered under the ``ateks.behaviors`` entry-point group, by name."""
+def _scan() -> tuple[dict[str, type[Behavior]], dict[str, str]]:
     found: dict[str, type[Behavior]] = {}
+    broken: dict[str, str] = {}
     for entry in entry_points(group=ENTRY_POINT_GROUP):
+        package = entry.dist.name if entry.dist is not None else "an unknown package"
+        where = f"behavior plugin {entry.name!r} of {package} ({entry.value})"
         try:
             loaded: Any = entry.load()
         except Exception as exc:
-            raise PluginError(
-                f"behavior plugin {entry.name!r} ({entry.value}) failed to load: {exc}"
-            ) from exc
+            broken[entry.name] = f"{where} failed to load: {type(exc).__name__}: {exc}"
+            continue
         if not (isinstance(loaded, type) and issubclass(loaded, Behavior)):
-            raise PluginError(
-                f"entry point {entry.name!r} ({entry.value}) is not a Behavior subclass"
-            )
-        if loaded.name != entry.name:
-            raise PluginError(f"entry point {entry.name!r} loads a behavior named {loaded.name!r}")
-        found[entry.name] = loaded
-    return found
+            broken[entry.name] = f"{where} is not a Behavior subclass"
+        elif loaded.name != entry.name:
+            broken[entry.name] = f"{where} loads a behavior named {loaded.name!r}"
+        else:
+            found[entry.name] = loaded
+    return found, broken
+
+
+def registry() -> Mapping[str, type[Behavior]]:
+    """Every behavior registered under the ``ateks.behaviors`` entry-point group, by name; one
+    that does not load is left out (see :func:`broken_plugins`), so it breaks only the charts
+    that use it."""
+    return _scan()[0]
+
+
+def broken_plugins() -> Mapping[str, str]:
+    """Entry points of the group that do not give a working behavior: name -> what is wrong."""
+    return _scan()[1]

@@ -26,6 +26,15 @@ out = Console(highlight=False, soft_wrap=True, emoji=False)
 EXIT_BAD_INPUT = 2
 
 
+def _warn_broken_plugins() -> None:
+    """A plugin that does not load is a warning for every command and an error only for a chart
+    that uses it (``ateks check`` locates that at the state's ``behavior:`` line)."""
+    from ateks.behavior import broken_plugins
+
+    for message in broken_plugins().values():
+        err.print(f"warning: {message}", markup=False)
+
+
 def _report(error: InputError) -> None:
     for diagnostic in error.diagnostics:
         err.print(str(diagnostic), markup=False)
@@ -37,6 +46,7 @@ def check(files: Annotated[list[Path], typer.Argument(help="world, chart or scen
     """Validate files; print `file:line:column: key.path: message` per problem, exit 2 if any."""
     from ateks.inputs import check_file
 
+    _warn_broken_plugins()
     problems: list = []
     for path in files:
         try:
@@ -91,6 +101,7 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
     from ateks.session import Outputs, run_scenario
 
     resolution = _resolution(kinect)
+    _warn_broken_plugins()
     try:
         loaded = load_scenario(scenario)
     except InputError as error:

@@ -6,6 +6,7 @@ unknown target 'decid'`` instead of a python-statemachine traceback.
 
 from __future__ import annotations
 
+import difflib
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -134,8 +135,10 @@ def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Pro
 def check_behaviors(
     nodes: dict[str, StateNode], registry: Mapping[str, type[Behavior]], problems: Problems,
     params_errors: list[tuple[Loc, ValidationError, type[BaseModel]]],
+    broken: Mapping[str, str] | None = None,
 ) -> dict[str, tuple[type[Behavior], BaseModel]]:  # fmt: skip
-    """Resolve each leaf's behavior and params; check outcomes against what it declares."""
+    """Resolve each leaf's behavior and params; check outcomes against what it declares.
+    ``broken``: installed plugins that do not load, by name, so their error is the located one."""
     bound: dict[str, tuple[type[Behavior], BaseModel]] = {}
     known = ", ".join(sorted(registry)) or "none installed"
     for node in nodes.values():
@@ -143,8 +146,15 @@ def check_behaviors(
         if spec.behavior is None:
             continue
         cls = registry.get(spec.behavior)
+        if cls is None and broken and spec.behavior in broken:
+            problems.add((*loc, "behavior"), f"behavior {spec.behavior!r} is installed but "
+                                             f"broken: {broken[spec.behavior]}")  # fmt: skip
+            continue
         if cls is None:
-            problems.add((*loc, "behavior"), f"unknown behavior {spec.behavior!r} (known: {known})")
+            hint = difflib.get_close_matches(spec.behavior, list(registry), n=1)
+            did_you_mean = f"; did you mean {hint[0]!r}?" if hint else ""
+            problems.add((*loc, "behavior"),
+                         f"unknown behavior {spec.behavior!r} (known: {known}){did_you_mean}")
             continue
         try:
             params = cls.Params.model_validate(spec.params)

@@ -10,7 +10,7 @@ from pydantic import BaseModel
 from statemachine import StateChart
 from statemachine.exceptions import InvalidDefinition
 
-from ateks.behavior import Behavior, registry
+from ateks.behavior import Behavior, broken_plugins, registry
 from ateks.chart.checks import (
     Problems,
     StateNode,
@@ -59,7 +59,8 @@ def check_chart_document(
     nodes = flatten(spec, problems)
     check_structure(spec, nodes, problems)
     params_errors: list = []
-    bound = check_behaviors(nodes, known, problems, params_errors)
+    broken = broken_plugins() if behaviors is None else None
+    bound = check_behaviors(nodes, known, problems, params_errors, broken)
     if not problems.found:
         check_reachability(spec, nodes, problems)
     diagnostics = [doc.diagnostic(loc, msg, key=key) for loc, msg, key in problems.found]

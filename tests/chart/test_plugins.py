@@ -6,6 +6,7 @@ import sys
 import textwrap
 
 from ateks.behavior import ENTRY_POINT_GROUP, registry
+from ateks.resources import REPO_ROOT
 
 PLUGIN = '''
 from ateks.behavior import Behavior, Command
@@ -53,14 +54,14 @@ print(result.success, result.reason, len(result.time), [e.event for e in result.
 """
 
 
-def install_plugin(site):
+def install_plugin(site, target="wiggle_plugin:Wiggle"):
     """Lay the plugin out as an installer does: the module plus its .dist-info with entry points."""
     (site / "wiggle_plugin.py").write_text(PLUGIN)
     info = site / "wiggle_plugin-1.0.dist-info"
     info.mkdir()
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: wiggle-plugin\nVersion: 1.0\n")
     (info / "entry_points.txt").write_text(
-        f"[{ENTRY_POINT_GROUP}]\nwiggle = wiggle_plugin:Wiggle\n"
+        f"[{ENTRY_POINT_GROUP}]\nwiggle = {target}\n"
     )
     (info / "RECORD").write_text("")
 
@@ -90,3 +91,33 @@ def test_without_the_plugin_the_chart_names_an_unknown_behavior(tmp_path):
     assert check.returncode == 2
     assert "unknown behavior 'wiggle'" in check.stderr
     assert "wiggle" not in registry()
+
+
+def test_a_broken_plugin_is_a_warning_and_an_error_only_for_the_chart_that_uses_it(tmp_path):
+    site = tmp_path / "site"
+    site.mkdir()
+    install_plugin(site, target="wiggle_plugin:NoSuchClass")
+    chart = tmp_path / "wiggly.yaml"
+    chart.write_text(textwrap.dedent(CHART))
+    env = {**os.environ, "PYTHONPATH": str(site)}
+    shipped = REPO_ROOT / "worlds" / "teknopark" / "scenario1.yaml"
+    check = subprocess.run([sys.executable, "-c", "from ateks.cli import app; app()", "check",
+                            str(shipped), str(chart)], env=env, capture_output=True, text=True)  # fmt: skip
+    assert check.returncode == 2
+    assert f"{shipped}: ok (scenario)" in check.stdout
+    lines = check.stderr.strip().splitlines()
+    assert lines[0].startswith("warning: behavior plugin 'wiggle' of wiggle-plugin "
+                               "(wiggle_plugin:NoSuchClass) failed to load: AttributeError")
+    assert lines[1].startswith(f"{chart}:8:15: states.wiggling.behavior: behavior 'wiggle' is "
+                               "installed but broken")
+    assert "Traceback" not in check.stderr and len(lines) == 2
+
+
+def test_a_misspelt_behavior_gets_a_suggestion(tmp_path):
+    chart = tmp_path / "typo.yaml"
+    chart.write_text(textwrap.dedent(CHART).replace("behavior: wiggle", "behavior: doorway_pasing"))
+    check = subprocess.run([sys.executable, "-c", "from ateks.cli import app; app()", "check",
+                            str(chart)], capture_output=True, text=True)  # fmt: skip
+    assert check.returncode == 2
+    assert "unknown behavior 'doorway_pasing'" in check.stderr
+    assert check.stderr.rstrip().endswith("did you mean 'doorway_passing'?")
