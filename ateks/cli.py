@@ -82,21 +82,44 @@ def run(
     output: Annotated[Path, typer.Option("--out", help="base folder of the defaults")] = Path(
         "runs"
     ),
+    fault: Annotated[list[str] | None, typer.Option(
+        "--fault", help="inject a fault, KIND[:key=value,...], e.g. kinect_blackout:at=10,duration=5"
+    )] = None,  # fmt: skip
 ):
     """Fly a scenario; exit 0 when the mission is accomplished, 1 when it failed, 2 for bad input,
     130 after Ctrl-C and 143 after SIGTERM (the recording and metrics are written either way).
 
     Without --rerun/--plots/--json, all three go to OUT/<scenario>-<seed>/.
     """
+    faults = [_fault(text) for text in fault or ()]
     with stop_on_signals() as stop:
-        code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop)
+        code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop, faults)
     raise typer.Exit(code)
 
 
+def _fault(text: str):
+    """``kinect_blackout:at=10,duration=5`` as a fault (ateks.faults), or exit 2 saying why."""
+    from pydantic import TypeAdapter, ValidationError
+
+    from ateks.faults import Fault
+
+    kind, _, rest = text.partition(":")
+    try:
+        fields = dict(item.split("=", 1) for item in rest.split(",") if item)
+        return TypeAdapter(Fault).validate_python({"kind": kind, **fields})
+    except ValueError as exc:
+        details = exc.errors(include_url=False) if isinstance(exc, ValidationError) else []
+        why = "; ".join(f"{'.'.join(map(str, e['loc'][1:])) or 'kind'}: {e['msg']}" for e in details)
+        err.print(f"--fault {text!r}: {why or 'write KIND[:key=value,...]'}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
 def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path | None,
-         seed: int | None, kinect: str | None, output: Path, stop: StopRequest) -> int:  # fmt: skip
+         seed: int | None, kinect: str | None, output: Path, stop: StopRequest,
+         faults: list) -> int:  # fmt: skip
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from ateks.faults import fault_problems
     from ateks.scenario import load_scenario
     from ateks.session import Outputs, run_scenario
 
@@ -106,6 +129,10 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
         loaded = load_scenario(scenario)
     except InputError as error:
         _report(error)
+    sonars = [mount.name for mount in loaded.spec.sim.sonar.mounts]
+    for index, key, message in fault_problems(faults, loaded.world, sonars):
+        err.print(f"--fault {index + 1}: {key}: {message}", markup=False)
+        return EXIT_BAD_INPUT
     used_seed = loaded.spec.seed if seed is None else seed
     outputs = Outputs.default(loaded, used_seed, output)
     if rerun or plots or json_file:
@@ -117,7 +144,7 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
         result, metrics = run_scenario(
             loaded, seed=used_seed, kinect=resolution, outputs=outputs,
             progress=lambda t: bar.update(task, completed=t, sim=f"{t:6.1f} s simulated"),
-            stop_request=stop,
+            stop_request=stop, faults=faults,
         )  # fmt: skip
     for path in (outputs.rerun, outputs.plots, outputs.json):
         if path is not None:
@@ -392,3 +419,30 @@ def bench_teknopark(
     for name, seed, _, success, _, reason in rows:
         if not success:
             out.print(f"failure: {name} seed {seed}: {reason}", markup=False)
+
+
+@bench_app.command("faults")
+def bench_faults(
+    seeds: Annotated[int, typer.Option(min=1, help="seeds 0..N-1 of each scenario")] = 3,
+    fault: Annotated[list[str] | None, typer.Option("--fault", help="only these faults")] = None,
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly Scenarios 1 and 2 with every built-in fault; print runs, contacts and accomplished
+    missions, then one row per fault."""
+    from ateks.faultbench import BENCH_FAULTS, fault_runs
+
+    unknown = sorted(set(fault or ()) - set(BENCH_FAULTS))
+    if unknown:
+        err.print(f"unknown fault {unknown[0]!r} (known: {', '.join(BENCH_FAULTS)})", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    runs = fault_runs(seeds, fault, jobs)
+    _print_figures({"fault_runs": len(runs), "fault_contacts": sum(r.contact for r in runs),
+                    "fault_accomplished": sum(r.accomplished for r in runs)})  # fmt: skip
+    out.print(f"{'fault':<16} {'runs':>5} {'contacts':>9} {'accomplished':>13}", markup=False)
+    for name in dict.fromkeys(r.fault for r in runs):
+        rows = [r for r in runs if r.fault == name]
+        out.print(f"{name:<16} {len(rows):>5} {sum(r.contact for r in rows):>9} "
+                  f"{sum(r.accomplished for r in rows):>13}", markup=False)  # fmt: skip
+    for r in runs:
+        if not r.accomplished:
+            out.print(f"failure: {r.fault} {r.scenario} seed {r.seed}: {r.reason}", markup=False)

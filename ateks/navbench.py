@@ -87,7 +87,7 @@ def fly(case: NavCase) -> NavOutcome:
                       generated.stats)  # fmt: skip
 
 
-def _one_thread() -> None:
+def one_thread() -> None:
     import numba
 
     numba.set_num_threads(1)
@@ -98,7 +98,7 @@ def fly_all(cases: list[NavCase], jobs: int) -> Iterator[NavOutcome]:
     if jobs <= 1:
         yield from map(fly, cases)
         return
-    with ProcessPoolExecutor(max_workers=jobs, initializer=_one_thread) as pool:
+    with ProcessPoolExecutor(max_workers=jobs, initializer=one_thread) as pool:
         yield from pool.map(fly, cases)
 
 
@@ -150,5 +150,5 @@ def teknopark_rates(seeds: int, pose_noise: bool, jobs: int | None = None) -> li
     cases = [(name, seed, pose_noise)
              for name in ("scenario1", "scenario2") for seed in range(seeds)]  # fmt: skip
     jobs = jobs or os.cpu_count() or 1
-    with ProcessPoolExecutor(max_workers=jobs, initializer=_one_thread) as pool:
+    with ProcessPoolExecutor(max_workers=jobs, initializer=one_thread) as pool:
         return list(pool.map(_fly_teknopark, cases))

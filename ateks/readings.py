@@ -22,6 +22,14 @@ class Readings:
     sonar: np.ndarray
     measured_v: float
     measured_w: float
+    #: When the cloud was captured; None: this tick. A Kinect that stopped streaming leaves an
+    #: empty cloud whose time stays at its last frame's.
+    cloud_time: float | None = None
+
+    @property
+    def cloud_age(self) -> float:
+        """Seconds since the cloud was captured (0 for a fresh one)."""
+        return 0.0 if self.cloud_time is None else self.time - self.cloud_time
 
 
 @dataclass(frozen=True, slots=True)

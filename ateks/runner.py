@@ -122,12 +122,13 @@ class Runner:
         self._cursor = MissionCursor(self.mission)
         self._filter = PoseFilter.for_fix_noise(*self.plant.fix_sigma)
         self._odometry = Odometry()
+        kept = self.perception.memory_keep_within
         self._memory = NearFieldMemory(self.perception, self.plant.kinect_mount,
-                                       self.plant.kinect_hfov)  # fmt: skip
+                                       self.plant.kinect_hfov, keep_within=kept)  # fmt: skip
         self._echoes = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                        self.plant.kinect_hfov)  # fmt: skip
-        self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
-                                    self.plant.kinect_hfov, seconds=self.perception.map_seconds)
+        self._map = NearFieldMemory(self.perception, self.plant.kinect_mount, self.plant.kinect_hfov,
+                                    seconds=self.perception.map_seconds, keep_within=kept)  # fmt: skip
         self._time = 0.0
         self._sending: tuple[str | None, str] | None = None
         self._failure: str | None = None
@@ -169,9 +170,10 @@ class Runner:
             except ValueError as exc:
                 raise Fault(f"localisation: {exc}") from exc
             percept = percepts.get(self.perception)
-            self._memory.update(readings.time, odometry, percept.near_points)
+            if readings.cloud_age <= 1e-9:  # a Kinect that stopped streaming carves nothing out
+                self._memory.update(readings.time, odometry, percept.near_points)
+                self._map.update(readings.time, odometry, percept.near_points)
             self._echoes.update(readings.time, odometry, percept.sonar_points)
-            self._map.update(readings.time, odometry, percept.near_points)
             observation = Observation(readings.time, pose, readings, percepts,
                                       self._memory.robot_points(odometry),
                                       self._echoes.robot_points(odometry),

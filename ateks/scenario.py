@@ -13,6 +13,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from ateks.behavior import Behavior
 from ateks.chart.loader import Chart, load_chart
 from ateks.diagnostics import InputError
+from ateks.faults import Fault, fault_problems
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
@@ -61,6 +62,8 @@ class ScenarioFile(BaseModel):
     )
     sim: SimSpec = Field(default_factory=SimSpec, description="chair and sensor specs")
     mission: list[Leg] = Field(min_length=1)
+    faults: list[Fault] = Field(default_factory=list, max_length=100,
+                                description="sensor and actuator faults to inject (ateks.faults)")
 
     @field_validator("name")
     @classmethod
@@ -187,6 +190,9 @@ def check_scenario_document(
         )
     except ValueError as exc:
         problems.append(doc.diagnostic(("perception",), str(exc).splitlines()[0]))
+    sonar_names = [mount.name for mount in spec.sim.sonar.mounts]
+    for index, key, message in fault_problems(spec.faults, world, sonar_names):
+        problems.append(doc.diagnostic(("faults", index, key), message))
     if spec.start.node is not None and spec.start.node not in world.nodes:
         problems.append(
             doc.diagnostic(("start", "node"), f"no node {spec.start.node!r} in the world")

@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from ateks.faults import Fault, with_faults
 from ateks.plant import SimulatedPlant
 from ateks.record.metrics import Metrics, compute_metrics, mission_leaves
 from ateks.record.plots import save_run_figures
@@ -92,8 +93,10 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
                  outputs: Outputs = Outputs(), progress: Callable[[float], None] | None = None,
                  cloud_stride: int = 100,
                  stop_request: Callable[[], str | None] | None = None,
+                 faults: Sequence[Fault] = (),
                  ) -> tuple[RunResult, Metrics | None]:  # fmt: skip
-    """Fly a scenario in the simulator and write the requested outputs."""
+    """Fly a scenario in the simulator and write the requested outputs; ``faults`` are injected
+    on top of the scenario's own."""
     spec = scenario.spec.sim
     if kinect is not None:
         width, height = kinect
@@ -109,7 +112,9 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
     if progress is not None:
         recorders.append(ProgressRecorder(progress))
     recorders.append(report)
-    runner = Runner(scenario.chart, SimulatedPlant(simulation), scenario.mission, scenario.start,
+    plant = with_faults(SimulatedPlant(simulation), [*scenario.spec.faults, *faults],
+                        scenario.world, seed)  # fmt: skip
+    runner = Runner(scenario.chart, plant, scenario.mission, scenario.start,
                     world=scenario.world, perception=scenario.perception, recorders=tuple(recorders),
                     time_limit=scenario.spec.time_limit, stop_request=stop_request)  # fmt: skip
     result = runner.run()

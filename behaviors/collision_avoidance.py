@@ -48,6 +48,7 @@ class CollisionParams(BaseModel):
     horizon: float = Field(1.0, gt=0, description="how far ahead escape motions are checked [s]")
     clear_cap: float = Field(0.6, gt=0, description="clearance beyond which escapes rank equal [m]")
     escape_distance: float = Field(1.0, gt=0, description="how far escape mode backs out [m]")
+    kinect_stale: float = Field(0.3, gt=0, description="Kinect frame age that stops the chair [s]")
 
 
 class CollisionAvoidance(Behavior):
@@ -100,6 +101,8 @@ class CollisionAvoidance(Behavior):
         minimum = self._min_distance()
         stopping = self._stopping_distance(observation.measured_v)
         if self.params.mode == "watch":
+            if observation.readings.cloud_age > self.params.kinect_stale:
+                return Command(0.0, 0.0)  # the Kinect is late or gone: brake, never drive blind
             if (clearance < minimum or ahead < minimum + stopping
                     or self._stopping_sweep(observation, seen, perception) < minimum):  # fmt: skip
                 return Command(0.0, 0.0, outcome="collision_imminent")

@@ -10,6 +10,7 @@ import numpy as np
 
 from ateks.behavior import registry
 from ateks.chart.loader import load_chart
+from ateks.faults import with_faults
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.plant import SimulatedPlant
@@ -48,9 +49,11 @@ def solo_chart(behavior: str, kind: str, *, safety: bool) -> dict:
 
 def fly(world: dict, legs: list[dict], start: Pose2D, behavior: str | None = None, *,
         safety: bool = False, chart: Path | None = None, seed: int = 0, time_limit: float = 60.0,
-        spec: SimSpec | None = None, on_tick=None) -> tuple[RunResult, Simulation]:  # fmt: skip
+        spec: SimSpec | None = None, on_tick=None,
+        faults: tuple = ()) -> tuple[RunResult, Simulation]:  # fmt: skip
     """Run ``legs`` in ``world`` from ``start``: with ``behavior``, in a tiny chart around it (all
-    legs of its kind); with ``chart``, in that chart file (the shipped one, say)."""
+    legs of its kind); with ``chart``, in that chart file (the shipped one, say); ``faults``
+    injected (ateks.faults)."""
     if chart is not None:
         loaded = load_chart(chart)
     else:
@@ -62,7 +65,8 @@ def fly(world: dict, legs: list[dict], start: Pose2D, behavior: str | None = Non
     world_file = WorldFile.model_validate({"name": "test", **world})
     simulation = Simulation(world_file, spec or SimSpec(), seed=seed)
     recorders = (on_tick,) if on_tick is not None else ()
-    runner = Runner(chart, SimulatedPlant(simulation), MissionPlan(legs=[Leg(**leg) for leg in legs]),
+    plant = with_faults(SimulatedPlant(simulation), faults, world_file, seed)
+    runner = Runner(chart, plant, MissionPlan(legs=[Leg(**leg) for leg in legs]),
                     start, world=world_file, time_limit=time_limit, recorders=recorders)  # fmt: skip
     return runner.run(), simulation
 
