@@ -215,3 +215,9 @@ def check_reachability(chart: ChartFile, nodes: dict[str, StateNode], problems: 
         problems.add(
             ("states",), "no final state is reachable: the mission could never end", key=True
         )
+        return
+    ends = [s for s in reached if nodes[s].spec.final and nodes[s].spec.result == "success"
+            and (nodes[s].parent is None if not chart.parallel else nodes[s].parent in top)]  # fmt: skip
+    if not ends:
+        problems.add(("states",), "no final state with result success is reachable at the top "
+                     "(or in a top region): the mission could never be accomplished", key=True)  # fmt: skip

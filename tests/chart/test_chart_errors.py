@@ -138,6 +138,29 @@ def test_no_reachable_final_state(tmp_path):
     assert only(found, "no final state is reachable")[:2] == (2, 1)
 
 
+def test_a_chart_that_can_only_fail_is_caught(tmp_path):
+    found = problems(
+        tmp_path,
+        """
+        chart: t
+        parallel: true
+        states:
+          mission:
+            states:
+              a:
+                behavior: turn
+                outcomes: {turn_accomplished: a}
+          safety:
+            states:
+              watch:
+                behavior: turn
+                outcomes: {turn_accomplished: failed}
+              failed: {final: true, result: failure}
+    """,
+    )
+    assert only(found, "no final state with result success is reachable")[:2] == (3, 1)
+
+
 def test_timeout_needs_a_route_and_duplicate_ids_are_caught(tmp_path):
     found = problems(
         tmp_path,
