@@ -21,10 +21,8 @@ class NearFieldMemory:
     """World-frame obstacle cells, each with the time it was last seen."""
 
     def __init__(self, params: PerceptionParams, mount: MountPose, hfov: float,
-                 visible_from: float = 1.0, seconds: float | None = None,
-                 keep_within: float = 0.0):  # fmt: skip
+                 visible_from: float = 1.0, seconds: float | None = None):  # fmt: skip
         self.params = params
-        self.keep_within = keep_within
         self.seconds = params.memory_seconds if seconds is None else seconds
         self.mount = mount
         self.half_fov = hfov / 2 - math.radians(3.0)
@@ -39,10 +37,6 @@ class NearFieldMemory:
         keep = self.seen >= time - self.seconds
         if len(self.points):
             local = pose.to_local(self.points)
-            # Beside or just ahead of the chair the Kinect cannot see a cell again (too close, out
-            # of its view), so age does not forget it: a chair that stood 4 s before a table top
-            # would otherwise forget the top and creep into it.
-            keep |= np.hypot(local[:, 0], local[:, 1]) <= self.keep_within
             dx, dy = local[:, 0] - self.mount.x, local[:, 1] - self.mount.y
             in_view = (
                 (np.hypot(dx, dy) >= self.visible_from)

@@ -41,9 +41,6 @@ class PerceptionParams(BaseModel):
     memory_seconds: float = Field(
         4.0, ge=0, description="how long unseen obstacles are remembered [s]"
     )
-    memory_keep_within: float = Field(
-        1.2, ge=0, description="Kinect cells this near the chair's centre are never forgotten by age [m]"
-    )
     map_seconds: float = Field(
         60.0, ge=0, description="how long unseen obstacles stay in the route map [s]"
     )

@@ -61,13 +61,3 @@ def test_memory_forgets_after_its_retention_time():
     assert len(memory.points) == 1
     memory.update(P.memory_seconds + 0.1, Pose2D(), np.zeros((0, 2)))
     assert len(memory.points) == 0
-
-
-def test_what_stands_beside_the_chair_is_not_forgotten_by_age_until_the_chair_leaves_it():
-    memory = NearFieldMemory(P, MountPose(), math.radians(57), keep_within=P.memory_keep_within)
-    memory.update(0.0, Pose2D(), np.array([[0.8, 0.0]]))  # a table top just ahead, too close
-    memory.update(60.0, Pose2D(), np.zeros((0, 2)))  # a minute standing before it
-    np.testing.assert_allclose(memory.robot_points(Pose2D()), [[0.8, 0.0]], atol=0.03)
-    away = Pose2D(2.8, 0.0, 0.0)  # driven past it: 2 m behind, out of view, only old now
-    memory.update(61.0, away, np.zeros((0, 2)))
-    assert len(memory.points) == 0
