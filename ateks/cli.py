@@ -153,8 +153,8 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
         out.print(f"simulated {metrics.sim_time:.1f} s in {metrics.wall_time:.1f} s "
                   f"({metrics.real_time_factor:.1f}x real time), path {metrics.path_length:.1f} m, "
                   f"contacts {metrics.contacts['count']}", markup=False)  # fmt: skip
-    if result.interrupted:
-        err.print(result.reason, markup=False)
+    if result.interrupted or stop.signal is not None:  # a signal while the figures were written too
+        err.print(result.reason if result.interrupted else f"interrupted by {stop()}", markup=False)
         return stop.exit_code
     if not result.success:
         err.print(f"mission failed: {result.reason}", markup=False)

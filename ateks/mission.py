@@ -7,6 +7,7 @@ when no leg is left it raises ``target_reached``. A leg's target names something
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -104,9 +105,10 @@ class MissionPlan(BaseModel):
                 value = getattr(leg, key)
                 if value is not None and value not in known:
                     listing = ", ".join(sorted(known)) or "none"
-                    found.append(
-                        ((i, key), f"no {key} {value!r} in world {world.name!r} (known: {listing})")
-                    )
+                    hint = difflib.get_close_matches(value, sorted(known), n=1)
+                    did_you_mean = f"; did you mean {hint[0]!r}?" if hint else ""
+                    found.append(((i, key), f"no {key} {value!r} in world {world.name!r} "
+                                            f"(known: {listing}){did_you_mean}"))  # fmt: skip
             try:
                 leg.perception_params(PerceptionParams())
             except ValueError as exc:

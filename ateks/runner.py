@@ -122,13 +122,12 @@ class Runner:
         self._cursor = MissionCursor(self.mission)
         self._filter = PoseFilter.for_fix_noise(*self.plant.fix_sigma)
         self._odometry = Odometry()
-        kept = self.perception.memory_keep_within
         self._memory = NearFieldMemory(self.perception, self.plant.kinect_mount,
-                                       self.plant.kinect_hfov, keep_within=kept)  # fmt: skip
+                                       self.plant.kinect_hfov)  # fmt: skip
         self._echoes = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                        self.plant.kinect_hfov)  # fmt: skip
-        self._map = NearFieldMemory(self.perception, self.plant.kinect_mount, self.plant.kinect_hfov,
-                                    seconds=self.perception.map_seconds, keep_within=kept)  # fmt: skip
+        self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
+                                    self.plant.kinect_hfov, seconds=self.perception.map_seconds)
         self._time = 0.0
         self._sending: tuple[str | None, str] | None = None
         self._failure: str | None = None
