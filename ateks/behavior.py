@@ -106,11 +106,12 @@ class Observation:
     ``echoes``: sonar echoes of recent ticks, kept the same way. An echo says how near, not
     exactly where (it sits on its cone's axis), so it counts for clearance, never for an edge.
     ``mapped``: the same Kinect cells as ``remembered`` kept for ``map_seconds`` (60 s), robot
-    frame, for planning routes; older cells have drifted with odometry, so they are for where to
-    go, not for how close the chair is.
-    ``odometry``: the encoders' pose (see :class:`ateks.localization.Odometry`), the frame the
-    memories are kept in: smooth where the estimate jumps with each fix, for holding something
-    sensed a few seconds ago in place relative to the chair. It is ``pose`` when not given.
+    frame, for planning routes; older cells have drifted with the pose estimate, so they are for
+    where to go, not for how close the chair is.
+    ``odometry``: the encoders' distance along the estimate's heading (see
+    :class:`ateks.localization.Odometry`): smooth where the estimate's position jumps with each
+    fix, for holding something sensed a few seconds ago in place relative to the chair. It is
+    ``pose`` when not given.
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """

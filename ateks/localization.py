@@ -28,19 +28,28 @@ def drive(pose: Pose2D, v: float, w: float, dt: float) -> Pose2D:
 
 
 class Odometry:
-    """The pose from the wheel encoders alone, started at the first fix.
+    """The distance driven by the wheel encoders, along the pose estimate's heading; started at
+    the first fix.
 
-    It drifts (about 1 % of the distance driven) but never jumps, so what was seen a few seconds
-    ago and kept in its frame stays where it is relative to the chair, whatever a noisy fix does to
-    the estimate meanwhile: the frame of a ROS local costmap (``odom``), not of the map."""
+    Its position drifts (about 1 % of the distance driven) but never jumps, so what was seen a
+    few seconds ago and kept in its frame stays where it is relative to the chair, whatever a
+    noisy fix does to the estimate's position meanwhile: the frame of a ROS local costmap
+    (``odom``), not of the map. The heading is the estimate's, which the fixes keep from the
+    drift the encoders have when the chair spins in place (its wheels scrub)."""
 
     def __init__(self):
         self.pose: Pose2D | None = None
 
-    def update(self, fix: Pose2D, v: float, w: float, dt: float) -> Pose2D:
-        """The odometry pose after ``dt`` at measured (v, w); the first call starts at ``fix``.
-        A non-finite encoder reading counts as standing still."""
-        self.pose = _first(fix) if self.pose is None else drive(self.pose, *_motion(v, w), dt)
+    def update(self, fix: Pose2D, v: float, heading: float, dt: float) -> Pose2D:
+        """The odometry pose after ``dt`` at measured speed ``v``, turned to ``heading``; the first
+        call starts at ``fix``. A non-finite speed counts as standing still."""
+        if self.pose is None:
+            self.pose = _first(fix)
+            return self.pose
+        v = _motion(v, 0.0)[0]
+        mid = self.pose.theta + float(wrap_angle(heading - self.pose.theta)) / 2
+        self.pose = Pose2D(self.pose.x + v * dt * math.cos(mid), self.pose.y + v * dt * math.sin(mid),
+                           heading)  # fmt: skip
         return self.pose
 
 

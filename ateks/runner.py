@@ -165,18 +165,19 @@ class Runner:
             motion = (readings.measured_v, readings.measured_w, self.plant.control_period)
             try:
                 pose = self._filter.update(readings.pose_fix, *motion)
-                odometry = self._odometry.update(readings.pose_fix, *motion)
+                odometry = self._odometry.update(readings.pose_fix, readings.measured_v, pose.theta,
+                                                 self.plant.control_period)  # fmt: skip
             except ValueError as exc:
                 raise Fault(f"localisation: {exc}") from exc
             percept = percepts.get(self.perception)
             if readings.cloud_age <= 1e-9:  # a Kinect that stopped streaming carves nothing out
-                self._memory.update(readings.time, odometry, percept.near_points)
-                self._map.update(readings.time, odometry, percept.near_points)
-            self._echoes.update(readings.time, odometry, percept.sonar_points)
+                self._memory.update(readings.time, pose, percept.near_points)
+                self._map.update(readings.time, pose, percept.near_points)
+            self._echoes.update(readings.time, pose, percept.sonar_points)
             observation = Observation(readings.time, pose, readings, percepts,
-                                      self._memory.robot_points(odometry),
-                                      self._echoes.robot_points(odometry),
-                                      self._map.robot_points(odometry), odometry)  # fmt: skip
+                                      self._memory.robot_points(pose),
+                                      self._echoes.robot_points(pose),
+                                      self._map.robot_points(pose), odometry)  # fmt: skip
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix
             tick = TickRecord(

@@ -8,7 +8,7 @@ recovery in YAML:
 - ``approach``: potential fields to the near control point, outside the frame -> ``at_control_point``.
 - ``align``: turn in place there to face the opening's centre -> ``aligned``.
 - ``pass``: follow the door axis, never rotating in place; the jambs are measured from sensing
-  (the Kinect and its near-field memory), so an error of the pose estimate does not move
+  (the Kinect's near field, held in the odometry frame), so an error of the pose estimate does not move
   the line the chair follows -> ``doorway_passing_accomplished`` once the rear clears the door;
   ``misaligned`` when the chair's corners would reach a jamb, ``blocked`` when something stands in
   the frame.
@@ -188,20 +188,21 @@ class DoorwayPassing(Behavior):
         return memo["door_near_side"]
 
     def _jamb_points(self, observation: Observation) -> np.ndarray:
-        """The Kinect's near field and its memory: they say where an edge is. A sonar echo does
-        not (it is placed on its cone's axis), so it would put a jamb inside the opening."""
-        percept = observation.perceive(self.perception, self.reach, self.reliability)
-        return np.concatenate((observation.remembered, percept.near_points))
+        """This frame's Kinect near field: it says where an edge is, in the frame of the pose
+        estimate it is read with. The near-field memory does not: a cell registered with an
+        earlier estimate is off by however far the estimate has moved since (5 cm and more with
+        a 10 cm fix: a jamb 15 cm inside door-f's opening in scenario 2), and a sonar echo is
+        placed on its cone's axis, inside the opening."""
+        return observation.perceive(self.perception, self.reach, self.reliability).near_points
 
     def _lateral(self, observation: Observation) -> float:
         """The chair's offset from the sensed opening's centre line.
 
         The opening is measured while the chair's front is still ``sense_until`` short of the door
-        plane (the Kinect and its memory see both jambs from there), low-pass filtered with
+        plane (the Kinect sees both jambs up to there), low-pass filtered with
         readings far off the running value dropped; inside the frame the measurement is held.
-        The sensed centre is held in the odometry frame, like the memory it is measured from: a
-        fix that moves the estimate between the measurement and the frame does not move the
-        opening relative to the chair.
+        The sensed centre is held in the odometry frame: a fix that moves the estimate between the
+        measurement and the frame does not move the opening relative to the chair.
         """
         memo = self.context.mission.memo
         pose, odometry, door, p = observation.pose, observation.odometry, self.door, self.params

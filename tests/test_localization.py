@@ -44,14 +44,14 @@ def test_a_noisier_fix_gets_a_smaller_gain_and_a_real_indoor_fix_is_smoothed_fiv
     assert np.std(errors[:, 1]) < math.radians(3.0) / 5
 
 
-def test_odometry_follows_the_encoders_and_ignores_every_fix_after_the_first():
+def test_odometry_drives_the_encoders_distance_along_the_heading_and_ignores_later_fixes():
     odometry = Odometry()
     start = Pose2D(1.0, 2.0, math.pi / 2)
-    assert odometry.update(start, 0.5, 0.0, 0.1) == start
-    for _ in range(10):  # 1 s at 0.5 m/s north while the fixes jump about by 0.3 m
-        pose = odometry.update(Pose2D(5.0, -3.0, 0.0), 0.5, 0.0, 0.1)
+    assert odometry.update(start, 0.5, math.pi / 2, 0.1) == start
+    for _ in range(10):  # 1 s at 0.5 m/s north while the fixes jump about by 3 m and more
+        pose = odometry.update(Pose2D(5.0, -3.0, 0.0), 0.5, math.pi / 2, 0.1)
     assert (pose.x, pose.y, pose.theta) == pytest.approx((1.0, 2.5, math.pi / 2))
-    pose = odometry.update(Pose2D(0.0, 0.0, 0.0), 0.0, math.pi / 2, 1.0)  # a quarter turn left
+    pose = odometry.update(Pose2D(0.0, 0.0, 0.0), 0.0, math.pi, 1.0)  # a quarter turn in place
     assert pose.theta == pytest.approx(math.pi) and (pose.x, pose.y) == pytest.approx((1.0, 2.5))
 
 
@@ -72,3 +72,6 @@ def test_no_finite_fix_to_start_from_is_an_error():
         PoseFilter().update(Pose2D(math.nan, 0.0, 0.0), 0.0, 0.0, 0.1)
     with pytest.raises(ValueError, match="not finite"):
         Odometry().update(Pose2D(0.0, math.inf, 0.0), 0.0, 0.0, 0.1)
+    odometry = Odometry()
+    odometry.update(Pose2D(), 0.0, 0.0, 0.1)
+    assert odometry.update(Pose2D(), math.nan, 0.0, 0.1) == Pose2D()
