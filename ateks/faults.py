@@ -20,6 +20,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.geometry import Pose2D
+from ateks.plant import Plant
 from ateks.readings import PlantFrame
 from ateks.sim.world import NodeName, WorldFile
 
@@ -147,7 +148,7 @@ class _Window:
 class FaultyPlant:
     """A plant whose readings (and commands) go through the active faults."""
 
-    def __init__(self, plant, faults: Sequence[_Fault], world: WorldFile | None = None,
+    def __init__(self, plant: Plant, faults: Sequence[_Fault], world: WorldFile | None = None,
                  seed: int = 0):  # fmt: skip
         self.plant = plant
         self.windows = [_Window(fault, world) for fault in faults]
@@ -214,7 +215,8 @@ class FaultyPlant:
         return PlantFrame(readings, frame.truth)
 
 
-def with_faults(plant, faults: Sequence[_Fault], world: WorldFile | None, seed: int):
+def with_faults(plant: Plant, faults: Sequence[_Fault], world: WorldFile | None,
+                seed: int) -> Plant:  # fmt: skip
     """``plant`` itself when there is no fault, else wrapped in a :class:`FaultyPlant`."""
     return FaultyPlant(plant, faults, world, seed) if faults else plant
 
