@@ -1,8 +1,9 @@
 """``ateks bench faults``: Scenarios 1 and 2 x seeds x every built-in fault, contacts counted.
 
-Each fault is injected where it hurts and for long enough to matter: the Kinect goes dark in the
-first room, the fix freezes or turns NaN for 20 s from the first door on, one front sonar goes
-deaf, and pose noise, sonar drop-out, wheel slip and a late actuator last the whole run.
+Each fault lasts long enough to matter: the Kinect goes dark for 3 s from 8 s on (the chair is
+moving in the first room), the fix freezes or turns NaN for 20 s from 5 s on (through the first
+door), the front-right sonar goes deaf, and pose noise, sonar drop-out, wheel slip and a late
+actuator last the whole run.
 """
 
 from __future__ import annotations
