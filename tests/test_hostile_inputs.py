@@ -35,7 +35,7 @@ HOSTILE = {
     "recursive_alias": b"a: &r [*r]\n",
     "deep_nesting": b"a: " + b"[" * (MAX_DEPTH + 5) + b"]" * (MAX_DEPTH + 5) + b"\n",
     "very_deep_nesting": b"a: " + b"[" * 1000 + b"]" * 1000 + b"\n",
-    "many_values": ("mission:\n" + "  - {kind: turn}\n" * (MAX_VALUES // 2)).encode(),
+    "many_values": ("mission: [" + "1," * (MAX_VALUES + 10) + "]\n").encode(),
     "nul_byte": b"name: a\x00b\n",
     "control_byte": b"name: x\nworld: \x07\n",
     "bad_utf8": b"name: x\ndescription: \xff\xfe\n",
