@@ -62,10 +62,11 @@ HOSTILE = {
 def test_hostile_file_is_a_located_error_quickly_and_in_little_memory(tmp_path, name):
     path = tmp_path / f"{name}.yaml"
     path.write_bytes(HOSTILE[name])
-    tracemalloc.start()
     started = time.perf_counter()
     result = CliRunner().invoke(app, ["check", str(path)])
     elapsed = time.perf_counter() - started
+    tracemalloc.start()  # a second pass for the memory: tracing slows allocation several-fold
+    CliRunner().invoke(app, ["check", str(path)])
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     assert result.exit_code == 2, result.output
