@@ -63,7 +63,7 @@ def dotted(loc: Loc) -> str:
 #: size, its values after every alias is expanded (a "billion laughs" file is a few hundred bytes),
 #: and how deep its collections nest.
 MAX_BYTES = 1_000_000
-MAX_VALUES = 50_000
+MAX_VALUES = 20_000
 MAX_DEPTH = 64
 
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when PyYAML was built with it

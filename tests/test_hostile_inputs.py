@@ -82,7 +82,7 @@ def test_the_alias_bomb_is_refused_at_the_alias_that_passes_the_limit(tmp_path):
     with pytest.raises(InputError) as error:
         check_file(path)
     (diagnostic,) = error.value.diagnostics
-    assert diagnostic.line == 5  # a4: nine a3 of 7,381 values each pass 50,000
+    assert diagnostic.line == 5  # a4: nine a3 of 7,381 values each pass the limit
     assert diagnostic.message == f"more than {MAX_VALUES} values with aliases expanded"
 
 
