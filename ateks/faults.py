@@ -98,9 +98,7 @@ class ActuatorDelay(_Fault):
 
 Fault = Annotated[KinectBlackout | FixFreeze | FixNaN | SonarStuck | SonarDropout | PoseNoise
                   | WheelSlip | ActuatorDelay, Field(discriminator="kind")]  # fmt: skip
-FAULT_KINDS = tuple(cls.model_fields["kind"].annotation.__args__[0] for cls in
-                    (KinectBlackout, FixFreeze, FixNaN, SonarStuck, SonarDropout, PoseNoise,
-                     WheelSlip, ActuatorDelay))  # fmt: skip
+
 
 
 def fault_problems(faults: Sequence[_Fault], world: WorldFile, sonar_names: Sequence[str]) -> list:

@@ -19,7 +19,7 @@ from ateks.resources import REPO_ROOT
 from ateks.yamlsource import MAX_DEPTH, MAX_VALUES
 
 LOCATED = re.compile(r"^.+:\d+:\d+: \S")
-TELEKNOPARK = REPO_ROOT / "worlds" / "teknopark"
+TEKNOPARK = REPO_ROOT / "worlds" / "teknopark"
 
 
 def alias_bomb(levels: int = 9, fan: int = 9) -> str:
@@ -88,7 +88,7 @@ def test_the_alias_bomb_is_refused_at_the_alias_that_passes_the_limit(tmp_path):
 
 def test_a_merge_key_merges_and_what_the_mapping_says_itself_wins(tmp_path):
     path = tmp_path / "merge.yaml"
-    world = (TELEKNOPARK / "world.yaml").read_text()
+    world = (TEKNOPARK / "world.yaml").read_text()
     world = world.replace("doors:\n", "base: &door {center: [4.0, 6.0], width: 0.95}\n", 1)
     world = world.replace("  - {name: door-a, center: [4.0, 6.0], width: 0.95}",
                           "doors:\n  - {<<: *door, name: door-a, width: 0.9}")  # fmt: skip
@@ -103,9 +103,9 @@ def test_a_merge_key_merges_and_what_the_mapping_says_itself_wins(tmp_path):
 
 
 def test_a_scenario_names_only_yaml_files_and_its_folder_stays_inside_out(tmp_path):
-    shutil.copy(TELEKNOPARK / "world.yaml", tmp_path / "world.yaml")
+    shutil.copy(TEKNOPARK / "world.yaml", tmp_path / "world.yaml")
     shutil.copy(REPO_ROOT / "statecharts" / "ateks.yaml", tmp_path / "chart.yaml")
-    scenario = (TELEKNOPARK / "scenario1.yaml").read_text()
+    scenario = (TEKNOPARK / "scenario1.yaml").read_text()
     scenario = re.sub(r"(?m)^world: .*$", "world: /etc/passwd", scenario)
     scenario = re.sub(r"(?m)^chart: .*$", "chart: chart.yaml", scenario)
     scenario = re.sub(r"(?m)^name: .*$", "name: ../../escaped", scenario)
@@ -119,7 +119,7 @@ def test_a_scenario_names_only_yaml_files_and_its_folder_stays_inside_out(tmp_pa
 
 
 def test_legs_without_their_target_are_found_by_check(tmp_path):
-    shutil.copy(TELEKNOPARK / "world.yaml", tmp_path / "world.yaml")
+    shutil.copy(TEKNOPARK / "world.yaml", tmp_path / "world.yaml")
     shutil.copy(REPO_ROOT / "statecharts" / "ateks.yaml", tmp_path / "chart.yaml")
     (tmp_path / "s.yaml").write_text(
         "name: legs\nworld: world.yaml\nchart: chart.yaml\nstart: {node: 1}\nmission:\n"
@@ -157,8 +157,8 @@ def _mutate(text: str, edits) -> str:
 @given(which=st.sampled_from(["world.yaml", "scenario1.yaml", "chart"]), edits=_mutations())
 def test_mutated_shipped_files_are_accepted_or_located_errors(tmp_path_factory, which, edits):
     folder = tmp_path_factory.mktemp("mutant")
-    shutil.copy(TELEKNOPARK / "world.yaml", folder / "world.yaml")
-    source = REPO_ROOT / "statecharts" / "ateks.yaml" if which == "chart" else TELEKNOPARK / which
+    shutil.copy(TEKNOPARK / "world.yaml", folder / "world.yaml")
+    source = REPO_ROOT / "statecharts" / "ateks.yaml" if which == "chart" else TEKNOPARK / which
     text = source.read_text().replace("../../statecharts/ateks.yaml", "chart.yaml")
     shutil.copy(REPO_ROOT / "statecharts" / "ateks.yaml", folder / "chart.yaml")
     path = folder / "mutant.yaml"

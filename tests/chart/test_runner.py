@@ -11,7 +11,7 @@ from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.plant import KinematicPlant
 from ateks.resources import REPO_ROOT
-from ateks.runner import Runner
+from ateks.runner import Runner, RunResult
 from tests.chart.scripted import CollisionAvoidance, DoorwayPassing, paper_registry
 
 PAPER_CHART = REPO_ROOT / "statecharts" / "ateks.yaml"
@@ -130,10 +130,14 @@ class Closing:
         self.result = result
 
 
-def test_a_failing_behavior_is_a_fault_and_recorders_still_close():
+def fly_paper_chart_with_turn(turn: type[Behavior]) -> tuple[RunResult, Closing]:
     recorder = Closing()
-    chart = load_chart(PAPER_CHART, paper_registry(collision_avoidance=Quiet, turn=Exploding))
-    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), recorders=(recorder,)).run()
+    chart = load_chart(PAPER_CHART, paper_registry(collision_avoidance=Quiet, turn=turn))
+    return Runner(chart, KinematicPlant(), MISSION, Pose2D(), recorders=(recorder,)).run(), recorder
+
+
+def test_a_failing_behavior_is_a_fault_and_recorders_still_close():
+    result, recorder = fly_paper_chart_with_turn(Exploding)
     assert not result.success
     assert result.reason == ("fault: behavior 'turn' in state 'turn' raised ZeroDivisionError: "
                              "bad maths")  # fmt: skip
@@ -148,9 +152,7 @@ class FailsToStart(Exploding):
 def test_a_behavior_that_fails_to_start_inside_a_transition_is_a_fault():
     """python-statemachine turns an exception in an entry callback into an error event; the run
     still ends with the behavior's fault, not with a KeyError or a chart left half-entered."""
-    recorder = Closing()
-    chart = load_chart(PAPER_CHART, paper_registry(collision_avoidance=Quiet, turn=FailsToStart))
-    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), recorders=(recorder,)).run()
+    result, recorder = fly_paper_chart_with_turn(FailsToStart)
     assert not result.success
     assert result.reason == ("fault: behavior 'turn' failed to start in state 'turn': "
                              "KeyError: 'no such door'")  # fmt: skip
