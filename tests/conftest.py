@@ -1,8 +1,16 @@
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from ateks.sim.world import WorldFile
+
+# Property tests draw the same examples on every run, so a failure in CI reproduces on any machine;
+# HYPOTHESIS_PROFILE=explore draws fresh ones (and remembers failures in .hypothesis/).
+settings.register_profile("fixed", derandomize=True, database=None, print_blob=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "fixed"))
 
 REPO = Path(__file__).resolve().parent.parent
 TEKNOPARK = REPO / "worlds" / "teknopark" / "world.yaml"

@@ -52,4 +52,5 @@ def test_docstring_examples_hold():
 
     import ateks.geometry
 
-    assert doctest.testmod(ateks.geometry).failed == 0
+    outcome = doctest.testmod(ateks.geometry)
+    assert outcome.attempted >= 3 and outcome.failed == 0  # every example ran, and held

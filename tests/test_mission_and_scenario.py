@@ -8,7 +8,9 @@ from ateks.cli import app
 from ateks.diagnostics import InputError
 from ateks.mission import Leg, MissionCursor, MissionPlan, door_control_points
 from ateks.plan import BuildingPlan
+from ateks.plant import KinematicPlant
 from ateks.resources import REPO_ROOT
+from ateks.runner import Runner
 from ateks.scenario import load_scenario
 from ateks.sim.world import load_world
 from tests.chart.scripted import paper_registry
@@ -116,7 +118,10 @@ def test_leg_params_override_one_behavior_for_one_leg(tmp_path):
     mission = [{"kind": "turn", "heading_deg": 90, "params": {"turn": {"seconds": 1.5}}},
                {"kind": "turn", "heading_deg": 0}]  # fmt: skip
     scenario = load_scenario(write_scenario(tmp_path, mission), paper_registry())
-    assert scenario.mission.legs[0].params == {"turn": {"seconds": 1.5}}
+    result = Runner(scenario.chart, KinematicPlant(), scenario.mission, scenario.start,
+                    time_limit=30).run()  # fmt: skip
+    turns = [i.end - i.start for i in result.intervals if i.state == "turn"]
+    assert turns == [pytest.approx(1.5), pytest.approx(0.3)]  # the scripted default is 0.3 s
 
 
 def test_leg_params_are_checked_against_the_chart_and_the_behavior(tmp_path):

@@ -9,7 +9,10 @@ from __future__ import annotations
 import math
 
 from ateks.perception.params import PerceptionParams
-from ateks.perception.sectors import BORDER_TOLERANCE
+
+#: Its own copy of the border rule (a bearing on a border, to rounding, goes counter-clockwise), so a
+#: change to the pipeline's tolerance is caught rather than followed.
+BORDER_TOLERANCE = 1e-9
 
 
 def grid_matrix(points_robot, params: PerceptionParams) -> list[list[int]]:

@@ -29,19 +29,21 @@ class SectorTable:
     mean_range: np.ndarray
 
 
-def sector_of_bearing(bearing: float, params: PerceptionParams) -> int:
-    """Eq. 7 in our frame: sector index of a bearing in [-pi/2, pi/2] (0 is the rightmost sector)."""
-    index = math.floor((bearing + math.pi / 2) / params.sector_angle + BORDER_TOLERANCE)
-    return min(max(index, 0), params.sector_count - 1)
+def sector_of_bearing(bearing, params: PerceptionParams):
+    """Eq. 7 in our frame: sector index of bearings in [-pi/2, pi/2] (0 is the rightmost sector).
+
+    Takes a float or an array of them, and is what ``sector_table`` bins the grid's cells with.
+    """
+    index = np.floor((np.asarray(bearing) + math.pi / 2) / params.sector_angle + BORDER_TOLERANCE)
+    sector = np.clip(index, 0, params.sector_count - 1).astype(np.intp)
+    return int(sector) if sector.ndim == 0 else sector
 
 
 @lru_cache(maxsize=32)
 def _cell_geometry(params: PerceptionParams) -> tuple[np.ndarray, np.ndarray]:
     centres = cell_centres(params)
     ranges = np.hypot(centres[..., 0], centres[..., 1])
-    bearings = np.arctan2(centres[..., 1], centres[..., 0])
-    index = np.floor((bearings + math.pi / 2) / params.sector_angle + BORDER_TOLERANCE)
-    sector = np.clip(index, 0, params.sector_count - 1).astype(np.intp)
+    sector = sector_of_bearing(np.arctan2(centres[..., 1], centres[..., 0]), params)
     ranges.setflags(write=False)
     sector.setflags(write=False)
     return ranges, sector

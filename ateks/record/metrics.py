@@ -9,13 +9,15 @@ import numpy as np
 
 from ateks.chart.loader import Chart
 from ateks.geometry import footprint_outline, segment_distance, wrap_angle
-from ateks.runner import RunResult, StateInterval
+from ateks.runner import RunResult
 from ateks.sim.obstacles import compile_obstacles
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.world import WorldFile, object_faces
 
-#: A transition counts as between moving behaviors when the chair was commanded at least this fast.
+#: A hand-over counts when the chair was commanded at least this fast just before it [m/s].
 MOVING = 0.1
+#: Speed is kept when the commanded v stays at or above this share of its value before, for 1 s.
+KEPT_SHARE = 0.9
 
 
 @dataclass
@@ -28,8 +30,8 @@ class Transition:
 
     @property
     def kept_speed(self) -> bool:
-        """Commanded v stayed at or above half its value before, through the next second."""
-        return self.v_min_after >= 0.5 * self.v_before - 1e-9
+        """Commanded v stayed within 10 % of its value before, through the next second."""
+        return self.v_min_after >= KEPT_SHARE * self.v_before - 1e-9
 
 
 @dataclass
@@ -154,7 +156,8 @@ def min_clearance(pose: np.ndarray, world: WorldFile, footprint: tuple[float, fl
 
 
 def moving_transitions(result: RunResult, leaves: set[str]) -> list[Transition]:
-    """Hand-overs between mission states while the chair moves, with the speed kept after them."""
+    """Every hand-over between mission states while the chair moves (a Turn that stops the chair
+    included), with the least speed commanded in the second after it."""
     intervals = sorted((i for i in result.intervals if i.state in leaves and i.end > i.start),
                        key=lambda i: i.start)  # fmt: skip
     found = []
@@ -165,16 +168,11 @@ def moving_transitions(result: RunResult, leaves: set[str]) -> list[Transition]:
             continue
         v_before = float(v[k - 1])
         window = (result.time >= after.start - 1e-9) & (result.time <= after.start + 1.0 + 1e-9)
-        if v_before < MOVING or _mean_speed(result, after) < MOVING:
+        if v_before < MOVING:
             continue
         found.append(Transition(round(after.start, 2), before.state, after.state, v_before,
                                 float(v[window].min())))  # fmt: skip
     return found
-
-
-def _mean_speed(result: RunResult, interval: StateInterval) -> float:
-    inside = (result.time >= interval.start - 1e-9) & (result.time < interval.end - 1e-9)
-    return float(np.abs(result.command[inside, 0]).mean()) if inside.any() else 0.0
 
 
 def corridor_quality(result: RunResult, world: WorldFile, states: tuple[str, ...]) -> dict:

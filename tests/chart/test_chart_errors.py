@@ -184,6 +184,7 @@ def test_timeout_needs_a_route_and_duplicate_ids_are_caught(tmp_path):
 
 
 def test_all_problems_are_reported_at_once(tmp_path):
+    """Problems of different kinds, in different states and at different depths, in one report."""
     found = problems(
         tmp_path,
         """
@@ -191,14 +192,94 @@ def test_all_problems_are_reported_at_once(tmp_path):
         states:
           go:
             behavior: trun
-            outcomes: {turn_accomplished: nowhere}
+            outcomes: {turn_accomplished: box}
+          box:
+            initial: inner
+            states:
+              inner:
+                behavior: turn
+                outcomes: {turn_accomplished: nowhere}
+              done_here: {final: true}
+            outcomes: {done: end}
           end: {final: true}
     """,
     )
-    assert {f[3].split(" (")[0] for f in found} >= {
-        "unknown behavior 'trun'",
-        "unknown target 'nowhere'",
-    }
+    assert only(found, "unknown behavior 'trun'")[:3] == (4, 15, "states.go.behavior")
+    assert only(found, "unknown target 'nowhere'")[:2] == (11, 39)
+    assert len(found) == 2, found
+
+
+# Each static check docs/charts.md lists, with the line and column where it is reported.
+DOCUMENTED_CHECKS = {
+    "initial naming a state that is not a child": ("""
+        chart: t
+        states:
+          box:
+            initial: end
+            states:
+              go: {behavior: turn, outcomes: {turn_accomplished: fin}}
+              fin: {final: true}
+            outcomes: {done: end}
+          end: {final: true}
+    """, "initial 'end' is not a child of 'box'", (4, 14)),
+    "a timeout route without timeout": ("""
+        chart: t
+        states:
+          go:
+            behavior: turn
+            outcomes: {turn_accomplished: end, timeout: end}
+          end: {final: true}
+    """, "a timeout route needs timeout: SECONDS", (5, 40)),
+    "done on a leaf": ("""
+        chart: t
+        states:
+          go:
+            behavior: turn
+            outcomes: {turn_accomplished: end, done: end}
+          end: {final: true}
+    """, "only compound states complete (done)", (5, 40)),
+    "done on a compound without a final child": ("""
+        chart: t
+        states:
+          box:
+            states:
+              go: {behavior: turn, outcomes: {turn_accomplished: go}}
+            outcomes: {done: end}
+          end: {final: true}
+    """, "'box' has no final child to complete", (6, 16)),
+    "a malformed state id": ("""
+        chart: t
+        states:
+          Go-Now:
+            behavior: turn
+            outcomes: {turn_accomplished: end}
+          end: {final: true}
+    """, "state ids are lower-case identifiers", (3, 3)),
+    "a reserved state id": ("""
+        chart: t
+        states:
+          send:
+            behavior: turn
+            outcomes: {turn_accomplished: end}
+          end: {final: true}
+    """, "'send' is reserved", (3, 3)),
+    "a duplicate key": ("""
+        chart: t
+        states:
+          go:
+            behavior: turn
+            behavior: decide
+            outcomes: {turn_accomplished: end}
+          end: {final: true}
+    """, "duplicate key", (5, 5)),
+}
+
+
+@pytest.mark.parametrize("name", DOCUMENTED_CHECKS)
+def test_each_documented_check_is_located(tmp_path, name):
+    text, message, (line, column) = DOCUMENTED_CHECKS[name]
+    found = problems(tmp_path, text)
+    assert only(found, message)[:2] == (line, column), found
 
 
 def test_cli_check_reports_chart_errors_with_exit_code_2(tmp_path):

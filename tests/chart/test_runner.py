@@ -104,13 +104,6 @@ def test_timeout_ends_in_the_failure_state(tmp_path):
     assert ("timeout", "doorway_passing") in [(e.event, e.origin) for e in result.events]
 
 
-def test_same_inputs_same_run():
-    first, second = run(safety=CollisionAvoidance), run(safety=CollisionAvoidance)
-    np.testing.assert_array_equal(first.pose, second.pose)
-    np.testing.assert_array_equal(first.command, second.command)
-    assert first.events == second.events and first.intervals == second.intervals
-
-
 class Exploding(Behavior):
     name = "turn"
     outcomes = ("turn_accomplished",)

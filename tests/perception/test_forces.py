@@ -71,12 +71,11 @@ def test_goal_straight_ahead_without_obstacles_is_full_speed():
 
 
 def test_goal_behind_turns_at_wmax_with_little_forward_speed():
-    for goal in ([-3.0, 0.0], [-3.0, 0.2], [-3.0, -0.2]):
+    # Straight behind turns left (docs/perception.md); either side of it, the shorter way round.
+    for goal, side in (([-3.0, 0.0], 1), ([-3.0, 0.2], 1), ([-3.0, -0.2], -1)):
         (v, w), _ = command_toward(np.array(goal), np.zeros((0, 3), np.float32))
-        assert abs(w) == pytest.approx(P.w_max)
+        assert w == pytest.approx(side * P.w_max)
         assert v <= 0.05 * P.v_max
-    (_, w), _ = command_toward(np.array([-3.0, -0.2]), np.zeros((0, 3), np.float32))
-    assert w < 0  # the shorter way round
 
 
 def test_eq5_goal_expressed_in_robot_frame():

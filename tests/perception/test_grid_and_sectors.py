@@ -109,6 +109,16 @@ def test_sector_borders_go_counter_clockwise():
     assert sector_of_bearing(-math.pi / 2, P) == 0
     assert sector_of_bearing(math.pi / 2, P) == 7
     assert sector_of_bearing(math.radians(45.0), P) == 6
+    assert sector_of_bearing(math.radians(-45.0), P) == 2
+
+
+@pytest.mark.parametrize(("x", "y", "sector"), [(1.25, 1.25, 6), (1.25, -1.25, 2), (2.25, 0.25, 4)])
+def test_cells_on_a_sector_border_go_to_the_counter_clockwise_sector(x, y, sector):
+    """Cells whose centre bearing is exactly 45 degrees (or 0, for a row on the axis) are binned
+    by the table the behaviors read, not only by ``sector_of_bearing``."""
+    counts = grid_counts(cloud((x, y, 0.5), repeat=P.alpha), P).counts
+    table = sector_table(counts, P, 4.0)
+    assert table.count.tolist() == [int(k == sector) for k in range(P.sector_count)]
 
 
 def test_params_reject_partial_cells():

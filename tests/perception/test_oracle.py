@@ -7,10 +7,11 @@ from hypothesis.extra.numpy import arrays
 
 from ateks.perception import PerceptionParams, grid_counts, oracle, perceive, sector_table
 
-# Coordinates drawn from a mix of arbitrary values and values exactly on cell borders (multiples of
-# 0.5 m), grid borders and the height cuts, so every boundary rule is exercised.
+# Coordinates drawn from a mix of arbitrary values and values exactly on cell borders (every multiple
+# of 0.5 m), grid borders and the height cuts, so every boundary rule is exercised.
 P = PerceptionParams(alpha=3)
-border = st.sampled_from([-2.0, -1.5, -0.5, 0.0, 0.5, 1.0, 2.0, 2.5, 4.0, 0.1, 1.4, 1.5])
+CELL_BORDERS = [k * 0.5 for k in range(-4, 9)]  # every cell and grid border, -2 to 4 m
+border = st.sampled_from([*CELL_BORDERS, 0.1, 1.4])
 coordinate = st.one_of(st.floats(-4.5, 4.5, width=32), border)
 height = st.one_of(st.floats(-0.25, 2.0, width=32), st.sampled_from([0.1, 1.4, 0.5]))
 point = st.tuples(st.one_of(st.floats(-0.5, 4.5, width=32), border), coordinate, height)

@@ -1,12 +1,15 @@
 """`ateks run`: outputs, exit codes, and what survives a failure or an interrupt."""
 
 import json
+import math
 import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+import matplotlib.pyplot as plt
+import numpy as np
 import pytest
 import rerun.chunk as rc
 from typer.testing import CliRunner
@@ -40,6 +43,17 @@ def rows_per_entity(path):
     return rows
 
 
+def series(path, entity, column):
+    """``(sim seconds, value)`` of one column of an entity, in time order."""
+    rows = []
+    for chunk in rc.RrdReader(str(path)).stream():
+        if chunk.entity_path == entity and not chunk.is_static:
+            batch = chunk.to_record_batch()
+            rows += zip((t.total_seconds() for t in batch.column("sim").to_pylist()),
+                        batch.column(column).to_pylist(), strict=True)  # fmt: skip
+    return sorted(rows, key=lambda row: row[0])
+
+
 def verify(path):
     done = subprocess.run([str(RERUN), "rrd", "verify", str(path)], capture_output=True, text=True)
     return done.returncode, done.stdout + done.stderr
@@ -58,11 +72,23 @@ def test_cli_run_writes_recording_figures_and_metrics(cli_run):
     assert "mission accomplished" in result.output
     metrics = json.loads((folder / "metrics.json").read_text())
     assert metrics["success"] and metrics["contacts"]["count"] == 0
-    for key in ("sim_time", "wall_time", "real_time_factor", "path_length", "nodes_reached",
-                "min_clearance", "rms_tracking_error_v", "transitions", "corridor"):  # fmt: skip
-        assert key in metrics
+    scenario = load_scenario(SCENARIO1)
+    legs = [leg.node for leg in scenario.mission.legs if leg.node is not None]
+    reached = metrics["nodes_reached"]
+    assert [n for n in reached if n in legs] == legs  # every leg's node, in the mission's order
+    assert list(reached.values()) == sorted(reached.values())
+    assert 0 < reached[legs[-1]] <= metrics["sim_time"] < scenario.spec.time_limit
+    assert metrics["real_time_factor"] == pytest.approx(metrics["sim_time"] / metrics["wall_time"],
+                                                        rel=0.01)  # fmt: skip
+    hops = [(scenario.start.x, scenario.start.y)] + [scenario.world.nodes[n] for n in reached]
+    straight = sum(math.dist(a, b) for a, b in zip(hops, hops[1:], strict=False))
+    assert 0.9 * straight <= metrics["path_length"] <= 1.5 * straight  # nodes pass within 0.3 m
+    assert 0.05 < metrics["min_clearance"] < 1.0
+    assert 0 <= metrics["rms_tracking_error_v"] < 0.2
     for figure in ("position.png", "behavior_outputs.png", "measured_velocities.png"):
-        assert (folder / "plots" / figure).read_bytes()[:4] == b"\x89PNG"
+        image = plt.imread(folder / "plots" / figure)
+        assert image.shape[0] > 300 and image.shape[1] > 300
+        assert len(np.unique(image.reshape(-1, image.shape[-1]), axis=0)) > 20  # drawn, not blank
 
 
 def test_recording_has_every_entity_one_row_per_tick(cli_run):
@@ -85,13 +111,61 @@ def test_recording_has_every_entity_one_row_per_tick(cli_run):
     assert code == 0, output
 
 
+def test_recording_holds_the_run_tick_by_tick(tmp_path):
+    """What a replay shows is what the run did: pose, commanded and measured speeds, chart state."""
+    scenario = load_scenario(relocated(tmp_path, "short.yaml", "time_limit: 300", "time_limit: 4"))
+    outputs = Outputs(tmp_path / "run.rrd", None, None)
+    result, _ = run_scenario(scenario, outputs=outputs, kinect=(160, 120))
+    recording = tmp_path / "run.rrd"
+    ticks = len(result.time)
+    for entity, column, expected in (
+        ("/plots/v/command", "Scalars:scalars", result.command[:, 0]),
+        ("/plots/v/measured", "Scalars:scalars", result.measured[:, 0]),
+        ("/plots/w/command", "Scalars:scalars", result.command[:, 1]),
+        ("/plots/w/measured", "Scalars:scalars", result.measured[:, 1]),
+    ):
+        rows = series(recording, entity, column)
+        np.testing.assert_allclose([t for t, _ in rows], result.time, atol=1e-6)
+        np.testing.assert_allclose([v[0] for _, v in rows], expected, atol=1e-6, err_msg=entity)
+    assert not np.allclose(result.command[:, 0], result.measured[:, 0])  # the two can be told apart
+    chair = series(recording, "/world/chair", "Transform3D:translation")
+    np.testing.assert_allclose([v[0][:2] for _, v in chair], result.pose[:, :2], atol=1e-5)
+    states = [v[0] for _, v in series(recording, "/chart/mission", "StateChange:state")]
+    assert len(states) == ticks and states[0].startswith("move_in_room")
+
+
+def test_same_seed_same_run_and_recording_across_processes(tmp_path):
+    """Sensor noise, positioning noise and physics repeat exactly for a seed in a fresh process."""
+    short = relocated(tmp_path, "short.yaml", "time_limit: 300", "time_limit: 5")
+    ateks = str(Path(sys.executable).with_name("ateks"))
+
+    def fly(seed, folder):
+        done = subprocess.run([ateks, "run", str(short), "--seed", str(seed), "--kinect", "160x120",
+                               "--out", str(tmp_path / folder)], capture_output=True, text=True)  # fmt: skip
+        assert done.returncode == 1 and "mission failed: timeout" in done.stderr, done.stderr
+        run = tmp_path / folder / f"scenario1-{seed}"
+        metrics = json.loads((run / "metrics.json").read_text())
+        for clock in ("wall_time", "real_time_factor"):
+            metrics.pop(clock)
+        recorded = [series(run / "run.rrd", entity, column) for entity, column in (
+            ("/world/chair", "Transform3D:translation"), ("/plots/v/measured", "Scalars:scalars"),
+            ("/world/chair/sonar", "LineStrips3D:strips"))]  # fmt: skip
+        return metrics, recorded
+
+    first, again, other = fly(3, "a"), fly(3, "b"), fly(4, "c")
+    assert first == again
+    assert first[1][0] != other[1][0]
+
+
 def test_bad_scenario_exits_2_with_its_line(tmp_path):
     bad = relocated(
         tmp_path, "bad.yaml", "kind: move_in_room, node: 2", "kind: move_in_room, node: 99"
     )
+    line = next(n for n, text in enumerate(bad.read_text().splitlines(), 1) if "node: 99" in text)
+    column = bad.read_text().splitlines()[line - 1].index("99") + 1
     result = CliRunner().invoke(app, ["run", str(bad), "--out", str(tmp_path)])
     assert result.exit_code == 2
-    assert f"{bad}:" in result.output and "no node '99'" in result.output
+    assert f"{bad}:{line}:{column}:" in result.output and "no node '99'" in result.output
     assert "Traceback" not in result.output
 
 

@@ -6,6 +6,7 @@ import pytest
 from ateks.geometry import Pose2D
 from ateks.sim import KinectSpec, SimSpec, Simulation, SonarRing, SonarSpec, compile_obstacles
 from ateks.sim.kinect import Kinect, depth_sigma
+from ateks.sim.positioning import PositioningSpec
 from tests.conftest import world_of
 
 WALL_X = 3.0
@@ -58,9 +59,11 @@ def test_table_top_is_seen_at_its_height_and_not_below_it():
     heights = robot[under, 2]
     assert np.sum(np.abs(heights - 0.75) < 1e-6) > 1000  # the top surface itself
     assert not np.any((heights > 0.02) & (heights < 0.70 - 1e-6))  # nothing below the top
-    front_edge = (np.abs(robot[:, 0] - 1.7) < 1e-4) & (np.abs(robot[:, 1]) < 0.5)
-    assert front_edge.any()
-    assert np.all((robot[front_edge, 2] >= 0.70 - 1e-6) | (robot[front_edge, 2] < 0.70))
+    front_face = (np.abs(robot[:, 0] - 1.7) < 1e-4) & (np.abs(robot[:, 1]) < 0.5)
+    face_heights = robot[front_face & (robot[:, 2] > 0.02), 2]  # the floor below is not the face
+    assert len(face_heights) > 100
+    assert face_heights.min() >= 0.70 - 1e-6 and face_heights.max() <= 0.75 + 1e-6
+    assert face_heights.min() < 0.71 and face_heights.max() > 0.74  # the face's whole thickness
 
 
 def test_floor_is_not_seen_inside_the_blind_zone():
@@ -146,10 +149,12 @@ def test_same_seed_same_readings_and_trajectory():
 
 
 def test_positioning_is_noisy_and_held_between_fixes():
-    world = world_of()
-    sim = Simulation(world, SimSpec(), seed=1)
-    frame = sim.reset(Pose2D(1.0, 1.0, 0.0))
-    assert frame.pose_estimate != frame.true_pose
-    assert frame.pose_estimate.distance_to(1.0, 1.0) < 0.1
-    stepped = [sim.step(0.0, 0.0) for _ in range(3)]
-    assert len({f.pose_estimate for f in stepped}) == 3  # 10 Hz fixes, one per 10 Hz tick
+    spec = SimSpec(positioning=PositioningSpec(rate_hz=2.0))  # one fix per five 10 Hz ticks
+    sim = Simulation(world_of(), spec, seed=1)
+    frames = [sim.reset(Pose2D(1.0, 1.0, 0.0))] + [sim.step(0.2, 0.0) for _ in range(10)]
+    assert frames[0].pose_estimate != frames[0].true_pose
+    assert frames[0].pose_estimate.distance_to(1.0, 1.0) < 0.1
+    estimates = [f.pose_estimate for f in frames]
+    assert estimates[0] == estimates[4] and estimates[5] == estimates[9]  # held while moving
+    assert estimates[4] != estimates[5] and estimates[9] != estimates[10]  # a new fix every 0.5 s
+    assert frames[4].true_pose != frames[0].true_pose
