@@ -75,6 +75,21 @@ def test_scenario_errors_name_the_leg(tmp_path):
     assert '"node": 99' in text[lines["mission.0.node"] - 1]
 
 
+def test_scenario_errors_name_an_unknown_corridor_and_park_object(tmp_path):
+    mission = [{"kind": "follow_corridor", "corridor": "mian"},
+               {"kind": "move_in_room", "node": 13, "park": "outter"}]  # fmt: skip
+    path = write_scenario(tmp_path, mission)
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    by_path = {d.path: d for d in caught.value.diagnostics}
+    assert "no corridor 'mian'" in by_path["mission.0.corridor"].message
+    assert "no park 'outter'" in by_path["mission.1.park"].message
+    assert "did you mean 'outer'" in by_path["mission.1.park"].message
+    text = path.read_text().splitlines()
+    assert '"mian"' in text[by_path["mission.0.corridor"].line - 1]
+    assert '"outter"' in text[by_path["mission.1.park"].line - 1]
+
+
 def test_scenario_reports_problems_inside_the_files_it_names(tmp_path):
     world = tmp_path / "world.yaml"
     world.write_text("name: w\nwalls:\n  - points: [[0, 0]]\n")

@@ -1,7 +1,13 @@
+import math
+
 import numpy as np
 
+from ateks.behavior import BehaviorContext
 from ateks.geometry import Pose2D
+from ateks.mission import Leg, MissionCursor, MissionPlan
+from ateks.perception import PerceptionParams, swept_clearances
 from ateks.sim.world import WorldFile
+from behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
 from tests.behaviors import harness
 from tests.behaviors.conftest import assert_within_limits
 from tests.behaviors.harness import fly, ticks_in
@@ -50,3 +56,62 @@ def test_box_appearing_ahead_of_a_chair_at_speed_causes_no_contact(monkeypatch):
     assert set(np.array(result.drivers, dtype=object)[avoiding]) == {"avoiding"}  # it preempts
     assert result.success, result.reason  # and hands control back: the mission still ends
     assert_within_limits(result)
+
+
+def wall(x0, y0, x1, y1, step=0.02):
+    """Robot-frame points along a segment, as the near field would hold them."""
+    count = int(math.hypot(x1 - x0, y1 - y0) / step) + 1
+    return np.column_stack((np.linspace(x0, x1, count), np.linspace(y0, y1, count)))
+
+
+def avoider(kind: str) -> CollisionAvoidance:
+    leg = {"doorway_passing": Leg(kind="doorway_passing", door="d")}.get(
+        kind, Leg(kind="move_in_room", node="n"))
+    cursor = MissionCursor(MissionPlan(legs=[leg]))
+    cursor.advance()
+    behavior = CollisionAvoidance(CollisionParams(mode="avoid"))
+    behavior.start(BehaviorContext(state="avoiding", start_time=0.0, mission=cursor))
+    return behavior
+
+
+def test_in_a_dead_end_pocket_the_escape_backs_out_straight():
+    # Walls 0.12 m beside the chair and 0.1 m ahead of its front (0.55 m): creeping forward or any
+    # turn would come closer than the leg's 0.12 m; only reversing keeps it.
+    pocket = np.concatenate((wall(-1, 0.445, 0.65, 0.445), wall(-1, -0.445, 0.65, -0.445),
+                             wall(0.65, -0.445, 0.65, 0.445)))  # fmt: skip
+    behavior = avoider("move_in_room")
+    v, w = behavior._escape(pocket, PerceptionParams(), 0.0, 0.12)
+    assert (v, w) == (-behavior.params.creep_speed, 0.0)
+
+
+def test_with_room_to_the_left_the_escape_keeps_moving_forward_where_it_is_safe():
+    # A wall across the way 0.4 m ahead of the front, open on the left: creeping straight on is
+    # safe for the next second and ranks first (forward first); the choice is always a safe one.
+    ahead = wall(0.95, -1.5, 0.95, 0.2)
+    behavior = avoider("move_in_room")
+    v, w = behavior._escape(ahead, PerceptionParams(), 0.0, 0.12)
+    assert v > 0
+    swept = swept_clearances(ahead, np.array([(v, w)]), behavior.params.horizon, PerceptionParams())
+    assert swept[0] >= 0.12
+
+
+def test_in_a_doorway_leg_the_escape_only_moves_along_the_axis():
+    # Jambs close on the right: a turn would clear them best, but in a door frame it would sweep
+    # the corners into jambs no sensor sees from so close.
+    jambs = np.concatenate((wall(-0.4, -0.36, 0.4, -0.36), wall(0.9, -1.0, 0.9, 1.0)))
+    behavior = avoider("doorway_passing")
+    v, w = behavior._escape(jambs, PerceptionParams(), 0.0, 0.03)
+    assert w == 0.0 and v != 0.0
+
+
+def test_a_legs_min_distance_overrides_the_kind_default_for_the_safety_check():
+    beside = {"walls": [{"points": [[-2, 0.75], [14, 0.75]]},
+                        {"points": [[-2, -3], [14, -3], [14, 3], [-2, 3], [-2, -3]]}],
+              "nodes": {"far": [6.0, 0.0]}}  # fmt: skip
+    leg = {"kind": "move_in_room", "node": "far"}
+    default, _ = fly(beside, [leg], Pose2D(0.0, 0.0, 0.0), "move_in_room", safety=True,
+                     time_limit=6)  # fmt: skip
+    assert not ticks_in(default, "avoiding").any()  # 0.43 m beside the wall: 0.12 m is kept
+    wider, _ = fly(beside, [{**leg, "min_distance": 0.6}], Pose2D(0.0, 0.0, 0.0), "move_in_room",
+                   safety=True, time_limit=6)  # fmt: skip
+    assert ticks_in(wider, "avoiding").any()

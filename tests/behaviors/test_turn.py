@@ -1,11 +1,14 @@
 import math
 
+import numpy as np
 import pytest
 
 from ateks.geometry import Pose2D
+from ateks.resources import REPO_ROOT
 from tests.behaviors.conftest import assert_within_limits
 from tests.behaviors.harness import fly
 
+PAPER_CHART = REPO_ROOT / "statecharts" / "ateks.yaml"
 ROOM = {"walls": [{"points": [[-3, -3], [3, -3], [3, 3], [-3, 3], [-3, -3]]}],
         "nodes": {"east": [2.0, 0.0], "north": [0.0, 2.0]}}  # fmt: skip
 
@@ -41,3 +44,15 @@ def test_turn_beside_a_corridor_end_wall_manoeuvres_without_contact(seed):
     assert abs(error) <= 2.0
     assert not sim.contacts
     assert_within_limits(result)
+
+
+def test_turn_with_neither_heading_nor_turn_by_faces_the_next_legs_goal():
+    """As Fig. 10 shows the chair lining up before the next leg: here a node up and to the left."""
+    legs = [{"kind": "turn"}, {"kind": "move_in_room", "node": "north"}]
+    result, sim = fly(ROOM, legs, Pose2D(0.0, 0.0, -0.5), chart=PAPER_CHART, time_limit=40)
+    assert result.success, result.reason
+    turn = next(i for i in result.intervals if i.state == "turn")
+    k = int(np.searchsorted(result.time, turn.end - 1e-9))
+    heading = math.degrees(result.pose[k, 2])
+    assert abs(math.remainder(heading - 90.0, 360.0)) <= 3.0
+    assert not sim.contacts
