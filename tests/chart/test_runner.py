@@ -7,6 +7,7 @@ import pytest
 
 from ateks.behavior import Behavior, Command
 from ateks.chart.loader import load_chart
+from ateks.chart.runtime import ChartRuntime
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.plant import KinematicPlant
@@ -223,3 +224,127 @@ def test_a_safety_failure_ends_the_run_with_its_reason_while_the_mission_is_unde
     avoiding = next(i for i in result.intervals if i.state == "avoiding")
     assert avoiding.end - avoiding.start == pytest.approx(15.0)  # the chart's avoid timeout
     assert result.time[-1] < 60  # ended by the failure state, not the time limit
+
+
+def regions_chart(tmp_path, left: str, right: str, name: str = "regions.yaml"):
+    """Two parallel regions, each one leaf running ``turn`` with the params given."""
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(f"""
+        chart: regions
+        parallel: true
+        states:
+          left:
+            initial: first
+            states:
+              first:
+                behavior: turn
+                params: {left}
+                outcomes: {{turn_accomplished: left_done}}
+              left_done: {{final: true}}
+          right:
+            initial: second
+            states:
+              second:
+                behavior: turn
+                params: {right}
+                outcomes: {{turn_accomplished: right_done}}
+              right_done: {{final: true}}
+    """))
+    return load_chart(path, paper_registry())
+
+
+def test_a_priority_tie_goes_to_the_state_listed_first(tmp_path):
+    chart = regions_chart(tmp_path, "{seconds: 1.0, v: 0.1}", "{seconds: 1.0, v: 0.3}")
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
+    assert set(result.drivers[:-1]) == {"first"}
+    np.testing.assert_allclose(result.command[:-1, 0], 0.1)
+
+
+class Loud(Behavior):
+    """Equal in name to the scripted turn, but it outranks every other behavior."""
+
+    name = "turn"
+    outcomes = ("turn_accomplished",)
+    priority = 5
+
+    def step(self, observation):
+        return Command(0.2, 0.0, outcome="turn_accomplished" if observation.time >= 0.5 else None)
+
+
+def test_a_higher_priority_wins_wherever_it_is_listed(tmp_path):
+    path = tmp_path / "chart.yaml"
+    path.write_text(textwrap.dedent("""
+        chart: ranks
+        parallel: true
+        states:
+          left:
+            initial: quiet
+            states:
+              quiet:
+                behavior: move_in_room
+                params: {seconds: 2.0, v: 0.1}
+                outcomes: {move_in_room_accomplished: left_done, start_parking: left_done,
+                           no_progress: left_done}
+              left_done: {final: true}
+          right:
+            initial: loud
+            states:
+              loud:
+                behavior: turn
+                outcomes: {turn_accomplished: right_done}
+              right_done: {final: true}
+    """))
+    chart = load_chart(path, paper_registry(turn=Loud))
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
+    early = result.time < 0.5 - 1e-9
+    assert set(np.array(result.drivers, dtype=object)[early]) == {"loud"}
+    np.testing.assert_allclose(result.command[early, 0], 0.2)
+
+
+def test_outcomes_that_fire_each_other_for_ever_are_a_fault_not_a_hang(tmp_path):
+    path = tmp_path / "cycle.yaml"
+    path.write_text(textwrap.dedent("""
+        chart: cycle
+        states:
+          ping:
+            behavior: turn
+            params: {seconds: 0.0}
+            timeout: 5
+            outcomes: {turn_accomplished: pong, timeout: fin}
+          pong:
+            behavior: turn
+            params: {seconds: 0.0}
+            outcomes: {turn_accomplished: ping}
+          fin: {final: true}
+    """))
+    result = Runner(load_chart(path, paper_registry()), KinematicPlant(), MISSION, Pose2D()).run()
+    assert not result.success
+    assert "did not settle" in result.reason and len(result.time) <= 1  # on its first tick
+
+
+def test_the_run_ends_at_the_first_contact(tmp_path):
+    from tests.behaviors.harness import fly
+
+    corridor = {"walls": [{"points": [[-1, -1.05], [6, -1.05]]}, {"points": [[-1, 1.05], [6, 1.05]]},
+                          {"points": [[-1, -1.05], [-1, 1.05]]}],
+                "boxes": [{"name": "crate", "center": [3.0, 0.0], "size": [0.4, 1.0], "z": [0, 0.9]}],
+                "corridors": [{"name": "c", "centerline": [[0, 0], [5, 0]], "width": 2.0}]}  # fmt: skip
+    result, sim = fly(corridor, [{"kind": "follow_corridor", "corridor": "c"}],
+                      Pose2D(0.0, 0.0, 0.0), "follow_corridor", time_limit=60)  # fmt: skip
+    assert not result.success and result.reason.startswith("collision with box 'crate'")
+    assert len(result.contacts) >= 1
+    assert result.time[-1] < 30  # it stopped there, long before the time limit
+    assert result.time[-1] == pytest.approx(result.contacts[0].time, abs=0.11)
+
+
+def test_a_compiled_route_fires_only_for_the_state_that_raised_its_outcome(tmp_path):
+    """The same outcome name in two regions: sending it from one moves that region alone."""
+    chart = regions_chart(tmp_path, "{seconds: 1.0}", "{seconds: 1.0}")
+    runtime = ChartRuntime(chart, lambda state: None, lambda state: None)
+    assert runtime.active_leaves() == ["first", "second"]
+    runtime.send("turn_accomplished", origin="second")
+    assert runtime.active_leaves() == ["first", "right_done"]
+    runtime.send("turn_accomplished", origin="elsewhere")
+    assert runtime.active_leaves() == ["first", "right_done"]
+    runtime.send("turn_accomplished", origin="first")
+    assert runtime.active_leaves() == ["left_done", "right_done"] and runtime.finished
