@@ -1,8 +1,8 @@
 """``ateks bench faults``: Scenarios 1 and 2 x seeds x every built-in fault, contacts counted.
 
 Each fault lasts long enough to matter: the Kinect goes dark for 3 s from 8 s on (the chair is
-moving in the first room), the fix freezes or turns NaN for 20 s from 5 s on (through the first
-door), the front-right sonar goes deaf, and pose noise, sonar drop-out, wheel slip and a late
+moving in the first room), the fix freezes, turns NaN or is 10 cm off for 20 s from 5 s on
+(through the first door), the front-right sonar goes deaf, and pose noise, sonar drop-out, wheel slip and a late
 actuator last the whole run.
 """
 
@@ -23,6 +23,7 @@ BENCH_FAULTS: dict[str, dict] = {
     "sonar_stuck": {"kind": "sonar_stuck", "sonar": "front_right", "range": 5.0},
     "sonar_dropout": {"kind": "sonar_dropout", "probability": 0.3},
     "pose_noise": {"kind": "pose_noise", "sigma_xy": 0.1, "sigma_theta_deg": 3.0},
+    "fix_bias": {"kind": "fix_bias", "dx": 0.07, "dy": -0.07, "at": 5.0, "duration": 20.0},
     "wheel_slip": {"kind": "wheel_slip", "factor": 1.15},
     "actuator_delay": {"kind": "actuator_delay", "seconds": 0.2},
 }

@@ -82,6 +82,16 @@ class PoseNoise(_Fault):
     sigma_theta_deg: float = Field(3.0, ge=0, le=180, description="heading [deg]")
 
 
+class FixBias(_Fault):
+    """Every fix is off by the same amount (multipath, or a map registered a few cm off): an error
+    no filter can average away, which only sensing the building can see."""
+
+    kind: Literal["fix_bias"]
+    dx: float = Field(0.0, ge=-10, le=10, description="world x offset [m]")
+    dy: float = Field(0.0, ge=-10, le=10, description="world y offset [m]")
+    dtheta_deg: float = Field(0.0, ge=-180, le=180, description="heading offset [deg]")
+
+
 class WheelSlip(_Fault):
     """The encoders report ``factor`` times the motion the chair really makes."""
 
@@ -97,7 +107,7 @@ class ActuatorDelay(_Fault):
 
 
 Fault = Annotated[KinectBlackout | FixFreeze | FixNaN | SonarStuck | SonarDropout | PoseNoise
-                  | WheelSlip | ActuatorDelay, Field(discriminator="kind")]  # fmt: skip
+                  | FixBias | WheelSlip | ActuatorDelay, Field(discriminator="kind")]  # fmt: skip
 
 
 
@@ -193,11 +203,13 @@ class FaultyPlant:
         fix = r.pose_fix
         if self._active(FixFreeze) and self._last_fix is not None:
             fix = self._last_fix
+        self._last_fix = fix  # what the receiver computed; noise and bias are laid on each report
         for noise in self._active(PoseNoise):
             dx, dy, dt = self.rng.standard_normal(3)
             fix = Pose2D(fix.x + noise.sigma_xy * dx, fix.y + noise.sigma_xy * dy,
                          fix.theta + math.radians(noise.sigma_theta_deg) * dt)  # fmt: skip
-        self._last_fix = fix
+        for bias in self._active(FixBias):
+            fix = Pose2D(fix.x + bias.dx, fix.y + bias.dy, fix.theta + math.radians(bias.dtheta_deg))
         if self._active(FixNaN):
             fix = Pose2D(math.nan, math.nan, math.nan)
         sonar = r.sonar.copy()

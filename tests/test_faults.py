@@ -50,6 +50,21 @@ def test_each_fault_changes_only_what_it_names_and_only_while_active():
     assert frames[-1].readings.measured_v == pytest.approx(1.0)  # no duration: to the end
 
 
+def test_a_fix_bias_offsets_every_fix_while_active_and_a_frozen_fix_does_not_drift():
+    plant = FaultyPlant(KinematicPlant(), [
+        fault(kind="fix_bias", dx=0.1, dy=-0.2, dtheta_deg=5.0, at=1.0, duration=2.0),
+        fault(kind="fix_freeze", at=2.0, duration=0.5),
+    ])  # fmt: skip
+    at = {round(f.readings.time, 1): f for f in ticks(plant, 4.0)}
+    for time in (1.0, 1.5):
+        fix, truth = at[time].readings.pose_fix, at[time].truth
+        assert (fix.x - truth.x, fix.y - truth.y) == (pytest.approx(0.1), pytest.approx(-0.2))
+        assert fix.theta - truth.theta == pytest.approx(math.radians(5.0))
+    assert at[2.0].readings.pose_fix == at[2.4].readings.pose_fix  # frozen, bias not piled up
+    assert at[0.9].readings.pose_fix.x == pytest.approx(at[0.9].truth.x)
+    assert at[3.0].readings.pose_fix.x == pytest.approx(at[3.0].truth.x)  # 2 s, then gone
+
+
 def test_an_actuator_delay_holds_each_command_back_by_its_ticks():
     plant = FaultyPlant(KinematicPlant(), [fault(kind="actuator_delay", seconds=0.3)])
     frames = ticks(plant, 1.0)

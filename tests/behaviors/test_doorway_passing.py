@@ -4,7 +4,9 @@ import math
 
 import numpy as np
 import pytest
+from pydantic import TypeAdapter
 
+from ateks.faults import Fault
 from ateks.geometry import Pose2D
 from ateks.resources import DEFAULT_CHART
 from ateks.sim import SimSpec
@@ -95,3 +97,16 @@ def test_a_door_narrower_than_the_chair_fails_within_the_leg_timeout():
     assert not result.success
     assert result.reason.startswith("failure state"), result.reason
     assert result.time[-1] < 180 + 1  # the doorway_passing state's own timeout bounds it
+
+
+@pytest.mark.parametrize("dx", [0.1, -0.1])
+def test_a_fix_that_turns_10_cm_off_near_the_door_still_passes_an_85_cm_door(dx):
+    """From 1.5 m before the door every fix is 10 cm off sideways: steered by the plan's door in
+    the estimate's frame, the chair would meet a jamb; steered by the jambs it senses, it passes."""
+    bias = TypeAdapter(Fault).validate_python({"kind": "fix_bias", "dx": dx, "door": "d"})
+    result, sim = pass_door(door_world(0.85), Pose2D(0.0, -2.5, math.pi / 2), faults=(bias,),
+                            time_limit=120)  # fmt: skip
+    assert not sim.contacts, result.reason
+    assert result.success, result.reason
+    in_door = np.abs(result.pose[:, 1]) < 0.3
+    assert np.abs(result.pose[in_door, 0]).max() < 0.05  # centred on the real opening

@@ -1,0 +1,127 @@
+"""``python -m tests.mutation [--sample N] [--seed S] [--jobs J] [--planted] [GROUP...]``
+
+Mutants of ``GROUP``s (perception, chart, runner, yamlsource, behaviors; all by default) run
+against their modules' tests in private copies of the checkout; prints ``mutation_score_<group>:``
+and ``mutation_score_total:`` lines, then every surviving mutant. ``--planted`` instead plants the
+named bugs of tests/mutation/planted.py and says which tests caught each (exit 1 if one slipped).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from collections import defaultdict
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from queue import Queue
+
+from tests.mutation.mutants import Mutant, mutants_of, sample
+from tests.mutation.planted import PLANTS, Plant, planted_source
+from tests.mutation.targets import GROUPS, group_of, sources, tests_for
+from tests.mutation.workspace import FAILED, INTERRUPTED, PASSED, Workspace
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m tests.mutation", description=__doc__.split("\n\n")[1])
+    parser.add_argument("groups", nargs="*", metavar="GROUP", help=f"of {', '.join(GROUPS)}")
+    parser.add_argument("--sample", type=int, help="mutants drawn at random (default: all)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the sample")
+    parser.add_argument("--jobs", type=int, default=2, help="workers, each with its own copy")
+    parser.add_argument("--planted", action="store_true", help="plant the named bugs instead")
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory(prefix="ateks-mutation-") as scratch:
+        pool = Queue()
+        for _ in range(max(1, args.jobs)):
+            pool.put(Workspace(ROOT, Path(scratch)))
+        if args.planted:
+            return _planted(pool, args.jobs)
+        return _mutation(pool, args)
+
+
+def _planted(pool: Queue, jobs: int) -> int:
+    def plant(bug: Plant) -> tuple[Plant, tuple[str, ...]]:
+        workspace = pool.get()
+        try:
+            text = planted_source(bug, (ROOT / bug.path).read_text())
+            with workspace.patched(bug.path, text):
+                run = workspace.pytest(list(bug.tests), first_failure=False, timeout=1800)
+            return bug, run.failed
+        finally:
+            pool.put(workspace)
+
+    slipped = 0
+    with ThreadPoolExecutor(jobs) as threads:
+        for bug, failed in threads.map(plant, PLANTS):
+            verdict = "caught" if len(failed) >= bug.at_least else "SLIPPED THROUGH"
+            slipped += len(failed) < bug.at_least
+            print(f"planted: {bug.name}: {verdict} by {len(failed)} test(s) (needs {bug.at_least})")
+            for test in failed:
+                print(f"    {test}")
+    print(f"planted_caught: {len(PLANTS) - slipped}/{len(PLANTS)}")
+    return 1 if slipped else 0
+
+
+def _mutation(pool: Queue, args) -> int:
+    chosen = sample(mutants_of(ROOT, sources(ROOT, args.groups or None)), args.sample, args.seed)
+    print(f"mutants: {len(chosen)}", flush=True)
+    baseline = _baseline(pool, {tuple(tests_for(m.path)) for m in chosen})
+
+    def judge(mutant: Mutant) -> tuple[Mutant, str]:
+        workspace = pool.get()
+        try:
+            tests = tests_for(mutant.path)
+            with workspace.patched(mutant.path, mutant.source(ROOT)):
+                run = workspace.pytest(tests, first_failure=True,
+                                       timeout=3 * baseline[tuple(tests)] + 30)  # fmt: skip
+            if run.code is None:
+                return mutant, "killed (timeout)"
+            if run.code in (FAILED, INTERRUPTED):
+                return mutant, "killed"
+            return mutant, "survived" if run.code == PASSED else f"error (pytest exit {run.code})"
+        finally:
+            pool.put(workspace)
+
+    verdicts: dict[str, list[tuple[Mutant, str]]] = defaultdict(list)
+    with ThreadPoolExecutor(args.jobs) as threads:
+        for done, (mutant, verdict) in enumerate(threads.map(judge, chosen), 1):
+            verdicts[group_of(mutant.path)].append((mutant, verdict))
+            print(f"[{done}/{len(chosen)}] {verdict}: {mutant.name()}", file=sys.stderr, flush=True)
+    scored = 0
+    killed_total = 0
+    for group in GROUPS:
+        judged = [v for _, v in verdicts.get(group, []) if not v.startswith("error")]
+        if judged:
+            killed = sum(v.startswith("killed") for v in judged)
+            print(f"mutation_score_{group}: {killed / len(judged):.3f} ({killed}/{len(judged)})")
+            scored += len(judged)
+            killed_total += killed
+    print(f"mutation_score_total: {killed_total / max(scored, 1):.3f} ({killed_total}/{scored})")
+    for group in GROUPS:
+        for mutant, verdict in sorted(verdicts.get(group, [])):
+            if not verdict.startswith("killed"):
+                print(f"{verdict}: {mutant.name()}")
+    return 0
+
+
+def _baseline(pool: Queue, test_sets: set[tuple[str, ...]]) -> dict[tuple[str, ...], float]:
+    """Each test set passes unmutated (else its mutants would all look killed); its time sets the
+    mutants' timeout."""
+    workspace = pool.get()
+    try:
+        seconds = {}
+        for tests in sorted(test_sets):
+            run = workspace.pytest(list(tests), first_failure=True, timeout=3600)
+            if run.code != PASSED:
+                raise SystemExit(f"the unmutated tests fail ({' '.join(tests)}): {run.failed}")
+            seconds[tests] = run.seconds
+            print(f"baseline: {' '.join(tests)}: {run.seconds:.0f} s", flush=True)
+        return seconds
+    finally:
+        pool.put(workspace)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,63 @@
+"""Bugs planted by hand, one at a time: the ones a review of the suite found it let through (#17).
+
+Each must make at least ``at_least`` of its tests fail; ``python -m tests.mutation --planted``
+plants each in a private copy and says how many tests caught it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Plant:
+    name: str
+    path: str
+    old: str
+    new: str
+    tests: tuple[str, ...]
+    at_least: int = 1
+
+
+PLANTS = (
+    Plant("the run no longer stops at the first contact", "ateks/runner.py",
+          "if self.stop_on_contact and len(contacts) > seen_contacts:",
+          "if False and len(contacts) > seen_contacts:",
+          ("tests/chart/test_runner.py",)),
+    Plant("the priority tie-break reversed", "ateks/runner.py",
+          "rank = (-priority, self.chart.leaf_order(state))",
+          "rank = (-priority, -self.chart.leaf_order(state))",
+          ("tests/chart/test_runner.py",)),
+    Plant("the 'did not settle' fault removed", "ateks/runner.py",
+          'raise Fault(f"the chart did not settle within {MAX_MICROSTEPS} steps in one tick "\n'
+          '                        "(a cycle of outcomes that fire at once?)")',
+          "return [], Command(0.0, 0.0), None",
+          ("tests/chart/test_runner.py",)),
+    Plant("the doorway pass ignoring the jambs it senses", "behaviors/doorway_passing.py",
+          "lateral = self._offset_now(observation)", "lateral = door.lateral(pose)",
+          ("tests/behaviors/test_doorway_passing.py",)),
+    Plant("the recorder writing the commanded v as the measured v",
+          "ateks/record/rerun_recorder.py",
+          '("plots/v/measured", [t.measured_v for t in ticks])',
+          '("plots/v/measured", [t.v_cmd for t in ticks])',
+          ("tests/scenarios/test_run_outputs.py::test_recording_holds_the_run_tick_by_tick",)),
+    Plant("collision avoidance never triggering", "behaviors/collision_avoidance.py",
+          'return Command(0.0, 0.0, outcome="collision_imminent")', "return None",
+          ("tests/behaviors/test_collision_avoidance.py",), at_least=2),
+    Plant("the origin guard of outcome routes dropped", "ateks/chart/compiler.py",
+          'routes[outcome] = [{"target": target, "cond": from_origin}]',
+          'routes[outcome] = [{"target": target}]',
+          ("tests/chart/test_runner.py",), at_least=2),
+    Plant("a sector border going clockwise", "ateks/perception/sectors.py",
+          "BORDER_TOLERANCE = 1e-9", "BORDER_TOLERANCE = -1e-9",
+          ("tests/perception/test_grid_and_sectors.py", "tests/perception/test_oracle.py"),
+          at_least=2),
+)  # fmt: skip
+
+
+def planted_source(plant: Plant, text: str) -> str:
+    """``text`` with the bug planted; the bug's anchor must occur exactly once."""
+    if text.count(plant.old) != 1:
+        raise SystemExit(f"{plant.path}: the anchor of {plant.name!r} occurs "
+                         f"{text.count(plant.old)} times; update tests/mutation/planted.py")  # fmt: skip
+    return text.replace(plant.old, plant.new)

@@ -1,0 +1,62 @@
+"""What is mutated, and which tests judge each module's mutants (fast ones first: ``-x`` stops at
+the first failure, so a killed mutant costs the first failing test only)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+#: Report groups and the source files in them (relative to the checkout).
+GROUPS = {
+    "perception": "ateks/perception/*.py",
+    "chart": "ateks/chart/*.py",
+    "runner": "ateks/runner.py",
+    "yamlsource": "ateks/yamlsource.py",
+    "behaviors": "behaviors/*.py",
+}
+
+_CHART = ["tests/chart/test_chart_errors.py", "tests/chart/test_runner.py",
+          "tests/chart/test_plugins.py", "tests/test_mission_and_scenario.py"]  # fmt: skip
+
+#: Tests per source file (a file not listed takes its group's default).
+TESTS = {
+    "perception": ["tests/perception", "tests/test_sensing_boundary.py"],
+    "chart": _CHART,
+    "runner": ["tests/chart/test_runner.py", "tests/test_faults.py",
+               "tests/test_mission_and_scenario.py", "tests/test_hostile_inputs.py"],
+    "yamlsource": ["tests/test_hostile_inputs.py", "tests/chart/test_chart_errors.py",
+                   "tests/sim/test_world_files.py", "tests/test_mission_and_scenario.py"],
+    "behaviors": ["tests/behaviors"],
+    "behaviors/turn.py": ["tests/behaviors/test_turn.py", "tests/chart/test_runner.py"],
+    "behaviors/follow_corridor.py": ["tests/behaviors/test_follow_corridor.py"],
+    "behaviors/collision_avoidance.py": ["tests/behaviors/test_collision_avoidance.py",
+                                         "tests/behaviors/test_robustness.py"],
+    "behaviors/doorway_passing.py": ["tests/behaviors/test_doorway_passing.py"],
+    "behaviors/move_in_room.py": ["tests/behaviors/test_move_in_room.py",
+                                  "tests/behaviors/test_robustness.py"],
+    "behaviors/parking.py": ["tests/behaviors/test_parking_planner.py",
+                             "tests/behaviors/test_parking.py"],
+    "behaviors/decide.py": ["tests/chart/test_runner.py", "tests/test_mission_and_scenario.py"],
+    "behaviors/start_mission.py": ["tests/chart/test_runner.py"],
+}  # fmt: skip
+
+
+def group_of(path: str) -> str:
+    return next(name for name, pattern in GROUPS.items() if Path(path).match(pattern))
+
+
+def tests_for(path: str) -> list[str]:
+    return TESTS.get(path) or TESTS[group_of(path)]
+
+
+#: Not mutated: package re-exports, and the paper's Table II loop that the tests use as an oracle.
+SKIPPED = {"__init__.py", "oracle.py"}
+
+
+def sources(root: Path, groups: list[str] | None = None) -> list[str]:
+    """Source files of the chosen groups (all by default), relative to ``root``, sorted."""
+    chosen = groups or list(GROUPS)
+    unknown = sorted(set(chosen) - set(GROUPS))
+    if unknown:
+        raise SystemExit(f"unknown module group(s) {unknown}; choose from {sorted(GROUPS)}")
+    return sorted({str(p.relative_to(root)) for g in chosen for p in root.glob(GROUPS[g])
+                   if p.name not in SKIPPED})  # fmt: skip
