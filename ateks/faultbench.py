@@ -2,8 +2,8 @@
 
 Each fault lasts long enough to matter: the Kinect goes dark for 3 s from 8 s on (the chair is
 moving in the first room), the fix freezes, turns NaN or is 10 cm off for 20 s from 5 s on
-(through the first door), the front-right sonar goes deaf, and pose noise, sonar drop-out, wheel slip and a late
-actuator last the whole run.
+(through the first door), the front-right sonar goes deaf, and pose noise, sonar drop-out, wheel
+slip and a late actuator last the whole run.
 """
 
 from __future__ import annotations
