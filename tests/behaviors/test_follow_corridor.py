@@ -35,19 +35,19 @@ def test_keeps_the_centreline_without_oscillation(start):
 
 def test_toward_start_follows_the_centreline_the_other_way():
     leg = {"kind": "follow_corridor", "corridor": "c", "toward": "start"}
-    result, sim = fly(CORRIDOR, [leg], Pose2D(13.0, 0.2, math.pi), "follow_corridor", safety=True)
+    result, sim = fly(CORRIDOR, [leg], Pose2D(6.0, 0.2, math.pi), "follow_corridor", safety=True)
     assert result.success, result.reason
     assert sim.pose.x <= 0.5 and abs(sim.pose.y) < 0.2
     assert not sim.contacts
 
 
 def test_slows_for_something_in_its_path():
-    box = {"center": [8.0, 0.0], "size": [0.4, 0.6], "z": [0, 0.9]}
+    box = {"center": [5.0, 0.0], "size": [0.4, 0.6], "z": [0, 0.9]}
     world = {**CORRIDOR, "boxes": [box]}
     result, sim = fly(world, [{"kind": "follow_corridor", "corridor": "c"}], Pose2D(0.0, 0.0, 0.0),
-                      "follow_corridor", safety=True, time_limit=30)  # fmt: skip
+                      "follow_corridor", safety=True, time_limit=14)  # fmt: skip
     driving = np.array([d == "act" for d in result.drivers])
-    gap = (8.0 - 0.2) - (result.pose[:, 0] + 0.55)  # box face to the chair's front
+    gap = (5.0 - 0.2) - (result.pose[:, 0] + 0.55)  # box face to the chair's front
     free = driving & (gap > 3.0)
     near = driving & (gap < 0.9)
     assert result.command[free, 0].max() == pytest.approx(0.5)

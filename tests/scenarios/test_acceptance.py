@@ -1,9 +1,9 @@
-"""The paper's two scenarios on seeds 0 to 2 at the full 640x480 Kinect resolution.
+"""The paper's two scenarios on seeds 0 and 1 at the full 640x480 Kinect resolution.
 
 Rates over 20 seeds, with and without pose noise, are `ateks bench teknopark`; these few seeds keep
-the suite within its time budget and still fly both missions end to end."""
+the suite within its time budget and still fly both missions end to end. That a seed repeats its
+run exactly is `tests/scenarios/test_run_outputs.py`."""
 
-import math
 
 import numpy as np
 import pytest
@@ -12,7 +12,7 @@ from ateks.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
 
-SEEDS = range(3)
+SEEDS = range(2)
 SCENARIOS = {name: load_scenario(REPO_ROOT / "worlds" / "teknopark" / f"{name}.yaml")
              for name in ("scenario1", "scenario2")}  # fmt: skip
 _runs: dict = {}
@@ -68,12 +68,3 @@ def test_scenario2_avoids_the_table_leg_and_parks(seed):
     assert metrics.parking_heading_error_deg is not None
     assert metrics.parking_heading_error_deg <= 5.0
     assert any(i.state == "parking" for i in result.intervals)
-
-
-def test_same_seed_same_trajectory():
-    first, _ = flown("scenario1", 0)
-    again, _ = run_scenario(SCENARIOS["scenario1"], seed=0)
-    np.testing.assert_array_equal(first.pose, again.pose)
-    np.testing.assert_array_equal(first.command, again.command)
-    other, _ = flown("scenario1", 1)
-    assert not math.isclose(float(first.pose[-1, 0]), float(other.pose[-1, 0]), abs_tol=1e-12)

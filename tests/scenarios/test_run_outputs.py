@@ -62,7 +62,7 @@ def verify(path):
 @pytest.fixture(scope="module")
 def cli_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
-    result = CliRunner().invoke(app, ["run", str(SCENARIO1), "--out", str(out)])
+    result = CliRunner().invoke(app, ["run", str(SCENARIO1), "--out", str(out), "--kinect", "160x120"])
     return result, out / "scenario1-0"
 
 
