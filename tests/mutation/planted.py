@@ -52,6 +52,27 @@ PLANTS = (
           "BORDER_TOLERANCE = 1e-9", "BORDER_TOLERANCE = -1e-9",
           ("tests/perception/test_grid_and_sectors.py", "tests/perception/test_oracle.py"),
           at_least=2),
+    # The bugs each reworked weak test is named for: the old test let them through.
+    Plant("a table top drawn thinner than it is", "ateks/sim/obstacles.py",
+          "table.top, both,", 'table.top.model_copy(update={"z_min": 0.72}), both,',
+          ("tests/sim/test_sensors.py::test_table_top_is_seen_at_its_height_and_not_below_it",)),
+    Plant("a new fix every tick whatever the fix rate", "ateks/sim/positioning.py",
+          "if self._fix is None or time >= self._next_fix - 1e-9:", "if True:",
+          ("tests/sim/test_sensors.py::test_positioning_is_noisy_and_held_between_fixes",)),
+    Plant("a goal behind always turned to the left", "ateks/perception/forces.py",
+          "w = params.w_max * min(max(bearing / math.radians(params.turn_saturation_deg), -1.0), 1.0)",
+          "w = abs(params.w_max * min(max(bearing / math.radians(params.turn_saturation_deg), -1.0), 1.0))",
+          ("tests/perception/test_forces.py",)),
+    Plant("a leg's params ignored by the behavior it names", "ateks/runner.py",
+          "if leg is not None and cls.name in leg.params:", "if False:",
+          ("tests/test_mission_and_scenario.py::test_leg_params_override_one_behavior_for_one_leg",
+           "tests/chart/test_runner.py::test_leg_params_apply_to_that_legs_behavior_only"),
+          at_least=2),
+    Plant("sensor noise not drawn from the run's seed", "ateks/sim/simulation.py",
+          "np.random.default_rng(self.seed).spawn(3)", "np.random.default_rng().spawn(3)",
+          ("tests/scenarios/test_run_outputs.py::test_same_seed_same_run_and_recording_across_processes",
+           "tests/sim/test_sensors.py::test_same_seed_same_readings_and_trajectory"),
+          at_least=2),
 )  # fmt: skip
 
 
