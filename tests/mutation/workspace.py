@@ -43,7 +43,7 @@ class Workspace:
     def pytest(self, tests: list[str], *, first_failure: bool, timeout: float) -> TestRun:
         """Run ``tests`` here; the failed test ids come from pytest's short summary."""
         command = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--tb=no",
-                   "-rf", *(["-x"] if first_failure else []), *tests]  # fmt: skip
+                   "-rf", "-n", "0", *(["-x"] if first_failure else []), *tests]  # fmt: skip
         began = time.perf_counter()
         try:
             done = subprocess.run(command, cwd=self.root, env=self.env, capture_output=True,
