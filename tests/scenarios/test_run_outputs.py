@@ -62,7 +62,8 @@ def verify(path):
 @pytest.fixture(scope="module")
 def cli_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
-    result = CliRunner().invoke(app, ["run", str(SCENARIO1), "--out", str(out), "--kinect", "160x120"])
+    result = CliRunner().invoke(app, ["run", str(SCENARIO1), "--out", str(out),
+                                      "--kinect", "160x120"])  # fmt: skip
     return result, out / "scenario1-0"
 
 
