@@ -65,8 +65,7 @@ def wall(x0, y0, x1, y1, step=0.02):
 
 
 def avoider(kind: str) -> CollisionAvoidance:
-    leg = {"doorway_passing": Leg(kind="doorway_passing", door="d")}.get(
-        kind, Leg(kind="move_in_room", node="n"))
+    leg = Leg(kind=kind, door="d") if kind == "doorway_passing" else Leg(kind=kind, node="n")
     cursor = MissionCursor(MissionPlan(legs=[leg]))
     cursor.advance()
     behavior = CollisionAvoidance(CollisionParams(mode="avoid"))
@@ -96,12 +95,23 @@ def test_with_room_to_the_left_the_escape_keeps_moving_forward_where_it_is_safe(
 
 
 def test_in_a_doorway_leg_the_escape_only_moves_along_the_axis():
-    # Jambs close on the right: a turn would clear them best, but in a door frame it would sweep
-    # the corners into jambs no sensor sees from so close.
-    jambs = np.concatenate((wall(-0.4, -0.36, 0.4, -0.36), wall(0.9, -1.0, 0.9, 1.0)))
-    behavior = avoider("doorway_passing")
-    v, w = behavior._escape(jambs, PerceptionParams(), 0.0, 0.03)
-    assert w == 0.0 and v != 0.0
+    """In a door frame a turn would sweep the corners into jambs no sensor sees from so close: over
+    random clutter around the chair, a doorway leg's escape never turns, while a room leg's does."""
+    rng = np.random.default_rng(0)
+    turned = {"doorway_passing": 0, "move_in_room": 0}
+    for _ in range(40):
+        segments = []
+        for _ in range(3):
+            x, y = rng.uniform(-1.2, 1.2, 2)
+            angle = rng.uniform(0, math.pi)
+            dx, dy = 0.3 * math.cos(angle), 0.3 * math.sin(angle)
+            segments.append(wall(x - dx, y - dy, x + dx, y + dy))
+        clutter = np.concatenate(segments)
+        for kind in turned:
+            _, w = avoider(kind)._escape(clutter, PerceptionParams(), 0.0, 0.03)
+            turned[kind] += w != 0.0
+    assert turned["doorway_passing"] == 0
+    assert turned["move_in_room"] > 0  # the same clutter makes a room leg turn
 
 
 def test_a_legs_min_distance_overrides_the_kind_default_for_the_safety_check():
