@@ -52,6 +52,10 @@ PLANTS = (
           "BORDER_TOLERANCE = 1e-9", "BORDER_TOLERANCE = -1e-9",
           ("tests/perception/test_grid_and_sectors.py", "tests/perception/test_oracle.py"),
           at_least=2),
+    Plant("a doorway escape that may turn in the frame", "behaviors/collision_avoidance.py",
+          "candidates = candidates[:3]", "candidates = candidates[:]",
+          ("tests/behaviors/test_collision_avoidance.py::"
+           "test_in_a_doorway_leg_the_escape_only_moves_along_the_axis",)),
     # The bugs each reworked weak test is named for: the old test let them through.
     Plant("a table top drawn thinner than it is", "ateks/sim/obstacles.py",
           "table.top, both,", 'table.top.model_copy(update={"z_min": 0.72}), both,',
