@@ -226,9 +226,9 @@ def test_a_safety_failure_ends_the_run_with_its_reason_while_the_mission_is_unde
     assert result.time[-1] < 60  # ended by the failure state, not the time limit
 
 
-def regions_chart(tmp_path, left: str, right: str, name: str = "regions.yaml"):
+def regions_chart(tmp_path, left: str, right: str):
     """Two parallel regions, each one leaf running ``turn`` with the params given."""
-    path = tmp_path / name
+    path = tmp_path / "regions.yaml"
     path.write_text(textwrap.dedent(f"""
         chart: regions
         parallel: true
