@@ -1,4 +1,10 @@
 import os
+
+# One numba thread per test process: with two xdist workers on two cores, two OpenMP threads each
+# spin-wait against each other and the suite takes twice as long (374 s against 178 s).
+# tests/sim/test_kernel_threads.py checks that two threads give the same bits as one.
+os.environ["NUMBA_NUM_THREADS"] = "1"
+
 from pathlib import Path
 
 import pytest

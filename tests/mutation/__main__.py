@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 import tempfile
+import time
 from collections import defaultdict
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -18,6 +19,7 @@ from queue import Queue
 
 from tests.mutation.mutants import Mutant, mutants_of, sample
 from tests.mutation.planted import PLANTS, Plant, planted_source
+from tests.mutation.reach import RCFILE, Reach
 from tests.mutation.targets import GROUPS, group_of, sources, tests_for
 from tests.mutation.workspace import FAILED, INTERRUPTED, PASSED, Workspace
 
@@ -38,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
             pool.put(Workspace(ROOT, Path(scratch)))
         if args.planted:
             return _planted(pool, args.jobs)
-        return _mutation(pool, args)
+        return _mutation(pool, args, Path(scratch))
 
 
 def _planted(pool: Queue, jobs: int) -> int:
@@ -64,18 +66,19 @@ def _planted(pool: Queue, jobs: int) -> int:
     return 1 if slipped else 0
 
 
-def _mutation(pool: Queue, args) -> int:
+def _mutation(pool: Queue, args, scratch: Path) -> int:
     chosen = sample(mutants_of(ROOT, sources(ROOT, args.groups or None)), args.sample, args.seed)
     print(f"mutants: {len(chosen)}", flush=True)
-    baseline = _baseline(pool, {tuple(tests_for(m.path)) for m in chosen})
+    reach = _baseline(pool, sorted({t for m in chosen for t in tests_for(m.path)}), scratch, args.jobs)
 
     def judge(mutant: Mutant) -> tuple[Mutant, str]:
+        tests = reach.tests_for(mutant.path, mutant.line, set(tests_for(mutant.path)))
+        if not tests:
+            return mutant, "survived (no test runs this line)"
         workspace = pool.get()
         try:
-            tests = tests_for(mutant.path)
             with workspace.patched(mutant.path, mutant.source(ROOT)):
-                run = workspace.pytest(tests, first_failure=True,
-                                       timeout=3 * baseline[tuple(tests)] + 30)  # fmt: skip
+                run = workspace.pytest(tests, first_failure=True, timeout=3 * reach.cost(tests) + 60)
             if run.code is None:
                 return mutant, "killed (timeout)"
             if run.code in (FAILED, INTERRUPTED):
@@ -106,21 +109,37 @@ def _mutation(pool: Queue, args) -> int:
     return 0
 
 
-def _baseline(pool: Queue, test_sets: set[tuple[str, ...]]) -> dict[tuple[str, ...], float]:
-    """Each test set passes unmutated (else its mutants would all look killed); its time sets the
-    mutants' timeout."""
-    workspace = pool.get()
-    try:
-        seconds = {}
-        for tests in sorted(test_sets):
-            run = workspace.pytest(list(tests), first_failure=True, timeout=3600)
-            if run.code != PASSED:
-                raise SystemExit(f"the unmutated tests fail ({' '.join(tests)}): {run.failed}")
-            seconds[tests] = run.seconds
-            print(f"baseline: {' '.join(tests)}: {run.seconds:.0f} s", flush=True)
-        return seconds
-    finally:
-        pool.put(workspace)
+def _baseline(pool: Queue, tests: list[str], scratch: Path, jobs: int) -> Reach:
+    """The unmutated tests pass (else every mutant would look killed), under coverage with one
+    context per test: which tests run each line, and how long each test takes."""
+    files = sorted({str(f.relative_to(ROOT)) for t in tests
+                    for f in ([ROOT / t] if (ROOT / t).is_file() else (ROOT / t).rglob("test_*.py"))})  # fmt: skip
+    shares = [files[k::jobs] for k in range(jobs) if files[k::jobs]]
+    rcfile = scratch / "coveragerc"
+    rcfile.write_text(RCFILE)
+    options = ("--cov", "--cov-context=test", f"--cov-config={rcfile}", "--cov-report=",
+               "--durations=0", "--durations-min=0")  # fmt: skip
+
+    def run(share: tuple[int, list[str]]):
+        k, files = share
+        workspace = pool.get()
+        try:
+            data = scratch / f"coverage-{k}"
+            began = time.perf_counter()
+            done = workspace.pytest(files, first_failure=False, timeout=7200, options=options,
+                                    env={"COVERAGE_FILE": str(data)})  # fmt: skip
+            if done.code != PASSED:
+                raise SystemExit(f"the unmutated tests fail: {list(done.failed) or done.stdout[-2000:]}")
+            print(f"baseline: {len(files)} test files in {time.perf_counter() - began:.0f} s", flush=True)
+            return data, done.stdout
+        finally:
+            pool.put(workspace)
+
+    reach = Reach(ROOT)
+    with ThreadPoolExecutor(len(shares)) as threads:
+        for data, stdout in threads.map(run, enumerate(shares)):
+            reach.add(data, stdout)
+    return reach
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ class TestRun:
     code: int | None  # None: timed out
     seconds: float
     failed: tuple[str, ...]
+    stdout: str = ""
 
 
 class Workspace:
@@ -40,19 +41,20 @@ class Workspace:
                     "NUMBA_CACHE_DIR": str(self.root / ".numba"), "NUMBA_NUM_THREADS": "1",
                     "OMP_NUM_THREADS": "1"}  # fmt: skip
 
-    def pytest(self, tests: list[str], *, first_failure: bool, timeout: float) -> TestRun:
+    def pytest(self, tests: list[str], *, first_failure: bool, timeout: float,
+               options: tuple[str, ...] = (), env: dict[str, str] | None = None) -> TestRun:  # fmt: skip
         """Run ``tests`` here; the failed test ids come from pytest's short summary."""
         command = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--tb=no",
-                   "-rf", "-n", "0", *(["-x"] if first_failure else []), *tests]  # fmt: skip
+                   "-rf", "-n", "0", "--dist", "no", *(["-x"] if first_failure else []), *options, *tests]  # fmt: skip
         began = time.perf_counter()
         try:
-            done = subprocess.run(command, cwd=self.root, env=self.env, capture_output=True,
-                                  text=True, timeout=timeout)  # fmt: skip
+            done = subprocess.run(command, cwd=self.root, env={**self.env, **(env or {})},
+                                  capture_output=True, text=True, timeout=timeout)  # fmt: skip
         except subprocess.TimeoutExpired:
             return TestRun(None, time.perf_counter() - began, ())
         failed = tuple(line.split()[1] for line in done.stdout.splitlines()
                        if line.startswith("FAILED "))  # fmt: skip
-        return TestRun(done.returncode, time.perf_counter() - began, failed)
+        return TestRun(done.returncode, time.perf_counter() - began, failed, done.stdout)
 
     def patched(self, path: str, text: str) -> _Patch:
         return _Patch(self.root / path, text)

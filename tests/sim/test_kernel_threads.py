@@ -1,0 +1,51 @@
+"""The parallel numba kernels give the same bits on two threads as on one.
+
+The suite runs each xdist worker with one numba thread (tests/conftest.py), so a race in a
+``prange`` loop would not show anywhere else; here each thread count renders Kinect frames along a
+path through teknopark and grids them, in a process of its own.
+"""
+
+import os
+import subprocess
+import sys
+
+from ateks.resources import REPO_ROOT
+
+FRAMES = """
+import hashlib, numpy as np
+from ateks.geometry import Pose2D
+from ateks.perception.grid import grid_counts
+from ateks.perception.params import PerceptionParams
+from ateks.resources import DEFAULT_WORLD
+from ateks.sim import Simulation, load_world
+sim = Simulation(load_world(DEFAULT_WORLD), seed=3)
+frame = sim.reset(Pose2D(1.0, 1.0, 0.3))
+digest = hashlib.sha256()
+for tick in range(20):
+    grid = grid_counts(frame.cloud, PerceptionParams(), sim.kinect.to_robot)
+    digest.update(np.ascontiguousarray(frame.cloud).tobytes())
+    digest.update(np.ascontiguousarray(grid.counts).tobytes())
+    digest.update(np.float64([grid.clearance, grid.ahead]).tobytes())
+    frame = sim.step(0.4, 0.2)
+print(len(frame.cloud), digest.hexdigest())
+"""
+
+
+def frames_digest(threads: int) -> str:
+    env = {**os.environ, "NUMBA_NUM_THREADS": str(threads), "PYTHONPATH": str(REPO_ROOT)}
+    done = subprocess.run([sys.executable, "-c", FRAMES], env=env, capture_output=True, text=True,
+                          cwd=REPO_ROOT, check=False)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    return done.stdout.strip()
+
+
+def test_the_suite_computes_with_one_numba_thread():
+    import numba
+
+    assert numba.config.NUMBA_NUM_THREADS == 1
+
+
+def test_two_threads_render_and_grid_the_same_bits_as_one():
+    one, two = frames_digest(1), frames_digest(2)
+    assert int(one.split()[0]) > 1000  # the frames saw something
+    assert one == two
