@@ -400,6 +400,49 @@ def generate_clutter_cmd(
     _write_generated(generated, output)
 
 
+import_app = typer.Typer(no_args_is_help=True, help="Turn maps made elsewhere into world files.")
+app.add_typer(import_app, name="import")
+
+
+@import_app.command("rosmap")
+def import_rosmap_cmd(
+    map_yaml: Annotated[Path, typer.Argument(help="map_server YAML file (it names the image)")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="folder for world.yaml")] = Path("imported"),
+    name: Annotated[str | None, typer.Option(help="world name (default: the map file's name)")] = None,
+    wall_height: Annotated[float, typer.Option("--wall-height", min=0.1, help="[m]")] = 2.5,
+    wall_thickness: Annotated[
+        float | None, typer.Option("--wall-thickness", min=0.001, help="[m] (default: one cell)")
+    ] = None,
+    simplify: Annotated[
+        float | None, typer.Option(min=0, help="largest offset of a wall from the traced cells [m] (default: half a cell)")
+    ] = None,
+    max_pixels: Annotated[int, typer.Option("--max-pixels", min=1, help="largest image read")] = 64_000_000,
+):
+    """A ROS map_server map (YAML + PGM/PNG) as a world file: walls along the edge of the free
+    space, unknown space closed off; the result is checked like any world file."""
+    from ateks.maps.importer import import_rosmap
+    from ateks.maps.trace import TraceParams
+
+    params = TraceParams(simplify=simplify, thickness=wall_thickness, height=wall_height)
+    try:
+        done = import_rosmap(map_yaml, output, params, name=name, max_pixels=max_pixels)
+    except InputError as error:
+        _report(error)
+    out.print(f"wrote {done.world}", markup=False)
+    _print_figures({"walls": done.walls, "segments": done.segments, "free_area_m2": done.free_area})
+
+
+@bench_app.command("import")
+def bench_import_cmd(
+    cells: Annotated[int, typer.Option(min=100, max=8000, help="side of the synthetic map [cells]")] = 4000,
+):
+    """Import a synthetic CELLSxCELLS map_server map (5 m rooms, 1 m doors, furniture specks) in a
+    fresh process; print its import time, peak memory and the time to load the world it wrote."""
+    from ateks.maps.importbench import bench_import
+
+    _print_figures(bench_import(cells))
+
+
 @bench_app.command("teknopark")
 def bench_teknopark(
     seeds: Annotated[int, typer.Option(min=1, help="seeds 0..N-1 of each scenario")] = 20,

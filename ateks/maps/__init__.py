@@ -1,0 +1,1 @@
+"""Maps from elsewhere (ROS map_server) turned into ATEKS worlds."""
