@@ -170,3 +170,27 @@ def test_mutated_shipped_files_are_accepted_or_located_errors(tmp_path_factory, 
         for diagnostic in error.diagnostics:
             assert LOCATED.match(str(diagnostic)) and diagnostic.line >= 1, str(diagnostic)
             assert Path(diagnostic.file).name in {"mutant.yaml", "world.yaml", "chart.yaml"}
+
+
+def test_the_value_bound_is_exact_and_counts_an_aliased_scalar_once_per_use(tmp_path):
+    """MAX_VALUES values load; one more is refused. The root list counts as a value, and each
+    alias of an anchored scalar counts one."""
+    from ateks.yamlsource import MAX_VALUES, parse_yaml
+
+    at_bound = "- " + "\n- ".join(["1"] * (MAX_VALUES - 1))
+    assert len(parse_yaml(at_bound, "f.yaml").data) == MAX_VALUES - 1
+    with pytest.raises(InputError, match="more than 20000 values"):
+        parse_yaml(at_bound + "\n- 1", "f.yaml")
+    aliased = "- &a 1\n" + "- *a\n" * (MAX_VALUES - 2)
+    assert len(parse_yaml(aliased, "f.yaml").data) == MAX_VALUES - 1
+    with pytest.raises(InputError, match="more than 20000 values"):
+        parse_yaml(aliased + "- *a\n", "f.yaml")
+
+
+def test_an_empty_file_and_a_control_character_after_a_blank_first_line_are_located():
+    from ateks.yamlsource import parse_yaml
+
+    for text, where in (("", (1, 1)), ("\n\x07", (2, 1))):
+        with pytest.raises(InputError) as caught:
+            parse_yaml(text, "f.yaml")
+        assert (caught.value.diagnostics[0].line, caught.value.diagnostics[0].column) == where

@@ -147,3 +147,14 @@ def test_leg_params_are_checked_against_the_chart_and_the_behavior(tmp_path):
     found = {(d.path, d.message.split(" (")[0]) for d in caught.value.diagnostics}
     assert ("mission.0.params.teleport", "chart 'ateks' runs no behavior 'teleport'") in found
     assert any(path == "mission.0.params.turn.seconds" for path, _ in found)
+
+
+def test_an_unknown_key_in_a_fault_lists_that_faults_keys(tmp_path):
+    """Faults are a union tagged by ``kind``: the hint follows the tag to the one model meant."""
+    path = write_scenario(tmp_path, [{"kind": "move_in_room", "node": 2}],
+                          faults=[{"kind": "kinect_blackout", "at": 1.0, "duration": 1.0, "bogus": 3}])  # fmt: skip
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    (problem,) = caught.value.diagnostics
+    assert problem.path == "faults.0.kinect_blackout.bogus"
+    assert problem.message.startswith("unknown key (expected one of: ") and "duration" in problem.message

@@ -2,10 +2,12 @@ import math
 
 import numpy as np
 
-from ateks.behavior import BehaviorContext
+from ateks.behavior import BehaviorContext, Observation, PerceptionCache
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.perception import PerceptionParams, swept_clearances
+from ateks.readings import Readings
+from ateks.sim import SonarSpec
 from ateks.sim.world import WorldFile
 from behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
 from tests.behaviors import harness
@@ -125,3 +127,66 @@ def test_a_legs_min_distance_overrides_the_kind_default_for_the_safety_check():
     wider, _ = fly(beside, [{**leg, "min_distance": 0.6}], Pose2D(0.0, 0.0, 0.0), "move_in_room",
                    safety=True, time_limit=6)  # fmt: skip
     assert ticks_in(wider, "avoiding").any()
+
+
+SONAR = SonarSpec()
+
+
+def observe(behavior, remembered=None, time=0.0, measured_v=0.0):
+    """One tick for ``behavior`` at the origin: an empty cloud, silent sonars, ``remembered``
+    robot-frame points (what the near-field memory would hold)."""
+    readings = Readings(time=time, pose_fix=Pose2D(), cloud=np.zeros((0, 3), np.float32),
+                        sonar=np.full(len(SONAR.mounts), np.nan), measured_v=measured_v,
+                        measured_w=0.0)  # fmt: skip
+    cache = PerceptionCache(readings, np.eye(4), SONAR.mount_array())
+    held = np.zeros((0, 2)) if remembered is None else remembered
+    return behavior.step(Observation(time, Pose2D(), readings, cache, remembered=held))
+
+
+def moded(mode: str) -> CollisionAvoidance:
+    behavior = avoider("move_in_room")  # the leg keeps 0.12 m
+    behavior.params = CollisionParams(mode=mode)
+    return behavior
+
+
+def test_avoid_holds_still_in_the_open_and_hands_back_after_clear_ticks_clear_ticks():
+    behavior = moded("avoid")
+    commands = [observe(behavior, time=0.1 * k) for k in range(3)]
+    assert [(c.v, c.w) for c in commands] == [(0.0, 0.0)] * 3
+    assert [c.outcome for c in commands] == [None, None, "path_clear"]
+
+
+def test_avoid_hands_back_only_with_the_side_margin_kept_all_round():
+    """A wall beside the chair 1 cm beyond the leg's 0.12 m is not clear (side_margin 2 cm);
+    3 cm beyond it is."""
+    for gap, handed_back in ((0.13, False), (0.15, True)):
+        behavior = moded("avoid")
+        beside = wall(-0.5, 0.325 + gap, 0.5, 0.325 + gap)
+        outcomes = [observe(behavior, beside, time=0.1 * k).outcome for k in range(5)]
+        assert ("path_clear" in outcomes) is handed_back, (gap, outcomes)
+
+
+def test_watch_counts_a_remembered_obstacle_beside_the_chair():
+    """Nothing in view, but the memory holds a post 5 cm from the chair's side: imminent."""
+    command = observe(moded("watch"), np.array([[0.0, -0.325 - 0.05]]))
+    assert command is not None and command.outcome == "collision_imminent"
+    assert observe(moded("watch"), np.array([[0.0, -0.325 - 0.5]])) is None
+
+
+def test_too_close_all_round_the_escape_stands_rather_than_turn_in_place_for_nothing():
+    """A ring of points 5 cm outside the footprint's corners: nothing is safe, and spinning keeps
+    the gap but gains nothing, so the chair stands (it only takes a motion that ends further away)."""
+    corner = math.hypot(0.55, 0.325)
+    angles = np.linspace(-math.pi, math.pi, 400, endpoint=False)
+    ring = (corner + 0.05) * np.column_stack((np.cos(angles), np.sin(angles)))
+    assert avoider("move_in_room")._escape(ring, PerceptionParams(), 0.0, 0.12) == (0.0, 0.0)
+
+
+def test_escape_mode_backs_out_straight_and_gives_up_where_reversing_comes_too_close():
+    """Open behind: reverse at creep speed. A wall 0.15 m behind the rear: a second of
+    reversing at 0.1 m/s leaves 0.05 m, under half the leg's 0.12 m, so it fails at once."""
+    open_behind = observe(moded("escape"))
+    assert (open_behind.v, open_behind.w, open_behind.outcome) == (-0.1, 0.0, None)
+    behind = wall(-0.55 - 0.15, -0.5, -0.55 - 0.15, 0.5)
+    blocked = observe(moded("escape"), behind)
+    assert (blocked.v, blocked.w, blocked.outcome) == (0.0, 0.0, "escape_failed")

@@ -230,6 +230,16 @@ DOCUMENTED_CHECKS = {
             outcomes: {turn_accomplished: end, timeout: end}
           end: {final: true}
     """, "a timeout route needs timeout: SECONDS", (5, 40)),
+    "a timeout routed under on:": ("""
+        chart: t
+        states:
+          go:
+            behavior: turn
+            timeout: 5.0
+            outcomes: {turn_accomplished: end, timeout: end}
+            on: {timeout: end}
+          end: {final: true}
+    """, "route timeouts under outcomes:", (7, 10)),
     "done on a leaf": ("""
         chart: t
         states:

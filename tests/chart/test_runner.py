@@ -348,3 +348,96 @@ def test_a_compiled_route_fires_only_for_the_state_that_raised_its_outcome(tmp_p
     assert runtime.active_leaves() == ["first", "right_done"]
     runtime.send("turn_accomplished", origin="first")
     assert runtime.active_leaves() == ["left_done", "right_done"] and runtime.finished
+
+
+def test_a_chart_starts_in_the_state_initial_names_not_the_first_listed(tmp_path):
+    """At the top and inside a compound state, ``initial:`` picks where the run starts."""
+    path = tmp_path / "initial.yaml"
+    path.write_text(textwrap.dedent("""
+        chart: initial_not_first
+        initial: box
+        states:
+          end: {final: true}
+          box:
+            initial: second
+            outcomes: {done: end}
+            states:
+              first:
+                behavior: turn
+                params: {seconds: 0.5, v: 0.2}
+                outcomes: {turn_accomplished: box_done}
+              second:
+                behavior: turn
+                params: {seconds: 0.5, v: 0.1}
+                outcomes: {turn_accomplished: first}
+              box_done: {final: true}
+    """))
+    chart = load_chart(path, paper_registry())
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
+    assert result.success, result.reason
+    leaves = [i.state for i in result.intervals if i.state in ("first", "second")]
+    assert leaves == ["second", "first"]
+
+
+class BumpingPlant(KinematicPlant):
+    """Reports one contact from t = 1 s on, as the simulator does after a touch."""
+
+    @property
+    def contacts(self):
+        from ateks.sim.physics import Contact
+
+        return [Contact(1.0, 2.5, 1.5, "box 'crate'")] if self.time >= 1.0 - 1e-9 else []
+
+
+class TickIndices:
+    def __init__(self):
+        self.indices = []
+
+    def record(self, tick):
+        self.indices.append(tick.index)
+
+    def close(self, result):
+        pass
+
+
+def test_a_single_contact_ends_the_run_on_its_tick_and_ticks_count_from_zero():
+    chart = load_chart(PAPER_CHART, paper_registry(collision_avoidance=Quiet))
+    ticks = TickIndices()
+    result = Runner(chart, BumpingPlant(), MISSION, Pose2D(1.5, 1.5, 0.0), time_limit=60,
+                    recorders=(ticks,)).run()  # fmt: skip
+    assert not result.success and result.reason == "collision with box 'crate' at (2.50, 1.50)"
+    assert result.time[-1] == pytest.approx(1.0)
+    assert ticks.indices == list(range(len(result.time)))
+
+
+def test_the_first_failure_names_the_run_when_a_second_follows(tmp_path):
+    """Region left fails at 0.5 s, region right at 1.0 s (its success needs an event that never
+    comes); the run ends when both are final and its reason is the first failure."""
+    path = tmp_path / "two_failures.yaml"
+    path.write_text(textwrap.dedent("""
+        chart: two_failures
+        parallel: true
+        states:
+          left:
+            initial: quick
+            states:
+              quick:
+                behavior: turn
+                params: {seconds: 0.5}
+                outcomes: {turn_accomplished: left_failed}
+              left_failed: {final: true, result: failure}
+          right:
+            initial: slow
+            states:
+              slow:
+                behavior: turn
+                params: {seconds: 1.0}
+                outcomes: {turn_accomplished: right_failed}
+                on: {all_clear: right_done}
+              right_failed: {final: true, result: failure}
+              right_done: {final: true}
+    """))
+    chart = load_chart(path, paper_registry())
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
+    assert not result.success
+    assert result.reason.startswith("failure state 'left_failed' after 'turn_accomplished' in 'quick'")

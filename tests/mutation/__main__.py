@@ -17,7 +17,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from queue import Queue
 
-from tests.mutation.mutants import Mutant, mutants_of, sample
+from tests.mutation.mutants import Mutant, mutants_of, named, sample
 from tests.mutation.planted import PLANTS, Plant, planted_source
 from tests.mutation.reach import RCFILE, Reach
 from tests.mutation.targets import GROUPS, group_of, sources, tests_for
@@ -33,6 +33,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="seed of the sample")
     parser.add_argument("--jobs", type=int, default=2, help="workers, each with its own copy")
     parser.add_argument("--planted", action="store_true", help="plant the named bugs instead")
+    parser.add_argument("--mutants", type=Path, metavar="FILE",
+                        help="judge only the mutants named in FILE, as a run prints them")  # fmt: skip
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="ateks-mutation-") as scratch:
         pool = Queue()
@@ -67,7 +69,8 @@ def _planted(pool: Queue, jobs: int) -> int:
 
 
 def _mutation(pool: Queue, args, scratch: Path) -> int:
-    chosen = sample(mutants_of(ROOT, sources(ROOT, args.groups or None)), args.sample, args.seed)
+    every = mutants_of(ROOT, sources(ROOT, args.groups or None))
+    chosen = named(every, args.mutants.read_text()) if args.mutants else sample(every, args.sample, args.seed)
     print(f"mutants: {len(chosen)}", flush=True)
     reach = _baseline(pool, sorted({t for m in chosen for t in tests_for(m.path)}), scratch, args.jobs)
 

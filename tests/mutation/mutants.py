@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import random
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,7 +38,10 @@ def mutants_of(root: Path, paths: list[str]) -> list[Mutant]:
 
     found = []
     for path in paths:
-        nodes = list(ast_nodes(get_ast_from_path(root / path)))
+        # A bare ``*`` in a parameter list is a marker, not a multiplication: ``*`` -> ``/`` there
+        # makes keyword-only parameters positional too, which no caller can tell apart.
+        nodes = [node for node in ast_nodes(get_ast_from_path(root / path))
+                 if not (node.type == "operator" and node.parent.type in ("parameters", "lambdef"))]  # fmt: skip
         for name in OPERATORS:
             operator = get_operator(name)()
             positions = (start for node in nodes for start, _ in operator.mutation_positions(node))
@@ -50,3 +54,14 @@ def sample(mutants: list[Mutant], count: int | None, seed: int) -> list[Mutant]:
     if count is None or count >= len(mutants):
         return list(mutants)
     return sorted(random.Random(seed).sample(mutants, count))
+
+
+def named(mutants: list[Mutant], text: str) -> list[Mutant]:
+    """The mutants ``text`` names as ``path:line: Operator #k`` (one per line, other text ignored)."""
+    known = {m.name(): m for m in mutants}
+    chosen = []
+    for found in re.finditer(r"(\S+\.py:\d+: \w+ #\d+)", text):
+        if found[1] not in known:
+            raise SystemExit(f"no such mutant in the chosen groups: {found[1]}")
+        chosen.append(known[found[1]])
+    return sorted(set(chosen))

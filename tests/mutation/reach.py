@@ -2,8 +2,9 @@
 
 A mutant can only be killed by a test that runs its line, so each mutant runs those tests only,
 fastest first (``-x`` stops at the first failure). Lines run at import time (constants, defaults,
-class bodies) and lines inside numba kernels (which coverage cannot see) run every test that uses
-their module. A line no test runs survives without a run.
+class bodies) run every test of the module's test set (any of them may read a constant, as the
+docs tests read parameter bounds); lines inside numba kernels (which coverage cannot see) run
+every test that uses their module. A line no test runs survives without a run.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ RCFILE = """\
 [run]
 relative_files = True
 source = ateks, behaviors
+patch = subprocess
 """
 
 
@@ -69,7 +71,9 @@ class Reach:
         by_line = self.lines.get(path, {})
         ids = set().union(*(by_line.get(k, set()) for k in span))
         at_import = any(k in self.imported.get(path, set()) for k in span)
-        if at_import or (not ids and line in _kernel_lines(self.root, path)):
+        if at_import:  # a constant or default may be read by any test, through the module or not
+            ids = set(self.seconds)
+        elif not ids and line in _kernel_lines(self.root, path):
             ids = set().union(set(), *by_line.values())
         chosen = [i for i in ids if any(_inside(i, a) for a in allowed)]
         return sorted(chosen, key=lambda i: (self.seconds.get(i, 0.0), i))

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from ateks.perception import PerceptionParams, sonar_cone_points, swept_clearances
+from ateks.perception.clearance import points_after
 
 P = PerceptionParams()  # footprint 1.10 x 0.65 m
 
@@ -37,3 +38,23 @@ def test_an_echo_spreads_across_its_cone_at_its_range():
     np.testing.assert_allclose(ranges, 0.5)
     bearings = np.degrees(np.arctan2(points[:, 1] - 0.325, points[:, 0] - 0.3))
     np.testing.assert_allclose(bearings, [80, 85, 90, 95, 100])
+
+
+def test_a_left_turn_sweeps_closer_to_a_point_ahead_left_than_to_its_mirror():
+    left, right = np.array([[1.6, 0.7]]), np.array([[1.6, -0.7]])
+    command = [(0.5, 0.4)]
+    assert swept_clearances(left, command, 1.5, P)[0] < swept_clearances(right, command, 1.5, P)[0] - 0.1
+
+
+def test_points_after_a_straight_drive_and_a_quarter_circle():
+    ahead = np.array([[2.0, 0.5]])
+    np.testing.assert_allclose(points_after(ahead, 0.5, 0.0, 2.0), [[1.0, 0.5]])
+    # v / w = 1 m for a quarter turn left: the chair ends at (1, 1) facing +y.
+    seen = np.array([[1.0, 2.0], [3.0, 1.0]])
+    np.testing.assert_allclose(points_after(seen, 0.5, 0.5, math.pi), [[1.0, 0.0], [0.0, -2.0]],
+                               atol=1e-12)  # fmt: skip
+
+
+def test_an_echo_spreads_across_five_points_by_default():
+    points = sonar_cone_points(np.array([1.0]), np.array([[0.0, 0.0, 0.0]]), cone_deg=20.0)
+    np.testing.assert_allclose(np.degrees(np.arctan2(points[:, 1], points[:, 0])), [-10, -5, 0, 5, 10])

@@ -61,3 +61,34 @@ def test_memory_forgets_after_its_retention_time():
     assert len(memory.points) == 1
     memory.update(P.memory_seconds + 0.1, Pose2D(), np.zeros((0, 2)))
     assert len(memory.points) == 0
+
+
+def test_near_repulsion_takes_the_nearest_point_of_each_30_degree_bin_and_nothing_from_nowhere():
+    """Bins are 30 degrees wide, edges at multiples of 30: points at 5 and 25 degrees are one
+    direction, the nearer one pushes; at 25 and 35 degrees they are two."""
+    def at(bearing_deg, distance):
+        b = math.radians(bearing_deg)
+        return [distance * math.cos(b), distance * math.sin(b)]
+
+    one_bin = near_repulsion(np.array([at(5, 0.9), at(25, 1.0)]), P, reach=0.5)
+    nearer = near_repulsion(np.array([at(5, 0.9)]), P, reach=0.5)
+    np.testing.assert_allclose(one_bin, nearer)
+    two_bins = near_repulsion(np.array([at(25, 0.9), at(35, 0.9)]), P, reach=0.5)
+    assert np.hypot(*two_bins) > np.hypot(*near_repulsion(np.array([at(25, 0.9)]), P, reach=0.5)) + 0.05
+    nothing = near_repulsion(np.zeros((0, 2)), P, reach=0.5)
+    assert nothing.shape == (2,) and not nothing.any()
+
+
+def test_the_near_grid_holds_whole_cells_and_its_first_cell_counts():
+    assert P.near_shape == (50, 60)  # 2.5 m ahead and 2 x 1.5 m across, in 5 cm cells
+    cloud = np.repeat(np.array([[0.01, -1.49, 0.5]], np.float32), P.near_min_points, axis=0)
+    np.testing.assert_allclose(near_points(grid_counts(cloud, P).near, P), [[0.025, -1.475]])
+
+
+def test_memory_keeps_what_is_too_near_for_the_kinect_to_see_again():
+    """Within 1 m of the camera (inside the Kinect's 0.8 m minimum range and its margin) an unseen
+    cell is not carved: the Kinect could not have seen it anyway."""
+    memory = NearFieldMemory(P, MountPose(x=0.35, z=1.0), math.radians(57))
+    memory.update(0.0, Pose2D(), np.array([[1.2, 0.0], [2.0, 0.0]]))  # 0.85 m and 1.65 m ahead
+    memory.update(0.5, Pose2D(), np.zeros((0, 2)))
+    np.testing.assert_allclose(memory.robot_points(Pose2D()), [[1.2, 0.0]], atol=0.03)

@@ -124,3 +124,28 @@ def test_collision_check_uses_the_nearest_reading():
                        sonar_mounts=mounts)  # fmt: skip
     assert all_nan.clearance == math.inf
     assert np.all(np.isfinite(all_nan.repulsion))
+
+
+def test_an_echo_at_zero_range_pushes_nowhere_rather_than_nan():
+    push = point_repulsion(np.array([[0.0, 0.0], [0.5, 0.0]]), np.array([1.0, 1.0]), reach=2.5)
+    assert np.isfinite(push).all()
+    np.testing.assert_allclose(push, [-(1 - 0.5 / 2.5), 0.0])
+
+
+def test_a_repulsion_under_unit_size_is_not_inflated():
+    np.testing.assert_allclose(resultant(np.zeros(2), np.array([0.3, -0.4]), P), [0.3, -0.4])
+    np.testing.assert_allclose(resultant(np.zeros(2), np.array([3.0, -4.0]), P), [0.6, -0.8])
+
+
+def test_the_collision_check_is_strict_at_its_distances_and_a_percept_is_shared_read_only():
+    """Closer than min_distance (plus stopping distance ahead) violates; exactly at it does not.
+    Every behavior reads the same Percept in a tick, so none may change it for the others."""
+    import dataclasses
+
+    percept = perceive(np.zeros((0, 3), np.float32), P)
+    at_edge = dataclasses.replace(percept, kinect_ahead=0.75, kinect_clearance=0.5)
+    assert not at_edge.violates(0.5, 0.25)
+    assert dataclasses.replace(at_edge, kinect_ahead=0.7499).violates(0.5, 0.25)
+    assert dataclasses.replace(at_edge, kinect_clearance=0.4999).violates(0.5, 0.25)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        percept.reach = 1.0

@@ -126,3 +126,10 @@ def test_params_reject_partial_cells():
         PerceptionParams(grid_rx=2.1)
     with pytest.raises(ValueError, match="divide 180"):
         PerceptionParams(sector_angle_deg=25)
+
+
+def test_a_lateral_sensor_offset_moves_points_across_the_grid():
+    to_robot = np.eye(4)
+    to_robot[:3, 3] = (0.0, 0.5, 0.0)  # sensor 0.5 m left of the centre of gravity
+    counts = grid_counts(cloud((1.25, 0.25, 0.5)), P, to_robot).counts
+    assert counts[2, 5] == 1  # y = 0.75: one cell further left than without the offset
