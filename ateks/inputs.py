@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ateks.diagnostics import Diagnostic, InputError
-from ateks.yamlsource import load_yaml
+from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml
 
 #: A top-level key that only this kind of file has.
 MARKERS = (("mission", "scenario"), ("states", "chart"), ("walls", "world"), ("nodes", "world"))
@@ -17,10 +17,16 @@ def check_file(path: str | Path) -> str:
     from ateks.scenario import check_scenario_document
     from ateks.sim.world import check_world_document
 
-    doc = load_yaml(path)
-    kind = None
-    if isinstance(doc.data, dict):
-        kind = next((k for marker, k in MARKERS if marker in doc.data), None)
+    try:
+        doc = load_yaml(path)
+    except InputError as common:  # only a world may be larger than the common bounds
+        try:
+            doc = load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES)
+        except InputError:
+            raise common from None
+        if _kind(doc) != "world":
+            raise common from None
+    kind = _kind(doc)
     if kind == "chart":
         check_chart_document(doc)
     elif kind == "scenario":
@@ -31,3 +37,9 @@ def check_file(path: str | Path) -> str:
         message = "not an ATEKS file: expected a top-level `mission:` (scenario), `states:` (chart) or `walls:` (world) key"
         raise InputError([Diagnostic(doc.file, 1, 1, "", message)])
     return kind
+
+
+def _kind(doc) -> str | None:
+    if isinstance(doc.data, dict):
+        return next((k for marker, k in MARKERS if marker in doc.data), None)
+    return None

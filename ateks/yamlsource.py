@@ -65,6 +65,10 @@ def dotted(loc: Loc) -> str:
 MAX_BYTES = 1_000_000
 MAX_VALUES = 20_000
 MAX_DEPTH = 64
+#: World files may be larger: a map imported from a building (``ateks import rosmap``) is mostly
+#: wall points. At this bound a file takes about 15 s to read and check.
+WORLD_MAX_BYTES = 8_000_000
+WORLD_MAX_VALUES = 250_000
 
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when PyYAML was built with it
 _SCALARS = yaml.SafeLoader("")
@@ -84,7 +88,7 @@ class _Refused(Exception):
         self.where = where
 
 
-def _check_bounds(text: str) -> None:
+def _check_bounds(text: str, max_values: int) -> None:
     """One pass over the parse events, before anything is built: nesting depth, the number of
     values with aliases expanded, and aliases used inside their own anchor (a cycle)."""
     sizes: dict[str, int] = {}
@@ -109,8 +113,8 @@ def _check_bounds(text: str) -> None:
             anchor, first = open_anchors.pop()
             if anchor is not None:
                 sizes[anchor] = total - first + 1
-        if total > MAX_VALUES:
-            raise _Refused(_mark(event), f"more than {MAX_VALUES} values with aliases expanded")
+        if total > max_values:
+            raise _Refused(_mark(event), f"more than {max_values} values with aliases expanded")
 
 
 def _scalar(node: yaml.ScalarNode, loc: Loc, doc: YamlDocument, errors: list[Diagnostic]) -> Any:
@@ -196,12 +200,12 @@ def _line_column(text: str, index: int) -> tuple[int, int]:
     return line, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
-def parse_yaml(text: str, file: str) -> YamlDocument:
+def parse_yaml(text: str, file: str, *, max_values: int = MAX_VALUES) -> YamlDocument:
     """Parse YAML text within the reader's bounds; raises :class:`InputError` for syntax errors,
     bad bytes, refused sizes, duplicate keys and values no safe loader builds, each located."""
     doc = YamlDocument(file=file, data=None)
     try:
-        _check_bounds(text)
+        _check_bounds(text, max_values)
         root = yaml.compose(text, Loader=_LOADER)
     except _Refused as refused:
         raise InputError([Diagnostic(file, *refused.where, "", str(refused))]) from None
@@ -225,7 +229,7 @@ def parse_yaml(text: str, file: str) -> YamlDocument:
     return doc
 
 
-def load_yaml(path: str | Path) -> YamlDocument:
+def load_yaml(path: str | Path, *, max_bytes: int = MAX_BYTES, max_values: int = MAX_VALUES) -> YamlDocument:
     """Read and parse a YAML file; a missing, unreadable, oversized or non-UTF-8 file, and a
     directory, device or pipe, is an :class:`InputError` too."""
     path = Path(path)
@@ -233,13 +237,13 @@ def load_yaml(path: str | Path) -> YamlDocument:
         raise InputError([Diagnostic(str(path), 1, 1, "", "not a regular file")])
     try:
         with path.open("rb") as stream:
-            data = stream.read(MAX_BYTES + 1)
+            data = stream.read(max_bytes + 1)
     except OSError as exc:
         raise InputError(
             [Diagnostic(str(path), 1, 1, "", f"cannot read file: {exc.strerror}")]
         ) from None
-    if len(data) > MAX_BYTES:
-        raise InputError([Diagnostic(str(path), 1, 1, "", f"larger than {MAX_BYTES} bytes")])
+    if len(data) > max_bytes:
+        raise InputError([Diagnostic(str(path), 1, 1, "", f"larger than {max_bytes} bytes")])
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -247,7 +251,7 @@ def load_yaml(path: str | Path) -> YamlDocument:
         line, column = _line_column(before, len(before))
         raise InputError([Diagnostic(str(path), line, column, "",
                                      "not UTF-8 text (bytes no UTF-8 text contains)")]) from None  # fmt: skip
-    return parse_yaml(text, str(path))
+    return parse_yaml(text, str(path), max_values=max_values)
 
 
 def referenced_file(doc: YamlDocument, loc: Loc, name: str) -> tuple[Path | None, list[Diagnostic]]:

@@ -194,3 +194,23 @@ def test_an_empty_file_and_a_control_character_after_a_blank_first_line_are_loca
         with pytest.raises(InputError) as caught:
             parse_yaml(text, "f.yaml")
         assert (caught.value.diagnostics[0].line, caught.value.diagnostics[0].column) == where
+
+
+def test_world_files_may_hold_more_values_than_charts_and_scenarios(tmp_path):
+    """An imported building is mostly wall points: a world of 30,000 values loads, a chart of the
+    same size is refused, by `ateks check` too."""
+    from ateks.chart.loader import load_chart
+    from ateks.sim.world import load_world
+
+    points = ", ".join(f"[{k * 0.01:.2f}, 0]" for k in range(10_000))
+    world = tmp_path / "world.yaml"
+    world.write_text(f"name: big\nwalls:\n  - {{points: [{points}]}}\n")
+    assert len(load_world(world).walls[0].points) == 10_000
+    chart = tmp_path / "chart.yaml"
+    chart.write_text(f"chart: big\nstates:\n  s: {{final: true, description: x}}\npadding: [{points}]\n")
+    with pytest.raises(InputError, match="more than 20000 values"):
+        load_chart(chart)
+    runner = CliRunner()
+    assert runner.invoke(app, ["check", str(world)]).exit_code == 0
+    refused = runner.invoke(app, ["check", str(chart)])
+    assert refused.exit_code == 2 and "more than 20000 values" in refused.output

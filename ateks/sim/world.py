@@ -15,7 +15,14 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_valida
 
 from ateks.diagnostics import InputError
 from ateks.plan import PlanWall
-from ateks.yamlsource import Loc, YamlDocument, load_yaml, validate
+from ateks.yamlsource import (
+    WORLD_MAX_BYTES,
+    WORLD_MAX_VALUES,
+    Loc,
+    YamlDocument,
+    load_yaml,
+    validate,
+)
 
 #: A world is a building: coordinates within 10 km of its origin and sizes up to 1 km, so no value
 #: overflows the simulator's arithmetic or a figure's axes.
@@ -244,7 +251,7 @@ def semantic_problems(world: WorldFile) -> list[tuple[Loc, str]]:
 
 def load_world(path: str | Path) -> WorldFile:
     """Load and fully check a world file; raises :class:`InputError` listing every problem."""
-    doc = load_yaml(path)
+    doc = load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES)
     return check_world_document(doc)
 
 
