@@ -45,3 +45,17 @@ def test_every_behavior_param_is_documented_with_its_default_and_range(name):
 def test_every_perception_param_is_documented_with_its_default_and_range():
     section = PERCEPTION.split("\n## Parameters\n", 1)[1].split("\n## ", 1)[0]
     assert documented(section) == expected(PerceptionParams)
+
+
+@pytest.mark.parametrize("name", sorted(registry()))
+def test_behavior_params_are_read_only_as_documented(name):
+    """One Params instance serves every entry of a chart state: a behavior that could change it
+    would change the next entry's behavior too."""
+    from pydantic import ValidationError
+
+    params = registry()[name].Params()
+    key = next(iter(registry()[name].Params.model_fields), None)
+    if key is None:
+        return
+    with pytest.raises(ValidationError, match="frozen"):
+        setattr(params, key, getattr(params, key))

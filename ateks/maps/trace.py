@@ -49,17 +49,21 @@ def trace_walls(grid: OccupancyMap, params: TraceParams = TraceParams()) -> list
     height, width = closed.shape
     contours, _ = cv2.findContours(closed, cv2.RETR_LIST, cv2.CHAIN_APPROX_SIMPLE)
     tolerance = params.simplify / grid.resolution
-    loops = []
+    kept = []
     for contour in contours:
         cells = contour[:, 0, :]
         if np.any((cells == 0) | (cells == [width - 1, height - 1])):
             continue  # the window's own edge, in closed space
-        if len(cells) > 2:
-            cells = cv2.approxPolyDP(contour, tolerance, closed=True)[:, 0, :]
-        points = np.round(grid.to_world(cells[:, 1] + top, cells[:, 0] + left), 3)
-        if len(points) == 1:  # one closed cell alone: a wall across it, one cell long
-            half = np.array([grid.resolution / 2, 0.0])
-            loops.append(np.round(np.vstack([points - half, points + half]), 3))
+        kept.append(cv2.approxPolyDP(contour, tolerance, closed=True)[:, 0, :] if len(cells) > 2 else cells)
+    if not kept:
+        return []
+    cells = np.concatenate(kept)  # one transform for every loop: 4,500 loops cost 0.6 s one by one
+    points = np.round(grid.to_world(cells[:, 1] + top, cells[:, 0] + left), 3)
+    half = np.array([grid.resolution / 2, 0.0])
+    loops = []
+    for loop in np.split(points, np.cumsum([len(k) for k in kept])[:-1]):
+        if len(loop) == 1:  # one closed cell alone: a wall across it, one cell long
+            loops.append(np.round(np.concatenate((loop - half, loop + half)), 3))
         else:
-            loops.append(np.vstack([points, points[:1]]))
+            loops.append(np.concatenate((loop, loop[:1])))
     return loops

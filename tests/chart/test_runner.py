@@ -441,3 +441,15 @@ def test_the_first_failure_names_the_run_when_a_second_follows(tmp_path):
     result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
     assert not result.success
     assert result.reason.startswith("failure state 'left_failed' after 'turn_accomplished' in 'quick'")
+
+
+def test_a_loaded_chart_is_read_only():
+    """Runs of a sweep share one loaded chart: none may change it for the others."""
+    from pydantic import ValidationError
+
+    chart = load_chart(PAPER_CHART, paper_registry())
+    with pytest.raises(ValidationError, match="frozen"):
+        chart.spec.chart = "other"
+    state = next(iter(chart.nodes.values())).spec
+    with pytest.raises(ValidationError, match="frozen"):
+        state.timeout = 1.0
