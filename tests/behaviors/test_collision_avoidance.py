@@ -80,9 +80,10 @@ def test_in_a_dead_end_pocket_the_escape_backs_out_straight():
     # turn would come closer than the leg's 0.12 m; only reversing keeps it.
     pocket = np.concatenate((wall(-1, 0.445, 0.65, 0.445), wall(-1, -0.445, 0.65, -0.445),
                              wall(0.65, -0.445, 0.65, 0.445)))  # fmt: skip
-    behavior = avoider("move_in_room")
-    v, w = behavior._escape(pocket, PerceptionParams(), 0.0, 0.12)
-    assert (v, w) == (-behavior.params.creep_speed, 0.0)
+    for kind in ("move_in_room", "doorway_passing"):  # a door frame's escape may reverse too
+        behavior = avoider(kind)
+        v, w = behavior._escape(pocket, PerceptionParams(), 0.0, 0.12)
+        assert (v, w) == (-behavior.params.creep_speed, 0.0), kind
 
 
 def test_with_room_to_the_left_the_escape_keeps_moving_forward_where_it_is_safe():
@@ -190,3 +191,5 @@ def test_escape_mode_backs_out_straight_and_gives_up_where_reversing_comes_too_c
     behind = wall(-0.55 - 0.15, -0.5, -0.55 - 0.15, 0.5)
     blocked = observe(moded("escape"), behind)
     assert (blocked.v, blocked.w, blocked.outcome) == (0.0, 0.0, "escape_failed")
+    roomier = observe(moded("escape"), wall(-0.55 - 0.3, -0.5, -0.55 - 0.3, 0.5))  # 0.2 m left after
+    assert (roomier.v, roomier.w, roomier.outcome) == (-0.1, 0.0, None)

@@ -299,3 +299,19 @@ def test_cli_check_reports_chart_errors_with_exit_code_2(tmp_path):
     assert result.exit_code == 2
     assert f"{path}:4:15: states.go.behavior: unknown behavior 'no_such_behavior'" in result.output
     assert "Traceback" not in result.output
+
+
+def test_every_unknown_behavior_is_reported_not_only_the_first(tmp_path):
+    found = problems(tmp_path, """
+        chart: t
+        states:
+          one:
+            behavior: hover
+            outcomes: {x: two}
+          two:
+            behavior: levitate
+            outcomes: {y: end}
+          end: {final: true}
+    """)
+    unknown = [(line, column) for line, column, _, message in found if "unknown behavior" in message]
+    assert unknown == [(4, 15), (7, 15)], found

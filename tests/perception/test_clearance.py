@@ -58,3 +58,38 @@ def test_points_after_a_straight_drive_and_a_quarter_circle():
 def test_an_echo_spreads_across_five_points_by_default():
     points = sonar_cone_points(np.array([1.0]), np.array([[0.0, 0.0, 0.0]]), cone_deg=20.0)
     np.testing.assert_allclose(np.degrees(np.arctan2(points[:, 1], points[:, 0])), [-10, -5, 0, 5, 10])
+
+
+def reference_gap(points, v, w, times):
+    """The swept gap by the definition: integrate the unicycle, move each point into the chair's
+    frame at each instant, measure its distance from the footprint rectangle."""
+    best = math.inf
+    for t in times:
+        theta = w * t
+        if abs(w) < 1e-12:
+            x, y = v * t, 0.0
+        else:
+            x, y = v / w * math.sin(theta), v / w * (1 - math.cos(theta))
+        for px, py in points:
+            dx, dy = px - x, py - y
+            lx = math.cos(theta) * dx + math.sin(theta) * dy
+            ly = -math.sin(theta) * dx + math.cos(theta) * dy
+            best = min(best, math.hypot(max(abs(lx) - 0.55, 0.0), max(abs(ly) - 0.325, 0.0)))
+    return best
+
+
+def test_swept_clearances_and_points_after_match_the_definition_on_random_motions():
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        points = rng.uniform(-2.5, 2.5, (3, 2))
+        v, w = rng.uniform(-0.5, 0.5), rng.choice([0.0, rng.uniform(-0.8, 0.8)])
+        horizon = rng.uniform(0.3, 2.0)
+        (swept,) = swept_clearances(points, [(v, w)], horizon, P)
+        assert swept == pytest.approx(reference_gap(points, v, w, np.linspace(0, horizon, 7)[1:]), abs=1e-9)
+        moved = points_after(points, v, w, horizon)
+        for (px, py), (mx, my) in zip(points, moved, strict=True):
+            theta = w * horizon
+            x, y = (v * horizon, 0.0) if w == 0 else (v / w * math.sin(theta), v / w * (1 - math.cos(theta)))
+            expected = (math.cos(theta) * (px - x) + math.sin(theta) * (py - y),
+                        -math.sin(theta) * (px - x) + math.cos(theta) * (py - y))  # fmt: skip
+            assert (mx, my) == pytest.approx(expected, abs=1e-9)

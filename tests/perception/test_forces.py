@@ -149,3 +149,19 @@ def test_the_collision_check_is_strict_at_its_distances_and_a_percept_is_shared_
     assert dataclasses.replace(at_edge, kinect_clearance=0.4999).violates(0.5, 0.25)
     with pytest.raises(dataclasses.FrozenInstanceError):
         percept.reach = 1.0
+
+
+def test_an_echo_beyond_reach_pushes_nothing_and_never_pulls():
+    push = point_repulsion(np.array([[3.0, 0.0], [0.0, -4.0]]), np.array([1.0, 1.0]), reach=2.5)
+    np.testing.assert_array_equal(push, [0.0, 0.0])
+
+
+def test_footprint_clearance_measures_from_the_rectangle():
+    """Beside the chair (within its length) the gap is lateral only; ahead it is longitudinal and
+    also the gap ahead; off a corner it is the distance to the corner."""
+    from ateks.perception.forces import footprint_clearance
+
+    assert footprint_clearance(np.array([[0.0, 0.525]]), P) == pytest.approx((0.2, math.inf))
+    assert footprint_clearance(np.array([[1.0, 0.1]]), P) == pytest.approx((0.45, 0.45))
+    corner = footprint_clearance(np.array([[0.85, -0.725]]), P)
+    assert corner == pytest.approx((0.5, math.inf))
