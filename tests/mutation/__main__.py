@@ -21,7 +21,7 @@ from tests.mutation.mutants import Mutant, mutants_of, named, sample
 from tests.mutation.planted import PLANTS, Plant, planted_source
 from tests.mutation.reach import RCFILE, Reach
 from tests.mutation.targets import GROUPS, group_of, sources, tests_for
-from tests.mutation.workspace import FAILED, INTERRUPTED, PASSED, Workspace
+from tests.mutation.workspace import FAILED, INTERRUPTED, PASSED, USAGE, Workspace
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -84,7 +84,7 @@ def _mutation(pool: Queue, args, scratch: Path) -> int:
                 run = workspace.pytest(tests, first_failure=True, timeout=3 * reach.cost(tests) + 60)
             if run.code is None:
                 return mutant, "killed (timeout)"
-            if run.code in (FAILED, INTERRUPTED):
+            if run.code in (FAILED, INTERRUPTED) or (run.code == USAGE and "conftest" in run.stdout):
                 return mutant, "killed"
             return mutant, "survived" if run.code == PASSED else f"error (pytest exit {run.code})"
         finally:

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 #: pytest's exit codes: 0 all passed, 1 some failed, 2 interrupted (a collection error: the
-#: mutant does not import), 5 no tests collected.
-PASSED, FAILED, INTERRUPTED = 0, 1, 2
+#: mutant does not import), 4 usage error (also: the conftest does not import), 5 no tests collected.
+PASSED, FAILED, INTERRUPTED, USAGE = 0, 1, 2, 4
 
 
 @dataclass(frozen=True)
@@ -54,7 +54,7 @@ class Workspace:
             return TestRun(None, time.perf_counter() - began, ())
         failed = tuple(line.split()[1] for line in done.stdout.splitlines()
                        if line.startswith("FAILED "))  # fmt: skip
-        return TestRun(done.returncode, time.perf_counter() - began, failed, done.stdout)
+        return TestRun(done.returncode, time.perf_counter() - began, failed, done.stdout + done.stderr)
 
     def patched(self, path: str, text: str) -> _Patch:
         return _Patch(self.root / path, text)

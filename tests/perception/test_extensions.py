@@ -92,3 +92,11 @@ def test_memory_keeps_what_is_too_near_for_the_kinect_to_see_again():
     memory.update(0.0, Pose2D(), np.array([[1.2, 0.0], [2.0, 0.0]]))  # 0.85 m and 1.65 m ahead
     memory.update(0.5, Pose2D(), np.zeros((0, 2)))
     np.testing.assert_allclose(memory.robot_points(Pose2D()), [[1.2, 0.0]], atol=0.03)
+
+
+def test_a_point_just_behind_the_centre_is_not_in_the_near_field_and_new_memory_is_empty():
+    """The near field starts at the chair's centre: a point 2 cm behind it is nowhere in the grid
+    (not wrapped round to its far end)."""
+    cloud = np.repeat(np.array([[-0.02, 0.0, 0.5]], np.float32), 2 * P.near_min_points, axis=0)
+    assert not grid_counts(cloud, P).near.any()
+    assert len(NearFieldMemory(P, MountPose(), math.radians(57)).robot_points(Pose2D())) == 0
