@@ -453,3 +453,11 @@ def test_a_loaded_chart_is_read_only():
     state = next(iter(chart.nodes.values())).spec
     with pytest.raises(ValidationError, match="frozen"):
         state.timeout = 1.0
+
+
+def test_the_result_keeps_the_measured_speeds_of_each_tick():
+    """The kinematic plant measures what it was told the tick before: v and w both."""
+    result = run()
+    assert result.measured.shape == result.command.shape == (len(result.time), 2)
+    np.testing.assert_allclose(result.measured[1:], result.command[:-1])
+    assert np.abs(result.measured[:, 1]).max() > 0.1  # the turns were measured
