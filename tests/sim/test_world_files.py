@@ -121,3 +121,13 @@ def test_cli_draw_writes_a_png(tmp_path, teknopark_path):
     result = CliRunner().invoke(app, ["draw", str(teknopark_path), "-o", str(target)])
     assert result.exit_code == 0, result.output
     assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_misspelt_key_inside_a_list_item_lists_that_items_keys(tmp_path):
+    path = tmp_path / "world.yaml"
+    path.write_text("name: w\nwalls:\n  - {points: [[0, 0], [1, 0]], thikness: 0.1}\n")
+    with pytest.raises(InputError) as caught:
+        load_world(path)
+    (problem,) = caught.value.diagnostics
+    assert (problem.line, problem.column, problem.path) == (3, 32, "walls.0.thikness")
+    assert problem.message == "unknown key (expected one of: name, points, thickness, z)"
