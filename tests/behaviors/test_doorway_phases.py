@@ -1,0 +1,66 @@
+"""Doorway Passing's approach and align phases, one tick at a time at chosen poses by door-a of
+teknopark (centre (4, 6), passed northward from room A; the near control point is (4, 5))."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ateks.behavior import BehaviorContext, Observation, PerceptionCache
+from ateks.geometry import Pose2D
+from ateks.mission import Leg, MissionCursor, MissionPlan
+from ateks.plan import BuildingPlan
+from ateks.readings import Readings
+from ateks.resources import DEFAULT_WORLD
+from ateks.sim import SonarSpec
+from ateks.sim.world import load_world
+from behaviors.doorway_passing import DoorwayParams, DoorwayPassing
+
+PLAN = BuildingPlan.from_world(load_world(DEFAULT_WORLD))
+SONAR = SonarSpec()
+NORTH = math.pi / 2
+
+
+def tick(phase: str, pose: Pose2D, measured_w: float = 0.0):
+    """One step of a fresh behavior in ``phase`` at ``pose``, with nothing sensed."""
+    behavior = DoorwayPassing(DoorwayParams(phase=phase))
+    cursor = MissionCursor(MissionPlan(legs=[Leg(kind="doorway_passing", door="door-a")]), index=0)
+    behavior.start(BehaviorContext(state=phase, start_time=0.0, mission=cursor, plan=PLAN,
+                                   sonar_names=tuple(m.name for m in SONAR.mounts)))  # fmt: skip
+    readings = Readings(time=0.0, pose_fix=pose, cloud=np.zeros((0, 3), np.float32),
+                        sonar=np.full(len(SONAR.mounts), np.nan), measured_v=0.0,
+                        measured_w=measured_w)  # fmt: skip
+    cache = PerceptionCache(readings, np.eye(4), SONAR.mount_array())
+    return behavior.step(Observation(0.0, pose, readings, cache))
+
+
+def test_approach_counts_the_axis_between_control_point_and_door_as_arrived_but_not_the_frame():
+    """On the axis 0.6 m short of the door centre the chair is past its control point: arrived.
+    0.2 m short it is in the frame's mouth, which is not where the approach ends."""
+    assert tick("approach", Pose2D(4.0, 5.4, NORTH)).outcome == "at_control_point"
+    inside = tick("approach", Pose2D(4.0, 5.8, NORTH))
+    assert inside.outcome is None
+    assert tick("approach", Pose2D(4.3, 5.4, NORTH)).outcome is None  # 0.3 m off the axis
+
+
+def test_approach_slows_to_six_tenths_of_the_distance_left():
+    near = tick("approach", Pose2D(4.0, 4.8, NORTH))  # 0.2 m short of the control point
+    assert near.v == pytest.approx(0.12) and near.outcome is None
+    far = tick("approach", Pose2D(4.0, 2.0, NORTH))
+    assert far.v == pytest.approx(DoorwayParams().approach_speed)
+
+
+def test_align_turns_in_place_toward_the_opening_centre_at_turn_gain():
+    """10 degrees off the axis on it: turn back at 1.2 x the error, without moving."""
+    off = tick("align", Pose2D(4.0, 5.0, NORTH - math.radians(10)))
+    assert (off.v, off.outcome) == (0.0, None)
+    assert off.w == pytest.approx(1.2 * math.radians(10))
+    # 0.1 m east of the axis, facing north: face the centre 1 m ahead, atan(0.1 / 1.0) to the left
+    beside = tick("align", Pose2D(4.1, 5.0, NORTH))
+    assert beside.w == pytest.approx(1.2 * math.atan2(0.1, 1.0))
+
+
+def test_align_ends_only_once_the_turn_has_settled():
+    assert tick("align", Pose2D(4.0, 5.0, NORTH)).outcome == "aligned"
+    turning = tick("align", Pose2D(4.0, 5.0, NORTH + math.radians(0.3)), measured_w=0.1)
+    assert (turning.v, turning.w, turning.outcome) == (0.0, 0.0, None)
