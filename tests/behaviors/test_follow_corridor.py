@@ -53,3 +53,45 @@ def test_slows_for_something_in_its_path():
     assert result.command[free, 0].max() == pytest.approx(0.5)
     assert near.any() and result.command[near, 0].max() <= 0.35
     assert not sim.contacts
+
+
+def corridor_tick(pose: Pose2D, **leg):
+    """One step of follow_corridor on teknopark's main corridor ((0.6, 7.1) -> (23.4, 7.1))."""
+    from ateks.behavior import BehaviorContext, Observation, PerceptionCache
+    from ateks.mission import Leg, MissionCursor, MissionPlan
+    from ateks.plan import BuildingPlan
+    from ateks.readings import Readings
+    from ateks.resources import DEFAULT_WORLD
+    from ateks.sim import SonarSpec
+    from ateks.sim.world import load_world
+    from behaviors.follow_corridor import CorridorParams, FollowCorridor
+
+    sonar = SonarSpec()
+    behavior = FollowCorridor(CorridorParams())
+    cursor = MissionCursor(MissionPlan(legs=[Leg(kind="follow_corridor", corridor="main", **leg)]), index=0)
+    behavior.start(BehaviorContext(state="follow", start_time=0.0, mission=cursor,
+                                   plan=BuildingPlan.from_world(load_world(DEFAULT_WORLD)),
+                                   sonar_names=tuple(m.name for m in sonar.mounts)))  # fmt: skip
+    readings = Readings(time=0.0, pose_fix=pose, cloud=np.zeros((0, 3), np.float32),
+                        sonar=np.full(len(sonar.mounts), np.nan), measured_v=0.0, measured_w=0.0)  # fmt: skip
+    return behavior.step(Observation(0.0, pose, readings, PerceptionCache(readings, np.eye(4), sonar.mount_array())))
+
+
+def test_pure_pursuit_of_a_carrot_lookahead_ahead_on_the_centreline():
+    """0.3 m left of the centreline, facing along it: the carrot is 1.2 m on and 0.3 m right,
+    w = 2 v y / (x^2 + y^2) at full speed."""
+    command = corridor_tick(Pose2D(5.0, 7.4, 0.0))
+    assert command.v == pytest.approx(0.5)
+    assert command.w == pytest.approx(2 * 0.5 * -0.3 / (1.2**2 + 0.3**2))
+    assert command.outcome is None
+
+
+def test_near_the_corridor_end_the_carrot_runs_on_past_it_and_the_end_is_reached_within_eps():
+    short = corridor_tick(Pose2D(22.8, 7.3, 0.0))  # 0.6 m before the end, outside eps
+    assert short.v == pytest.approx(0.5) and short.w < 0 and short.outcome is None
+    assert corridor_tick(Pose2D(23.0, 7.1, 0.0)).outcome == "follow_corridor_accomplished"
+
+
+def test_facing_away_from_the_carrot_it_turns_in_place_toward_it():
+    command = corridor_tick(Pose2D(5.0, 7.1, -math.radians(60)))  # 60 degrees right of the axis
+    assert (command.v, command.w) == (0.0, pytest.approx(0.4))
