@@ -21,17 +21,32 @@ SONAR = SonarSpec()
 NORTH = math.pi / 2
 
 
-def tick(phase: str, pose: Pose2D, measured_w: float = 0.0):
-    """One step of a fresh behavior in ``phase`` at ``pose``, with nothing sensed."""
+NAMES = tuple(m.name for m in SONAR.mounts)
+NOTHING = np.zeros((0, 3), np.float32)
+
+
+def started(phase: str) -> DoorwayPassing:
     behavior = DoorwayPassing(DoorwayParams(phase=phase))
     cursor = MissionCursor(MissionPlan(legs=[Leg(kind="doorway_passing", door="door-a")]), index=0)
     behavior.start(BehaviorContext(state=phase, start_time=0.0, mission=cursor, plan=PLAN,
-                                   sonar_names=tuple(m.name for m in SONAR.mounts)))  # fmt: skip
-    readings = Readings(time=0.0, pose_fix=pose, cloud=np.zeros((0, 3), np.float32),
-                        sonar=np.full(len(SONAR.mounts), np.nan), measured_v=0.0,
+                                   sonar_names=NAMES))  # fmt: skip
+    return behavior
+
+
+def step(behavior, pose: Pose2D, *, time=0.0, measured_w=0.0, cloud=NOTHING, sonar=None):
+    """One tick at ``pose``; ``cloud`` is robot-frame, ``sonar`` ranges by name (others silent)."""
+    ranges = np.full(len(NAMES), np.nan)
+    for name, value in (sonar or {}).items():
+        ranges[NAMES.index(name)] = value
+    readings = Readings(time=time, pose_fix=pose, cloud=cloud, sonar=ranges, measured_v=0.0,
                         measured_w=measured_w)  # fmt: skip
     cache = PerceptionCache(readings, np.eye(4), SONAR.mount_array())
-    return behavior.step(Observation(0.0, pose, readings, cache))
+    return behavior.step(Observation(time, pose, readings, cache))
+
+
+def tick(phase: str, pose: Pose2D, measured_w: float = 0.0):
+    """One step of a fresh behavior in ``phase`` at ``pose``, with nothing sensed."""
+    return step(started(phase), pose, measured_w=measured_w)
 
 
 def test_approach_counts_the_axis_between_control_point_and_door_as_arrived_but_not_the_frame():
@@ -64,3 +79,33 @@ def test_align_ends_only_once_the_turn_has_settled():
     assert tick("align", Pose2D(4.0, 5.0, NORTH)).outcome == "aligned"
     turning = tick("align", Pose2D(4.0, 5.0, NORTH + math.radians(0.3)), measured_w=0.1)
     assert (turning.v, turning.w, turning.outcome) == (0.0, 0.0, None)
+
+
+def test_in_the_frame_the_side_sonars_give_the_offset_as_half_their_difference():
+    """Left 0.10 m, right 0.20 m (they add up to the 0.95 m door less the 0.65 m chair): the chair
+    is 0.05 m left of the centre; it heads right by 2.5 x 0.05 rad, inside what the jambs allow,
+    at heading_gain 1.5."""
+    command = step(started("pass"), Pose2D(4.0, 5.9, NORTH), sonar={"left": 0.10, "right": 0.20})
+    assert command.v == pytest.approx(DoorwayParams().pass_speed)
+    assert command.w == pytest.approx(1.5 * -(2.5 * 0.05))
+
+
+def test_a_pass_blocked_ahead_stands_and_gives_up_after_a_second():
+    ahead = np.column_stack((np.full(200, 0.65), np.linspace(-0.1, 0.1, 200), np.full(200, 0.5)))
+    behavior = started("pass")
+    pose = Pose2D(4.0, 5.5, NORTH)
+    first = step(behavior, pose, time=0.0, cloud=ahead.astype(np.float32))
+    assert (first.v, first.w, first.outcome) == (0.0, 0.0, None)
+    later = step(behavior, pose, time=1.0, cloud=ahead.astype(np.float32))
+    assert (later.v, later.w, later.outcome) == (0.0, 0.0, "blocked")
+
+
+def test_misaligned_needs_three_tight_ticks_in_a_row():
+    """In the frame turned 20 degrees the corners are too close to the jambs; one square tick in
+    between starts the count again."""
+    skew, square = Pose2D(4.0, 5.9, NORTH + math.radians(20)), Pose2D(4.0, 5.9, NORTH)
+    behavior = started("pass")
+    outcomes = [step(behavior, pose, time=0.1 * k).outcome
+                for k, pose in enumerate([skew, square, skew, skew])]  # fmt: skip
+    assert outcomes == [None] * 4
+    assert step(behavior, skew, time=0.4).outcome == "misaligned"
