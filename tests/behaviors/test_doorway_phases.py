@@ -109,3 +109,26 @@ def test_misaligned_needs_three_tight_ticks_in_a_row():
                 for k, pose in enumerate([skew, square, skew, skew])]  # fmt: skip
     assert outcomes == [None] * 4
     assert step(behavior, skew, time=0.4).outcome == "misaligned"
+
+
+def jambs(shift: float) -> np.ndarray:
+    """Robot-frame cloud of door-a's two jambs seen from (4.0, 4.5) facing north: the door plane
+    1.5 m ahead, the opening's centre ``shift`` to the left of the plan's."""
+    across = np.concatenate((np.linspace(0.48, 0.8, 12), -np.linspace(0.48, 0.8, 12))) + shift
+    x = np.full(across.size, 1.5)
+    return np.repeat(np.column_stack((x, across, np.full(across.size, 0.5))), 8, axis=0).astype(np.float32)
+
+
+def test_the_sensed_opening_is_adopted_then_low_pass_filtered_and_jumps_are_dropped():
+    """The first reading is taken whole; the next two are filtered (gain 0.2) whatever they say;
+    from then on a reading more than 6 cm off the held centre is dropped as noise."""
+    behavior = started("approach")
+    pose = Pose2D(4.0, 4.5, NORTH)
+    behavior.door = behavior._resolve_door(pose)
+    held = []
+    for k, shift in enumerate([0.0, 0.10, 0.10, 0.10, 0.07]):
+        readings = Readings(time=0.1 * k, pose_fix=pose, cloud=jambs(shift),
+                            sonar=np.full(len(NAMES), np.nan), measured_v=0.0, measured_w=0.0)  # fmt: skip
+        observation = Observation(0.1 * k, pose, readings, PerceptionCache(readings, np.eye(4), SONAR.mount_array()))
+        held.append(-behavior._lateral(observation))  # the chair is on the plan's axis
+    np.testing.assert_allclose(held, [0.0, 0.02, 0.036, 0.036, 0.0428], atol=2e-3)
