@@ -62,3 +62,58 @@ def test_a_cluttered_room_that_traps_free_headings_is_crossed_by_the_route(tmp_p
     result, _ = run_scenario(load_scenario(scenario_path), kinect=(160, 120))
     assert not result.contacts
     assert result.success, result.reason
+
+
+def mover():
+    """Move In Room on a leg to teknopark's node 2, started but not stepped."""
+    from ateks.behavior import BehaviorContext
+    from ateks.mission import Leg, MissionCursor, MissionPlan
+    from ateks.plan import BuildingPlan
+    from ateks.resources import DEFAULT_WORLD
+    from ateks.sim import SonarSpec
+    from ateks.sim.world import load_world
+    from behaviors.move_in_room import MoveInRoom, MoveInRoomParams
+
+    behavior = MoveInRoom(MoveInRoomParams())
+    cursor = MissionCursor(MissionPlan(legs=[Leg(kind="move_in_room", node="2")]), index=0)
+    behavior.start(BehaviorContext(state="move", start_time=0.0, mission=cursor,
+                                   plan=BuildingPlan.from_world(load_world(DEFAULT_WORLD)),
+                                   sonar_names=tuple(m.name for m in SonarSpec().mounts)))  # fmt: skip
+    return behavior
+
+
+def test_the_route_ahead_starts_at_the_chair_and_skips_the_point_it_has_passed():
+    import numpy as np
+
+    behavior = mover()
+    behavior.route = np.array([(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0)])
+    ahead = behavior._route_ahead(Pose2D(1.1, 0.05, 0.0))
+    np.testing.assert_allclose(ahead, [(1.1, 0.05), (2.0, 0.0), (3.0, 0.0)])
+
+
+def test_a_blocked_goal_direction_picks_the_open_heading_nearest_the_goal():
+    """A wall 1.5 m ahead from 0.6 m right to 0.3 m left of the centreline; the goal 10 degrees
+    left: the nearest open heading on the left wins over the far-off open ones."""
+    import numpy as np
+
+    ys = np.linspace(-0.6, 0.3, 60)
+    wall = np.column_stack((np.full(ys.size, 1.5), ys))
+    goal = np.array([3.0 * math.cos(math.radians(10)), 3.0 * math.sin(math.radians(10))])
+    heading = math.degrees(mover()._free_heading(goal, wall))
+    assert 10 < heading < 40
+
+
+def test_with_nothing_sensed_on_the_way_no_route_is_searched():
+    """The route search runs only when something sensed blocks the straight way to the node."""
+    import numpy as np
+
+    from ateks.behavior import Observation, PerceptionCache
+    from ateks.readings import Readings
+    from ateks.sim import SonarSpec
+
+    behavior, sonar = mover(), SonarSpec()
+    pose = Pose2D(1.5, 1.5, 0.0)
+    readings = Readings(time=0.0, pose_fix=pose, cloud=np.zeros((0, 3), np.float32),
+                        sonar=np.full(len(sonar.mounts), np.nan), measured_v=0.0, measured_w=0.0)  # fmt: skip
+    behavior.step(Observation(0.0, pose, readings, PerceptionCache(readings, np.eye(4), sonar.mount_array())))
+    assert behavior.route is None and behavior.grid is None

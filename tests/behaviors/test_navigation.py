@@ -1,0 +1,27 @@
+"""The helpers every built-in behavior shares: where a leg ends, and sonar reliability."""
+
+import pytest
+
+from ateks.geometry import Pose2D
+from ateks.mission import Leg
+from ateks.plan import BuildingPlan
+from ateks.resources import DEFAULT_WORLD
+from ateks.sim.world import load_world
+from behaviors.navigation import leg_goal, sonar_weights
+
+PLAN = BuildingPlan.from_world(load_world(DEFAULT_WORLD))
+
+
+def test_where_each_kind_of_leg_ends():
+    here = Pose2D(4.0, 3.0, 0.0)
+    assert leg_goal(PLAN, Leg(kind="follow_corridor", corridor="main"), here) == pytest.approx((23.4, 7.1))
+    assert leg_goal(PLAN, Leg(kind="follow_corridor", corridor="main", toward="start"), here) == pytest.approx((0.6, 7.1))
+    assert leg_goal(PLAN, Leg(kind="doorway_passing", door="door-a"), here) == pytest.approx((4.0, 5.0))
+    assert leg_goal(PLAN, Leg(kind="move_in_room", node="2"), here) == pytest.approx(PLAN.nodes["2"])
+    points = Leg(kind="doorway_passing", door="door-a", control_points=[(4, 5), (4, 7)])
+    assert leg_goal(PLAN, points, here) == pytest.approx((4, 7))
+
+
+def test_sonars_not_named_get_no_weight():
+    names = ("front", "left", "rear")
+    assert sonar_weights(names, {"front": 0.5, "left": 0.3}).tolist() == [0.5, 0.3, 0.0]
