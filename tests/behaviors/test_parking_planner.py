@@ -37,3 +37,103 @@ def test_within_three_degrees_and_five_centimetres_the_chair_is_already_on_the_l
     off = plan_maneuver(Pose2D(-2.0, -0.3, math.radians(3.5)), line, 1.0, 0.5)
     assert off is not None and off.turn == -1.0 and off.straight > 0
     assert plan_maneuver(Pose2D(-2.0, 0.1, math.radians(2.5)), line, 1.0, 0.5) is None  # 10 cm off
+
+
+def test_the_parking_line_runs_gap_plus_half_a_width_off_the_nearest_face_on_the_nodes_side():
+    """Two faces; the node (2, 1.5) is nearest the one along y = 1 (from x = 0 to 4), above it."""
+    from behaviors.parking import parking_line
+
+    faces = [((0.0, 1.0), (4.0, 1.0)), ((6.0, -3.0), (6.0, 3.0))]
+    along = parking_line(faces, (2.0, 1.5), gap=0.3, width=0.64, facing=1)
+    assert (along.x, along.y, along.theta) == pytest.approx((2.0, 1.0 + 0.3 + 0.32, 0.0))
+    against = parking_line(faces, (2.0, 1.5), gap=0.3, width=0.64, facing=-1)
+    assert (against.x, against.y, abs(against.theta)) == pytest.approx((2.0, 1.62, math.pi))
+    below = parking_line([((0.0, 1.0), (4.0, 1.0))], (1.0, 0.2), gap=0.3, width=0.64, facing=1)
+    assert (below.x, below.y) == pytest.approx((1.0, 1.0 - 0.62))
+    slanted = parking_line([((0.0, 0.0), (3.0, 3.0))], (0.0, 2.0), gap=0.3, width=0.64, facing=1)
+    side = 0.62 / math.sqrt(2)
+    assert (slanted.x, slanted.y) == pytest.approx((1.0 - side, 1.0 + side))
+
+
+def test_a_footprint_is_free_only_with_two_centimetres_all_round():
+    import numpy as np
+
+    from behaviors.parking import footprint_is_free
+
+    pose = Pose2D(1.0, 1.0, math.pi / 2)  # 1.10 m along y, 0.65 m along x
+    assert footprint_is_free(np.array([[1.0 + 0.325 + 0.03, 1.0]]), pose, 1.10, 0.65)
+    assert not footprint_is_free(np.array([[1.0 + 0.325 + 0.01, 1.0]]), pose, 1.10, 0.65)
+    assert footprint_is_free(np.array([[1.0, 1.0 + 0.55 + 0.03]]), pose, 1.10, 0.65)
+    assert not footprint_is_free(np.array([[1.0, 1.0 + 0.55 + 0.01]]), pose, 1.10, 0.65)
+    assert footprint_is_free(np.zeros((0, 2)), pose, 1.10, 0.65)
+
+
+def test_the_sensed_face_is_the_line_of_points_next_to_the_node_and_needs_eight():
+    import numpy as np
+
+    from behaviors.parking import sensed_face
+
+    ys = np.linspace(0.0, 1.0, 8)
+    wall = np.column_stack((np.full(8, 3.0), ys))
+    far = np.column_stack((np.full(8, 9.0), ys))
+    a, b = sensed_face(np.vstack((wall, far)), node=(2.0, 0.5), reach=2.0, spread=1.5)
+    assert sorted([a, b]) == [pytest.approx((3.0, 0.0)), pytest.approx((3.0, 1.0))]
+    assert sensed_face(wall[:7], node=(2.0, 0.5), reach=2.0, spread=1.5) is None  # seven points
+    assert sensed_face(wall, node=(0.5, 0.5), reach=2.0, spread=1.5) is None  # out of reach
+    # 0.5 m from the wall's top point: in reach (distance counts x and y, each its own)
+    assert sensed_face(wall, node=(3.5, 1.0), reach=1.5, spread=1.5) is not None
+
+
+def parker():
+    """Parking on a leg to teknopark's node 13 beside the outer wall, started, nothing sensed."""
+    from ateks.behavior import BehaviorContext
+    from ateks.mission import Leg, MissionCursor, MissionPlan
+    from ateks.plan import BuildingPlan
+    from ateks.resources import DEFAULT_WORLD
+    from ateks.sim import SonarSpec
+    from ateks.sim.world import load_world
+    from behaviors.parking import Parking, ParkingParams
+
+    behavior = Parking(ParkingParams())
+    legs = [Leg(kind="move_in_room", node="13", park="outer")]
+    behavior.start(BehaviorContext(state="parking", start_time=0.0,
+                                   mission=MissionCursor(MissionPlan(legs=legs), index=0),
+                                   plan=BuildingPlan.from_world(load_world(DEFAULT_WORLD)),
+                                   sonar_names=tuple(m.name for m in SonarSpec().mounts)))  # fmt: skip
+    return behavior
+
+
+def observed(pose, measured_w=0.0):
+    import numpy as np
+
+    from ateks.behavior import Observation, PerceptionCache
+    from ateks.readings import Readings
+    from ateks.sim import SonarSpec
+
+    sonar = SonarSpec()
+    readings = Readings(time=0.0, pose_fix=pose, cloud=np.zeros((0, 3), np.float32),
+                        sonar=np.full(len(sonar.mounts), np.nan), measured_v=0.0,
+                        measured_w=measured_w)  # fmt: skip
+    return Observation(0.0, pose, readings, PerceptionCache(readings, np.eye(4), sonar.mount_array()))
+
+
+def test_the_fallback_controller_stops_on_the_spot_turns_there_and_backs_to_a_spot_behind():
+    behavior = parker()
+    behavior.fallback = Pose2D(5.0, 2.0, 0.0)
+    done = behavior._fallback(observed(Pose2D(5.02, 2.0, 0.0)))
+    assert (done.v, done.w, done.outcome) == (0.0, 0.0, "parking_accomplished")
+    turning = behavior._fallback(observed(Pose2D(5.02, 2.0, 0.2)))
+    assert (turning.v, turning.outcome) == (0.0, None) and turning.w == pytest.approx(-0.2)
+    behind = behavior._fallback(observed(Pose2D(6.0, 2.0, 0.0)))  # 1 m past it, facing away
+    assert behind.v == pytest.approx(-0.25) and behind.outcome is None
+
+
+def test_settled_on_the_line_the_parking_ends_standing():
+    from behaviors.parking import Maneuver
+
+    behavior = parker()
+    line = Pose2D(5.0, 2.0, 0.0)
+    behavior.maneuver, behavior.phase = Maneuver(line, Pose2D(3.0, 2.0, 0.0), 0.0, 1.0, 1.0), "settle"
+    behavior.settle_from = -2.0
+    done = behavior.step(observed(Pose2D(5.0, 2.0, 0.0)))
+    assert (done.v, done.w, done.outcome) == (0.0, 0.0, "parking_accomplished")
