@@ -56,3 +56,32 @@ def test_turn_with_neither_heading_nor_turn_by_faces_the_next_legs_goal():
     heading = math.degrees(result.pose[k, 2])
     assert abs(math.remainder(heading - 90.0, 360.0)) <= 3.0
     assert not sim.contacts
+
+
+def test_a_manoeuvre_under_way_is_dropped_once_it_is_no_longer_clear():
+    """The chair was creeping forward to make room for its turn; now a wall stands 3 cm ahead of
+    its front: that creep is not kept, whatever time it had left."""
+    import numpy as np
+
+    from ateks.behavior import BehaviorContext, Observation, PerceptionCache
+    from ateks.mission import Leg, MissionCursor, MissionPlan
+    from ateks.readings import Readings
+    from ateks.sim import SonarSpec
+    from behaviors.turn import Turn, TurnParams
+
+    sonar = SonarSpec()
+    behavior = Turn(TurnParams())
+    cursor = MissionCursor(MissionPlan(legs=[Leg(kind="turn", turn_by_deg=90)]), index=0)
+    behavior.start(BehaviorContext(state="turn", start_time=0.0, mission=cursor,
+                                   sonar_names=tuple(m.name for m in sonar.mounts)))  # fmt: skip
+    behavior.move, behavior.move_until = (behavior.params.creep_speed, 0.0), 10.0
+    ys = np.linspace(-1.0, 1.0, 101)
+    walls = np.vstack((np.column_stack((np.full(101, 0.58), ys)),  # 3 cm ahead of the front
+                       np.column_stack((ys * 0.5, np.full(101, 0.36))),  # 3.5 cm beside, left
+                       np.column_stack((ys * 0.5, np.full(101, -0.36)))))  # and right
+    readings = Readings(time=1.0, pose_fix=Pose2D(), cloud=np.zeros((0, 3), np.float32),
+                        sonar=np.full(len(sonar.mounts), np.nan), measured_v=0.0, measured_w=0.0)  # fmt: skip
+    observation = Observation(1.0, Pose2D(), readings, PerceptionCache(readings, np.eye(4), sonar.mount_array()),
+                              remembered=walls)  # fmt: skip
+    v, w = behavior._clear_motion(observation, 0.0, 0.4, math.radians(90))
+    assert v <= 0.0  # not the blocked creep: a reverse, or standing
