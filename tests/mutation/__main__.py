@@ -84,7 +84,7 @@ def _mutation(pool: Queue, args, scratch: Path) -> int:
                 run = workspace.pytest(tests, first_failure=True, timeout=3 * reach.cost(tests) + 60)
             if run.code is None:
                 return mutant, "killed (timeout)"
-            if run.code in (FAILED, INTERRUPTED) or (run.code == USAGE and "conftest" in run.stdout):
+            if run.code in (FAILED, INTERRUPTED) or (run.code == USAGE and _not_collected(run.stdout)):
                 return mutant, "killed"
             return mutant, "survived" if run.code == PASSED else f"error (pytest exit {run.code})"
         finally:
@@ -110,6 +110,12 @@ def _mutation(pool: Queue, args, scratch: Path) -> int:
             if not verdict.startswith("killed"):
                 print(f"{verdict}: {mutant.name()}")
     return 0
+
+
+def _not_collected(output: str) -> bool:
+    """pytest's usage error when a named test's module (or the conftest) no longer imports: the
+    mutant broke the import, which the unmutated baseline did not."""
+    return "found no collectors for" in output or "while loading conftest" in output
 
 
 def _baseline(pool: Queue, tests: list[str], scratch: Path, jobs: int) -> Reach:

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 #: pytest's exit codes: 0 all passed, 1 some failed, 2 interrupted (a collection error: the
-#: mutant does not import), 4 usage error (also: the conftest does not import), 5 no tests collected.
+#: mutant does not import), 4 usage error (also: a named test whose module no longer imports),
+#: 5 no tests collected.
 PASSED, FAILED, INTERRUPTED, USAGE = 0, 1, 2, 4
 
 
