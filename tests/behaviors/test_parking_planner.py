@@ -137,3 +137,25 @@ def test_settled_on_the_line_the_parking_ends_standing():
     behavior.settle_from = -2.0
     done = behavior.step(observed(Pose2D(5.0, 2.0, 0.0)))
     assert (done.v, done.w, done.outcome) == (0.0, 0.0, "parking_accomplished")
+
+
+def test_a_maneuver_whose_settling_run_is_blocked_is_not_taken():
+    """From node 12 the shortest way onto the parking line by node 13 ends heading north; an
+    obstacle 1.5 cm beyond where its settling run ends rules it out (the end of the run is
+    checked, not a run from where the chair starts)."""
+    import numpy as np
+
+    behavior = parker()
+    start = Pose2D(20.6, 2.4, math.atan2(1.8 - 2.4, 22.9 - 20.6))
+    free = parker()
+    free._plan(observed(start))
+    assert free.maneuver is not None and free.maneuver.line.theta == pytest.approx(math.pi / 2)
+    post = start.to_local(np.array([[23.1587, 3.0268 + 0.3 + 0.55 + 0.015]]))
+    behavior._plan(observed_with(start, post))
+    assert behavior.maneuver is None or behavior.maneuver.line.theta == pytest.approx(-math.pi / 2)
+
+
+def observed_with(pose, remembered):
+    from dataclasses import replace
+
+    return replace(observed(pose), remembered=remembered)
