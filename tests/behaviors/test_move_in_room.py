@@ -117,3 +117,18 @@ def test_with_nothing_sensed_on_the_way_no_route_is_searched():
                         sonar=np.full(len(sonar.mounts), np.nan), measured_v=0.0, measured_w=0.0)  # fmt: skip
     behavior.step(Observation(0.0, pose, readings, PerceptionCache(readings, np.eye(4), sonar.mount_array())))
     assert behavior.route is None and behavior.grid is None
+
+
+def test_the_route_search_covers_route_margin_beyond_chair_and_node_inside_the_walls():
+    """Chair (1, 2), node 2 at (4, 4.4), margin 5 m: the box runs to x = 9 and y = 9.4, and on
+    the low side stops at teknopark's outer wall (x, y = -0.1) rather than at -4 and -3."""
+    import numpy as np
+
+    behavior = mover()
+    behavior._plan(Pose2D(1.0, 2.0, 0.0), (4.0, 4.4), np.zeros((0, 2)))
+    grid = behavior.grid
+    rows, cols = grid.clearance.shape
+    x0, y0 = grid.origin
+    assert x0 + cols * grid.cell >= 9.0 - 1e-6 and y0 + rows * grid.cell >= 9.4 - 1e-6
+    assert x0 + cols * grid.cell < 9.0 + 2 * grid.cell
+    assert -0.5 < x0 <= 0.0 and -0.5 < y0 <= 0.0
