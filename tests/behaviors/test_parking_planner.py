@@ -50,9 +50,10 @@ def test_the_parking_line_runs_gap_plus_half_a_width_off_the_nearest_face_on_the
     assert (against.x, against.y, abs(against.theta)) == pytest.approx((2.0, 1.62, math.pi))
     below = parking_line([((0.0, 1.0), (4.0, 1.0))], (1.0, 0.2), gap=0.3, width=0.64, facing=1)
     assert (below.x, below.y) == pytest.approx((1.0, 1.0 - 0.62))
-    slanted = parking_line([((0.0, 0.0), (3.0, 3.0))], (0.0, 2.0), gap=0.3, width=0.64, facing=1)
+    # a slanted face far from the origin, the node 0.3 m above it: the side is the node's
+    slanted = parking_line([((10.0, 0.0), (14.0, 4.0))], (12.0, 2.3), gap=0.3, width=0.64, facing=1)
     side = 0.62 / math.sqrt(2)
-    assert (slanted.x, slanted.y) == pytest.approx((1.0 - side, 1.0 + side))
+    assert (slanted.x, slanted.y) == pytest.approx((12.15 - side, 2.15 + side))
 
 
 def test_a_footprint_is_free_only_with_two_centimetres_all_round():
