@@ -256,7 +256,8 @@ def schema(
 
 def _print_figures(figures: dict[str, float]) -> None:
     for name, value in figures.items():
-        out.print(f"{name}: {value:.4g}", markup=False)
+        text = str(value) if isinstance(value, int) and not isinstance(value, bool) else f"{value:.4g}"
+        out.print(f"{name}: {text}", markup=False)
 
 
 @bench_app.command("sensors")
