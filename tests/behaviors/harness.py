@@ -8,15 +8,18 @@ from pathlib import Path
 
 import numpy as np
 
-from ateks.behavior import registry
+from ateks.behavior import Observation, PerceptionCache, registry
 from ateks.chart.loader import load_chart
 from ateks.faults import with_faults
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.plant import SimulatedPlant
+from ateks.readings import Readings
 from ateks.runner import Runner, RunResult
-from ateks.sim import SimSpec, Simulation
+from ateks.sim import SimSpec, Simulation, SonarSpec
 from ateks.sim.world import WorldFile
+
+SONAR = SonarSpec()
 
 SAFETY = {
     "initial": "watching",
@@ -78,3 +81,21 @@ def ticks_in(result: RunResult, state: str) -> np.ndarray:
         if interval.state == state:
             mask |= (result.time >= interval.start - 1e-9) & (result.time < interval.end - 1e-9)
     return mask
+
+
+def observation_at(pose: Pose2D, *, time: float = 0.0, cloud: np.ndarray | None = None,
+                   sonar: dict[str, float] | None = None, remembered: np.ndarray | None = None,
+                   measured_v: float = 0.0, measured_w: float = 0.0) -> Observation:  # fmt: skip
+    """One tick's Observation for stepping a behavior by hand at ``pose``: a robot-frame
+    ``cloud`` (none by default), sonar ranges by name (the others silent), ``remembered``
+    robot-frame points (what the near-field memory would hold)."""
+    names = [m.name for m in SONAR.mounts]
+    ranges = np.full(len(names), np.nan)
+    for name, value in (sonar or {}).items():
+        ranges[names.index(name)] = value
+    readings = Readings(time=time, pose_fix=pose,
+                        cloud=np.zeros((0, 3), np.float32) if cloud is None else cloud,
+                        sonar=ranges, measured_v=measured_v, measured_w=measured_w)  # fmt: skip
+    cache = PerceptionCache(readings, np.eye(4), SONAR.mount_array())
+    held = np.zeros((0, 2)) if remembered is None else remembered
+    return Observation(time, pose, readings, cache, remembered=held)

@@ -2,12 +2,10 @@ import math
 
 import numpy as np
 
-from ateks.behavior import BehaviorContext, Observation, PerceptionCache
+from ateks.behavior import BehaviorContext
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.perception import PerceptionParams, swept_clearances
-from ateks.readings import Readings
-from ateks.sim import SonarSpec
 from ateks.sim.world import WorldFile
 from behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
 from tests.behaviors import harness
@@ -130,18 +128,9 @@ def test_a_legs_min_distance_overrides_the_kind_default_for_the_safety_check():
     assert ticks_in(wider, "avoiding").any()
 
 
-SONAR = SonarSpec()
-
-
-def observe(behavior, remembered=None, time=0.0, measured_v=0.0):
-    """One tick for ``behavior`` at the origin: an empty cloud, silent sonars, ``remembered``
-    robot-frame points (what the near-field memory would hold)."""
-    readings = Readings(time=time, pose_fix=Pose2D(), cloud=np.zeros((0, 3), np.float32),
-                        sonar=np.full(len(SONAR.mounts), np.nan), measured_v=measured_v,
-                        measured_w=0.0)  # fmt: skip
-    cache = PerceptionCache(readings, np.eye(4), SONAR.mount_array())
-    held = np.zeros((0, 2)) if remembered is None else remembered
-    return behavior.step(Observation(time, Pose2D(), readings, cache, remembered=held))
+def observe(behavior, remembered=None, time=0.0):
+    """One tick for ``behavior`` at the origin with nothing in view but ``remembered`` points."""
+    return behavior.step(harness.observation_at(Pose2D(), time=time, remembered=remembered))
 
 
 def moded(mode: str) -> CollisionAvoidance:

@@ -6,15 +6,15 @@ import math
 import numpy as np
 import pytest
 
-from ateks.behavior import BehaviorContext, Observation, PerceptionCache
+from ateks.behavior import BehaviorContext
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.plan import BuildingPlan
-from ateks.readings import Readings
 from ateks.resources import DEFAULT_WORLD
 from ateks.sim import SonarSpec
 from ateks.sim.world import load_world
 from behaviors.doorway_passing import DoorwayParams, DoorwayPassing
+from tests.behaviors.harness import observation_at
 
 PLAN = BuildingPlan.from_world(load_world(DEFAULT_WORLD))
 SONAR = SonarSpec()
@@ -22,7 +22,6 @@ NORTH = math.pi / 2
 
 
 NAMES = tuple(m.name for m in SONAR.mounts)
-NOTHING = np.zeros((0, 3), np.float32)
 
 
 def started(phase: str) -> DoorwayPassing:
@@ -33,15 +32,9 @@ def started(phase: str) -> DoorwayPassing:
     return behavior
 
 
-def step(behavior, pose: Pose2D, *, time=0.0, measured_w=0.0, cloud=NOTHING, sonar=None):
-    """One tick at ``pose``; ``cloud`` is robot-frame, ``sonar`` ranges by name (others silent)."""
-    ranges = np.full(len(NAMES), np.nan)
-    for name, value in (sonar or {}).items():
-        ranges[NAMES.index(name)] = value
-    readings = Readings(time=time, pose_fix=pose, cloud=cloud, sonar=ranges, measured_v=0.0,
-                        measured_w=measured_w)  # fmt: skip
-    cache = PerceptionCache(readings, np.eye(4), SONAR.mount_array())
-    return behavior.step(Observation(time, pose, readings, cache))
+def step(behavior, pose: Pose2D, **observed):
+    """One tick at ``pose`` (``observed``: what :func:`observation_at` takes)."""
+    return behavior.step(observation_at(pose, **observed))
 
 
 def tick(phase: str, pose: Pose2D, measured_w: float = 0.0):
@@ -127,8 +120,6 @@ def test_the_sensed_opening_is_adopted_then_low_pass_filtered_and_jumps_are_drop
     behavior.door = behavior._resolve_door(pose)
     held = []
     for k, shift in enumerate([0.0, 0.10, 0.10, 0.10, 0.07]):
-        readings = Readings(time=0.1 * k, pose_fix=pose, cloud=jambs(shift),
-                            sonar=np.full(len(NAMES), np.nan), measured_v=0.0, measured_w=0.0)  # fmt: skip
-        observation = Observation(0.1 * k, pose, readings, PerceptionCache(readings, np.eye(4), SONAR.mount_array()))
+        observation = observation_at(pose, time=0.1 * k, cloud=jambs(shift))
         held.append(-behavior._lateral(observation))  # the chair is on the plan's axis
     np.testing.assert_allclose(held, [0.0, 0.02, 0.036, 0.036, 0.0428], atol=2e-3)

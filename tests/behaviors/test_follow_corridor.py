@@ -5,7 +5,7 @@ import pytest
 
 from ateks.geometry import Pose2D
 from tests.behaviors.conftest import assert_within_limits
-from tests.behaviors.harness import fly
+from tests.behaviors.harness import fly, observation_at
 
 CORRIDOR = {
     "walls": [{"points": [[-1, -1.05], [15, -1.05]]}, {"points": [[-1, 1.05], [15, 1.05]]},
@@ -57,10 +57,9 @@ def test_slows_for_something_in_its_path():
 
 def corridor_tick(pose: Pose2D, **leg):
     """One step of follow_corridor on teknopark's main corridor ((0.6, 7.1) -> (23.4, 7.1))."""
-    from ateks.behavior import BehaviorContext, Observation, PerceptionCache
+    from ateks.behavior import BehaviorContext
     from ateks.mission import Leg, MissionCursor, MissionPlan
     from ateks.plan import BuildingPlan
-    from ateks.readings import Readings
     from ateks.resources import DEFAULT_WORLD
     from ateks.sim import SonarSpec
     from ateks.sim.world import load_world
@@ -72,9 +71,7 @@ def corridor_tick(pose: Pose2D, **leg):
     behavior.start(BehaviorContext(state="follow", start_time=0.0, mission=cursor,
                                    plan=BuildingPlan.from_world(load_world(DEFAULT_WORLD)),
                                    sonar_names=tuple(m.name for m in sonar.mounts)))  # fmt: skip
-    readings = Readings(time=0.0, pose_fix=pose, cloud=np.zeros((0, 3), np.float32),
-                        sonar=np.full(len(sonar.mounts), np.nan), measured_v=0.0, measured_w=0.0)  # fmt: skip
-    return behavior.step(Observation(0.0, pose, readings, PerceptionCache(readings, np.eye(4), sonar.mount_array())))
+    return behavior.step(observation_at(pose))
 
 
 def test_pure_pursuit_of_a_carrot_lookahead_ahead_on_the_centreline():

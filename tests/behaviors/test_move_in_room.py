@@ -4,7 +4,7 @@ import pytest
 
 from ateks.geometry import Pose2D
 from tests.behaviors.conftest import assert_within_limits
-from tests.behaviors.harness import fly
+from tests.behaviors.harness import fly, observation_at
 
 ROOM = {
     "walls": [{"points": [[-1.5, -3], [7, -3], [7, 3], [-1.5, 3], [-1.5, -3]]}],
@@ -105,17 +105,8 @@ def test_a_blocked_goal_direction_picks_the_open_heading_nearest_the_goal():
 
 def test_with_nothing_sensed_on_the_way_no_route_is_searched():
     """The route search runs only when something sensed blocks the straight way to the node."""
-    import numpy as np
-
-    from ateks.behavior import Observation, PerceptionCache
-    from ateks.readings import Readings
-    from ateks.sim import SonarSpec
-
-    behavior, sonar = mover(), SonarSpec()
-    pose = Pose2D(1.5, 1.5, 0.0)
-    readings = Readings(time=0.0, pose_fix=pose, cloud=np.zeros((0, 3), np.float32),
-                        sonar=np.full(len(sonar.mounts), np.nan), measured_v=0.0, measured_w=0.0)  # fmt: skip
-    behavior.step(Observation(0.0, pose, readings, PerceptionCache(readings, np.eye(4), sonar.mount_array())))
+    behavior = mover()
+    behavior.step(observation_at(Pose2D(1.5, 1.5, 0.0)))
     assert behavior.route is None and behavior.grid is None
 
 

@@ -4,6 +4,7 @@ import pytest
 
 from ateks.geometry import Pose2D
 from behaviors.parking import plan_maneuver
+from tests.behaviors.harness import observation_at
 
 
 def test_straight_then_arc_lands_on_the_line_heading_along_it():
@@ -104,28 +105,14 @@ def parker():
     return behavior
 
 
-def observed(pose, measured_w=0.0):
-    import numpy as np
-
-    from ateks.behavior import Observation, PerceptionCache
-    from ateks.readings import Readings
-    from ateks.sim import SonarSpec
-
-    sonar = SonarSpec()
-    readings = Readings(time=0.0, pose_fix=pose, cloud=np.zeros((0, 3), np.float32),
-                        sonar=np.full(len(sonar.mounts), np.nan), measured_v=0.0,
-                        measured_w=measured_w)  # fmt: skip
-    return Observation(0.0, pose, readings, PerceptionCache(readings, np.eye(4), sonar.mount_array()))
-
-
 def test_the_fallback_controller_stops_on_the_spot_turns_there_and_backs_to_a_spot_behind():
     behavior = parker()
     behavior.fallback = Pose2D(5.0, 2.0, 0.0)
-    done = behavior._fallback(observed(Pose2D(5.02, 2.0, 0.0)))
+    done = behavior._fallback(observation_at(Pose2D(5.02, 2.0, 0.0)))
     assert (done.v, done.w, done.outcome) == (0.0, 0.0, "parking_accomplished")
-    turning = behavior._fallback(observed(Pose2D(5.02, 2.0, 0.2)))
+    turning = behavior._fallback(observation_at(Pose2D(5.02, 2.0, 0.2)))
     assert (turning.v, turning.outcome) == (0.0, None) and turning.w == pytest.approx(-0.2)
-    behind = behavior._fallback(observed(Pose2D(6.0, 2.0, 0.0)))  # 1 m past it, facing away
+    behind = behavior._fallback(observation_at(Pose2D(6.0, 2.0, 0.0)))  # 1 m past it, facing away
     assert behind.v == pytest.approx(-0.25) and behind.outcome is None
 
 
@@ -136,7 +123,7 @@ def test_settled_on_the_line_the_parking_ends_standing():
     line = Pose2D(5.0, 2.0, 0.0)
     behavior.maneuver, behavior.phase = Maneuver(line, Pose2D(3.0, 2.0, 0.0), 0.0, 1.0, 1.0), "settle"
     behavior.settle_from = -2.0
-    done = behavior.step(observed(Pose2D(5.0, 2.0, 0.0)))
+    done = behavior.step(observation_at(Pose2D(5.0, 2.0, 0.0)))
     assert (done.v, done.w, done.outcome) == (0.0, 0.0, "parking_accomplished")
 
 
@@ -149,14 +136,8 @@ def test_a_maneuver_whose_settling_run_is_blocked_is_not_taken():
     behavior = parker()
     start = Pose2D(20.6, 2.4, math.atan2(1.8 - 2.4, 22.9 - 20.6))
     free = parker()
-    free._plan(observed(start))
+    free._plan(observation_at(start))
     assert free.maneuver is not None and free.maneuver.line.theta == pytest.approx(math.pi / 2)
     post = start.to_local(np.array([[23.1587, 3.0268 + 0.3 + 0.55 + 0.015]]))
-    behavior._plan(observed_with(start, post))
+    behavior._plan(observation_at(start, remembered=post))
     assert behavior.maneuver is None or behavior.maneuver.line.theta == pytest.approx(-math.pi / 2)
-
-
-def observed_with(pose, remembered):
-    from dataclasses import replace
-
-    return replace(observed(pose), remembered=remembered)

@@ -63,11 +63,11 @@ def test_a_manoeuvre_under_way_is_dropped_once_it_is_no_longer_clear():
     its front: that creep is not kept, whatever time it had left."""
     import numpy as np
 
-    from ateks.behavior import BehaviorContext, Observation, PerceptionCache
+    from ateks.behavior import BehaviorContext
     from ateks.mission import Leg, MissionCursor, MissionPlan
-    from ateks.readings import Readings
     from ateks.sim import SonarSpec
     from behaviors.turn import Turn, TurnParams
+    from tests.behaviors.harness import observation_at
 
     sonar = SonarSpec()
     behavior = Turn(TurnParams())
@@ -79,9 +79,6 @@ def test_a_manoeuvre_under_way_is_dropped_once_it_is_no_longer_clear():
     walls = np.vstack((np.column_stack((np.full(101, 0.58), ys)),  # 3 cm ahead of the front
                        np.column_stack((ys * 0.5, np.full(101, 0.36))),  # 3.5 cm beside, left
                        np.column_stack((ys * 0.5, np.full(101, -0.36)))))  # and right
-    readings = Readings(time=1.0, pose_fix=Pose2D(), cloud=np.zeros((0, 3), np.float32),
-                        sonar=np.full(len(sonar.mounts), np.nan), measured_v=0.0, measured_w=0.0)  # fmt: skip
-    observation = Observation(1.0, Pose2D(), readings, PerceptionCache(readings, np.eye(4), sonar.mount_array()),
-                              remembered=walls)  # fmt: skip
+    observation = observation_at(Pose2D(), time=1.0, remembered=walls)
     v, w = behavior._clear_motion(observation, 0.0, 0.4, math.radians(90))
     assert v <= 0.0  # not the blocked creep: a reverse, or standing
