@@ -43,7 +43,7 @@ class Reach:
 
     root: Path
     lines: dict[str, dict[int, set[str]]] = field(default_factory=dict)  # path -> line -> test ids
-    imported: dict[str, set[int]] = field(default_factory=dict)  # path -> lines run at import
+    imported: dict[str, set[int]] = field(default_factory=dict)  # path -> lines run outside tests
     seconds: dict[str, float] = field(default_factory=dict)
 
     def add(self, data_file: Path, pytest_stdout: str) -> None:
@@ -71,7 +71,7 @@ class Reach:
         by_line = self.lines.get(path, {})
         ids = set().union(*(by_line.get(k, set()) for k in span))
         at_import = any(k in self.imported.get(path, set()) for k in span)
-        if at_import:  # a constant or default may be read by any test, through the module or not
+        if at_import:  # run outside any test (at import, or in a subprocess): any test may read it
             ids = set(self.seconds)
         elif not ids and line in _kernel_lines(self.root, path):
             ids = set().union(set(), *by_line.values())
