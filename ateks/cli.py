@@ -334,8 +334,9 @@ def bench_nav(
     def report(outcome) -> None:
         done.append(outcome)
         verdict = "ok" if outcome.success else ("CONTACT" if outcome.contact else "failed")
+        why = "" if outcome.success else f": {outcome.reason}"  # kept if the bench is stopped
         err.print(f"[{len(done)}/{count}] seed {outcome.case.seed}: {verdict} "
-                  f"{outcome.sim_time:.1f} s", markup=False)  # fmt: skip
+                  f"{outcome.sim_time:.1f} s{why}", markup=False)  # fmt: skip
 
     outcomes = run_bench(cases, jobs, report)
     _print_figures(summarise(outcomes))

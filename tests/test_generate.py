@@ -74,3 +74,25 @@ def test_bench_command_refiles_one_case_and_rates_add_up():
     rates = summarise(outcomes)
     assert rates["success_rate"] + rates["contact_rate"] + rates["stuck_rate"] == pytest.approx(1)
     assert rates["mean_time_s"] == 10.0
+
+
+def test_bench_nav_prints_each_failures_reason_as_it_lands(monkeypatch):
+    """A bench stopped half way keeps the reasons it has printed: each progress line carries it."""
+    from typer.testing import CliRunner
+
+    import ateks.navbench
+    from ateks.cli import app
+    from ateks.navbench import NavOutcome
+
+    def canned(cases, jobs, report):
+        outcomes = [NavOutcome(cases[0], True, False, "mission accomplished", 30.0, {}),
+                    NavOutcome(cases[1], False, False, "no_progress on leg 0", 40.0, {})]  # fmt: skip
+        for outcome in outcomes:
+            report(outcome)
+        return outcomes
+
+    monkeypatch.setattr(ateks.navbench, "run_bench", canned)
+    done = CliRunner().invoke(app, ["bench", "nav", "--set", "clutter", "--count", "2"])
+    assert done.exit_code == 0, done.output
+    assert "[1/2] seed 0: ok 30.0 s\n" in done.output
+    assert "[2/2] seed 1: failed 40.0 s: no_progress on leg 0\n" in done.output
