@@ -13,7 +13,10 @@ from ateks.diagnostics import InputError
 from ateks.interrupts import StopRequest, stop_on_signals
 from ateks.resources import DEFAULT_WORLD
 
-app = typer.Typer(no_args_is_help=True, add_completion=False, help=__doc__)
+app = typer.Typer(
+    no_args_is_help=True, add_completion=False, context_settings={"help_option_names": ["-h", "--help"]},
+    help="ATEKS: wheelchair navigation on declarative state charts, in a 2.5D simulator.",
+)
 bench_app = typer.Typer(
     no_args_is_help=True, help="Print benchmark figures as `name: value` lines."
 )
@@ -24,6 +27,22 @@ err = Console(stderr=True, highlight=False, soft_wrap=True, emoji=False)
 out = Console(highlight=False, soft_wrap=True, emoji=False)
 
 EXIT_BAD_INPUT = 2
+
+
+def _print_version(wanted: bool) -> None:
+    if wanted:
+        from importlib.metadata import version
+
+        out.print(f"ateks {version('ateks')}", markup=False)
+        raise typer.Exit()
+
+
+@app.callback()
+def main(
+    version: Annotated[bool, typer.Option("--version", callback=_print_version, is_eager=True,
+                                          help="Print the installed version and exit.")] = False,  # fmt: skip
+) -> None:
+    """ATEKS: wheelchair navigation on declarative state charts, in a 2.5D simulator."""
 
 
 def _warn_broken_plugins() -> None:
