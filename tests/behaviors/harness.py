@@ -8,18 +8,22 @@ from pathlib import Path
 
 import numpy as np
 
-from ateks.behavior import Observation, PerceptionCache, registry
+from ateks.behavior import Behavior, BehaviorContext, Observation, PerceptionCache, registry
 from ateks.chart.loader import load_chart
 from ateks.faults import with_faults
 from ateks.geometry import Pose2D
-from ateks.mission import Leg, MissionPlan
+from ateks.mission import Leg, MissionCursor, MissionPlan
+from ateks.plan import BuildingPlan
 from ateks.plant import SimulatedPlant
 from ateks.readings import Readings
+from ateks.resources import DEFAULT_WORLD
 from ateks.runner import Runner, RunResult
 from ateks.sim import SimSpec, Simulation, SonarSpec
-from ateks.sim.world import WorldFile
+from ateks.sim.world import WorldFile, load_world
 
 SONAR = SonarSpec()
+#: The teknopark floor's plan, for behaviors stepped by hand on its doors, corridors and nodes.
+TEKNOPARK_PLAN = BuildingPlan.from_world(load_world(DEFAULT_WORLD))
 
 SAFETY = {
     "initial": "watching",
@@ -99,3 +103,11 @@ def observation_at(pose: Pose2D, *, time: float = 0.0, cloud: np.ndarray | None 
     cache = PerceptionCache(readings, np.eye(4), SONAR.mount_array())
     held = np.zeros((0, 2)) if remembered is None else remembered
     return Observation(time, pose, readings, cache, remembered=held)
+
+
+def started(behavior: Behavior, leg: Leg, state: str = "s") -> Behavior:
+    """``behavior`` started on a one-leg mission in teknopark, for stepping it by hand."""
+    cursor = MissionCursor(MissionPlan(legs=[leg]), index=0)
+    behavior.start(BehaviorContext(state=state, start_time=0.0, mission=cursor, plan=TEKNOPARK_PLAN,
+                                   sonar_names=tuple(m.name for m in SONAR.mounts)))  # fmt: skip
+    return behavior

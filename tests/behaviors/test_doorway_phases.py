@@ -6,30 +6,18 @@ import math
 import numpy as np
 import pytest
 
-from ateks.behavior import BehaviorContext
 from ateks.geometry import Pose2D
-from ateks.mission import Leg, MissionCursor, MissionPlan
-from ateks.plan import BuildingPlan
-from ateks.resources import DEFAULT_WORLD
-from ateks.sim import SonarSpec
-from ateks.sim.world import load_world
+from ateks.mission import Leg
 from behaviors.doorway_passing import DoorwayParams, DoorwayPassing
+from tests.behaviors import harness
 from tests.behaviors.harness import observation_at
 
-PLAN = BuildingPlan.from_world(load_world(DEFAULT_WORLD))
-SONAR = SonarSpec()
 NORTH = math.pi / 2
 
 
-NAMES = tuple(m.name for m in SONAR.mounts)
-
-
 def started(phase: str) -> DoorwayPassing:
-    behavior = DoorwayPassing(DoorwayParams(phase=phase))
-    cursor = MissionCursor(MissionPlan(legs=[Leg(kind="doorway_passing", door="door-a")]), index=0)
-    behavior.start(BehaviorContext(state=phase, start_time=0.0, mission=cursor, plan=PLAN,
-                                   sonar_names=NAMES))  # fmt: skip
-    return behavior
+    return harness.started(DoorwayPassing(DoorwayParams(phase=phase)),
+                           Leg(kind="doorway_passing", door="door-a"), phase)  # fmt: skip
 
 
 def step(behavior, pose: Pose2D, **observed):

@@ -5,7 +5,7 @@ import pytest
 
 from ateks.geometry import Pose2D
 from tests.behaviors.conftest import assert_within_limits
-from tests.behaviors.harness import fly, observation_at
+from tests.behaviors.harness import fly, observation_at, started
 
 CORRIDOR = {
     "walls": [{"points": [[-1, -1.05], [15, -1.05]]}, {"points": [[-1, 1.05], [15, 1.05]]},
@@ -57,20 +57,10 @@ def test_slows_for_something_in_its_path():
 
 def corridor_tick(pose: Pose2D, **leg):
     """One step of follow_corridor on teknopark's main corridor ((0.6, 7.1) -> (23.4, 7.1))."""
-    from ateks.behavior import BehaviorContext
-    from ateks.mission import Leg, MissionCursor, MissionPlan
-    from ateks.plan import BuildingPlan
-    from ateks.resources import DEFAULT_WORLD
-    from ateks.sim import SonarSpec
-    from ateks.sim.world import load_world
+    from ateks.mission import Leg
     from behaviors.follow_corridor import CorridorParams, FollowCorridor
 
-    sonar = SonarSpec()
-    behavior = FollowCorridor(CorridorParams())
-    cursor = MissionCursor(MissionPlan(legs=[Leg(kind="follow_corridor", corridor="main", **leg)]), index=0)
-    behavior.start(BehaviorContext(state="follow", start_time=0.0, mission=cursor,
-                                   plan=BuildingPlan.from_world(load_world(DEFAULT_WORLD)),
-                                   sonar_names=tuple(m.name for m in sonar.mounts)))  # fmt: skip
+    behavior = started(FollowCorridor(CorridorParams()), Leg(kind="follow_corridor", corridor="main", **leg))
     return behavior.step(observation_at(pose))
 
 

@@ -4,7 +4,7 @@ import pytest
 
 from ateks.geometry import Pose2D
 from tests.behaviors.conftest import assert_within_limits
-from tests.behaviors.harness import fly, observation_at
+from tests.behaviors.harness import fly, observation_at, started
 
 ROOM = {
     "walls": [{"points": [[-1.5, -3], [7, -3], [7, 3], [-1.5, 3], [-1.5, -3]]}],
@@ -66,20 +66,10 @@ def test_a_cluttered_room_that_traps_free_headings_is_crossed_by_the_route(tmp_p
 
 def mover():
     """Move In Room on a leg to teknopark's node 2, started but not stepped."""
-    from ateks.behavior import BehaviorContext
-    from ateks.mission import Leg, MissionCursor, MissionPlan
-    from ateks.plan import BuildingPlan
-    from ateks.resources import DEFAULT_WORLD
-    from ateks.sim import SonarSpec
-    from ateks.sim.world import load_world
+    from ateks.mission import Leg
     from behaviors.move_in_room import MoveInRoom, MoveInRoomParams
 
-    behavior = MoveInRoom(MoveInRoomParams())
-    cursor = MissionCursor(MissionPlan(legs=[Leg(kind="move_in_room", node="2")]), index=0)
-    behavior.start(BehaviorContext(state="move", start_time=0.0, mission=cursor,
-                                   plan=BuildingPlan.from_world(load_world(DEFAULT_WORLD)),
-                                   sonar_names=tuple(m.name for m in SonarSpec().mounts)))  # fmt: skip
-    return behavior
+    return started(MoveInRoom(MoveInRoomParams()), Leg(kind="move_in_room", node="2"))
 
 
 def test_the_route_ahead_starts_at_the_chair_and_skips_the_point_it_has_passed():

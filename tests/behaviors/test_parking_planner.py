@@ -4,7 +4,7 @@ import pytest
 
 from ateks.geometry import Pose2D
 from behaviors.parking import plan_maneuver
-from tests.behaviors.harness import observation_at
+from tests.behaviors.harness import observation_at, started
 
 
 def test_straight_then_arc_lands_on_the_line_heading_along_it():
@@ -88,21 +88,10 @@ def test_the_sensed_face_is_the_line_of_points_next_to_the_node_and_needs_eight(
 
 def parker():
     """Parking on a leg to teknopark's node 13 beside the outer wall, started, nothing sensed."""
-    from ateks.behavior import BehaviorContext
-    from ateks.mission import Leg, MissionCursor, MissionPlan
-    from ateks.plan import BuildingPlan
-    from ateks.resources import DEFAULT_WORLD
-    from ateks.sim import SonarSpec
-    from ateks.sim.world import load_world
+    from ateks.mission import Leg
     from behaviors.parking import Parking, ParkingParams
 
-    behavior = Parking(ParkingParams())
-    legs = [Leg(kind="move_in_room", node="13", park="outer")]
-    behavior.start(BehaviorContext(state="parking", start_time=0.0,
-                                   mission=MissionCursor(MissionPlan(legs=legs), index=0),
-                                   plan=BuildingPlan.from_world(load_world(DEFAULT_WORLD)),
-                                   sonar_names=tuple(m.name for m in SonarSpec().mounts)))  # fmt: skip
-    return behavior
+    return started(Parking(ParkingParams()), Leg(kind="move_in_room", node="13", park="outer"))
 
 
 def test_the_fallback_controller_stops_on_the_spot_turns_there_and_backs_to_a_spot_behind():

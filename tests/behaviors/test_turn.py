@@ -63,17 +63,11 @@ def test_a_manoeuvre_under_way_is_dropped_once_it_is_no_longer_clear():
     its front: that creep is not kept, whatever time it had left."""
     import numpy as np
 
-    from ateks.behavior import BehaviorContext
-    from ateks.mission import Leg, MissionCursor, MissionPlan
-    from ateks.sim import SonarSpec
+    from ateks.mission import Leg
     from behaviors.turn import Turn, TurnParams
-    from tests.behaviors.harness import observation_at
+    from tests.behaviors.harness import observation_at, started
 
-    sonar = SonarSpec()
-    behavior = Turn(TurnParams())
-    cursor = MissionCursor(MissionPlan(legs=[Leg(kind="turn", turn_by_deg=90)]), index=0)
-    behavior.start(BehaviorContext(state="turn", start_time=0.0, mission=cursor,
-                                   sonar_names=tuple(m.name for m in sonar.mounts)))  # fmt: skip
+    behavior = started(Turn(TurnParams()), Leg(kind="turn", turn_by_deg=90))
     behavior.move, behavior.move_until = (behavior.params.creep_speed, 0.0), 10.0
     ys = np.linspace(-1.0, 1.0, 101)
     walls = np.vstack((np.column_stack((np.full(101, 0.58), ys)),  # 3 cm ahead of the front

@@ -34,6 +34,14 @@ def run(mission=MISSION, safety=Quiet, chart_path=PAPER_CHART, **registry_overri
     return Runner(chart, KinematicPlant(), mission, Pose2D(1.5, 1.5, 0.0), time_limit=60).run()
 
 
+def chart_of(tmp_path, text: str, **behaviors):
+    """A chart written from ``text`` and loaded with the scripted paper behaviors (``behaviors``
+    replace some of them)."""
+    path = tmp_path / "chart.yaml"
+    path.write_text(textwrap.dedent(text))
+    return load_chart(path, paper_registry(**behaviors))
+
+
 def mission_events(result):
     return [e.event for e in result.events if e.origin not in ("watching", "avoiding")]
 
@@ -154,9 +162,7 @@ def test_a_behavior_that_fails_to_start_inside_a_transition_is_a_fault():
 
 
 def test_outcomes_only_fire_routes_of_the_state_that_raised_them(tmp_path):
-    path = tmp_path / "regions.yaml"
-    path.write_text(
-        textwrap.dedent("""
+    chart = chart_of(tmp_path, """
         chart: regions
         parallel: true
         states:
@@ -177,8 +183,6 @@ def test_outcomes_only_fire_routes_of_the_state_that_raised_them(tmp_path):
                 outcomes: {turn_accomplished: right_done}
               right_done: {final: true}
     """)
-    )
-    chart = load_chart(path, paper_registry())
     result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
     assert result.success
     ends = {i.state: i.end for i in result.intervals}
@@ -228,8 +232,7 @@ def test_a_safety_failure_ends_the_run_with_its_reason_while_the_mission_is_unde
 
 def regions_chart(tmp_path, left: str, right: str):
     """Two parallel regions, each one leaf running ``turn`` with the params given."""
-    path = tmp_path / "regions.yaml"
-    path.write_text(textwrap.dedent(f"""
+    return chart_of(tmp_path, f"""
         chart: regions
         parallel: true
         states:
@@ -249,8 +252,7 @@ def regions_chart(tmp_path, left: str, right: str):
                 params: {right}
                 outcomes: {{turn_accomplished: right_done}}
               right_done: {{final: true}}
-    """))
-    return load_chart(path, paper_registry())
+    """)
 
 
 def test_a_priority_tie_goes_to_the_state_listed_first(tmp_path):
@@ -272,8 +274,7 @@ class Loud(Behavior):
 
 
 def test_a_higher_priority_wins_wherever_it_is_listed(tmp_path):
-    path = tmp_path / "chart.yaml"
-    path.write_text(textwrap.dedent("""
+    chart = chart_of(tmp_path, """
         chart: ranks
         parallel: true
         states:
@@ -293,8 +294,7 @@ def test_a_higher_priority_wins_wherever_it_is_listed(tmp_path):
                 behavior: turn
                 outcomes: {turn_accomplished: right_done}
               right_done: {final: true}
-    """))
-    chart = load_chart(path, paper_registry(turn=Loud))
+    """, turn=Loud)
     result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
     early = result.time < 0.5 - 1e-9
     assert set(np.array(result.drivers, dtype=object)[early]) == {"loud"}
@@ -302,8 +302,7 @@ def test_a_higher_priority_wins_wherever_it_is_listed(tmp_path):
 
 
 def test_outcomes_that_fire_each_other_for_ever_are_a_fault_not_a_hang(tmp_path):
-    path = tmp_path / "cycle.yaml"
-    path.write_text(textwrap.dedent("""
+    chart = chart_of(tmp_path, """
         chart: cycle
         states:
           ping:
@@ -316,8 +315,8 @@ def test_outcomes_that_fire_each_other_for_ever_are_a_fault_not_a_hang(tmp_path)
             params: {seconds: 0.0}
             outcomes: {turn_accomplished: ping}
           fin: {final: true}
-    """))
-    result = Runner(load_chart(path, paper_registry()), KinematicPlant(), MISSION, Pose2D()).run()
+    """)
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
     assert not result.success
     assert "did not settle" in result.reason and len(result.time) <= 1  # on its first tick
 
@@ -352,8 +351,7 @@ def test_a_compiled_route_fires_only_for_the_state_that_raised_its_outcome(tmp_p
 
 def test_a_chart_starts_in_the_state_initial_names_not_the_first_listed(tmp_path):
     """At the top and inside a compound state, ``initial:`` picks where the run starts."""
-    path = tmp_path / "initial.yaml"
-    path.write_text(textwrap.dedent("""
+    chart = chart_of(tmp_path, """
         chart: initial_not_first
         initial: box
         states:
@@ -371,8 +369,7 @@ def test_a_chart_starts_in_the_state_initial_names_not_the_first_listed(tmp_path
                 params: {seconds: 0.5, v: 0.1}
                 outcomes: {turn_accomplished: first}
               box_done: {final: true}
-    """))
-    chart = load_chart(path, paper_registry())
+    """)
     result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
     assert result.success, result.reason
     leaves = [i.state for i in result.intervals if i.state in ("first", "second")]
@@ -413,8 +410,7 @@ def test_a_single_contact_ends_the_run_on_its_tick_and_ticks_count_from_zero():
 def test_the_first_failure_names_the_run_when_a_second_follows(tmp_path):
     """Region left fails at 0.5 s, region right at 1.0 s (its success needs an event that never
     comes); the run ends when both are final and its reason is the first failure."""
-    path = tmp_path / "two_failures.yaml"
-    path.write_text(textwrap.dedent("""
+    chart = chart_of(tmp_path, """
         chart: two_failures
         parallel: true
         states:
@@ -436,8 +432,7 @@ def test_the_first_failure_names_the_run_when_a_second_follows(tmp_path):
                 on: {all_clear: right_done}
               right_failed: {final: true, result: failure}
               right_done: {final: true}
-    """))
-    chart = load_chart(path, paper_registry())
+    """)
     result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
     assert not result.success
     assert result.reason.startswith("failure state 'left_failed' after 'turn_accomplished' in 'quick'")

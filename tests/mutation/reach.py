@@ -74,7 +74,7 @@ class Reach:
         if at_import:  # run outside any test (at import, or in a subprocess): any test may read it
             ids = set(self.seconds)
         elif not ids and line in _kernel_lines(self.root, path):
-            ids = set().union(set(), *by_line.values())
+            ids = set().union(*by_line.values())
         chosen = [i for i in ids if any(_inside(i, a) for a in allowed)]
         return sorted(chosen, key=lambda i: (self.seconds.get(i, 0.0), i))
 
