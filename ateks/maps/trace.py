@@ -7,7 +7,7 @@ leaks) and simplifies each loop with Douglas-Peucker; each loop becomes one wall
 centres of its border cells. With the default thickness of one cell the wall's faces lie on those
 cells' edges, where the free space ends; a thicker wall reaches half the difference into it.
 
-scikit-image's marching squares gave the same loops in 4.0 s on a 4000x4000 map where OpenCV
+scikit-image's marching squares gave the same loops in 3.0 s on a 4000x4000 map where OpenCV
 takes 0.09 s, so OpenCV it is.
 """
 
