@@ -41,6 +41,7 @@ from ateks.perception import (
 from ateks.readings import Readings
 
 if TYPE_CHECKING:
+    from ateks.chart.data import DataWriter
     from ateks.mission import Leg, MissionCursor
     from ateks.plan import BuildingPlan
 
@@ -155,7 +156,8 @@ class Observation:
 
 @dataclass
 class BehaviorContext:
-    """What a behavior is told when it starts: where it runs, the building plan and the mission."""
+    """What a behavior is told when it starts: where it runs, the building plan, the mission and
+    ``data``: the chart's ``data:`` keys, to read and write (each write is recorded)."""
 
     state: str
     start_time: float
@@ -163,6 +165,7 @@ class BehaviorContext:
     plan: BuildingPlan | None = None
     perception: PerceptionParams = field(default_factory=PerceptionParams)
     sonar_names: tuple[str, ...] = ()
+    data: DataWriter | None = None
 
     @property
     def leg(self) -> Leg | None:

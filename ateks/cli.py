@@ -104,6 +104,9 @@ def run(
     fault: Annotated[list[str] | None, typer.Option(
         "--fault", help="inject a fault, KIND[:key=value,...], e.g. kinect_blackout:at=10,duration=5"
     )] = None,  # fmt: skip
+    event: Annotated[list[str] | None, typer.Option(
+        "--event", help="send an outside event at a simulated time, SECONDS:EVENT, e.g. 20:user_stop"
+    )] = None,  # fmt: skip
 ):
     """Fly a scenario; exit 0 when the mission is accomplished, 1 when it failed, 2 for bad input,
     130 after Ctrl-C and 143 after SIGTERM (the recording and metrics are written either way).
@@ -111,9 +114,25 @@ def run(
     Without --rerun/--plots/--json, all three go to OUT/<scenario>-<seed>/.
     """
     faults = [_fault(text) for text in fault or ()]
+    events = [_event(text) for text in event or ()]
     with stop_on_signals() as stop:
-        code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop, faults)
+        code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop, faults, events)
     raise typer.Exit(code)
+
+
+def _event(text: str):
+    """``20:user_stop`` as a timed event, or exit 2 saying why."""
+    from pydantic import ValidationError
+
+    from ateks.chart.schema import TimedEvent
+
+    at, _, name = text.partition(":")
+    try:
+        return TimedEvent(at=float(at), event=name)
+    except (ValueError, ValidationError):
+        err.print(f"--event {text!r}: write SECONDS:EVENT, e.g. 20:user_stop (0 <= SECONDS)",
+                  markup=False)  # fmt: skip
+        raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
 def _fault(text: str):
@@ -135,9 +154,10 @@ def _fault(text: str):
 
 def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path | None,
          seed: int | None, kinect: str | None, output: Path, stop: StopRequest,
-         faults: list) -> int:  # fmt: skip
+         faults: list, events: list) -> int:  # fmt: skip
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from ateks.chart.checks import outside_events
     from ateks.faults import fault_problems
     from ateks.scenario import load_scenario
     from ateks.session import Outputs, run_scenario
@@ -152,6 +172,13 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
     for index, key, message in fault_problems(faults, loaded.world, sonars):
         err.print(f"--fault {index + 1}: {key}: {message}", markup=False)
         return EXIT_BAD_INPUT
+    routed = outside_events(loaded.chart.nodes)
+    for timed in events:
+        if timed.event not in routed:
+            err.print(f"--event {timed.at:g}:{timed.event}: chart {loaded.chart.name!r} routes no "
+                      f"{timed.event!r} under on: (routed: {', '.join(sorted(routed)) or 'none'})",
+                      markup=False)  # fmt: skip
+            return EXIT_BAD_INPUT
     used_seed = loaded.spec.seed if seed is None else seed
     outputs = Outputs.default(loaded, used_seed, output)
     if rerun or plots or json_file:
@@ -163,7 +190,7 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
         result, metrics = run_scenario(
             loaded, seed=used_seed, kinect=resolution, outputs=outputs,
             progress=lambda t: bar.update(task, completed=t, sim=f"{t:6.1f} s simulated"),
-            stop_request=stop, faults=faults,
+            stop_request=stop, faults=faults, events=events,
         )  # fmt: skip
     for path in (outputs.rerun, outputs.plots, outputs.json):
         if path is not None:

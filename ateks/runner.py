@@ -1,22 +1,28 @@
 """The deterministic tick loop: sense -> perceive -> behave -> chart -> actuate -> record.
 
 Each tick the runner steps the behaviors of the active leaf states, turns their outcomes (and
-expired timeouts) into chart events and lets the chart run to completion; behaviors of states
-entered during the tick are stepped in the same tick, so a transition costs no control period.
-The highest-priority command of the active behaviors drives the plant.
+expired timeouts, and the outside events due: the timeline's, :meth:`Runner.send`'s, ``emit:``'s)
+into chart events and lets the chart run to completion; behaviors of states entered during the
+tick are stepped in the same tick, so a transition costs no control period. The
+highest-priority command of the active behaviors drives the plant.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from ateks.behavior import Behavior, BehaviorContext, Command, Observation, PerceptionCache
+from ateks.chart.checks import outside_events
+from ateks.chart.data import ChartData, DataChange
 from ateks.chart.loader import Chart
 from ateks.chart.runtime import ChartRuntime
-from ateks.chart.schema import TIMEOUT
+from ateks.chart.schema import TIMEOUT, TimedEvent
+from ateks.chart.scope import Scope
 from ateks.geometry import Pose2D
 from ateks.localization import Odometry, PoseFilter
 from ateks.mission import MissionCursor, MissionPlan
@@ -57,6 +63,8 @@ class RunResult:
     intervals: list[StateInterval]
     contacts: list[Contact]
     interrupted: bool = False
+    data: dict[str, Any] = field(default_factory=dict)
+    data_changes: list[DataChange] = field(default_factory=list)
 
 
 class Fault(RuntimeError):
@@ -71,6 +79,16 @@ class _Active:
     stepped: bool = False
 
 
+@dataclass(frozen=True)
+class _Pending:
+    """An event waiting for the chart: ``origin`` raised it (None: from outside, routed by on:)."""
+
+    event: str
+    origin: str | None
+    source: str
+    data: tuple[tuple[str, Any], ...] = ()
+
+
 @dataclass
 class _History:
     """What the result keeps of each tick: numbers only, so a long run stays small."""
@@ -79,6 +97,7 @@ class _History:
     drivers: list[str | None] = field(default_factory=list)
     events: list[ChartEvent] = field(default_factory=list)
     intervals: list[StateInterval] = field(default_factory=list)
+    data_changes: list[DataChange] = field(default_factory=list)
 
     def add(self, tick: TickRecord) -> None:
         t, e = tick.true_pose, tick.pose_estimate
@@ -103,6 +122,7 @@ class Runner:
         time_limit: float = 600.0,
         stop_on_contact: bool = True,
         stop_request: Callable[[], str | None] | None = None,
+        events: Sequence[TimedEvent] = (),
     ):
         self.chart = chart
         self.plant = plant
@@ -114,6 +134,29 @@ class Runner:
         self.time_limit = time_limit
         self.stop_on_contact = stop_on_contact
         self.stop_request = stop_request
+        self.outside_events = frozenset(outside_events(chart.nodes))
+        self.timeline = sorted(events, key=lambda e: e.at)
+        for timed in self.timeline:
+            self._check_outside(timed.event, timed.data)
+        self._inbox: list[_Pending] = []
+        self._inbox_lock = threading.Lock()
+
+    def send(self, event: str, **data: Any) -> None:
+        """Send an outside event from any thread; the chart takes it at the next tick. ``data``
+        sets chart data keys just before. Raises ValueError/KeyError for an event no ``on:``
+        routes or data the chart does not declare, so a typo fails where it is made."""
+        self._check_outside(event, data)
+        with self._inbox_lock:
+            self._inbox.append(_Pending(event, None, "api", tuple(data.items())))
+
+    def _check_outside(self, event: str, data: dict[str, Any]) -> None:
+        if event not in self.outside_events:
+            routed = ", ".join(sorted(self.outside_events)) or "none"
+            raise ValueError(f"chart {self.chart.name!r} routes no event {event!r} under on: "
+                             f"(routed: {routed})")  # fmt: skip
+        check = ChartData(self.chart.spec.data)
+        for key, value in data.items():
+            check.check(key, value)
 
     def run(self) -> RunResult:
         """Fly the mission to a final state, the time limit, a contact or a fault."""
@@ -129,6 +172,10 @@ class Runner:
         self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                     self.plant.kinect_hfov, seconds=self.perception.map_seconds)
         self._time = 0.0
+        self._data = ChartData(self.chart.spec.data, self._data_changed)
+        self._scope = Scope(self._data, self._cursor, self._entered_at)
+        self._due = list(self.timeline)
+        self._emitted: list[_Pending] = []
         self._sending: tuple[str | None, str] | None = None
         self._failure: str | None = None
         self._fault: Fault | None = None
@@ -137,7 +184,7 @@ class Runner:
         result: RunResult | None = None
         try:
             frame = self.plant.reset(self.start_pose)
-            self._runtime = ChartRuntime(self.chart, self._enter, self._exit)
+            self._runtime = ChartRuntime(self.chart, self._enter, self._exit, self._scope)
             self._raise_fault()
             success, reason = self._loop(frame)
         except Fault as fault:
@@ -161,6 +208,7 @@ class Runner:
                 return False, f"interrupted by {why}"
             readings = frame.readings
             self._time = readings.time
+            changes_before = len(self._history.data_changes)
             percepts = PerceptionCache(readings, self.plant.kinect_to_robot, self.plant.sonar_mounts)
             motion = (readings.measured_v, readings.measured_w, self.plant.control_period)
             try:
@@ -178,12 +226,13 @@ class Runner:
                                       self._memory.robot_points(pose),
                                       self._echoes.robot_points(pose),
                                       self._map.robot_points(pose), odometry)  # fmt: skip
+            self._scope.observation = observation
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix
             tick = TickRecord(
                 index, readings.time, truth, pose, command.v, command.w,
                 readings.measured_v, readings.measured_w, tuple(self._runtime.active()), driver,
-                tuple(events), readings, percepts,
+                tuple(events), readings, percepts, tuple(self._history.data_changes[changes_before:]),
             )  # fmt: skip
             self._history.add(tick)
             for recorder in self.recorders:
@@ -207,8 +256,9 @@ class Runner:
         for active in self._active.values():
             active.stepped = False
         events: list[ChartEvent] = []
-        pending = self._expired_timeouts()
+        pending = self._expired_timeouts() + self._outside_due()
         for _ in range(MAX_MICROSTEPS):
+            pending, self._emitted = self._emitted + pending, []
             for state in self._runtime.active_leaves():
                 active = self._active[state]
                 if active.behavior is None or active.stepped:
@@ -216,15 +266,18 @@ class Runner:
                 active.command = self._step(state, active.behavior, observation)
                 active.stepped = True
                 if active.command is not None and active.command.outcome is not None:
-                    pending.append((state, active.command.outcome))
+                    pending.append(_Pending(active.command.outcome, state, "outcome"))
             if not pending:
                 break
-            for origin, outcome in pending:
-                if origin in self._active:
-                    events.append(ChartEvent(self._time, outcome, origin))
+            for item in pending:
+                from_outside = item.source not in ("outcome", TIMEOUT)
+                if from_outside or item.origin in self._active:
+                    events.append(ChartEvent(self._time, item.event, item.origin, item.source))
                     self._history.events.append(events[-1])
-                    self._sending = (origin, outcome)
-                    self._runtime.send(outcome, origin=origin)
+                    for key, value in item.data:
+                        self._data.set(key, value, by=f"event {item.event!r}")
+                    self._sending = (item.origin, item.event)
+                    self._runtime.send(item.event, origin=None if from_outside else item.origin)
                     self._raise_fault()
             pending = []
         else:
@@ -251,13 +304,31 @@ class Runner:
         if self._fault is not None:
             raise self._fault
 
-    def _expired_timeouts(self) -> list[tuple[str, str]]:
+    def _expired_timeouts(self) -> list[_Pending]:
         expired = []
         for state, active in self._active.items():
             timeout = self.chart.nodes[state].spec.timeout
             if timeout is not None and self._time - active.entered >= timeout - 1e-9:
-                expired.append((state, TIMEOUT))
+                expired.append(_Pending(TIMEOUT, state, TIMEOUT))
         return expired
+
+    def _outside_due(self) -> list[_Pending]:
+        """The timeline's events whose time has come, then those sent through :meth:`send`."""
+        due = []
+        while self._due and self._due[0].at <= self._time + 1e-9:
+            timed = self._due.pop(0)
+            due.append(_Pending(timed.event, None, "timeline", tuple(timed.data.items())))
+        with self._inbox_lock:
+            due.extend(self._inbox)
+            self._inbox.clear()
+        return due
+
+    def _entered_at(self, state: str) -> float | None:
+        active = self._active.get(state)
+        return None if active is None else active.entered
+
+    def _data_changed(self, key: str, value: Any, by: str) -> None:
+        self._history.data_changes.append(DataChange(self._time, key, value, by))
 
     def _arbitrate(self) -> tuple[Command, str | None]:
         """The highest priority wins; ties go to the state that comes first in the chart."""
@@ -292,6 +363,7 @@ class Runner:
         spec = self.chart.nodes[state].spec
         if spec.final and spec.result == "failure" and self._failure is None:
             self._failure = self._failure_reason(state)
+        self._emitted.extend(_Pending(event, state, "emit") for event in spec.emit)
         bound = self.chart.behaviors.get(state)
         behavior = None
         if bound is not None:
@@ -300,6 +372,7 @@ class Runner:
             context = BehaviorContext(
                 state=state, start_time=self._time, mission=self._cursor, plan=self.plan,
                 perception=self.perception, sonar_names=self.plant.sonar_names,
+                data=self._data.writer(f"state {state!r}"),
             )  # fmt: skip
             try:
                 if leg is not None and cls.name in leg.params:
@@ -342,4 +415,6 @@ class Runner:
             intervals=sorted(intervals, key=lambda i: (i.start, self.chart.leaf_order(i.state))),
             contacts=list(self.plant.contacts),
             interrupted=self._interrupted,
+            data=dict(self._data),
+            data_changes=list(self._history.data_changes),
         )

@@ -11,7 +11,10 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ateks.behavior import Behavior
+from ateks.chart.checks import outside_events
+from ateks.chart.data import ChartData
 from ateks.chart.loader import Chart, load_chart
+from ateks.chart.schema import TimedEvent
 from ateks.diagnostics import InputError
 from ateks.faults import Fault, fault_problems
 from ateks.geometry import Pose2D
@@ -64,6 +67,8 @@ class ScenarioFile(BaseModel):
     mission: list[Leg] = Field(min_length=1)
     faults: list[Fault] = Field(default_factory=list, max_length=100,
                                 description="sensor and actuator faults to inject (ateks.faults)")
+    events: list[TimedEvent] = Field(default_factory=list, max_length=1000,
+                                     description="outside events sent at simulated times")
 
     @field_validator("name")
     @classmethod
@@ -124,9 +129,9 @@ def _leg_target_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) 
     """Each leg gives what the behaviors its ``start_<kind>`` starts need (``leg_needs``)."""
     entered: dict[str, set[type[Behavior]]] = {}
     for node in chart.nodes.values():
-        for outcome, target in node.spec.outcomes.items():
-            if target in chart.nodes:
-                entered.setdefault(outcome, set()).update(_entered_behaviors(chart, target))
+        for outcome, _, route in node.spec.routes("outcomes"):
+            if route.target in chart.nodes:
+                entered.setdefault(outcome, set()).update(_entered_behaviors(chart, route.target))
     problems = []
     for index, leg in enumerate(mission.legs):
         for cls in sorted(entered.get(leg.event(), ()), key=lambda c: c.name):
@@ -134,6 +139,25 @@ def _leg_target_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) 
             if missing:
                 problems.append(doc.diagnostic(("mission", index), f"a {leg.kind!r} leg needs "
                                 f"{' and '.join(missing)} (for behavior {cls.name!r})"))  # fmt: skip
+    return problems
+
+
+def timeline_problems(doc: YamlDocument, events: list[TimedEvent], chart: Chart) -> list:
+    """Each timed event is routed by some ``on:`` of the chart and sets declared data only."""
+    routed = outside_events(chart.nodes)
+    data = ChartData(chart.spec.data)
+    problems = []
+    for index, timed in enumerate(events):
+        if timed.event not in routed:
+            listing = ", ".join(sorted(routed)) or "none"
+            problems.append(doc.diagnostic(("events", index, "event"), f"chart {chart.name!r} "
+                            f"routes no {timed.event!r} under on: (routed: {listing})"))  # fmt: skip
+        for key, value in timed.data.items():
+            try:
+                data.check(key, value)
+            except (KeyError, ValueError) as exc:
+                problems.append(doc.diagnostic(("events", index, "data", key), exc.args[0],
+                                               key=isinstance(exc, KeyError)))  # fmt: skip
     return problems
 
 
@@ -190,6 +214,7 @@ def check_scenario_document(
         )
     except ValueError as exc:
         problems.append(doc.diagnostic(("perception",), str(exc).splitlines()[0]))
+    problems.extend(timeline_problems(doc, spec.events, chart))
     sonar_names = [mount.name for mount in spec.sim.sonar.mounts]
     for index, key, message in fault_problems(spec.faults, world, sonar_names):
         problems.append(doc.diagnostic(("faults", index, key), message))

@@ -12,6 +12,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from ateks.chart.schema import TimedEvent
 from ateks.faults import Fault, with_faults
 from ateks.plant import SimulatedPlant
 from ateks.record.metrics import Metrics, compute_metrics, mission_leaves
@@ -94,9 +95,10 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
                  cloud_stride: int = 100,
                  stop_request: Callable[[], str | None] | None = None,
                  faults: Sequence[Fault] = (),
+                 events: Sequence[TimedEvent] = (),
                  ) -> tuple[RunResult, Metrics | None]:  # fmt: skip
     """Fly a scenario in the simulator and write the requested outputs; ``faults`` are injected
-    on top of the scenario's own."""
+    on top of the scenario's own, ``events`` sent on top of its timeline."""
     spec = scenario.spec.sim
     if kinect is not None:
         width, height = kinect
@@ -116,6 +118,7 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
                         scenario.world, seed)  # fmt: skip
     runner = Runner(scenario.chart, plant, scenario.mission, scenario.start,
                     world=scenario.world, perception=scenario.perception, recorders=tuple(recorders),
-                    time_limit=scenario.spec.time_limit, stop_request=stop_request)  # fmt: skip
+                    time_limit=scenario.spec.time_limit, stop_request=stop_request,
+                    events=[*scenario.spec.events, *events])  # fmt: skip
     result = runner.run()
     return result, report.metrics

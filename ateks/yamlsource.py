@@ -31,6 +31,9 @@ class YamlDocument:
     data: Any
     value_positions: dict[Loc, tuple[int, int]] = field(default_factory=dict)
     key_positions: dict[Loc, tuple[int, int]] = field(default_factory=dict)
+    #: Scalars written on one line, by how many characters their text starts after their position
+    #: (1 for a quoted one), so a diagnostic can point inside the text (a guard expression's column).
+    inline_scalars: dict[Loc, int] = field(default_factory=dict)
 
     def resolve(self, loc: Loc) -> Loc:
         """The longest prefix of ``loc`` that exists in the file, skipping pydantic's union tags."""
@@ -48,9 +51,13 @@ class YamlDocument:
             return self.key_positions[path]
         return self.value_positions.get(path, (1, 1))
 
-    def diagnostic(self, loc: Loc, message: str, *, key: bool = False) -> Diagnostic:
-        """A diagnostic anchored at ``loc`` (the key path is printed as given, dot-joined)."""
+    def diagnostic(self, loc: Loc, message: str, *, key: bool = False,
+                   offset: int | None = None) -> Diagnostic:  # fmt: skip
+        """A diagnostic anchored at ``loc`` (the key path is printed as given, dot-joined);
+        ``offset`` characters into a one-line scalar's text."""
         line, column = self.position(loc, key=key)
+        if offset is not None and not key and self.resolve(loc) == loc and loc in self.inline_scalars:
+            column += self.inline_scalars[loc] + offset
         return Diagnostic(self.file, line, column, dotted(loc), message)
 
 
@@ -118,6 +125,8 @@ def _check_bounds(text: str, max_values: int) -> None:
 
 
 def _scalar(node: yaml.ScalarNode, loc: Loc, doc: YamlDocument, errors: list[Diagnostic]) -> Any:
+    if node.start_mark.line == node.end_mark.line and node.style in (None, "'", '"'):
+        doc.inline_scalars[loc] = 0 if node.style is None else 1
     try:
         value = _SCALARS.construct_object(node)
         if not isinstance(value, float) or math.isfinite(value):

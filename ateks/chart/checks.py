@@ -15,11 +15,16 @@ from pydantic import BaseModel, ValidationError
 from statemachine import StateChart
 
 from ateks.behavior import Behavior
-from ateks.chart.schema import DONE, IDENTIFIER, TIMEOUT, ChartFile, StateSpec
+from ateks.chart.expr import KEYWORDS, ExprError, Type, parse, parse_condition
+from ateks.chart.schema import DONE, IDENTIFIER, TIMEOUT, ChartFile, Route, StateSpec
+from ateks.chart.scope import guard_names
 from ateks.yamlsource import Loc
 
 _IDENTIFIER = re.compile(IDENTIFIER)
-RESERVED = frozenset(name for name in dir(StateChart) if not name.startswith("_")) | {"root"}
+#: Names no state, event or data key may take: python-statemachine's own attributes (an event
+#: becomes one), the root region's id and the words of guard expressions.
+RESERVED = (frozenset(name for name in dir(StateChart) if not name.startswith("_"))
+            | {"root"} | KEYWORDS)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -44,10 +49,11 @@ class StateNode:
 class Problems:
     """Collected (location, message, at-the-key) triples."""
 
-    found: list[tuple[Loc, str, bool]] = field(default_factory=list)
+    found: list[tuple[Loc, str, bool, int | None]] = field(default_factory=list)
 
-    def add(self, loc: Loc, message: str, *, key: bool = False) -> None:
-        self.found.append((loc, message, key))
+    def add(self, loc: Loc, message: str, *, key: bool = False, offset: int | None = None) -> None:
+        """``offset``: characters into the value (a column inside a guard expression)."""
+        self.found.append((loc, message, key, offset))
 
 
 def flatten(chart: ChartFile, problems: Problems) -> dict[str, StateNode]:
@@ -103,16 +109,23 @@ def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Pro
                 (*loc, "initial"), f"initial {spec.initial!r} is not a child of {node.id!r}"
             )
         for section in ("outcomes", "on"):
-            for name, target in getattr(spec, section).items():
+            for name in getattr(spec, section):
                 if not _IDENTIFIER.match(name):
                     problems.add(
                         (*loc, section, name), "names are lower-case identifiers", key=True
                     )
-                if target not in nodes:
-                    problems.add((*loc, section, name), f"unknown target {target!r}")
+                elif name in RESERVED:
+                    problems.add((*loc, section, name), f"{name!r} is reserved (a word of "
+                                 "python-statemachine or of guards); choose another name", key=True)  # fmt: skip
                 if name in nodes:
                     problems.add((*loc, section, name),
                                  f"event {name!r} has the name of a state; rename one", key=True)  # fmt: skip
+            for name, index, route in spec.routes(section):
+                if route.target not in nodes:
+                    where = (*loc, section, name, *index) + (("target",) if index else ())
+                    problems.add(where, f"unknown target {route.target!r}")
+        if DONE in spec.on:
+            problems.add((*loc, "on", DONE), "route completion under outcomes: (done)", key=True)
         if TIMEOUT in spec.on:
             problems.add((*loc, "on", TIMEOUT), "route timeouts under outcomes:", key=True)
         if spec.timeout is not None and TIMEOUT not in spec.outcomes:
@@ -130,6 +143,60 @@ def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Pro
                              key=True)  # fmt: skip
         if not spec.is_compound and not spec.final and not spec.behavior:
             problems.add(loc, "a leaf state needs a behavior (or final: true)")
+    check_events_and_data(chart, nodes, problems)
+
+
+def outside_events(nodes: Mapping[str, StateNode]) -> set[str]:
+    """Events routed under some ``on:``: what the timeline, the API, the CLI and ``emit:`` send."""
+    return {event for node in nodes.values() for event in node.spec.on}
+
+
+def check_events_and_data(chart: ChartFile, nodes: dict[str, StateNode], problems: Problems) -> None:
+    """``data:`` keys, ``emit:`` names, and each route's ``when:`` guard and ``set:`` values."""
+    for key in chart.data:
+        if not _IDENTIFIER.match(key):
+            problems.add(("data", key), "data keys are lower-case identifiers", key=True)
+        elif key in RESERVED:
+            problems.add(("data", key), f"{key!r} is reserved; choose another key", key=True)
+    routed = outside_events(nodes)
+    names = guard_names(chart.data)
+    for node in nodes.values():
+        for index, event in enumerate(node.spec.emit):
+            if event not in routed:
+                listing = ", ".join(sorted(routed)) or "none"
+                problems.add((*node.loc, "emit", index), f"no state routes {event!r} under on: "
+                             f"(routed: {listing})")  # fmt: skip
+        for section in ("outcomes", "on"):
+            for event, index, route in node.spec.routes(section):
+                where = (*node.loc, section, event, *index)
+                check_route(route, where, chart, names, problems)
+
+
+def check_route(route: Route, loc: Loc, chart: ChartFile, names: Mapping[str, Type],
+                problems: Problems) -> None:  # fmt: skip
+    """A route's guard parses and is a condition over known names; each ``set:`` fits its key."""
+    if route.when is not None:
+        try:
+            parse_condition(route.when, names)
+        except ExprError as error:
+            problems.add((*loc, "when"), f"{error}", offset=error.offset)
+    for key, value in route.assign.items():
+        where = (*loc, "set", key)
+        if key not in chart.data:
+            known = ", ".join(sorted(chart.data)) or "none declared"
+            problems.add(where, f"no data key {key!r} (keys: {known})", key=True)
+            continue
+        spec = chart.data[key]
+        if isinstance(value, str) and spec.type in ("number", "bool"):
+            try:
+                kind = parse(value).check(names)
+            except ExprError as error:
+                problems.add(where, f"{error}", offset=error.offset)
+                continue
+            if kind.kind != spec.type or kind.optional:
+                problems.add(where, f"data.{key} is a {spec.type}; this is {kind.describe()}")
+        elif spec.problem(value):
+            problems.add(where, f"data.{key}: {value!r} {spec.problem(value)}")
 
 
 def check_behaviors(
@@ -205,7 +272,9 @@ def check_reachability(chart: ChartFile, nodes: dict[str, StateNode], problems: 
         for entered in entered_with(state_id, nodes) - reached:
             reached.add(entered)
             spec = nodes[entered].spec
-            frontier.extend(t for t in (*spec.outcomes.values(), *spec.on.values()) if t in nodes)
+            targets = [route.target for section in ("outcomes", "on")
+                       for _, _, route in spec.routes(section)]  # fmt: skip
+            frontier.extend(t for t in targets if t in nodes)
     for node in nodes.values():
         if node.id not in reached:
             problems.add(

@@ -63,7 +63,8 @@ def check_chart_document(
     bound = check_behaviors(nodes, known, problems, params_errors, broken)
     if not problems.found:
         check_reachability(spec, nodes, problems)
-    diagnostics = [doc.diagnostic(loc, msg, key=key) for loc, msg, key in problems.found]
+    diagnostics = [doc.diagnostic(loc, msg, key=key, offset=offset)
+                   for loc, msg, key, offset in problems.found]  # fmt: skip
     for base, exc, model in params_errors:
         diagnostics.extend(validation_diagnostics(doc, exc, model, base=base))
     if diagnostics:

@@ -7,7 +7,9 @@ from collections.abc import Callable
 from statemachine import State
 
 from ateks.chart.compiler import ROOT
+from ateks.chart.data import ChartData
 from ateks.chart.loader import Chart
+from ateks.chart.scope import Scope
 
 StateHook = Callable[[str], None]
 
@@ -29,11 +31,15 @@ class _Listener:
 
 
 class ChartRuntime:
-    """One live instance of a compiled chart. Entering its initial states happens on construction."""
+    """One live instance of a compiled chart. Entering its initial states happens on construction;
+    ``scope`` is what its guards read (by default: the chart's data at their defaults)."""
 
-    def __init__(self, chart: Chart, on_enter: StateHook, on_exit: StateHook):
+    def __init__(self, chart: Chart, on_enter: StateHook, on_exit: StateHook,
+                 scope: Scope | None = None):  # fmt: skip
         self.chart = chart
+        self.scope = scope if scope is not None else Scope(ChartData(chart.spec.data))
         self.machine = chart.machine(listeners=[_Listener(on_enter, on_exit)])
+        self.machine.ateks_scope = self.scope
 
     def active(self) -> list[str]:
         """Active states, outermost first in document order."""
@@ -45,7 +51,8 @@ class ChartRuntime:
         return [s for s in self.active() if not self.chart.nodes[s].children]
 
     def send(self, event: str, origin: str | None = None) -> None:
-        """Process one event to completion (python-statemachine runs the macrostep)."""
+        """Process one event to completion (python-statemachine runs the macrostep); ``origin``:
+        the state whose behavior raised it, None for an outside event (routed by ``on:``)."""
         self.machine.send(event, origin=origin)
 
     def failed_finals(self) -> list[str]:

@@ -54,6 +54,9 @@ class Metrics:
     parking_heading_error_deg: float | None
     collision_avoidance: list[dict] = field(default_factory=list)
     interrupted: bool = False
+    events: list[dict] = field(default_factory=list)
+    data: dict = field(default_factory=dict)
+    data_changes: list[dict] = field(default_factory=list)
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -125,6 +128,10 @@ def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_t
             for i in result.intervals
             if i.state in avoidance_states
         ],  # fmt: skip
+        events=[{"time": round(e.time, 3), "event": e.event, "origin": e.origin,
+                 "source": e.source} for e in result.events],  # fmt: skip
+        data=dict(result.data),
+        data_changes=[asdict(change) for change in result.data_changes],
     )
 
 

@@ -145,9 +145,13 @@ class RerunRecorder:
         self._path_xy.append((pose.x, pose.y))
         for event in tick.events:
             self.stream.set_time(TIMELINE, duration=tick.time)
-            self.stream.log(
-                "events", rr.TextLog(f"{event.event}  (from {event.origin})", level="INFO")
-            )
+            where = event.origin if event.source in ("outcome", "timeout") else (
+                f"{event.source} of {event.origin}" if event.origin else event.source)  # fmt: skip
+            self.stream.log("events", rr.TextLog(f"{event.event}  (from {where})", level="INFO"))
+        for change in tick.data_changes:
+            self.stream.set_time(TIMELINE, duration=tick.time)
+            self.stream.log("events/data", rr.TextLog(f"data.{change.key} = {change.value!r}  "
+                                                     f"(by {change.by})", level="INFO"))  # fmt: skip
         if len(self._pending) >= BATCH:
             self._flush()
 

@@ -9,17 +9,20 @@ from ateks.geometry import Pose2D
 
 if TYPE_CHECKING:
     from ateks.behavior import PerceptionCache
+    from ateks.chart.data import DataChange
     from ateks.readings import Readings
     from ateks.runner import RunResult
 
 
 @dataclass(frozen=True, slots=True)
 class ChartEvent:
-    """An event the chart processed: when, its name, and the state whose behavior raised it."""
+    """An event the chart processed: when, its name, the state that raised it (None for one sent
+    from outside) and ``source``: outcome, timeout, emit (a state's entry), timeline or api."""
 
     time: float
     event: str
     origin: str | None
+    source: str = "outcome"
 
 
 @dataclass(frozen=True, slots=True)
@@ -39,6 +42,7 @@ class TickRecord:
     events: tuple[ChartEvent, ...]
     frame: Readings
     percepts: PerceptionCache
+    data_changes: tuple[DataChange, ...] = ()
 
 
 class Recorder(Protocol):

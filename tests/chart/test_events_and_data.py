@@ -1,0 +1,225 @@
+"""Outside events, guards, chart data and emit, flown by the runner on small charts."""
+
+import threading
+
+import pytest
+
+from ateks.behavior import Behavior, Command
+from ateks.chart.schema import TimedEvent
+from ateks.geometry import Pose2D
+from ateks.mission import Leg, MissionPlan
+from ateks.plant import KinematicPlant
+from ateks.runner import Runner
+from tests.chart.test_runner import chart_of
+
+MISSION = MissionPlan(legs=[Leg(kind="turn", heading_deg=0)])
+
+#: The left region raises the outcome ``turn_accomplished``; the right one routes an outside
+#: event of the same name, and ``poke``.
+REGIONS = """
+    chart: outside
+    parallel: true
+    states:
+      left:
+        initial: spin
+        states:
+          spin:
+            behavior: turn
+            params: {seconds: 0.5}
+            EMIT
+            outcomes: {turn_accomplished: left_done}
+          left_done: {final: true}
+      right:
+        initial: waiting
+        states:
+          waiting:
+            behavior: follow_corridor
+            params: {seconds: 100, v: 0.0}
+            outcomes: {follow_corridor_accomplished: right_done}
+            on: {turn_accomplished: right_done, poke: right_done}
+          right_done: {final: true}
+"""
+
+
+def regions(tmp_path, emit: str = ""):
+    return chart_of(tmp_path, REGIONS.replace("EMIT", emit))
+
+
+def ends(result):
+    return {i.state: i.end for i in result.intervals}
+
+
+def test_an_outcome_never_fires_an_on_route_of_another_state(tmp_path):
+    result = Runner(regions(tmp_path), KinematicPlant(), MISSION, Pose2D(), time_limit=2.0).run()
+    assert not result.success and result.reason.startswith("timeout")
+    assert ends(result)["spin"] == pytest.approx(0.5)
+    assert ends(result)["waiting"] == pytest.approx(2.0)
+
+
+def test_a_timeline_event_is_routed_by_on_at_its_time_and_recorded(tmp_path):
+    runner = Runner(regions(tmp_path), KinematicPlant(), MISSION, Pose2D(), time_limit=5.0,
+                    events=[TimedEvent(at=1.0, event="poke")])  # fmt: skip
+    result = runner.run()
+    assert result.success, result.reason
+    assert ends(result)["waiting"] == pytest.approx(1.0)
+    poke = [e for e in result.events if e.event == "poke"]
+    assert [(e.time, e.origin, e.source) for e in poke] == [(pytest.approx(1.0), None, "timeline")]
+
+
+def test_an_outside_event_of_an_outcomes_name_fires_only_the_on_route(tmp_path):
+    runner = Runner(regions(tmp_path), KinematicPlant(), MISSION, Pose2D(), time_limit=5.0,
+                    events=[TimedEvent(at=0.2, event="turn_accomplished")])  # fmt: skip
+    result = runner.run()
+    assert ends(result)["waiting"] == pytest.approx(0.2)
+    assert ends(result)["spin"] == pytest.approx(0.5)  # its outcome route did not fire at 0.2
+
+
+def test_emit_on_entry_sends_an_outside_event_in_the_same_tick(tmp_path):
+    chart = regions(tmp_path, emit="emit: [poke]")
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()
+    assert result.success, result.reason
+    assert ends(result)["waiting"] == pytest.approx(0.0)
+    emitted = [(e.event, e.origin, e.source) for e in result.events if e.source == "emit"]
+    assert emitted == [("poke", "spin", "emit")]
+
+
+class SendFromAnotherThread:
+    """A recorder that, at t = 1 s, sends ``poke`` from a thread of its own."""
+
+    def __init__(self):
+        self.runner: Runner | None = None
+
+    def record(self, tick):
+        if abs(tick.time - 1.0) < 1e-6:
+            sender = threading.Thread(target=self.runner.send, args=("poke",))
+            sender.start()
+            sender.join()
+
+    def close(self, result):
+        pass
+
+
+def test_runner_send_from_another_thread_is_taken_at_the_next_tick(tmp_path):
+    recorder = SendFromAnotherThread()
+    runner = Runner(regions(tmp_path), KinematicPlant(), MISSION, Pose2D(), time_limit=5.0,
+                    recorders=(recorder,))  # fmt: skip
+    recorder.runner = runner
+    result = runner.run()
+    assert result.success, result.reason
+    sent = [e for e in result.events if e.event == "poke"]
+    assert len(sent) == 1 and sent[0].source == "api"
+    assert sent[0].time == pytest.approx(1.0 + KinematicPlant().control_period)
+
+
+def test_runner_send_refuses_an_unrouted_event_and_undeclared_data(tmp_path):
+    runner = Runner(regions(tmp_path), KinematicPlant(), MISSION, Pose2D())
+    with pytest.raises(ValueError, match=r"routes no event 'pokee' under on: \(routed: poke, "):
+        runner.send("pokee")
+    with pytest.raises(KeyError, match="declares no data key 'speed'"):
+        runner.send("poke", speed=1.0)
+    with pytest.raises(ValueError, match="routes no event 'later'"):
+        Runner(regions(tmp_path), KinematicPlant(), MISSION, Pose2D(),
+               events=[TimedEvent(at=1.0, event="later")])  # fmt: skip
+
+
+COUNTING = """
+    chart: counting
+    data:
+      tries: 0
+      mode: {type: enum, values: [calm, hurry], default: calm}
+    states:
+      go:
+        behavior: turn
+        params: {seconds: 0.2}
+        outcomes:
+          turn_accomplished:
+            - {target: go, when: "data.tries < 2 and state.elapsed >= 0.2", set: {tries: "data.tries + 1"}}
+            - {target: done, set: {mode: hurry}}
+      done: {final: true}
+"""
+
+
+def test_guards_are_tried_in_order_and_set_writes_data_on_the_way(tmp_path):
+    chart = chart_of(tmp_path, COUNTING)
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()
+    assert result.success, result.reason
+    entries = [i.start for i in result.intervals if i.state == "go"]
+    assert entries == pytest.approx([0.0, 0.2, 0.4])
+    assert result.data == {"tries": 2.0, "mode": "hurry"}
+    changes = [(round(c.time, 3), c.key, c.value) for c in result.data_changes]
+    assert changes == [(0.2, "tries", 1.0), (0.4, "tries", 2.0), (0.6, "mode", "hurry")]
+    assert result.data_changes[0].by == "go --turn_accomplished--> go"
+
+
+class WritesData(Behavior):
+    """Counts its own starts in ``data.starts``; writes ``data.mode = 'loud'`` when asked."""
+
+    name = "follow_corridor"
+    outcomes = ("follow_corridor_accomplished",)
+    bad_value = False
+
+    def start(self, context):
+        super().start(context)
+        context.data["starts"] = context.data["starts"] + 1
+        if self.bad_value:
+            context.data["starts"] = "many"
+
+    def step(self, observation):
+        return Command(0.2, 0.0, outcome="follow_corridor_accomplished")
+
+
+BEHAVIOR_DATA = """
+    chart: written
+    data: {starts: 0}
+    states:
+      go:
+        behavior: follow_corridor
+        outcomes:
+          follow_corridor_accomplished:
+            - {target: go, when: "data.starts < 3"}
+            - {target: done}
+      done: {final: true}
+"""
+
+
+def test_behaviors_read_and_write_data_through_their_context_and_guards_see_it(tmp_path):
+    chart = chart_of(tmp_path, BEHAVIOR_DATA, follow_corridor=WritesData)
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()
+    assert result.success, result.reason
+    assert result.data == {"starts": 3.0}
+    assert [c.by for c in result.data_changes] == ["state 'go'"] * 3
+
+
+def test_a_behavior_writing_the_wrong_type_is_a_fault_that_names_the_key(tmp_path):
+    class Bad(WritesData):
+        bad_value = True
+
+    chart = chart_of(tmp_path, BEHAVIOR_DATA, follow_corridor=Bad)
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()
+    assert not result.success
+    assert "data.starts = 'many': the value is not a number" in result.reason
+
+
+def test_event_data_is_set_before_the_event_is_routed(tmp_path):
+    chart = chart_of(tmp_path, """
+        chart: payload
+        data: {target_node: "", armed: false}
+        states:
+          idle:
+            behavior: follow_corridor
+            params: {seconds: 100, v: 0.0}
+            outcomes: {follow_corridor_accomplished: done}
+            on:
+              go:
+                - {target: done, when: "data.armed and data.target_node == '13'"}
+                - {target: idle}
+          done: {final: true}
+    """)  # fmt: skip
+    runner = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0, events=[
+        TimedEvent(at=0.5, event="go", data={"target_node": "13"}),
+        TimedEvent(at=1.0, event="go", data={"armed": True}),
+    ])  # fmt: skip
+    result = runner.run()
+    assert result.success, result.reason
+    assert [i.start for i in result.intervals if i.state == "idle"] == pytest.approx([0.0, 0.5])
+    assert result.time[-1] == pytest.approx(1.0)
