@@ -11,7 +11,9 @@ A behavior is a small class in the spirit of py_trees' ``Behaviour``::
             ...
         def step(self, observation):  # once per tick while the state is active
             return Command(v=0.0, w=0.3)
-        def stop(self):              # the chart left the state
+        def stop(self, reason):      # the chart left the state: done, preempted, timeout, event
+            ...
+        def resume(self, context):   # re-entered through a history: carry on where it was
             ...
 
 It is found through the ``ateks.behaviors`` entry-point group, exactly like a third-party plugin.
@@ -46,6 +48,8 @@ if TYPE_CHECKING:
     from ateks.plan import BuildingPlan
 
 ENTRY_POINT_GROUP = "ateks.behaviors"
+#: Why a behavior is stopped (the argument of :meth:`Behavior.stop`).
+STOP_REASONS = ("done", "preempted", "timeout", "event")
 
 
 class NoParams(BaseModel):
@@ -203,8 +207,17 @@ class Behavior:
         """One tick; ``None`` means no opinion this tick (a passive safety watch, say)."""
         raise NotImplementedError
 
-    def stop(self) -> None:
-        """The chart left this behavior's state."""
+    def stop(self, reason: str = "done") -> None:
+        """The chart left this behavior's state; ``reason`` (see :data:`STOP_REASONS`):
+        ``done`` (its own outcome led out), ``timeout`` (its state's or an enclosing one's),
+        ``event`` (an outside event), ``preempted`` (anything else: another state's outcome)."""
+
+    def resume(self, context: BehaviorContext) -> None:
+        """The chart re-entered this state through a ``history:`` after leaving it: the same
+        instance carries on (its attributes are as ``stop`` left them). ``context`` is the one
+        of this entry; ``context.start_time`` is still the first start's. By default it only
+        takes the new context, so a behavior that keeps its progress in attributes resumes."""
+        self.context = context
 
 
 @cache

@@ -9,6 +9,7 @@ highest-priority command of the active behaviors drives the plant.
 
 from __future__ import annotations
 
+import inspect
 import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -106,6 +107,44 @@ class _History:
         self.drivers.append(tick.driver)
 
 
+def remembered_states(chart: Chart) -> frozenset[str]:
+    """Leaf states a ``history:`` restores: children of a shallow-history compound and every
+    descendant of a deep-history one. Their behaviors are kept when left, to resume."""
+    remembered = set()
+    for state, node in chart.nodes.items():
+        if node.children:
+            continue
+        parent, depth = node.parent, 1
+        while parent is not None:
+            history = chart.nodes[parent].spec.history
+            if history == "deep" or (history == "shallow" and depth == 1):
+                remembered.add(state)
+                break
+            parent, depth = chart.nodes[parent].parent, depth + 1
+    return frozenset(remembered)
+
+
+def stop_with_reason(behavior: Behavior, reason: str) -> None:
+    """``behavior.stop(reason)``, or ``stop()`` for a plugin written before stop took a reason."""
+    if _stop_takes_reason(type(behavior)):
+        behavior.stop(reason)
+    else:
+        behavior.stop()
+
+
+_STOP_SIGNATURES: dict[type, bool] = {}
+
+
+def _stop_takes_reason(cls: type) -> bool:
+    if cls not in _STOP_SIGNATURES:
+        parameters = inspect.signature(cls.stop).parameters.values()
+        positional = [p for p in parameters if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD,
+                                                          p.VAR_POSITIONAL)]  # fmt: skip
+        _STOP_SIGNATURES[cls] = len(positional) >= 2 or any(
+            p.kind == p.VAR_POSITIONAL for p in positional)  # fmt: skip
+    return _STOP_SIGNATURES[cls]
+
+
 class Runner:
     """Runs one mission of a chart on a plant, deterministically."""
 
@@ -140,6 +179,7 @@ class Runner:
             self._check_outside(timed.event, timed.data)
         self._inbox: list[_Pending] = []
         self._inbox_lock = threading.Lock()
+        self._remembered = remembered_states(chart)
 
     def send(self, event: str, **data: Any) -> None:
         """Send an outside event from any thread; the chart takes it at the next tick. ``data``
@@ -177,6 +217,8 @@ class Runner:
         self._due = list(self.timeline)
         self._emitted: list[_Pending] = []
         self._sending: tuple[str | None, str] | None = None
+        self._sending_source = "outcome"
+        self._suspended: dict[str, Behavior] = {}
         self._failure: str | None = None
         self._fault: Fault | None = None
         self._interrupted = False
@@ -276,7 +318,7 @@ class Runner:
                     self._history.events.append(events[-1])
                     for key, value in item.data:
                         self._data.set(key, value, by=f"event {item.event!r}")
-                    self._sending = (item.origin, item.event)
+                    self._sending, self._sending_source = (item.origin, item.event), item.source
                     self._runtime.send(item.event, origin=None if from_outside else item.origin)
                     self._raise_fault()
             pending = []
@@ -366,32 +408,59 @@ class Runner:
         self._emitted.extend(_Pending(event, state, "emit") for event in spec.emit)
         bound = self.chart.behaviors.get(state)
         behavior = None
+        suspended = self._suspended.pop(state, None)
+        resuming = suspended is not None and bool(self._ancestors(state) & self._runtime.resuming)
         if bound is not None:
             cls, params = bound
             leg = self._cursor.current
+            first_start = suspended.context.start_time if resuming and suspended.context else None
             context = BehaviorContext(
-                state=state, start_time=self._time, mission=self._cursor, plan=self.plan,
-                perception=self.perception, sonar_names=self.plant.sonar_names,
-                data=self._data.writer(f"state {state!r}"),
+                state=state, start_time=self._time if first_start is None else first_start,
+                mission=self._cursor, plan=self.plan, perception=self.perception,
+                sonar_names=self.plant.sonar_names, data=self._data.writer(f"state {state!r}"),
             )  # fmt: skip
             try:
-                if leg is not None and cls.name in leg.params:
-                    params = cls.Params.model_validate({**params.model_dump(), **leg.params[cls.name]})
-                behavior = cls(params)
-                behavior.start(context)
+                if resuming:
+                    behavior = suspended
+                    behavior.resume(context)
+                else:
+                    if leg is not None and cls.name in leg.params:
+                        params = cls.Params.model_validate({**params.model_dump(),
+                                                            **leg.params[cls.name]})  # fmt: skip
+                    behavior = cls(params)
+                    behavior.start(context)
             except Exception as exc:
+                verb = "resume" if resuming else "start"
                 self._fault = self._fault or Fault(
-                    f"behavior {cls.name!r} failed to start in state {state!r}: "
+                    f"behavior {cls.name!r} failed to {verb} in state {state!r}: "
                     f"{type(exc).__name__}: {exc}")  # fmt: skip
                 raise self._fault from exc
         self._active[state] = _Active(behavior, self._time)
+
+    def _ancestors(self, state: str) -> set[str]:
+        found, parent = set(), self.chart.nodes[state].parent
+        while parent is not None:
+            found.add(parent)
+            parent = self.chart.nodes[parent].parent
+        return found
+
+    def _stop_reason(self, state: str) -> str:
+        """Why ``state`` is being left, from the event the chart is processing."""
+        origin, source = (self._sending or (None, ""))[0], self._sending_source
+        if source == TIMEOUT and (origin == state or origin in self._ancestors(state)):
+            return "timeout"
+        if source == "outcome" and origin == state:
+            return "done"
+        return "event" if source not in ("outcome", TIMEOUT) else "preempted"
 
     def _exit(self, state: str) -> None:
         active = self._active.pop(state)
         self._history.intervals.append(StateInterval(state, active.entered, self._time))
         if active.behavior is not None:
+            if state in self._remembered:
+                self._suspended[state] = active.behavior
             try:
-                active.behavior.stop()
+                stop_with_reason(active.behavior, self._stop_reason(state))
             except Exception as exc:
                 self._fault = self._fault or Fault(
                     f"behavior {active.behavior.name!r} failed to stop in state {state!r}: "

@@ -104,6 +104,11 @@ def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Pro
                 problems.add((*loc, "initial"), "initial needs child states")
             if spec.parallel:
                 problems.add((*loc, "parallel"), "parallel needs child states (its regions)")
+            if spec.history is not None:
+                problems.add((*loc, "history"), "history needs child states to remember")
+        elif spec.history is not None and spec.parallel:
+            problems.add((*loc, "history"), "history remembers one child; a parallel state "
+                         "enters all of them (put history on a region instead)")  # fmt: skip
         if spec.initial is not None and spec.initial not in node.children:
             problems.add(
                 (*loc, "initial"), f"initial {spec.initial!r} is not a child of {node.id!r}"

@@ -56,15 +56,45 @@ def _assign(values: dict[str, Any], data: dict[str, DataKey], by: str) -> Callab
     return assign
 
 
-def _transition(route: Route, guards: list, data: dict[str, DataKey], by: str) -> dict[str, Any]:
+def history_id(state_id: str) -> str:
+    """The id of a compound's history pseudo-state (upper case: no chart state can take it)."""
+    return f"H_{state_id}"
+
+
+def _resuming(compound: str) -> Callable[..., None]:
+    """Tells the runtime that this transition re-enters ``compound`` through its history, so the
+    behaviors it restores resume instead of starting afresh."""
+
+    def mark(machine: StateChart, **_: Any) -> None:
+        machine.ateks_resuming.add(compound)
+
+    return mark
+
+
+def _inside(state: str, ancestor: str, nodes: dict[str, StateNode]) -> bool:
+    while state is not None:
+        if state == ancestor:
+            return True
+        state = nodes[state].parent
+    return False
+
+
+def _transition(route: Route, guards: list, source: StateNode, nodes: dict[str, StateNode],
+                data: dict[str, DataKey], by: str) -> dict[str, Any]:  # fmt: skip
     conds = list(guards)
     if route.when is not None:
         conds.append(_when(parse(route.when)))
-    transition: dict[str, Any] = {"target": route.target}
+    target, before = route.target, []
+    if nodes[target].spec.history is not None and not _inside(source.id, target, nodes):
+        target = history_id(route.target)
+        before.append(_resuming(route.target))
+    transition: dict[str, Any] = {"target": target}
     if conds:
         transition["cond"] = conds
     if route.assign:
-        transition["before"] = _assign(dict(route.assign), data, by)
+        before.insert(0, _assign(dict(route.assign), data, by))
+    if before:
+        transition["before"] = before
     return transition
 
 
@@ -80,10 +110,12 @@ def _definition(node: StateNode, nodes: dict[str, StateNode], initial: bool,
     for outcome, _, route in spec.routes("outcomes"):
         event, guards = (done_event(node.id), []) if outcome == DONE else (outcome, [from_origin])
         by = f"{node.id} --{outcome}--> {route.target}"
-        routes.setdefault(event, []).append(_transition(route, guards, data, by))
+        routes.setdefault(event, []).append(_transition(route, guards, node, nodes, data, by))
     for event, _, route in spec.routes("on"):
         by = f"{node.id} --{event}--> {route.target}"
-        routes.setdefault(event, []).append(_transition(route, [from_outside], data, by))
+        routes.setdefault(event, []).append(
+            _transition(route, [from_outside], node, nodes, data, by)
+        )
     definition: dict[str, Any] = {
         "name": spec.description or node.id.replace("_", " ").capitalize()
     }
@@ -99,6 +131,9 @@ def _definition(node: StateNode, nodes: dict[str, StateNode], initial: bool,
             child: _definition(nodes[child], nodes, child == first and not spec.parallel, data)
             for child in node.children
         }
+    if spec.history is not None:
+        definition["history"] = {history_id(node.id): {
+            "type": spec.history, "transitions": [{"target": node.initial_child}]}}  # fmt: skip
     if routes:
         definition["on"] = routes
     return definition

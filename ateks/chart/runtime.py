@@ -38,8 +38,11 @@ class ChartRuntime:
                  scope: Scope | None = None):  # fmt: skip
         self.chart = chart
         self.scope = scope if scope is not None else Scope(ChartData(chart.spec.data))
+        #: Compounds re-entered through their history during the current event.
+        self.resuming: set[str] = set()
         self.machine = chart.machine(listeners=[_Listener(on_enter, on_exit)])
         self.machine.ateks_scope = self.scope
+        self.machine.ateks_resuming = self.resuming
 
     def active(self) -> list[str]:
         """Active states, outermost first in document order."""
@@ -53,7 +56,10 @@ class ChartRuntime:
     def send(self, event: str, origin: str | None = None) -> None:
         """Process one event to completion (python-statemachine runs the macrostep); ``origin``:
         the state whose behavior raised it, None for an outside event (routed by ``on:``)."""
-        self.machine.send(event, origin=origin)
+        try:
+            self.machine.send(event, origin=origin)
+        finally:
+            self.resuming.clear()
 
     def failed_finals(self) -> list[str]:
         """Active final states whose ``result`` is failure."""

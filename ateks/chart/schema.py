@@ -106,6 +106,9 @@ class StateSpec(BaseModel):
     timeout: float | None = Field(None, gt=0, description="simulated seconds; route `timeout`")
     initial: str | None = Field(None, description="first child of a compound (default: the first)")
     parallel: bool = Field(False, description="children are regions that run together")
+    history: Literal["shallow", "deep"] | None = Field(
+        None, description="re-entering resumes the remembered child (deep: and its descendants)"
+    )
     final: bool = Field(False, description="reaching it completes the enclosing state")
     result: Literal["success", "failure"] = Field(
         "success", description="of a top-level final state: how a run that ends there counts"

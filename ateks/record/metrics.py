@@ -65,7 +65,8 @@ class Metrics:
 def mission_leaves(chart: Chart) -> set[str]:
     """Leaf states inside the top-level regions that can end the mission (not the safety layer)."""
     nodes, spec = chart.nodes, chart.spec
-    roots = [r for r in spec.states if any(nodes[c].spec.final for c in nodes[r].children)]
+    roots = [r for r in spec.states if any(nodes[c].spec.final and nodes[c].spec.result == "success"
+                                           for c in nodes[r].children)]  # fmt: skip
     if not spec.parallel:
         roots = list(spec.states)
     inside = set()

@@ -223,3 +223,120 @@ def test_event_data_is_set_before_the_event_is_routed(tmp_path):
     assert result.success, result.reason
     assert [i.start for i in result.intervals if i.state == "idle"] == pytest.approx([0.0, 0.5])
     assert result.time[-1] == pytest.approx(1.0)
+
+
+class Progress(Behavior):
+    """Counts its own steps and finishes after ten; logs its lifecycle in ``log``."""
+
+    name = "follow_corridor"
+    outcomes = ("follow_corridor_accomplished",)
+    log: list = []
+
+    def start(self, context):
+        super().start(context)
+        self.steps = 0
+        self.log.append(("start", context.start_time))
+
+    def resume(self, context):
+        super().resume(context)
+        self.log.append(("resume", context.start_time))
+
+    def step(self, observation):
+        self.steps += 1
+        done = self.steps >= 10
+        return Command(0.3, 0.0, outcome="follow_corridor_accomplished" if done else None)
+
+    def stop(self, reason):
+        self.log.append(("stop", reason, self.steps))
+
+
+class OldStyleStop(Progress):
+    """A plugin written before ``stop`` took a reason."""
+
+    def stop(self):
+        self.log.append(("old stop", self.steps))
+
+
+RESUMABLE = """
+    chart: resumable
+    states:
+      job:
+        history: HISTORY
+        initial: first
+        on: {pause: paused}
+        states:
+          first:
+            behavior: turn
+            params: {seconds: 0.3}
+            outcomes: {turn_accomplished: second}
+          second:
+            behavior: follow_corridor
+            outcomes: {follow_corridor_accomplished: job_done}
+          job_done: {final: true}
+        outcomes: {done: finished}
+      paused:
+        behavior: turn
+        params: {seconds: 100, v: 0.0, w: 0.0}
+        outcomes: {turn_accomplished: finished}
+        on: {resume: job}
+      finished: {final: true}
+"""
+
+
+def fly_resumable(tmp_path, behavior=Progress, history="deep"):
+    behavior.log = []
+    chart = chart_of(tmp_path, RESUMABLE.replace("HISTORY", history), follow_corridor=behavior)
+    runner = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=10.0, events=[
+        TimedEvent(at=0.5, event="pause"), TimedEvent(at=1.0, event="resume")])  # fmt: skip
+    return runner.run()
+
+
+def test_history_resumes_the_remembered_state_and_its_behavior_carries_on(tmp_path):
+    result = fly_resumable(tmp_path)
+    assert result.success, result.reason
+    second = [(round(i.start, 3), round(i.end, 3)) for i in result.intervals if i.state == "second"]
+    # 3 steps before the pause (its tick's step included: the pause outranks what it raised),
+    # 7 after, the first in the tick of the resume
+    assert second == [(0.3, 0.5), (1.0, 1.6)]
+    assert not any(i.state == "first" and i.start > 0 for i in result.intervals)
+    assert Progress.log == [("start", pytest.approx(0.3)), ("stop", "event", 3),
+                            ("resume", pytest.approx(0.3)), ("stop", "done", 10)]  # fmt: skip
+
+
+def test_without_history_re_entry_starts_afresh_and_old_plugins_still_stop(tmp_path):
+    chart_text = RESUMABLE.replace("        history: HISTORY\n", "")
+    OldStyleStop.log = []
+    chart = chart_of(tmp_path, chart_text, follow_corridor=OldStyleStop)
+    runner = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=10.0, events=[
+        TimedEvent(at=0.5, event="pause"), TimedEvent(at=1.0, event="resume")])  # fmt: skip
+    result = runner.run()
+    assert result.success, result.reason
+    assert [i.state for i in result.intervals if i.start > 0.99][:2] == ["job", "first"]
+    assert OldStyleStop.log == [("start", pytest.approx(0.3)), ("old stop", 3),
+                                ("start", pytest.approx(1.3)), ("old stop", 10)]  # fmt: skip
+
+
+def test_shallow_history_resumes_a_leaf_child_too(tmp_path):
+    result = fly_resumable(tmp_path, history="shallow")
+    assert [entry[0] for entry in Progress.log] == ["start", "stop", "resume", "stop"]
+    assert result.success
+
+
+def test_history_is_refused_on_a_leaf_and_on_a_parallel_state(tmp_path):
+    from tests.chart.test_chart_errors import only, problems
+
+    leaf = problems(tmp_path, "chart: t\nstates:\n  go:\n    behavior: turn\n    history: deep\n"
+                              "    outcomes: {turn_accomplished: end}\n  end: {final: true}\n")
+    assert only(leaf, "history needs child states")[:3] == (5, 14, "states.go.history")
+    bad = problems(tmp_path, "chart: t\nstates:\n  both:\n    parallel: true\n    history: deep\n"
+                             "    states:\n      a: {final: true}\n      b: {final: true}\n"
+                             "    outcomes: {done: end}\n  end: {final: true}\n")
+    assert only(bad, "a parallel state enters all of them")[:3] == (5, 14, "states.both.history")
+
+
+def test_a_history_value_must_be_shallow_or_deep(tmp_path):
+    from tests.chart.test_chart_errors import only, problems
+
+    text = RESUMABLE.replace("HISTORY", "always")
+    found = problems(tmp_path, "\n".join(line[4:] for line in text.splitlines()))
+    assert only(found, "shallow")[2] == "states.job.history"

@@ -1,0 +1,62 @@
+"""worlds/teknopark/scenario3.yaml: scenario 1 with the user chart; the user stops the chair in
+the corridor for 5 s and resumes it, and the corridor leg carries on where it was."""
+
+import numpy as np
+import pytest
+
+from ateks.resources import REPO_ROOT
+from ateks.scenario import load_scenario
+from ateks.session import run_scenario
+from behaviors.follow_corridor import FollowCorridor
+
+SCENARIO3 = REPO_ROOT / "worlds" / "teknopark" / "scenario3.yaml"
+
+
+@pytest.fixture(scope="module")
+def flown():
+    calls = []
+    original_start, original_resume = FollowCorridor.start, FollowCorridor.resume
+
+    def start(self, context):
+        calls.append(("start", id(self)))
+        original_start(self, context)
+
+    def resume(self, context):
+        calls.append(("resume", id(self)))
+        original_resume(self, context)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(FollowCorridor, "start", start)
+        patch.setattr(FollowCorridor, "resume", resume)
+        result, _ = run_scenario(load_scenario(SCENARIO3))
+    return result, calls
+
+
+def test_the_paused_mission_is_accomplished_without_a_contact(flown):
+    result, _ = flown
+    assert result.success, result.reason
+    assert result.contacts == []
+    outside = [(e.time, e.event) for e in result.events if e.source == "timeline"]
+    assert outside == [(pytest.approx(33.0), "user_stop"), (pytest.approx(38.0), "resume")]
+
+
+def test_the_corridor_leg_is_entered_once_and_resumed_once_by_the_same_behavior(flown):
+    result, calls = flown
+    assert [kind for kind, _ in calls] == ["start", "resume"]
+    assert calls[0][1] == calls[1][1]
+    corridor = [(round(i.start, 1), round(i.end, 1)) for i in result.intervals
+                if i.state == "follow_corridor"]  # fmt: skip
+    assert len(corridor) == 2 and corridor[0][1] == 33.0 and corridor[1][0] == 38.0
+    assert sum(e.event == "start_follow_corridor" for e in result.events) == 1
+    paused = [(round(i.start, 1), round(i.end, 1)) for i in result.intervals if i.state == "paused"]
+    stopped = [(round(i.start, 1), round(i.end, 1)) for i in result.intervals if i.state == "stopped"]
+    assert paused == stopped == [(33.0, 38.0)]
+
+
+def test_the_chair_brakes_to_a_stop_and_stays_for_the_pause(flown):
+    result, _ = flown
+    t, v_cmd, v = result.time, result.command[:, 0], result.measured[:, 0]
+    pause = (t >= 33.0 - 1e-9) & (t < 38.0 - 1e-9)
+    assert np.all(v_cmd[pause] == 0.0)
+    assert np.abs(v[(t >= 35.0) & (t < 38.0)]).max() < 0.005  # the drive brakes within 2 s
+    assert v[(t > 33.0 - 0.15) & (t < 33.0)].max() > 0.2  # it was moving when stopped
