@@ -263,29 +263,22 @@ def chart_diagram(
         Path | None, typer.Option("-o", "--output", help="file (default stdout)")
     ] = None,
 ):
-    """Print the chart as a Mermaid state diagram (or Graphviz DOT where pydot is installed)."""
+    """Print the chart as a Mermaid state diagram or as Graphviz DOT (render it with `dot -Tpng`)."""
+    from ateks.chart.diagram import FORMATS, render
     from ateks.chart.loader import load_chart
 
+    if format not in FORMATS:
+        err.print(f"unknown format {format!r}; use {' or '.join(FORMATS)}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
     try:
         loaded = load_chart(chart)
     except InputError as error:
         _report(error)
-    machine = loaded.machine()
-    if format == "mermaid":
-        text = f"{machine:mermaid}"
-    elif format == "dot":
-        try:
-            text = f"{machine:dot}"
-        except ImportError:
-            err.print("DOT output needs pydot: pip install pydot", markup=False)
-            raise typer.Exit(EXIT_BAD_INPUT) from None
-    else:
-        err.print(f"unknown format {format!r}; use mermaid or dot", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT)
+    text = render(loaded, format)
     if output is None:
         out.print(text, markup=False)
     else:
-        output.write_text(text + "\n")
+        output.write_text(text)
         out.print(f"wrote {output}", markup=False)
 
 

@@ -115,7 +115,7 @@ def test_chart_diagram_mermaid(tmp_path):
     result = CliRunner().invoke(app, ["chart", "diagram", str(chart), "--format", "mermaid"])
     assert result.exit_code == 0, result.output
     assert result.output.startswith("stateDiagram-v2")
-    assert "go --> end : Mission started" in result.output
+    assert "go --> end : mission_started" in result.output
 
 
 def test_schema_command_writes_json_schemas(tmp_path):
