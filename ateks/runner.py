@@ -194,7 +194,7 @@ class Runner:
             routed = ", ".join(sorted(self.outside_events)) or "none"
             raise ValueError(f"chart {self.chart.name!r} routes no event {event!r} under on: "
                              f"(routed: {routed})")  # fmt: skip
-        check = ChartData(self.chart.spec.data)
+        check = ChartData(self.chart.data)
         for key, value in data.items():
             check.check(key, value)
 
@@ -212,7 +212,7 @@ class Runner:
         self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                     self.plant.kinect_hfov, seconds=self.perception.map_seconds)
         self._time = 0.0
-        self._data = ChartData(self.chart.spec.data, self._data_changed)
+        self._data = ChartData(self.chart.data, self._data_changed)
         self._scope = Scope(self._data, self._cursor, self._entered_at)
         self._due = list(self.timeline)
         self._emitted: list[_Pending] = []

@@ -129,7 +129,7 @@ def _leg_target_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) 
     """Each leg gives what the behaviors its ``start_<kind>`` starts need (``leg_needs``)."""
     entered: dict[str, set[type[Behavior]]] = {}
     for node in chart.nodes.values():
-        for outcome, _, route in node.spec.routes("outcomes"):
+        for outcome, _, route in node.routes("outcomes"):
             if route.target in chart.nodes:
                 entered.setdefault(outcome, set()).update(_entered_behaviors(chart, route.target))
     problems = []
@@ -145,7 +145,7 @@ def _leg_target_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) 
 def timeline_problems(doc: YamlDocument, events: list[TimedEvent], chart: Chart) -> list:
     """Each timed event is routed by some ``on:`` of the chart and sets declared data only."""
     routed = outside_events(chart.nodes)
-    data = ChartData(chart.spec.data)
+    data = ChartData(chart.data)
     problems = []
     for index, timed in enumerate(events):
         if timed.event not in routed:
@@ -202,7 +202,7 @@ def check_scenario_document(
         problems.append(doc.diagnostic(("mission", index, key), message))
     problems.extend(_leg_params_problems(doc, mission, chart))
     problems.extend(_leg_target_problems(doc, mission, chart))
-    routed = {outcome for node in chart.nodes.values() for outcome in node.spec.outcomes}
+    routed = {outcome for node in chart.nodes.values() for outcome in node.routed()}
     for index, leg in enumerate(mission.legs):
         if leg.event() not in routed:
             problems.append(doc.diagnostic(("mission", index, "kind"),

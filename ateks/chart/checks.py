@@ -16,7 +16,16 @@ from statemachine import StateChart
 
 from ateks.behavior import Behavior
 from ateks.chart.expr import KEYWORDS, ExprError, Type, parse, parse_condition
-from ateks.chart.schema import DONE, IDENTIFIER, TIMEOUT, ChartFile, Route, StateSpec
+from ateks.chart.schema import (
+    DONE,
+    IDENTIFIER,
+    TIMEOUT,
+    ChartFile,
+    DataKey,
+    Route,
+    StateSpec,
+    retry_counter,
+)
 from ateks.chart.scope import guard_names
 from ateks.yamlsource import Loc
 
@@ -43,6 +52,38 @@ class StateNode:
         if not self.children:
             return None
         return self.spec.initial or self.children[0]
+
+    def routes(self, section: str) -> list[tuple[str, tuple[int, ...], Route]]:
+        """The state's routes as the chart runs them: those written, then what ``retry:``
+        compiles to (for each of its outcomes: back into the state while the counter is below
+        ``max``, counting; else ``then``, clearing it). Its written outcome routes clear the
+        counter too, so a success starts the next attempt series at zero."""
+        written = self.spec.routes(section)
+        retry = self.spec.retry
+        if section != "outcomes" or retry is None:
+            return written
+        counter = retry_counter(self.id)
+        found = [(event, index, route if counter in route.assign else route.model_copy(
+            update={"assign": {**route.assign, counter: 0}})) for event, index, route in written]  # fmt: skip
+        for outcome in retry.on:
+            found.append((outcome, (0,), Route(target=self.id, when=f"data.{counter} < {retry.max}",
+                                               assign={counter: f"data.{counter} + 1"})))  # fmt: skip
+            found.append((outcome, (1,), Route(target=retry.then, assign={counter: 0})))
+        return found
+
+    def routed(self) -> set[str]:
+        """Outcomes (and timeout, done) this state routes, by ``outcomes:`` or ``retry:``."""
+        return set(self.spec.outcomes) | set(self.spec.retry.on if self.spec.retry else ())
+
+
+def chart_data(chart: ChartFile, nodes: Mapping[str, StateNode]) -> dict[str, DataKey]:
+    """The chart's data keys: those declared, then one retry counter per state with ``retry:``."""
+    data = dict(chart.data)
+    for node in nodes.values():
+        if node.spec.retry is not None:
+            data.setdefault(retry_counter(node.id), DataKey(
+                type="number", default=0, description=f"retries of {node.id!r} so far"))  # fmt: skip
+    return data
 
 
 @dataclass
@@ -92,7 +133,7 @@ def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Pro
     for node in nodes.values():
         spec, loc = node.spec, node.loc
         if spec.final and (
-            spec.behavior or spec.states or spec.outcomes or spec.on or spec.timeout
+            spec.behavior or spec.states or spec.outcomes or spec.on or spec.timeout or spec.retry
         ):
             problems.add(loc, "a final state takes no behavior, children, routes or timeout")
         if spec.result != "success" and not spec.final:
@@ -133,11 +174,15 @@ def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Pro
             problems.add((*loc, "on", DONE), "route completion under outcomes: (done)", key=True)
         if TIMEOUT in spec.on:
             problems.add((*loc, "on", TIMEOUT), "route timeouts under outcomes:", key=True)
-        if spec.timeout is not None and TIMEOUT not in spec.outcomes:
+        check_retry(node, nodes, chart, problems)
+        if spec.timeout is not None and TIMEOUT not in node.routed():
             problems.add((*loc, "timeout"), "a timeout needs a route: outcomes: {timeout: TARGET}")
         if TIMEOUT in spec.outcomes and spec.timeout is None:
             problems.add((*loc, "outcomes", TIMEOUT), "a timeout route needs timeout: SECONDS",
                          key=True)  # fmt: skip
+        if spec.retry is not None and TIMEOUT in spec.retry.on and spec.timeout is None:
+            problems.add((*loc, "retry", "on", spec.retry.on.index(TIMEOUT)),
+                         "retrying on timeout needs timeout: SECONDS")  # fmt: skip
         if DONE in spec.outcomes:
             if not spec.is_compound:
                 problems.add(
@@ -149,6 +194,27 @@ def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Pro
         if not spec.is_compound and not spec.final and not spec.behavior:
             problems.add(loc, "a leaf state needs a behavior (or final: true)")
     check_events_and_data(chart, nodes, problems)
+
+
+def check_retry(node: StateNode, nodes: Mapping[str, StateNode], chart: ChartFile,
+                problems: Problems) -> None:  # fmt: skip
+    """``retry:`` names a known ``then``, outcomes not also routed under ``outcomes:``, and a
+    counter that no declared data key already takes."""
+    retry, loc = node.spec.retry, node.loc
+    if retry is None:
+        return
+    if retry.then not in nodes:
+        problems.add((*loc, "retry", "then"), f"unknown target {retry.then!r}")
+    for index, outcome in enumerate(retry.on):
+        if outcome in node.spec.outcomes:
+            problems.add((*loc, "retry", "on", index), f"{outcome!r} is routed under outcomes: "
+                         "too; retry routes it (drop one)")  # fmt: skip
+        if outcome == DONE:
+            problems.add((*loc, "retry", "on", index), "retry on done would never leave the state")
+    counter = retry_counter(node.id)
+    if counter in chart.data:
+        problems.add(("data", counter), f"{counter!r} is the retry counter of state {node.id!r}; "
+                     "choose another key", key=True)  # fmt: skip
 
 
 def outside_events(nodes: Mapping[str, StateNode]) -> set[str]:
@@ -164,7 +230,8 @@ def check_events_and_data(chart: ChartFile, nodes: dict[str, StateNode], problem
         elif key in RESERVED:
             problems.add(("data", key), f"{key!r} is reserved; choose another key", key=True)
     routed = outside_events(nodes)
-    names = guard_names(chart.data)
+    data = chart_data(chart, nodes)
+    names = guard_names(data)
     for node in nodes.values():
         for index, event in enumerate(node.spec.emit):
             if event not in routed:
@@ -174,10 +241,10 @@ def check_events_and_data(chart: ChartFile, nodes: dict[str, StateNode], problem
         for section in ("outcomes", "on"):
             for event, index, route in node.spec.routes(section):
                 where = (*node.loc, section, event, *index)
-                check_route(route, where, chart, names, problems)
+                check_route(route, where, data, names, problems)
 
 
-def check_route(route: Route, loc: Loc, chart: ChartFile, names: Mapping[str, Type],
+def check_route(route: Route, loc: Loc, data: Mapping[str, DataKey], names: Mapping[str, Type],
                 problems: Problems) -> None:  # fmt: skip
     """A route's guard parses and is a condition over known names; each ``set:`` fits its key."""
     if route.when is not None:
@@ -187,11 +254,11 @@ def check_route(route: Route, loc: Loc, chart: ChartFile, names: Mapping[str, Ty
             problems.add((*loc, "when"), f"{error}", offset=error.offset)
     for key, value in route.assign.items():
         where = (*loc, "set", key)
-        if key not in chart.data:
-            known = ", ".join(sorted(chart.data)) or "none declared"
+        if key not in data:
+            known = ", ".join(sorted(data)) or "none declared"
             problems.add(where, f"no data key {key!r} (keys: {known})", key=True)
             continue
-        spec = chart.data[key]
+        spec = data[key]
         if isinstance(value, str) and spec.type in ("number", "bool"):
             try:
                 kind = parse(value).check(names)
@@ -235,13 +302,15 @@ def check_behaviors(
             continue
         bound[node.id] = (cls, params)
         declared = set(cls.declared_outcomes(params))
-        for outcome in spec.outcomes:
+        written = [(o, (*loc, "outcomes", o), True) for o in spec.outcomes]
+        if spec.retry is not None:
+            written += [(o, (*loc, "retry", "on", i), False) for i, o in enumerate(spec.retry.on)]
+        for outcome, where, at_key in written:
             if outcome not in declared and outcome not in (TIMEOUT, DONE):
                 listing = ", ".join(sorted(declared)) or "none"
-                problems.add((*loc, "outcomes", outcome),
-                             f"behavior {cls.name!r} has no outcome {outcome!r} (declared: {listing})",
-                             key=True)  # fmt: skip
-        for outcome in sorted(declared - set(spec.outcomes)):
+                problems.add(where, f"behavior {cls.name!r} has no outcome {outcome!r} "
+                             f"(declared: {listing})", key=at_key)  # fmt: skip
+        for outcome in sorted(declared - node.routed()):
             problems.add((*loc, "outcomes") if spec.outcomes else loc,
                          f"outcome {outcome!r} of behavior {cls.name!r} has no route")  # fmt: skip
     return bound
@@ -276,9 +345,8 @@ def check_reachability(chart: ChartFile, nodes: dict[str, StateNode], problems: 
         state_id = frontier.pop()
         for entered in entered_with(state_id, nodes) - reached:
             reached.add(entered)
-            spec = nodes[entered].spec
             targets = [route.target for section in ("outcomes", "on")
-                       for _, _, route in spec.routes(section)]  # fmt: skip
+                       for _, _, route in nodes[entered].routes(section)]  # fmt: skip
             frontier.extend(t for t in targets if t in nodes)
     for node in nodes.values():
         if node.id not in reached:

@@ -16,7 +16,7 @@ from typing import Any
 from statemachine import State, StateChart
 from statemachine.io import create_machine_class_from_definition
 
-from ateks.chart.checks import StateNode
+from ateks.chart.checks import StateNode, chart_data
 from ateks.chart.expr import Expr, parse, truth
 from ateks.chart.schema import DONE, ChartFile, DataKey, Route
 
@@ -107,11 +107,11 @@ def _definition(node: StateNode, nodes: dict[str, StateNode], initial: bool,
                 data: dict[str, DataKey]) -> dict[str, Any]:  # fmt: skip
     spec = node.spec
     routes: dict[str, list[dict[str, Any]]] = {}
-    for outcome, _, route in spec.routes("outcomes"):
+    for outcome, _, route in node.routes("outcomes"):
         event, guards = (done_event(node.id), []) if outcome == DONE else (outcome, [from_origin])
         by = f"{node.id} --{outcome}--> {route.target}"
         routes.setdefault(event, []).append(_transition(route, guards, node, nodes, data, by))
-    for event, _, route in spec.routes("on"):
+    for event, _, route in node.routes("on"):
         by = f"{node.id} --{event}--> {route.target}"
         routes.setdefault(event, []).append(
             _transition(route, [from_outside], node, nodes, data, by)
@@ -143,7 +143,7 @@ def compile_chart(chart: ChartFile, nodes: dict[str, StateNode]) -> type[StateCh
     """The StateChart class of a chart that passed :mod:`ateks.chart.checks`."""
     top = [state_id for state_id in chart.states]
     first = chart.initial or top[0]
-    data = dict(chart.data)
+    data = chart_data(chart, nodes)
     states = {
         sid: _definition(nodes[sid], nodes, not chart.parallel and sid == first, data)
         for sid in top

@@ -33,7 +33,7 @@ def edges(chart: Chart) -> list[Edge]:
     found = []
     for node in nodes.values():
         for section in ("outcomes", "on"):
-            for event, _, route in node.spec.routes(section):
+            for event, _, route in node.routes(section):
                 label = f"{event} ({node.spec.timeout:g} s)" if event == TIMEOUT else event
                 if route.when is not None:
                     label += f" [{route.when}]"

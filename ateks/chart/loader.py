@@ -14,13 +14,14 @@ from ateks.behavior import Behavior, broken_plugins, registry
 from ateks.chart.checks import (
     Problems,
     StateNode,
+    chart_data,
     check_behaviors,
     check_reachability,
     check_structure,
     flatten,
 )
 from ateks.chart.compiler import compile_chart
-from ateks.chart.schema import ChartFile
+from ateks.chart.schema import ChartFile, DataKey
 from ateks.diagnostics import InputError
 from ateks.yamlsource import YamlDocument, load_yaml, validate, validation_diagnostics
 
@@ -38,6 +39,11 @@ class Chart:
     @property
     def name(self) -> str:
         return self.spec.chart
+
+    @property
+    def data(self) -> dict[str, DataKey]:
+        """Every data key of a run: those declared and the retry counters."""
+        return chart_data(self.spec, self.nodes)
 
     def leaf_order(self, state_id: str) -> int:
         """Document order of a state, used to break priority ties."""

@@ -37,7 +37,7 @@ class ChartRuntime:
     def __init__(self, chart: Chart, on_enter: StateHook, on_exit: StateHook,
                  scope: Scope | None = None):  # fmt: skip
         self.chart = chart
-        self.scope = scope if scope is not None else Scope(ChartData(chart.spec.data))
+        self.scope = scope if scope is not None else Scope(ChartData(chart.data))
         #: Compounds re-entered through their history during the current event.
         self.resuming: set[str] = set()
         self.machine = chart.machine(listeners=[_Listener(on_enter, on_exit)])

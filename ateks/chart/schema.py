@@ -92,6 +92,21 @@ class Route(BaseModel):
 RouteSpec = str | Route | Annotated[list[Route], Field(min_length=1)]
 
 
+class RetrySpec(BaseModel):
+    """Enter the state again when one of ``on`` happens, at most ``max`` times, then go ``then``."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    max: int = Field(ge=1, le=1000, description="retries before giving up")
+    on: list[str] = Field(min_length=1, description="outcomes (or timeout) that retry")
+    then: str = Field(description="state to go to when the retries are used up")
+
+
+def retry_counter(state_id: str) -> str:
+    """The data key that counts a state's retries (``data.door_pass_retries``)."""
+    return f"{state_id}_retries"
+
+
 class StateSpec(BaseModel):
     """One state of a chart."""
 
@@ -104,6 +119,7 @@ class StateSpec(BaseModel):
     on: dict[str, RouteSpec] = Field(default_factory=dict, description="outside event -> route")
     emit: list[str] = Field(default_factory=list, description="outside events sent on entry")
     timeout: float | None = Field(None, gt=0, description="simulated seconds; route `timeout`")
+    retry: RetrySpec | None = Field(None, description="re-enter on these outcomes, at most max times")
     initial: str | None = Field(None, description="first child of a compound (default: the first)")
     parallel: bool = Field(False, description="children are regions that run together")
     history: Literal["shallow", "deep"] | None = Field(

@@ -340,3 +340,51 @@ def test_a_history_value_must_be_shallow_or_deep(tmp_path):
     text = RESUMABLE.replace("HISTORY", "always")
     found = problems(tmp_path, "\n".join(line[4:] for line in text.splitlines()))
     assert only(found, "shallow")[2] == "states.job.history"
+
+
+RETRYING = """
+    chart: retrying
+    states:
+      try_it:
+        behavior: follow_corridor
+        params: {seconds: 100, v: 0.0}
+        timeout: 0.5
+        retry: {max: 2, on: [timeout], then: gave_up}
+        outcomes: {follow_corridor_accomplished: done}
+      gave_up: {final: true, result: failure}
+      done: {final: true}
+"""
+
+
+def test_retry_re_enters_up_to_max_then_goes_on_with_the_counter_in_data(tmp_path):
+    result = Runner(chart_of(tmp_path, RETRYING), KinematicPlant(), MISSION, Pose2D(),
+                    time_limit=5.0).run()  # fmt: skip
+    assert not result.success and "failure state 'gave_up' after 'timeout'" in result.reason
+    assert [round(i.start, 2) for i in result.intervals if i.state == "try_it"] == [0.0, 0.5, 1.0]
+    assert [(round(c.time, 2), c.key, c.value) for c in result.data_changes] == [
+        (0.5, "try_it_retries", 1.0), (1.0, "try_it_retries", 2.0), (1.5, "try_it_retries", 0.0)]
+
+
+class SucceedsOnTheSecondAttempt(Behavior):
+    name = "follow_corridor"
+    outcomes = ("follow_corridor_accomplished",)
+    attempts = 0
+
+    def start(self, context):
+        super().start(context)
+        type(self).attempts += 1
+
+    def step(self, observation):
+        done = type(self).attempts >= 2
+        return Command(0.0, 0.0, outcome="follow_corridor_accomplished" if done else None)
+
+
+def test_a_success_clears_the_retry_counter(tmp_path):
+    SucceedsOnTheSecondAttempt.attempts = 0
+    text = RETRYING.replace("        params: {seconds: 100, v: 0.0}\n", "")
+    chart = chart_of(tmp_path, text, follow_corridor=SucceedsOnTheSecondAttempt)
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()
+    assert result.success, result.reason
+    assert [(round(c.time, 2), c.value, c.by) for c in result.data_changes] == [
+        (0.5, 1.0, "try_it --timeout--> try_it"),
+        (0.5, 0.0, "try_it --follow_corridor_accomplished--> done")]

@@ -115,3 +115,49 @@ def test_cli_check_exits_2_with_the_guards_column(tmp_path):
     result = CliRunner().invoke(app, ["check", str(path)])
     assert result.exit_code == 2
     assert f"{path}:9:47: states.go.outcomes.turn_accomplished.when: unknown name" in result.output
+
+
+RETRY = """\
+chart: t
+data: {}
+states:
+  go:
+    behavior: turn
+    timeout: 5
+    retry: RETRY
+    outcomes: {turn_accomplished: end}
+  end: {final: true}
+"""
+
+
+@pytest.mark.parametrize("retry, path, fragment", [
+    ("{max: 2, on: [timeout], then: nowhere}", "states.go.retry.then", "unknown target 'nowhere'"),
+    ("{max: 2, on: [turn_accomplished, timeout], then: end}", "states.go.retry.on.0",
+     "'turn_accomplished' is routed under outcomes: too"),
+    ("{max: 2, on: [timeout, spun], then: end}", "states.go.retry.on.1",
+     "behavior 'turn' has no outcome 'spun'"),
+    ("{max: 0, on: [timeout], then: end}", "states.go.retry.max", "greater than or equal to 1"),
+    ("{max: 2, on: [], then: end}", "states.go.retry.on", "at least 1 item"),
+])  # fmt: skip
+def test_a_bad_retry_is_located(tmp_path, retry, path, fragment):
+    found = problems(tmp_path, RETRY.replace("RETRY", retry))
+    assert any(p[2] == path and fragment in p[3] and p[0] == 7 for p in found), found
+
+
+def test_retry_on_timeout_needs_a_timeout_and_its_counter_is_a_reserved_data_key(tmp_path):
+    text = RETRY.replace("RETRY", "{max: 2, on: [timeout], then: end}")
+    no_timeout = problems(tmp_path, text.replace("    timeout: 5\n", ""))
+    assert only(no_timeout, "retrying on timeout needs timeout: SECONDS")[:3] == (6, 26, "states.go.retry.on.0")
+    taken = problems(tmp_path, text.replace("data: {}", "data: {go_retries: 0}"))
+    assert only(taken, "'go_retries' is the retry counter of state 'go'")[:3] == (2, 8, "data.go_retries")
+
+
+def test_a_retry_counter_can_be_read_by_a_guard(tmp_path):
+    from ateks.chart.loader import load_chart
+    from tests.chart.test_chart_errors import REGISTRY
+
+    text = RETRY.replace("RETRY", "{max: 2, on: [timeout], then: end}").replace(
+        "turn_accomplished: end", 'turn_accomplished: {target: end, when: "data.go_retries > 0"}')
+    path = tmp_path / "chart.yaml"
+    path.write_text(text)
+    assert "go_retries" in load_chart(path, REGISTRY).data
