@@ -19,6 +19,7 @@ import numpy as np
 
 from ateks.behavior import Behavior, BehaviorContext, Command, Observation, PerceptionCache
 from ateks.chart.checks import outside_events
+from ateks.chart.compiler import done_event
 from ateks.chart.data import ChartData, DataChange
 from ateks.chart.loader import Chart
 from ateks.chart.runtime import ChartRuntime
@@ -124,6 +125,18 @@ def remembered_states(chart: Chart) -> frozenset[str]:
     return frozenset(remembered)
 
 
+def chart_priorities(chart: Chart) -> dict[str, int]:
+    """Each leaf's ``priority:`` from the chart: its own, else its nearest ancestor's."""
+    found = {}
+    for state, node in chart.nodes.items():
+        current: str | None = state
+        while current is not None and chart.nodes[current].spec.priority is None:
+            current = chart.nodes[current].parent
+        if current is not None and not node.children:
+            found[state] = chart.nodes[current].spec.priority
+    return found
+
+
 def stop_with_reason(behavior: Behavior, reason: str) -> None:
     """``behavior.stop(reason)``, or ``stop()`` for a plugin written before stop took a reason."""
     if _stop_takes_reason(type(behavior)):
@@ -180,6 +193,7 @@ class Runner:
         self._inbox: list[_Pending] = []
         self._inbox_lock = threading.Lock()
         self._remembered = remembered_states(chart)
+        self._priorities = chart_priorities(chart)
 
     def send(self, event: str, **data: Any) -> None:
         """Send an outside event from any thread; the chart takes it at the next tick. ``data``
@@ -373,7 +387,8 @@ class Runner:
         self._history.data_changes.append(DataChange(self._time, key, value, by))
 
     def _arbitrate(self) -> tuple[Command, str | None]:
-        """The highest priority wins; ties go to the state that comes first in the chart."""
+        """The highest priority wins (a command's own, else the chart's ``priority:`` for its
+        state, else its behavior's); ties go to the state that comes first in the chart."""
         best: tuple[int, int] | None = None
         chosen, driver = Command(0.0, 0.0), None
         for state in self._runtime.active_leaves():
@@ -382,7 +397,7 @@ class Runner:
                 continue
             priority = active.command.priority
             if priority is None:
-                priority = active.behavior.priority
+                priority = self._priorities.get(state, active.behavior.priority)
             rank = (-priority, self.chart.leaf_order(state))
             if best is None or rank < best:
                 best, chosen, driver = rank, active.command, state
@@ -406,6 +421,8 @@ class Runner:
         if spec.final and spec.result == "failure" and self._failure is None:
             self._failure = self._failure_reason(state)
         self._emitted.extend(_Pending(event, state, "emit") for event in spec.emit)
+        if spec.final:
+            self._emitted.extend(self._completions(state))
         bound = self.chart.behaviors.get(state)
         behavior = None
         suspended = self._suspended.pop(state, None)
@@ -437,6 +454,16 @@ class Runner:
                 raise self._fault from exc
         self._active[state] = _Active(behavior, self._time)
 
+    def _completions(self, final: str) -> list[_Pending]:
+        """A final state completes its region; a ``done_when: any`` parallel state completes
+        with its first region (python-statemachine itself waits for all of them)."""
+        nodes = self.chart.nodes
+        region = nodes[final].parent
+        owner = nodes[region].parent if region is not None else None
+        if owner is None or not nodes[owner].spec.parallel or nodes[owner].spec.done_when != "any":
+            return []
+        return [_Pending(done_event(owner), final, "done")]
+
     def _ancestors(self, state: str) -> set[str]:
         found, parent = set(), self.chart.nodes[state].parent
         while parent is not None:
@@ -451,7 +478,7 @@ class Runner:
             return "timeout"
         if source == "outcome" and origin == state:
             return "done"
-        return "event" if source not in ("outcome", TIMEOUT) else "preempted"
+        return "event" if source in ("timeline", "api", "emit") else "preempted"
 
     def _exit(self, state: str) -> None:
         active = self._active.pop(state)

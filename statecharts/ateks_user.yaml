@@ -149,6 +149,7 @@ states:
         result: failure
   safety:
     description: Safety
+    priority: 100      # outranks every mission state's behavior (they default to 0)
     initial: watching
     states:
       watching:

@@ -130,12 +130,18 @@ def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Pro
     """Shape rules: what leaves, compounds and finals may say; targets and initials exist."""
     if chart.initial is not None and chart.initial not in chart.states:
         problems.add(("initial",), f"initial {chart.initial!r} is not a top-level state")
+    if chart.done_when != "all" and not chart.parallel:
+        problems.add(("done_when",), "done_when is for parallel charts (their regions)")
     for node in nodes.values():
         spec, loc = node.spec, node.loc
         if spec.final and (
             spec.behavior or spec.states or spec.outcomes or spec.on or spec.timeout or spec.retry
         ):
             problems.add(loc, "a final state takes no behavior, children, routes or timeout")
+        if spec.done_when != "all" and not spec.parallel:
+            problems.add((*loc, "done_when"), "done_when is for parallel states (their regions)")
+        if spec.priority is not None and spec.final:
+            problems.add((*loc, "priority"), "a final state runs no behavior to rank")
         if spec.result != "success" and not spec.final:
             problems.add((*loc, "result"), "only final states have a result")
         if spec.is_compound and spec.behavior:

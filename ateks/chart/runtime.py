@@ -71,7 +71,8 @@ class ChartRuntime:
     @property
     def finished(self) -> bool:
         """The mission is over: a failure final state is active anywhere, or every top-level
-        region that has a successful final state is in a final state."""
+        region that has a successful final state is in a final state (with the chart's
+        ``done_when: any``: one of them)."""
         spec, nodes = self.chart.spec, self.chart.nodes
         if self.failed_finals():
             return True
@@ -81,6 +82,6 @@ class ChartRuntime:
         regions = [r for r in spec.states
                    if any(nodes[c].spec.final and nodes[c].spec.result != "failure"
                           for c in nodes[r].children)]  # fmt: skip
-        return bool(regions) and all(
-            any(c in active and nodes[c].spec.final for c in nodes[r].children) for r in regions
-        )
+        done = [any(c in active and nodes[c].spec.final for c in nodes[r].children)
+                for r in regions]  # fmt: skip
+        return bool(regions) and (any(done) if spec.done_when == "any" else all(done))

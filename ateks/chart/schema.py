@@ -125,6 +125,11 @@ class StateSpec(BaseModel):
     history: Literal["shallow", "deep"] | None = Field(
         None, description="re-entering resumes the remembered child (deep: and its descendants)"
     )
+    done_when: Literal["all", "any"] = Field(
+        "all", description="a parallel state completes when all (or any) of its regions do"
+    )
+    priority: int | None = Field(None, ge=-1000, le=1000, description=(
+        "arbitration priority of the behaviors in this state or region (default: the behavior's)"))
     final: bool = Field(False, description="reaching it completes the enclosing state")
     result: Literal["success", "failure"] = Field(
         "success", description="of a top-level final state: how a run that ends there counts"
@@ -158,6 +163,9 @@ class ChartFile(BaseModel):
     description: str = ""
     initial: str | None = Field(None, description="first top-level state (default: the first)")
     parallel: bool = Field(False, description="top-level states are regions that run together")
+    done_when: Literal["all", "any"] = Field(
+        "all", description="of a parallel chart: the run ends when all (or any) regions are done"
+    )
     data: dict[str, DataKey] = Field(default_factory=dict, description="typed keys with defaults")
     states: dict[str, StateSpec] = Field(min_length=1)
 

@@ -2,6 +2,7 @@
 
 import threading
 
+import numpy as np
 import pytest
 
 from ateks.behavior import Behavior, Command
@@ -388,3 +389,92 @@ def test_a_success_clears_the_retry_counter(tmp_path):
     assert [(round(c.time, 2), c.value, c.by) for c in result.data_changes] == [
         (0.5, 1.0, "try_it --timeout--> try_it"),
         (0.5, 0.0, "try_it --follow_corridor_accomplished--> done")]
+
+
+def test_a_regions_priority_in_the_chart_outranks_a_region_listed_first(tmp_path):
+    from tests.chart.test_runner import regions_chart
+
+    chart = regions_chart(tmp_path, "{seconds: 1.0, v: 0.1}", "{seconds: 1.0, v: 0.3}")
+    text = (tmp_path / "chart.yaml").read_text().replace(
+        "  right:\n", "  right:\n    priority: 3\n")
+    chart = chart_of(tmp_path, text)
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D()).run()
+    assert set(result.drivers[:-1]) == {"second"}
+    np.testing.assert_allclose(result.command[:-1, 0], 0.3)
+
+
+def test_a_state_priority_below_the_behaviors_own_demotes_it(tmp_path):
+    from tests.chart.test_runner import Loud
+
+    text = """
+        chart: ranks
+        parallel: true
+        states:
+          left:
+            initial: quiet
+            states:
+              quiet:
+                behavior: follow_corridor
+                params: {seconds: 2.0, v: 0.1}
+                outcomes: {follow_corridor_accomplished: left_done}
+              left_done: {final: true}
+          right:
+            initial: loud
+            states:
+              loud:
+                behavior: turn
+                priority: -1
+                outcomes: {turn_accomplished: right_done}
+              right_done: {final: true}
+    """
+    result = Runner(chart_of(tmp_path, text, turn=Loud), KinematicPlant(), MISSION, Pose2D()).run()
+    assert set(np.array(result.drivers, dtype=object)[result.time < 0.5 - 1e-9]) == {"quiet"}
+
+
+DONE_WHEN = """
+    chart: racing
+    states:
+      race:
+        parallel: true
+        done_when: WHEN
+        states:
+          fast_lane:
+            initial: fast
+            states:
+              fast:
+                behavior: turn
+                params: {seconds: 0.3}
+                outcomes: {turn_accomplished: fast_done}
+              fast_done: {final: true}
+          slow_lane:
+            initial: slow
+            states:
+              slow:
+                behavior: follow_corridor
+                params: {seconds: 1.0}
+                outcomes: {follow_corridor_accomplished: slow_done}
+              slow_done: {final: true}
+        outcomes: {done: finished}
+      finished: {final: true}
+"""
+
+
+@pytest.mark.parametrize("when, finished_at", [("any", 0.3), ("all", 1.0)])
+def test_done_when_completes_a_parallel_state_with_its_first_or_last_region(tmp_path, when,
+                                                                          finished_at):  # fmt: skip
+    chart = chart_of(tmp_path, DONE_WHEN.replace("WHEN", when))
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()
+    assert result.success, result.reason
+    assert result.time[-1] == pytest.approx(finished_at)
+    stops = {i.state: round(i.end, 2) for i in result.intervals}
+    assert stops["race"] == pytest.approx(finished_at)
+
+
+def test_a_parallel_chart_with_done_when_any_ends_with_its_first_region(tmp_path):
+    from tests.chart.test_runner import regions_chart
+
+    regions_chart(tmp_path, "{seconds: 0.4}", "{seconds: 1.5}")
+    text = (tmp_path / "chart.yaml").read_text().replace("parallel: true\n",
+                                                         "parallel: true\ndone_when: any\n", 1)
+    result = Runner(chart_of(tmp_path, text), KinematicPlant(), MISSION, Pose2D()).run()
+    assert result.success and result.time[-1] == pytest.approx(0.4)

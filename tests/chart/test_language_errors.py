@@ -161,3 +161,21 @@ def test_a_retry_counter_can_be_read_by_a_guard(tmp_path):
     path = tmp_path / "chart.yaml"
     path.write_text(text)
     assert "go_retries" in load_chart(path, REGISTRY).data
+
+
+@pytest.mark.parametrize("extra, path, fragment", [
+    ("done_when: any", "states.go.done_when", "done_when is for parallel states"),
+    ("done_when: some", "states.go.done_when", "'all' or 'any'"),
+    ("priority: 5000", "states.go.priority", "less than or equal to 1000"),
+    ("history: deep", "states.go.history", "history needs child states"),
+])  # fmt: skip
+def test_misplaced_priority_done_when_and_history_are_located(tmp_path, extra, path, fragment):
+    found = problems(tmp_path, chart(extra=extra))
+    assert any(p[2] == path and fragment in p[3] and p[0] == 11 for p in found), found
+
+
+def test_priority_on_a_final_state_and_done_when_on_a_chart_that_is_not_parallel(tmp_path):
+    text = chart().replace("  end: {final: true}", "  end: {final: true, priority: 2}")
+    assert only(problems(tmp_path, text), "a final state runs no behavior")[2] == "states.end.priority"
+    text = chart().replace("chart: t\n", "chart: t\ndone_when: any\n")
+    assert only(problems(tmp_path, text), "done_when is for parallel charts")[:3] == (2, 12, "done_when")
