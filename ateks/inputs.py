@@ -5,14 +5,16 @@ from __future__ import annotations
 from pathlib import Path
 
 from ateks.diagnostics import Diagnostic, InputError
-from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml
+from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml, validate
 
 #: A top-level key that only this kind of file has.
-MARKERS = (("mission", "scenario"), ("states", "chart"), ("walls", "world"), ("nodes", "world"))
+MARKERS = (("mission", "scenario"), ("subchart", "subchart"), ("states", "chart"),
+           ("walls", "world"), ("nodes", "world"))  # fmt: skip
 
 
 def check_file(path: str | Path) -> str:
     """Validate a world, chart or scenario file; returns its kind or raises InputError."""
+    from ateks.chart.include import SubChartFile
     from ateks.chart.loader import check_chart_document
     from ateks.scenario import check_scenario_document
     from ateks.sim.world import check_world_document
@@ -33,8 +35,11 @@ def check_file(path: str | Path) -> str:
         check_scenario_document(doc)
     elif kind == "world":
         check_world_document(doc)
+    elif kind == "subchart":
+        validate(doc, SubChartFile)  # its states are checked where a chart includes it
     else:
-        message = "not an ATEKS file: expected a top-level `mission:` (scenario), `states:` (chart) or `walls:` (world) key"
+        message = ("not an ATEKS file: expected a top-level `mission:` (scenario), `states:` "
+                   "(chart), `subchart:` (sub-chart) or `walls:` (world) key")
         raise InputError([Diagnostic(doc.file, 1, 1, "", message)])
     return kind
 

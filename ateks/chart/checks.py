@@ -9,13 +9,15 @@ from __future__ import annotations
 import difflib
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 from pydantic import BaseModel, ValidationError
 from statemachine import StateChart
 
 from ateks.behavior import Behavior
 from ateks.chart.expr import KEYWORDS, ExprError, Type, parse, parse_condition
+from ateks.chart.include import Source, load_included
 from ateks.chart.schema import (
     DONE,
     IDENTIFIER,
@@ -27,7 +29,8 @@ from ateks.chart.schema import (
     retry_counter,
 )
 from ateks.chart.scope import guard_names
-from ateks.yamlsource import Loc
+from ateks.diagnostics import Diagnostic
+from ateks.yamlsource import Loc, YamlDocument, dotted
 
 _IDENTIFIER = re.compile(IDENTIFIER)
 #: Names no state, event or data key may take: python-statemachine's own attributes (an event
@@ -46,6 +49,32 @@ class StateNode:
     loc: Loc
     order: int
     children: tuple[str, ...]
+    #: ``doorway_a.`` for a state of a sub-chart included by ``doorway_a`` ("" in the chart).
+    namespace: str = ""
+
+    def resolved(self, nodes: Mapping[str, StateNode]) -> StateNode:
+        """A sub-chart state with its targets and initial child named by their full ids: a name
+        is the sub-chart's own state where it has one, else the including chart's."""
+        if not self.namespace:
+            return self
+
+        def full(name: str) -> str:
+            return self.namespace + name if self.namespace + name in nodes else name
+
+        def route(spec: str | Route | list[Route]) -> str | Route | list[Route]:
+            if isinstance(spec, str):
+                return full(spec)
+            if isinstance(spec, Route):
+                return spec.model_copy(update={"target": full(spec.target)})
+            return [route(item) for item in spec]
+
+        update: dict = {section: {event: route(target) for event, target in
+                                  getattr(self.spec, section).items()} for section in ("outcomes", "on")}  # fmt: skip
+        if self.spec.initial is not None and not self.spec.include:
+            update["initial"] = full(self.spec.initial)
+        if self.spec.retry is not None:
+            update["retry"] = self.spec.retry.model_copy(update={"then": full(self.spec.retry.then)})
+        return replace(self, spec=self.spec.model_copy(update=update))
 
     @property
     def initial_child(self) -> str | None:
@@ -91,39 +120,76 @@ class Problems:
     """Collected (location, message, at-the-key) triples."""
 
     found: list[tuple[Loc, str, bool, int | None]] = field(default_factory=list)
+    #: Problems located already (in an included file that could not be read or validated).
+    diagnostics: list[Diagnostic] = field(default_factory=list)
 
     def add(self, loc: Loc, message: str, *, key: bool = False, offset: int | None = None) -> None:
         """``offset``: characters into the value (a column inside a guard expression)."""
         self.found.append((loc, message, key, offset))
 
 
-def flatten(chart: ChartFile, problems: Problems) -> dict[str, StateNode]:
-    """Every state by id, in document order; duplicate and malformed ids are problems."""
+def flatten(chart: ChartFile, problems: Problems, doc: YamlDocument | None = None
+            ) -> dict[str, StateNode]:  # fmt: skip
+    """Every state by id, in document order, with included sub-charts' states under their
+    including state's id; duplicate and malformed ids are problems. ``doc``: the chart's own
+    document, which ``include:`` paths are relative to (without it, includes are refused)."""
     nodes: dict[str, StateNode] = {}
 
-    def visit(states: Mapping[str, StateSpec], parent: str | None, base: Loc) -> tuple[str, ...]:
+    def visit(states: Mapping[str, StateSpec], parent: str | None, base: Loc, prefix: str,
+              site: YamlDocument | None, chain: tuple[Path, ...]) -> tuple[str, ...]:  # fmt: skip
         ids = []
-        for state_id, spec in states.items():
-            loc = (*base, "states", state_id)
-            if not _IDENTIFIER.match(state_id):
+        for local_id, spec in states.items():
+            loc = (*base, "states", local_id)
+            state_id = prefix + local_id
+            if not _IDENTIFIER.match(local_id):
                 problems.add(loc, "state ids are lower-case identifiers (a-z, 0-9, _)", key=True)
-            elif state_id in RESERVED:
-                problems.add(loc, f"{state_id!r} is reserved; choose another state id", key=True)
+            elif local_id in RESERVED:
+                problems.add(loc, f"{local_id!r} is reserved; choose another state id", key=True)
             if state_id in nodes:
-                first = ".".join(str(p) for p in nodes[state_id].loc)
+                first = dotted(tuple(p for p in nodes[state_id].loc if not isinstance(p, Source)))
                 problems.add(loc, f"duplicate state id (state ids are global; first at {first})",
                              key=True)  # fmt: skip
                 continue
-            nodes[state_id] = StateNode(state_id, spec, parent, loc, len(nodes), ())
-            children = visit(spec.states, state_id, loc)
-            nodes[state_id] = StateNode(
-                state_id, spec, parent, loc, nodes[state_id].order, children
-            )
+            order = len(nodes)
+            nodes[state_id] = StateNode(state_id, spec, parent, loc, order, (), prefix)
+            children_specs, child_base, child_prefix, child_site, child_chain = (
+                spec.states, loc, prefix, site, chain)  # fmt: skip
+            if spec.include is not None:
+                included = _include(spec, loc, site, chain)
+                if included is None:
+                    continue
+                spec = spec.model_copy(update={"states": included.spec.states, "initial": (
+                    f"{state_id}.{included.spec.initial}" if included.spec.initial else None)})
+                children_specs, child_base, child_prefix = (
+                    included.spec.states, included.base, f"{state_id}.")  # fmt: skip
+                child_site, child_chain = included.doc, (*chain, Path(included.doc.file).resolve())
+            children = visit(children_specs, state_id, child_base, child_prefix, child_site,
+                             child_chain)  # fmt: skip
+            nodes[state_id] = StateNode(state_id, spec, parent, loc, order, children, prefix)
             ids.append(state_id)
         return tuple(ids)
 
-    visit(chart.states, None, ())
-    return nodes
+    def _include(spec: StateSpec, loc: Loc, site: YamlDocument | None, chain: tuple[Path, ...]):
+        if spec.states or spec.behavior or spec.parallel or spec.initial:
+            problems.add((*loc, "include"), "an included state takes its children, initial and "
+                         "behavior from the file; drop states/behavior/parallel/initial here")  # fmt: skip
+            return None
+        if site is None:
+            problems.add((*loc, "include"), "includes need the chart's file (load it from a path)")
+            return None
+        site_loc = tuple(p for p in loc if not isinstance(p, Source))
+        included, found = load_included(site, site_loc, spec.include, dict(spec.with_), chain)
+        problems.diagnostics.extend(found)
+        if included is not None and included.spec.initial is not None and \
+                included.spec.initial not in included.spec.states:
+            problems.add((*included.base, "initial"), f"initial {included.spec.initial!r} is not "
+                         "a state of the sub-chart")  # fmt: skip
+            return None
+        return included
+
+    top_chain = (Path(doc.file).resolve(),) if doc is not None else ()
+    visit(chart.states, None, (), "", doc, top_chain)
+    return {state_id: node.resolved(nodes) for state_id, node in nodes.items()}
 
 
 def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Problems) -> None:
@@ -134,6 +200,8 @@ def check_structure(chart: ChartFile, nodes: dict[str, StateNode], problems: Pro
         problems.add(("done_when",), "done_when is for parallel charts (their regions)")
     for node in nodes.values():
         spec, loc = node.spec, node.loc
+        if spec.include is not None and not node.children:
+            continue  # the include failed, and said why
         if spec.final and (
             spec.behavior or spec.states or spec.outcomes or spec.on or spec.timeout or spec.retry
         ):

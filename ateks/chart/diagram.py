@@ -70,6 +70,11 @@ def _common_parent(a: str, b: str, chart: Chart) -> str | None:
     return common
 
 
+def _id(state_id: str) -> str:
+    """A state id both formats accept (an included state's ``door_a.align``: ``door_a__align``)."""
+    return state_id.replace(".", "__")
+
+
 def _label(text: str) -> str:
     return text.replace('"', "'").replace("\n", " ")
 
@@ -89,7 +94,7 @@ def mermaid(chart: Chart) -> str:
     def edge_lines(parent: str | None, indent: str) -> Iterator[str]:
         for edge in by_parent.get(parent, []):
             target = history_id(edge.target) if edge.through_history else edge.target
-            yield f"{indent}{edge.source} --> {target} : {_label(edge.label)}"
+            yield f"{indent}{_id(edge.source)} --> {_id(target)} : {_label(edge.label)}"
 
     def body(children: tuple[str, ...] | list[str], initial: str | None, parallel: bool,
              parent: str | None, indent: str) -> Iterator[str]:  # fmt: skip
@@ -98,23 +103,25 @@ def mermaid(chart: Chart) -> str:
                 yield f"{indent}--"
             yield from state(child, indent)
         if initial is not None:
-            yield f"{indent}[*] --> {initial}"
+            yield f"{indent}[*] --> {_id(initial)}"
         yield from edge_lines(parent, indent)
 
     def state(state_id: str, indent: str) -> Iterator[str]:
         node = nodes[state_id]
-        title = _label(node.spec.description or state_id)
+        title = _label(node.spec.description or state_id.rsplit(".", 1)[-1])
         if node.children:
-            yield f'{indent}state "{title}" as {state_id} {{'
+            yield f'{indent}state "{title}" as {_id(state_id)} {{'
             if node.spec.history is not None:
-                yield f'{indent}    state "{_history_mark(node.spec.history)}" as {history_id(state_id)}'
+                mark = _history_mark(node.spec.history)
+                yield f'{indent}    state "{mark}" as {_id(history_id(state_id))}'
             initial = None if node.spec.parallel else node.initial_child
             yield from body(node.children, initial, node.spec.parallel, state_id, indent + "    ")
             yield f"{indent}}}"
         else:
-            yield f'{indent}state "{title}" as {state_id}'
+            yield f'{indent}state "{title}" as {_id(state_id)}'
             if node.spec.final:
-                yield f"{indent}class {state_id} {'failure' if node.spec.result == 'failure' else 'final'}"
+                kind = "failure" if node.spec.result == "failure" else "final"
+                yield f"{indent}class {_id(state_id)} {kind}"
 
     top = list(spec.states)
     if spec.parallel:
@@ -135,10 +142,10 @@ def dot(chart: Chart) -> str:
     def anchor(state_id: str) -> str:
         """The node an edge to or from ``state_id`` attaches to (a compound: its first child)."""
         node = nodes[state_id]
-        return anchor(node.children[0]) if node.children else state_id
+        return anchor(node.children[0]) if node.children else _id(state_id)
 
     def cluster(state_id: str) -> str:
-        return f"cluster_{state_id}"
+        return f"cluster_{_id(state_id)}"
 
     lines = [f'digraph "{_label(spec.chart)}" {{', "    compound=true;", "    rankdir=LR;",
              '    node [shape=box, style=rounded, fontname="Helvetica"];',
@@ -146,25 +153,25 @@ def dot(chart: Chart) -> str:
 
     def state(state_id: str, indent: str) -> Iterator[str]:
         node = nodes[state_id]
-        title = _label(node.spec.description or state_id)
+        title = _label(node.spec.description or state_id.rsplit(".", 1)[-1])
         if node.children:
             yield f"{indent}subgraph {cluster(state_id)} {{"
             style = "dashed" if node.spec.parallel else "rounded"
             yield f'{indent}    label="{title}"; style={style};'
             if node.spec.history is not None:
-                yield (f'{indent}    {history_id(state_id)} [label="{_history_mark(node.spec.history)}", '
-                       "shape=circle];")  # fmt: skip
+                mark = _history_mark(node.spec.history)
+                yield f'{indent}    {_id(history_id(state_id))} [label="{mark}", shape=circle];'
             if not node.spec.parallel:
-                yield f'{indent}    init_{state_id} [shape=point, label=""];'
-                yield f"{indent}    init_{state_id} -> {anchor(node.initial_child)};"
+                yield f'{indent}    init_{_id(state_id)} [shape=point, label=""];'
+                yield f"{indent}    init_{_id(state_id)} -> {anchor(node.initial_child)};"
             for child in node.children:
                 yield from state(child, indent + "    ")
             yield f"{indent}}}"
         elif node.spec.final:
             colour = ', color="#c0392b", fontcolor="#c0392b"' if node.spec.result == "failure" else ""
-            yield f'{indent}{state_id} [label="{title}", peripheries=2{colour}];'
+            yield f'{indent}{_id(state_id)} [label="{title}", peripheries=2{colour}];'
         else:
-            yield f'{indent}{state_id} [label="{title}"];'
+            yield f'{indent}{_id(state_id)} [label="{title}"];'
 
     top = list(spec.states)
     if not spec.parallel:
@@ -177,7 +184,7 @@ def dot(chart: Chart) -> str:
         if nodes[edge.source].children:
             attributes.append(f"ltail={cluster(edge.source)}")
         if edge.through_history:
-            target = history_id(edge.target)
+            target = _id(history_id(edge.target))
         else:
             target = anchor(edge.target)
             if nodes[edge.target].children:

@@ -21,6 +21,7 @@ from ateks.chart.checks import (
     flatten,
 )
 from ateks.chart.compiler import compile_chart
+from ateks.chart.include import Source, located
 from ateks.chart.schema import ChartFile, DataKey
 from ateks.diagnostics import InputError
 from ateks.yamlsource import YamlDocument, load_yaml, validate, validation_diagnostics
@@ -62,19 +63,25 @@ def check_chart_document(
     spec = validate(doc, ChartFile)
     known = registry() if behaviors is None else behaviors
     problems = Problems()
-    nodes = flatten(spec, problems)
+    nodes = flatten(spec, problems, doc)
     check_structure(spec, nodes, problems)
     params_errors: list = []
     broken = broken_plugins() if behaviors is None else None
     bound = check_behaviors(nodes, known, problems, params_errors, broken)
-    if not problems.found:
+    if not problems.found and not problems.diagnostics:
         check_reachability(spec, nodes, problems)
-    diagnostics = [doc.diagnostic(loc, msg, key=key, offset=offset)
+    diagnostics = [located(doc, loc, msg, key=key, offset=offset)
                    for loc, msg, key, offset in problems.found]  # fmt: skip
+    diagnostics.extend(problems.diagnostics)
     for base, exc, model in params_errors:
-        diagnostics.extend(validation_diagnostics(doc, exc, model, base=base))
+        if base and isinstance(base[0], Source):
+            diagnostics.extend(validation_diagnostics(base[0].doc, exc, model, base=base[1:]))
+        else:
+            diagnostics.extend(validation_diagnostics(doc, exc, model, base=base))
     if diagnostics:
-        raise InputError(sorted(diagnostics, key=lambda d: (d.line, d.column)))
+        unique = dict.fromkeys(diagnostics)  # a sub-chart included twice says its problem once
+        raise InputError(sorted(unique, key=lambda d: (d.file != doc.file, d.file, d.line,
+                                                       d.column)))  # fmt: skip
     try:
         machine = compile_chart(spec, nodes)
     except InvalidDefinition as exc:

@@ -103,8 +103,9 @@ class RetrySpec(BaseModel):
 
 
 def retry_counter(state_id: str) -> str:
-    """The data key that counts a state's retries (``data.door_pass_retries``)."""
-    return f"{state_id}_retries"
+    """The data key that counts a state's retries (``data.door_pass_retries``; an included
+    state ``doorway_a.align`` counts in ``data.doorway_a_align_retries``)."""
+    return f"{state_id.replace('.', '_')}_retries"
 
 
 class StateSpec(BaseModel):
@@ -135,6 +136,10 @@ class StateSpec(BaseModel):
         "success", description="of a top-level final state: how a run that ends there counts"
     )
     states: dict[str, StateSpec] = Field(default_factory=dict, description="children")
+    include: str | None = Field(None, description="sub-chart file whose states are the children")
+    with_: dict[str, DataValue] = Field(
+        default_factory=dict, alias="with", description="the included sub-chart's parameters"
+    )
 
     @property
     def is_compound(self) -> bool:
