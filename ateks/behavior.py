@@ -7,6 +7,8 @@ A behavior is a small class in the spirit of py_trees' ``Behaviour``::
         outcomes = ("turn_accomplished",)
         Params = TurnParams
 
+        def setup(self, context):   # optional: once per run, before the state's first start
+            ...
         def start(self, context):   # the chart entered the state that names this behavior
             ...
         def step(self, observation):  # once per tick while the state is active
@@ -198,6 +200,17 @@ class Behavior:
     def declared_outcomes(cls, params: BaseModel) -> tuple[str, ...]:
         """Outcomes this behavior can produce with ``params`` (by default, ``outcomes``)."""
         return cls.outcomes
+
+    def setup(self, context: BehaviorContext) -> None:
+        """Once per run, before the first ``start`` of this behavior's state (``context`` is that
+        entry's): for work a run needs once, such as loading a model. A behavior that defines it
+        is one instance for the whole run, re-started on each entry with that entry's params;
+        one that does not is built afresh on each entry."""
+
+    @classmethod
+    def has_setup(cls) -> bool:
+        """The class defines :meth:`setup`, and so lives for the run."""
+        return cls.setup is not Behavior.setup
 
     def start(self, context: BehaviorContext) -> None:
         """The chart entered this behavior's state."""

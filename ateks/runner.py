@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from pydantic import BaseModel
 
 from ateks.behavior import Behavior, BehaviorContext, Command, Observation, PerceptionCache
 from ateks.chart.checks import outside_events
@@ -233,6 +234,7 @@ class Runner:
         self._sending: tuple[str | None, str] | None = None
         self._sending_source = "outcome"
         self._suspended: dict[str, Behavior] = {}
+        self._instances: dict[str, Behavior] = {}
         self._failure: str | None = None
         self._fault: Fault | None = None
         self._interrupted = False
@@ -444,7 +446,7 @@ class Runner:
                     if leg is not None and cls.name in leg.params:
                         params = cls.Params.model_validate({**params.model_dump(),
                                                             **leg.params[cls.name]})  # fmt: skip
-                    behavior = cls(params)
+                    behavior = self._instance(state, cls, params, context)
                     behavior.start(context)
             except Exception as exc:
                 verb = "resume" if resuming else "start"
@@ -463,6 +465,20 @@ class Runner:
         if owner is None or not nodes[owner].spec.parallel or nodes[owner].spec.done_when != "any":
             return []
         return [_Pending(done_event(owner), final, "done")]
+
+    def _instance(self, state: str, cls: type[Behavior], params: BaseModel,
+                  context: BehaviorContext) -> Behavior:  # fmt: skip
+        """A behavior with ``setup`` lives for the run: built and set up at its state's first
+        entry, given each entry's params after. One without is built afresh for each entry, as
+        plugins written before ``setup`` expect."""
+        if not cls.has_setup():
+            return cls(params)
+        behavior = self._instances.get(state)
+        if behavior is None:
+            behavior = self._instances[state] = cls(params)
+            behavior.setup(context)
+        behavior.params = params
+        return behavior
 
     def _ancestors(self, state: str) -> set[str]:
         found, parent = set(), self.chart.nodes[state].parent

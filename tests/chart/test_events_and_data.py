@@ -478,3 +478,50 @@ def test_a_parallel_chart_with_done_when_any_ends_with_its_first_region(tmp_path
                                                          "parallel: true\ndone_when: any\n", 1)
     result = Runner(chart_of(tmp_path, text), KinematicPlant(), MISSION, Pose2D()).run()
     assert result.success and result.time[-1] == pytest.approx(0.4)
+
+
+class SetUpOnce(Behavior):
+    """Lives for the run: counts its setups and starts."""
+
+    name = "follow_corridor"
+    outcomes = ("follow_corridor_accomplished",)
+    Params = SucceedsOnTheSecondAttempt.Params
+    instances: list = []
+
+    def setup(self, context):
+        self.setups = getattr(self, "setups", 0) + 1
+        self.instances.append(self)
+
+    def start(self, context):
+        super().start(context)
+        self.starts = getattr(self, "starts", 0) + 1
+
+    def step(self, observation):
+        return None
+
+
+def test_a_behavior_with_setup_is_set_up_once_per_run_and_started_on_each_entry(tmp_path):
+    SetUpOnce.instances = []
+    result = Runner(chart_of(tmp_path, RETRYING.replace("        params: {seconds: 100, v: 0.0}\n",
+                                                        ""), follow_corridor=SetUpOnce),
+                    KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()  # fmt: skip
+    assert [round(i.start, 2) for i in result.intervals if i.state == "try_it"] == [0.0, 0.5, 1.0]
+    assert len(SetUpOnce.instances) == 1
+    assert (SetUpOnce.instances[0].setups, SetUpOnce.instances[0].starts) == (1, 3)
+
+
+def test_a_behavior_without_setup_is_built_afresh_on_each_entry(tmp_path):
+    built = []
+
+    class Fresh(SucceedsOnTheSecondAttempt):
+        def __init__(self, params=None):
+            super().__init__(params)
+            built.append(self)
+
+        def step(self, observation):
+            return None
+
+    Runner(chart_of(tmp_path, RETRYING.replace("        params: {seconds: 100, v: 0.0}\n", ""),
+                    follow_corridor=Fresh),
+           KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()  # fmt: skip
+    assert len(built) == 3 and len({id(b) for b in built}) == 3
