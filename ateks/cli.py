@@ -282,6 +282,33 @@ def chart_diagram(
         out.print(f"wrote {output}", markup=False)
 
 
+@chart_app.command("export")
+def chart_export(
+    chart: Annotated[Path, typer.Argument(help="chart file")],
+    format: Annotated[str, typer.Option("--format", help="scxml")] = "scxml",
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", help="file (default stdout)")
+    ] = None,
+):
+    """Write the chart as W3C SCXML, for other statechart tools (docs/charts.md, SCXML)."""
+    from ateks.chart.loader import load_chart
+    from ateks.chart.scxml import export_scxml
+
+    if format != "scxml":
+        err.print(f"unknown format {format!r}; use scxml", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    try:
+        loaded = load_chart(chart)
+    except InputError as error:
+        _report(error)
+    text = export_scxml(loaded)
+    if output is None:
+        out.print(text, markup=False, end="")
+    else:
+        output.write_text(text)
+        out.print(f"wrote {output}", markup=False)
+
+
 @app.command()
 def schema(
     output: Annotated[Path, typer.Option("-o", "--output", help="directory")] = Path("schemas"),

@@ -59,13 +59,14 @@ NUMBER, STRING, BOOL = Type("number"), Type("string"), Type("bool")
 
 
 @dataclass(frozen=True)
-class _Token:
+class Token:
     kind: str
     text: str
     offset: int
 
 
-def _tokens(text: str) -> list[_Token]:
+def tokens(text: str) -> list[Token]:
+    """The expression's tokens, ending with one of kind ``end``."""
     found, offset = [], 0
     while offset < len(text):
         match = _TOKEN.match(text, offset)
@@ -76,9 +77,9 @@ def _tokens(text: str) -> list[_Token]:
         kind = match.lastgroup or ""
         if kind != "space":
             value = match.group()
-            found.append(_Token("keyword" if value in KEYWORDS else kind, value, offset))
+            found.append(Token("keyword" if value in KEYWORDS else kind, value, offset))
         offset = match.end()
-    found.append(_Token("end", "", len(text)))
+    found.append(Token("end", "", len(text)))
     return found
 
 
@@ -227,15 +228,15 @@ class _Parser:
     """Recursive descent: or -> and -> not -> comparison -> sum -> atom."""
 
     def __init__(self, text: str):
-        self.tokens = _tokens(text)
+        self.tokens = tokens(text)
         self.index = 0
         self.depth = 0
 
     @property
-    def token(self) -> _Token:
+    def token(self) -> Token:
         return self.tokens[self.index]
 
-    def take(self) -> _Token:
+    def take(self) -> Token:
         token = self.tokens[self.index]
         self.index += 1
         return token
