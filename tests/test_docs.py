@@ -59,3 +59,44 @@ def test_behavior_params_are_read_only_as_documented(name):
         return
     with pytest.raises(ValidationError, match="frozen"):
         setattr(params, key, getattr(params, key))
+
+
+CHARTS = (REPO_ROOT / "docs" / "charts.md").read_text()
+KEY_ROW = re.compile(r"^\| `(\w+)` \| ", flags=re.M)
+
+
+def key_table(title: str) -> list[str]:
+    """The keys of the table that follows ``title`` in docs/charts.md."""
+    section = CHARTS.split(f"\n{title}\n", 1)[1].lstrip("\n").split("\n\n", 1)[0]
+    return KEY_ROW.findall(section)
+
+
+def schema_keys(model) -> list[str]:
+    return [field.alias or name for name, field in model.model_fields.items()]
+
+
+@pytest.mark.parametrize("title, model", [
+    ("Top level:", "ChartFile"), ("A state:", "StateSpec"),
+    ("changes nothing):", "Route"),
+])  # fmt: skip
+def test_the_chart_key_tables_are_the_schemas_keys(title, model):
+    from ateks.chart import schema
+
+    assert sorted(key_table(title)) == sorted(schema_keys(getattr(schema, model)))
+
+
+def test_every_chart_key_has_an_example_in_a_yaml_block():
+    import yaml
+
+    from ateks.chart import include, schema
+
+    blocks = re.findall(r"```yaml\n(.*?)```", CHARTS, flags=re.S)
+    for block in blocks:  # every example is YAML, but for the elisions of the paper's chart
+        if not any(line.strip() == "..." for line in block.splitlines()):
+            yaml.safe_load(block.replace("${", "_{"))
+    written = "\n".join(blocks)
+    models = (schema.ChartFile, schema.StateSpec, schema.Route, schema.DataKey, schema.RetrySpec,
+              schema.TimedEvent, include.SubChartFile)  # fmt: skip
+    missing = [f"{m.__name__}.{key}" for m in models for key in schema_keys(m)
+               if not re.search(rf"(^|[\s{{,]){key}:", written, flags=re.M)]  # fmt: skip
+    assert missing == []
