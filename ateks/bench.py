@@ -103,7 +103,8 @@ def bench_perception(world_path: Path = DEFAULT_WORLD, repeats: int = 100) -> di
 
 
 def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[str, float]:
-    """Real-time factors of Scenario 1: full resolution, with the Rerun recording, at 160x120.
+    """Real-time factors of Scenario 1: full resolution, with the Rerun recording, at 160x120;
+    and ``chart_step_us``, the chart's side of a tick (events, transitions, arbitration).
 
     Each figure is the median over ``repeats`` runs, taken in turns so that a slow spell of the
     machine touches every case alike; an untimed run first loads the compiled kernels.
@@ -116,6 +117,7 @@ def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[
     scenario = load_scenario(scenario_path or DEFAULT_WORLD.with_name("scenario1.yaml"))
     run_scenario(scenario, kinect=(160, 120), outputs=Outputs())
     samples: dict[str, list[float]] = {"rtf_full": [], "rtf_recording": [], "rtf_160x120": []}
+    chart_step: list[float] = []
     with tempfile.TemporaryDirectory() as folder:
         cases = (
             ("rtf_full", None, Outputs()),
@@ -127,7 +129,9 @@ def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[
                 start = time.perf_counter()
                 result, _ = run_scenario(scenario, kinect=kinect, outputs=outputs)
                 samples[name].append(float(result.time[-1]) / (time.perf_counter() - start))
+                chart_step.append(result.chart_seconds / len(result.time) * 1e6)
     figures = {name: float(np.median(values)) for name, values in samples.items()}
     figures["rtf_full_min"] = min(samples["rtf_full"])
+    figures["chart_step_us"] = min(chart_step)  # the least disturbed: a VM's noise only adds
     figures["sim_seconds"] = float(result.time[-1])
     return figures

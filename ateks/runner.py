@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import inspect
 import threading
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -68,6 +69,9 @@ class RunResult:
     interrupted: bool = False
     data: dict[str, Any] = field(default_factory=dict)
     data_changes: list[DataChange] = field(default_factory=list)
+    #: Wall seconds the chart's side of the ticks took (events, transitions, arbitration; the
+    #: behaviors' steps left out), for ``ateks bench scenario``'s ``chart_step_us``.
+    chart_seconds: float = 0.0
 
 
 class Fault(RuntimeError):
@@ -227,6 +231,7 @@ class Runner:
         self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                     self.plant.kinect_hfov, seconds=self.perception.map_seconds)
         self._time = 0.0
+        self._chart_seconds = self._stepping = 0.0
         self._data = ChartData(self.chart.data, self._data_changed)
         self._scope = Scope(self._data, self._cursor, self._entered_at)
         self._due = list(self.timeline)
@@ -311,6 +316,13 @@ class Runner:
             index += 1
 
     def _tick(self, observation: Observation) -> tuple[list[ChartEvent], Command, str | None]:
+        started, self._stepping = time.perf_counter(), 0.0
+        try:
+            return self._chart_tick(observation)
+        finally:
+            self._chart_seconds += time.perf_counter() - started - self._stepping
+
+    def _chart_tick(self, observation: Observation) -> tuple[list[ChartEvent], Command, str | None]:
         for active in self._active.values():
             active.stepped = False
         events: list[ChartEvent] = []
@@ -345,11 +357,14 @@ class Runner:
         return events, command, driver
 
     def _step(self, state: str, behavior: Behavior, observation: Observation) -> Command | None:
+        started = time.perf_counter()
         try:
             command = behavior.step(observation)
         except Exception as exc:
             raise Fault(f"behavior {behavior.name!r} in state {state!r} raised "
                         f"{type(exc).__name__}: {exc}") from exc  # fmt: skip
+        finally:
+            self._stepping += time.perf_counter() - started
         if command is not None and not isinstance(command, Command):
             raise Fault(
                 f"behavior {behavior.name!r} returned {type(command).__name__}, not Command"
@@ -529,4 +544,5 @@ class Runner:
             interrupted=self._interrupted,
             data=dict(self._data),
             data_changes=list(self._history.data_changes),
+            chart_seconds=self._chart_seconds,
         )

@@ -43,15 +43,22 @@ class ChartRuntime:
         self.machine = chart.machine(listeners=[_Listener(on_enter, on_exit)])
         self.machine.ateks_scope = self.scope
         self.machine.ateks_resuming = self.resuming
+        self._active: list[str] | None = None
+        self._leaves: list[str] | None = None
 
     def active(self) -> list[str]:
-        """Active states, outermost first in document order."""
-        ids = {state.id for state in self.machine.configuration} - {ROOT}
-        return sorted(ids, key=self.chart.leaf_order)
+        """Active states, outermost first in document order (kept until the next event: the
+        runner asks several times a tick)."""
+        if self._active is None:
+            ids = {state.id for state in self.machine.configuration} - {ROOT}
+            self._active = sorted(ids, key=self.chart.leaf_order)
+        return list(self._active)
 
     def active_leaves(self) -> list[str]:
         """Active states that run behaviors, in document order."""
-        return [s for s in self.active() if not self.chart.nodes[s].children]
+        if self._leaves is None:
+            self._leaves = [s for s in self.active() if not self.chart.nodes[s].children]
+        return list(self._leaves)
 
     def send(self, event: str, origin: str | None = None) -> None:
         """Process one event to completion (python-statemachine runs the macrostep); ``origin``:
@@ -60,6 +67,7 @@ class ChartRuntime:
             self.machine.send(event, origin=origin)
         finally:
             self.resuming.clear()
+            self._active = self._leaves = None
 
     def failed_finals(self) -> list[str]:
         """Active final states whose ``result`` is failure."""
