@@ -172,6 +172,8 @@ class BehaviorContext:
     perception: PerceptionParams = field(default_factory=PerceptionParams)
     sonar_names: tuple[str, ...] = ()
     data: DataWriter | None = None
+    #: Where the run started (the pose the chair was put at).
+    home: Pose2D | None = None
 
     @property
     def leg(self) -> Leg | None:

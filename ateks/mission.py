@@ -141,6 +141,32 @@ class MissionCursor:
         self.memo = {}
         return self.current
 
+    def replace_rest(self, legs: list[Leg]) -> None:
+        """Drop the legs after the current one and fly ``legs`` instead (the next ``advance``
+        gives the first of them)."""
+        kept = self.plan.legs[: max(self.index + 1, 0)]
+        self.plan = MissionPlan(legs=[*kept, *legs]) if kept or legs else self.plan
+
+
+def way_back(legs: list[Leg], index: int, home: NodeName) -> list[Leg]:
+    """Legs that retrace legs ``0..index`` (the last one perhaps flown only in part) back to node
+    ``home``: each door passed again, each corridor followed the other way to where the chair
+    entered it, a turn toward the next goal before each door and corridor (the paper's idiom),
+    and a last move to ``home``. The turns flown on the way out are not replayed."""
+    back: list[Leg] = []
+    for k in range(min(index, len(legs) - 1), -1, -1):
+        leg = legs[k]
+        if leg.kind == "doorway_passing":
+            back += [Leg(kind="turn"), Leg(kind="doorway_passing", door=leg.door)]
+        elif leg.kind == "follow_corridor":
+            entered = next((earlier for earlier in reversed(legs[:k]) if earlier.kind != "turn"), None)
+            end = {"door": entered.door} if entered is not None and entered.door else {
+                "node": entered.node if entered is not None and entered.node else home}
+            toward = "start" if leg.toward == "end" else "end"
+            back += [Leg(kind="turn"), Leg(kind="follow_corridor", corridor=leg.corridor,
+                                          toward=toward, **end)]  # fmt: skip
+    return [*back, Leg(kind="move_in_room", node=home)]
+
 
 def door_control_points(plan: BuildingPlan, door_name: str, approach_from: Point,
                         offset: float = 1.0) -> tuple[Point, Point]:  # fmt: skip

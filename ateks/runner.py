@@ -452,6 +452,7 @@ class Runner:
                 state=state, start_time=self._time if first_start is None else first_start,
                 mission=self._cursor, plan=self.plan, perception=self.perception,
                 sonar_names=self.plant.sonar_names, data=self._data.writer(f"state {state!r}"),
+                home=self.start_pose,
             )  # fmt: skip
             try:
                 if resuming:

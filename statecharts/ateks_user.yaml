@@ -3,6 +3,8 @@
 # mission: the paper's states sit in `flying`, a compound with deep history: `user_stop` leaves
 #          it for `paused` (the chair brakes to a stop and holds), `resume` re-enters it where it
 #          was: the same state, the same behavior instance carrying on with its progress.
+#          `go_home` replaces the rest of the mission with the way back to the start node
+#          (the legs flown so far, retraced) and flies it from Decide.
 # user:    mirrors what the user asked for (riding or stopped) and owns `emergency`, which ends
 #          the run in a failed state whatever the mission is doing.
 # safety:  the paper chart's collision-avoidance region, unchanged.
@@ -21,7 +23,7 @@ states:
         description: Flying the mission (the paper's Fig. 5)
         history: deep          # resume: back to the very state (and behavior) it left
         initial: start_mission
-        on: {user_stop: paused}
+        on: {user_stop: paused, go_home: heading_home}
         states:
           start_mission:
             description: Start Mission
@@ -123,7 +125,12 @@ states:
       paused:
         description: Paused by the user (the chair brakes to a stop)
         behavior: hold
-        on: {resume: flying}
+        on: {resume: flying, go_home: heading_home}
+      heading_home:
+        description: Plan the way back to the start
+        behavior: go_home
+        outcomes:
+          home_planned: decide   # into flying afresh at Decide, not through its history
       mission_accomplished:
         description: Mission Accomplished
         final: true

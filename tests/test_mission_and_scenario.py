@@ -158,3 +158,36 @@ def test_an_unknown_key_in_a_fault_lists_that_faults_keys(tmp_path):
     (problem,) = caught.value.diagnostics
     assert problem.path == "faults.0.kinect_blackout.bogus"
     assert problem.message.startswith("unknown key (expected one of: ") and "duration" in problem.message
+
+
+def test_the_way_back_retraces_doors_and_corridors_with_a_turn_before_each():
+    from ateks.mission import way_back
+
+    out = [Leg(kind="move_in_room", node="2"), Leg(kind="doorway_passing", door="door-a"),
+           Leg(kind="turn"), Leg(kind="follow_corridor", corridor="main", node="4"),
+           Leg(kind="turn"), Leg(kind="doorway_passing", door="door-e"),
+           Leg(kind="move_in_room", node="6", park="wall")]  # fmt: skip
+    back = [leg.model_dump(exclude_defaults=True) for leg in way_back(out, 3, "1")]
+    assert back == [{"kind": "turn"},
+                    {"kind": "follow_corridor", "corridor": "main", "toward": "start", "door": "door-a"},
+                    {"kind": "turn"}, {"kind": "doorway_passing", "door": "door-a"},
+                    {"kind": "move_in_room", "node": "1"}]  # fmt: skip
+    from_room_e = [leg.kind for leg in way_back(out, 6, "1")]
+    assert from_room_e == ["turn", "doorway_passing", "turn", "follow_corridor", "turn",
+                           "doorway_passing", "move_in_room"]  # fmt: skip
+    assert [leg.model_dump(exclude_defaults=True) for leg in way_back(out, -1, "1")] == [
+        {"kind": "move_in_room", "node": "1"}]
+    corridor_first = [Leg(kind="follow_corridor", corridor="main", toward="start")]
+    assert way_back(corridor_first, 0, "3")[1].model_dump(exclude_defaults=True) == {
+        "kind": "follow_corridor", "corridor": "main", "node": "3"}
+
+
+def test_replacing_the_rest_of_a_mission_keeps_the_legs_flown():
+    plan = MissionPlan(legs=[Leg(kind="turn", heading_deg=0), Leg(kind="move_in_room", node=2),
+                             Leg(kind="move_in_room", node=3)])  # fmt: skip
+    cursor = MissionCursor(plan)
+    cursor.advance()
+    cursor.advance()
+    cursor.replace_rest([Leg(kind="move_in_room", node=1)])
+    assert [leg.node for leg in cursor.plan.legs] == [None, "2", "1"]
+    assert cursor.current.node == "2" and cursor.advance().node == "1" and cursor.advance() is None

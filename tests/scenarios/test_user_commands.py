@@ -60,3 +60,31 @@ def test_the_chair_brakes_to_a_stop_and_stays_for_the_pause(flown):
     assert np.all(v_cmd[pause] == 0.0)
     assert np.abs(v[(t >= 35.0) & (t < 38.0)]).max() < 0.005  # the drive brakes within 2 s
     assert v[(t > 33.0 - 0.15) & (t < 33.0)].max() > 0.2  # it was moving when stopped
+
+
+SCENARIO4 = REPO_ROOT / "worlds" / "teknopark" / "scenario4.yaml"
+
+
+def test_go_home_in_the_corridor_retraces_the_way_to_the_start_node_without_a_contact():
+    result, metrics = run_scenario(load_scenario(SCENARIO4))
+    assert result.success, result.reason
+    assert result.contacts == []
+    after = [e.event for e in result.events if e.time >= 33.0 and e.origin not in ("watching", "avoiding")]
+    assert after[:3] == ["go_home", "home_planned", "start_turn"]
+    assert after.count("start_doorway_passing") == 1 and after[-1] == "target_reached"
+    x, y, _ = result.pose[-1]
+    assert np.hypot(x - 1.5, y - 1.5) < 0.5  # node 1, where the run started
+    assert "6" not in metrics.nodes_reached
+
+
+def test_an_emergency_ends_the_run_in_the_users_failure_state():
+    import dataclasses
+
+    from ateks.chart.schema import TimedEvent
+
+    scenario = load_scenario(SCENARIO3)
+    spec = scenario.spec.model_copy(update={"events": [TimedEvent(at=4.0, event="emergency")]})
+    result, _ = run_scenario(dataclasses.replace(scenario, spec=spec), kinect=(160, 120))
+    assert not result.success
+    assert result.reason.startswith("failure state 'emergency_stopped' after 'emergency'")
+    assert result.time[-1] == pytest.approx(4.0)
