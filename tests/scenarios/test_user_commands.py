@@ -6,14 +6,14 @@ import pytest
 
 from ateks.resources import REPO_ROOT
 from ateks.scenario import load_scenario
-from ateks.session import run_scenario
+from ateks.session import Outputs, run_scenario
 from behaviors.follow_corridor import FollowCorridor
 
 SCENARIO3 = REPO_ROOT / "worlds" / "teknopark" / "scenario3.yaml"
 
 
 @pytest.fixture(scope="module")
-def flown():
+def flown(tmp_path_factory):
     calls = []
     original_start, original_resume = FollowCorridor.start, FollowCorridor.resume
 
@@ -28,12 +28,14 @@ def flown():
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(FollowCorridor, "start", start)
         patch.setattr(FollowCorridor, "resume", resume)
-        result, _ = run_scenario(load_scenario(SCENARIO3))
-    return result, calls
+        folder = tmp_path_factory.mktemp("scenario3")
+        outputs = Outputs(rerun=folder / "run.rrd", json=folder / "metrics.json")
+        result, _ = run_scenario(load_scenario(SCENARIO3), outputs=outputs)
+    return result, calls, folder
 
 
 def test_the_paused_mission_is_accomplished_without_a_contact(flown):
-    result, _ = flown
+    result, *_ = flown
     assert result.success, result.reason
     assert result.contacts == []
     outside = [(e.time, e.event) for e in result.events if e.source == "timeline"]
@@ -41,7 +43,7 @@ def test_the_paused_mission_is_accomplished_without_a_contact(flown):
 
 
 def test_the_corridor_leg_is_entered_once_and_resumed_once_by_the_same_behavior(flown):
-    result, calls = flown
+    result, calls, _ = flown
     assert [kind for kind, _ in calls] == ["start", "resume"]
     assert calls[0][1] == calls[1][1]
     corridor = [(round(i.start, 1), round(i.end, 1)) for i in result.intervals
@@ -53,8 +55,23 @@ def test_the_corridor_leg_is_entered_once_and_resumed_once_by_the_same_behavior(
     assert paused == stopped == [(33.0, 38.0)]
 
 
+def test_the_recording_and_the_metrics_show_the_users_events(flown):
+    import json
+
+    from rerun import chunk as rc
+
+    _, _, folder = flown
+    logged = [text for c in rc.RrdReader(str(folder / "run.rrd")).stream()
+              if c.entity_path == "/events" and not c.is_static
+              for text in c.to_record_batch().column("TextLog:text").to_pylist()]  # fmt: skip
+    assert ["user_stop  (from timeline)"] in logged and ["resume  (from timeline)"] in logged
+    metrics = json.loads((folder / "metrics.json").read_text())
+    outside = [(e["time"], e["event"]) for e in metrics["events"] if e["source"] == "timeline"]
+    assert outside == [(33.0, "user_stop"), (38.0, "resume")]
+
+
 def test_the_chair_brakes_to_a_stop_and_stays_for_the_pause(flown):
-    result, _ = flown
+    result, *_ = flown
     t, v_cmd, v = result.time, result.command[:, 0], result.measured[:, 0]
     pause = (t >= 33.0 - 1e-9) & (t < 38.0 - 1e-9)
     assert np.all(v_cmd[pause] == 0.0)
