@@ -14,14 +14,19 @@ GROUPS = {
     "behaviors": "behaviors/*.py",
 }
 
-_CHART = ["tests/chart/test_chart_errors.py", "tests/chart/test_runner.py",
-          "tests/chart/test_plugins.py", "tests/test_mission_and_scenario.py"]  # fmt: skip
+_CHART = ["tests/chart/test_expr.py", "tests/chart/test_language_errors.py",
+          "tests/chart/test_chart_errors.py", "tests/chart/test_events_and_data.py",
+          "tests/chart/test_include.py", "tests/chart/test_diagram.py", "tests/chart/test_scxml.py",
+          "tests/chart/test_runner.py", "tests/chart/test_plugins.py",
+          "tests/test_mission_and_scenario.py", "tests/test_scenario_events.py",
+          "tests/test_docs.py"]  # fmt: skip
 
 #: Tests per source file (a file not listed takes its group's default).
 TESTS = {
     "perception": ["tests/perception", "tests/test_sensing_boundary.py", "tests/test_docs.py"],
     "chart": _CHART,
-    "runner": ["tests/chart/test_runner.py", "tests/test_faults.py",
+    "runner": ["tests/chart/test_runner.py", "tests/chart/test_events_and_data.py",
+               "tests/test_scenario_events.py", "tests/test_faults.py",
                "tests/test_mission_and_scenario.py", "tests/test_hostile_inputs.py"],
     "yamlsource": ["tests/test_hostile_inputs.py", "tests/chart/test_chart_errors.py",
                    "tests/sim/test_world_files.py", "tests/test_mission_and_scenario.py"],
@@ -39,6 +44,10 @@ TESTS = {
     "behaviors/decide.py": ["tests/chart/test_runner.py", "tests/test_mission_and_scenario.py",
                             "tests/test_docs.py"],
     "behaviors/start_mission.py": ["tests/chart/test_runner.py", "tests/test_docs.py"],
+    "behaviors/hold.py": ["tests/scenarios/test_user_commands.py", "tests/test_docs.py"],
+    "behaviors/listen.py": ["tests/scenarios/test_user_commands.py", "tests/test_docs.py"],
+    "behaviors/go_home.py": ["tests/scenarios/test_user_commands.py",
+                             "tests/test_mission_and_scenario.py", "tests/test_docs.py"],
 }  # fmt: skip
 
 

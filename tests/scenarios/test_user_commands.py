@@ -53,6 +53,7 @@ def test_the_corridor_leg_is_entered_once_and_resumed_once_by_the_same_behavior(
     paused = [(round(i.start, 1), round(i.end, 1)) for i in result.intervals if i.state == "paused"]
     stopped = [(round(i.start, 1), round(i.end, 1)) for i in result.intervals if i.state == "stopped"]
     assert paused == stopped == [(33.0, 38.0)]
+    assert not {"riding", "stopped"} & set(result.drivers)  # the user region never drives
 
 
 def test_the_recording_and_the_metrics_show_the_users_events(flown):
