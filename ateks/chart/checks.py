@@ -187,8 +187,7 @@ def flatten(chart: ChartFile, problems: Problems, doc: YamlDocument | None = Non
             return None
         return included
 
-    top_chain = (Path(doc.file).resolve(),) if doc is not None else ()
-    visit(chart.states, None, (), "", doc, top_chain)
+    visit(chart.states, None, (), "", doc, ())  # a chart is no sub-chart: it cannot be included
     return {state_id: node.resolved(nodes) for state_id, node in nodes.items()}
 
 

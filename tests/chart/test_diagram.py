@@ -66,3 +66,17 @@ def test_dot_is_well_formed_clusters_with_declared_endpoints():
 def test_an_unknown_format_is_refused():
     result = CliRunner().invoke(app, ["chart", "diagram", str(SHIPPED[0]), "--format", "svg"])
     assert result.exit_code == 2 and "unknown format 'svg'; use mermaid or dot" in result.output
+
+
+def test_an_edge_is_written_inside_the_innermost_compound_holding_both_ends():
+    text = mermaid(load_chart(REPO_ROOT / "statecharts" / "ateks.yaml"))
+    lines = text.splitlines()
+    opened = next(i for i, line in enumerate(lines) if line.endswith(" as move_in_room {"))
+    indent = lines[opened][: len(lines[opened]) - len(lines[opened].lstrip())]
+    closed = lines.index(indent + "}", opened)
+    inside = lines[opened:closed]
+    assert indent + "    approach --> room_done : move_in_room_accomplished" in inside
+    assert not any("approach --> mission_failed" in line for line in inside)  # leaves the compound
+    mission = next(line for line in lines if line.endswith(" as mission {"))
+    mission_indent = mission[: len(mission) - len(mission.lstrip())]
+    assert mission_indent + "    approach --> mission_failed : no_progress" in lines

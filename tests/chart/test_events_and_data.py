@@ -525,3 +525,35 @@ def test_a_behavior_without_setup_is_built_afresh_on_each_entry(tmp_path):
                     follow_corridor=Fresh),
            KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()  # fmt: skip
     assert len(built) == 3 and len({id(b) for b in built}) == 3
+
+
+class Slow(Behavior):
+    """Takes 20 ms of wall time per step and finishes after ten."""
+
+    name = "follow_corridor"
+    outcomes = ("follow_corridor_accomplished",)
+
+    def start(self, context):
+        super().start(context)
+        self.steps = 0
+
+    def step(self, observation):
+        import time
+
+        time.sleep(0.02)
+        self.steps += 1
+        return Command(0.0, 0.0, outcome="follow_corridor_accomplished" if self.steps >= 10 else None)
+
+
+def test_the_charts_share_of_a_tick_leaves_the_behaviors_steps_out(tmp_path):
+    chart = chart_of(tmp_path, """
+        chart: slow
+        states:
+          go:
+            behavior: follow_corridor
+            outcomes: {follow_corridor_accomplished: done}
+          done: {final: true}
+    """, follow_corridor=Slow)
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()
+    assert result.success, result.reason
+    assert 0.0 < result.chart_seconds < 0.1  # the steps took 0.2 s

@@ -96,3 +96,39 @@ def test_the_scope_reads_data_the_current_leg_and_the_mission():
     assert scope.value("data.n") == 3.0 and scope.value("state.elapsed", "go") is None
     cursor.advance()
     assert scope.value("mission.index") == 2.0 and scope.value("mission.remaining") == 0.0
+
+
+def test_an_unknown_name_lists_the_groups_of_names():
+    with pytest.raises(ExprError, match=r"names are data\.\*, leg\.\*, mission\.\*, obs\.\*, "
+                                        r"state\.\* \(docs/charts\.md\)"):
+        parse_condition("speed > 1", NAMES)
+
+
+def test_the_negation_of_an_unset_number_is_unset():
+    assert parse("-leg.park_gap").evaluate(lambda name: None) is None
+    assert parse("-leg.park_gap").evaluate(lambda name: 0.3) == -0.3
+
+
+def test_the_scope_reads_the_observation_and_the_states_time():
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from ateks.geometry import Pose2D
+
+    scope = Scope(ChartData({}), None, {"go": 2.0}.get)
+    seen = SimpleNamespace(time=5.5, pose=Pose2D(1.0, 2.0, np.pi / 2), measured_v=0.3,
+                           measured_w=-0.1, readings=SimpleNamespace(sonar=np.array([np.inf, 1.2, 0.8])))  # fmt: skip
+    assert scope.value("obs.sonar_min") is None  # no observation yet
+    scope.observation = seen
+    values = {name: scope.value(f"obs.{name}") for name in ("time", "x", "y", "heading_deg", "v", "w")}
+    assert values == {"time": 5.5, "x": 1.0, "y": 2.0, "heading_deg": pytest.approx(90.0), "v": 0.3,
+                      "w": -0.1}  # fmt: skip
+    assert scope.value("obs.sonar_min") == 0.8
+    seen.readings.sonar = np.array([np.inf, np.inf])
+    assert scope.value("obs.sonar_min") is None  # nothing in range
+    assert scope.value("state.elapsed", "go") == 3.5
+    assert scope.value("state.elapsed", "elsewhere") is None
+    assert Scope(ChartData({})).value("state.elapsed", "go") is None  # no entry times given
+    with pytest.raises(KeyError):
+        scope.value("nothing.here")

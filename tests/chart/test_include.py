@@ -155,3 +155,21 @@ def test_ateks_check_accepts_a_sub_chart_file_on_its_own(tmp_path):
     (tmp_path / "bad.yaml").write_text("subchart: bad\nstates: {}\n")
     result = CliRunner().invoke(app, ["check", str(tmp_path / "bad.yaml")])
     assert result.exit_code == 2 and "bad.yaml:2:9: states: " in result.output
+
+
+def test_a_whole_parameter_keeps_its_type_and_one_inside_a_string_is_written_as_yaml(tmp_path):
+    from ateks.chart.include import load_included
+    from ateks.yamlsource import load_yaml
+
+    (tmp_path / "sub.yaml").write_text(
+        "subchart: sub\nparameters: {seconds: 5, flag: true, name: x}\nstates:\n"
+        "  wait:\n    description: 'wait ${seconds} s, loud ${flag}, ${name}'\n"
+        "    timeout: ${seconds}\n    final: ${flag}\n")
+    site = tmp_path / "chart.yaml"
+    site.write_text("chart: c\nstates:\n  top: {include: sub.yaml, with: {seconds: 2.5}}\n")
+    included, problems = load_included(load_yaml(site), ("states", "top"), "sub.yaml",
+                                       {"seconds": 2.5}, ())  # fmt: skip
+    assert problems == []
+    raw = included.doc.data["states"]["wait"]
+    assert raw["timeout"] == 2.5 and raw["final"] is True
+    assert raw["description"] == "wait 2.5 s, loud true, x"

@@ -179,3 +179,10 @@ def test_priority_on_a_final_state_and_done_when_on_a_chart_that_is_not_parallel
     assert only(problems(tmp_path, text), "a final state runs no behavior")[2] == "states.end.priority"
     text = chart().replace("chart: t\n", "chart: t\ndone_when: any\n")
     assert only(problems(tmp_path, text), "done_when is for parallel charts")[:3] == (2, 12, "done_when")
+
+
+@pytest.mark.parametrize("extra", ["timeout: 5", "retry: {max: 1, on: [timeout], then: go}",
+                                   "behavior: turn", "on: {poke: go}"])
+def test_a_final_state_takes_no_behavior_routes_timeout_or_retry(tmp_path, extra):
+    text = chart().replace("  end: {final: true}", f"  end:\n    final: true\n    {extra}")
+    assert only(problems(tmp_path, text), "a final state takes no")[:3] == (13, 5, "states.end")

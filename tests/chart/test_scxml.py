@@ -82,3 +82,30 @@ def test_the_cli_writes_scxml_and_refuses_other_formats(tmp_path):
     assert out.read_text().startswith('<?xml version="1.0" encoding="UTF-8"?>\n<scxml')
     result = CliRunner().invoke(app, ["chart", "export", str(ROUNDTRIP), "--format", "xmi"])
     assert result.exit_code == 2 and "unknown format 'xmi'; use scxml" in result.output
+
+
+def test_a_route_from_inside_a_history_compound_to_it_enters_it_afresh(tmp_path):
+    from tests.chart.test_runner import chart_of
+
+    chart = chart_of(tmp_path, """
+        chart: restart
+        states:
+          job:
+            history: deep
+            initial: first
+            on: {pause: paused}
+            states:
+              first:
+                behavior: turn
+                outcomes: {turn_accomplished: job}
+          paused:
+            behavior: follow_corridor
+            outcomes: {follow_corridor_accomplished: done}
+            on: {resume: job}
+          done: {final: true}
+    """)
+    root = ET.fromstring(export_scxml(chart).split("\n", 1)[1])
+    targets = {(state.get("id"), t.get("event")): t.get("target")
+               for state in root.iter() for t in state.findall(f"{S}transition")}  # fmt: skip
+    assert targets[("first", "turn_accomplished")] == "job"  # from inside: afresh
+    assert targets[("paused", "resume")] == "H_job"  # from outside: through the history
