@@ -485,6 +485,8 @@ def import_rosmap_cmd(
         float | None, typer.Option(min=0, help="largest offset of a wall from the traced cells [m] (default: half a cell)")
     ] = None,
     max_pixels: Annotated[int, typer.Option("--max-pixels", min=1, help="largest image read")] = 64_000_000,
+    schema: Annotated[str | None, typer.Option(
+        help="world JSON Schema for the editor's modeline, relative to the output folder")] = None,
 ):
     """A ROS map_server map (YAML + PGM/PNG) as a world file: walls along the edge of the free
     space, unknown space closed off; the result is checked like any world file."""
@@ -493,7 +495,8 @@ def import_rosmap_cmd(
 
     params = TraceParams(simplify=simplify, thickness=wall_thickness, height=wall_height)
     try:
-        done = import_rosmap(map_yaml, output, params, name=name, max_pixels=max_pixels)
+        done = import_rosmap(map_yaml, output, params, name=name, max_pixels=max_pixels,
+                             schema=schema)  # fmt: skip
     except InputError as error:
         _report(error)
     out.print(f"wrote {done.world}", markup=False)

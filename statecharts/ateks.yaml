@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/chart.schema.json
 # The paper's Fig. 5 finite state machine as a hierarchical chart, plus a parallel safety region.
 #
 # mission: Start Mission -> Decide -> {Turn | Move In Room | Doorway Passing | Follow Corridor}

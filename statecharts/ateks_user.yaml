@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/chart.schema.json
 # The paper's chart (statecharts/ateks.yaml) with a user who can stop and resume the chair.
 #
 # mission: the paper's states sit in `flying`, a compound with deep history: `user_stop` leaves

@@ -214,6 +214,7 @@ def test_the_cli_writes_a_world_that_checks_and_reports_bad_input_with_exit_2(tm
 def test_shipped_imported_worlds_are_what_the_importer_makes_of_their_maps(tmp_path, name):
     """worlds/NAME/world.yaml is the output of `ateks import rosmap` on the map shipped beside it."""
     folder = REPO_ROOT / "worlds" / name
-    done = import_rosmap(folder / "map" / f"{name}.yaml", tmp_path)
+    done = import_rosmap(folder / "map" / f"{name}.yaml", tmp_path,
+                         schema="../../schemas/world.schema.json")  # fmt: skip
     assert done.world.read_text() == (folder / "world.yaml").read_text()
     assert done.walls > 20 and done.free_area > 100

@@ -35,6 +35,12 @@ class DataKey(BaseModel):
     values: tuple[str, ...] | None = Field(None, min_length=1, description="an enum's values")
     description: str = ""
 
+    @classmethod
+    def __get_pydantic_json_schema__(cls, core_schema: Any, handler: Any) -> dict[str, Any]:
+        """Editors accept the shorthand (a bare default) as well as the mapping."""
+        mapping = handler(core_schema)
+        return {"anyOf": [{"type": ["number", "string", "boolean"]}, mapping]}
+
     @model_validator(mode="before")
     @classmethod
     def _shorthand(cls, value: Any) -> Any:

@@ -21,7 +21,8 @@ class Imported:
 
 
 def import_rosmap(map_yaml: Path, output: Path, params: TraceParams | None = None, *,
-                  name: str | None = None, max_pixels: int = MAX_PIXELS, check: bool = True) -> Imported:  # fmt: skip
+                  name: str | None = None, max_pixels: int = MAX_PIXELS, check: bool = True,
+                  schema: str | None = None) -> Imported:  # fmt: skip
     """Read, trace and write ``output/world.yaml``; with ``check``, the written file is loaded
     back and checked like any world file."""
     from ateks.sim.world import load_world
@@ -31,17 +32,20 @@ def import_rosmap(map_yaml: Path, output: Path, params: TraceParams | None = Non
     loops = trace_walls(grid, params)
     output.mkdir(parents=True, exist_ok=True)
     world = output / "world.yaml"
-    world.write_text(world_text(grid, loops, params, name or grid.name))
+    world.write_text(world_text(grid, loops, params, name or grid.name, schema))
     if check:
         load_world(world)
     free_area = float(grid.free.sum()) * grid.resolution**2
     return Imported(world, len(loops), sum(len(loop) - 1 for loop in loops), free_area)
 
 
-def world_text(grid: OccupancyMap, loops: list[np.ndarray], params: TraceParams, name: str) -> str:
-    """The world file: a header saying where it came from, then one wall per boundary loop."""
+def world_text(grid: OccupancyMap, loops: list[np.ndarray], params: TraceParams, name: str,
+               schema: str | None = None) -> str:  # fmt: skip
+    """The world file: a header saying where it came from, then one wall per boundary loop;
+    ``schema``: a JSON Schema path for the editor's modeline (``ateks schema`` writes them)."""
     rows, cols = grid.occupied.shape
-    lines = [
+    lines = [f"# yaml-language-server: $schema={schema}"] if schema else []
+    lines += [
         f"# Imported by `ateks import rosmap` from {Path(grid.source).name}: {cols}x{rows} cells of",
         f"# {grid.resolution} m, origin {list(grid.origin)}. Walls run along the boundary of the",
         "# free space (unknown space closed off), simplified within "

@@ -38,7 +38,7 @@ def _number_as_text(value: Any) -> Any:
 
 
 #: A node's name; YAML reads ``node: 6`` as a number, so numbers are taken as their text.
-NodeName = Annotated[str, BeforeValidator(_number_as_text)]
+NodeName = Annotated[str, BeforeValidator(_number_as_text, json_schema_input_type=str | int | float)]
 
 
 class _Strict(BaseModel):
@@ -50,6 +50,14 @@ class HeightBand(_Strict):
 
     z_min: float = Field(ge=0)
     z_max: float
+
+    @classmethod
+    def __get_pydantic_json_schema__(cls, core_schema: Any, handler: Any) -> dict[str, Any]:
+        """Editors accept the pair form a world file uses as well as the mapping."""
+        mapping = handler(core_schema)
+        pair = {"type": "array", "minItems": 2, "maxItems": 2,
+                "prefixItems": [{"type": "number", "minimum": 0}, {"type": "number"}]}  # fmt: skip
+        return {"anyOf": [pair, mapping], "description": cls.__doc__}
 
     @model_validator(mode="before")
     @classmethod

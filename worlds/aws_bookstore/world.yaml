@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/world.schema.json
 # Imported by `ateks import rosmap` from aws_bookstore.yaml: 384x384 cells of
 # 0.05 m, origin [-10.0, -10.0, 0.0]. Walls run along the boundary of the
 # free space (unknown space closed off), simplified within 0.025 m, 0.05 m thick.

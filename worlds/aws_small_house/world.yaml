@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/world.schema.json
 # Imported by `ateks import rosmap` from aws_small_house.yaml: 500x500 cells of
 # 0.05 m, origin [-12.5, -12.5, 0.0]. Walls run along the boundary of the
 # free space (unknown space closed off), simplified within 0.025 m, 0.05 m thick.

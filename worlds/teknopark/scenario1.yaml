@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 # The paper's Scenario 1: from node 1 in room A, through door A, along the corridor, through door E
 # and across the cluttered room E to node 6.
 name: scenario1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 # The paper's Scenario 2: from node 7 in room F, through door F, west along the corridor, through
 # door C, past the table in room C (whose leg triggers collision avoidance) and parking at node 13.
 name: scenario2

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 # Scenario 1 flown with the user chart: the user stops the chair in the corridor for 5 s and
 # resumes it; the corridor leg carries on from where it was (deep history), it does not restart.
 name: scenario3

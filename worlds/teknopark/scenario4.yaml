@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 # Scenario 1 flown with the user chart: in the corridor the user asks to go home, and the chair
 # retraces its way (turn, corridor back to door A, door A, room A) to node 1, where it started.
 name: scenario4

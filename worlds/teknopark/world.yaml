@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/world.schema.json
 # Teknopark first floor, in the spirit of the paper's Fig. 8: six rooms off a 24 m corridor.
 # Units are metres; x east, y north. Every obstacle has a height band z: [z_min, z_max].
 # Scenario 1 runs 1 -> 6 (room A, door A, corridor, door E, cluttered room E);
