@@ -236,11 +236,13 @@ class Behavior:
 
 
 @cache
-def _scan() -> tuple[dict[str, type[Behavior]], dict[str, str]]:
+def _scan() -> tuple[dict[str, type[Behavior]], dict[str, str], dict[str, tuple[str, str]]]:
     found: dict[str, type[Behavior]] = {}
     broken: dict[str, str] = {}
+    sources: dict[str, tuple[str, str]] = {}
     for entry in entry_points(group=ENTRY_POINT_GROUP):
         package = entry.dist.name if entry.dist is not None else "an unknown package"
+        sources[entry.name] = (package, entry.dist.version if entry.dist is not None else "")
         where = f"behavior plugin {entry.name!r} of {package} ({entry.value})"
         try:
             loaded: Any = entry.load()
@@ -253,7 +255,7 @@ def _scan() -> tuple[dict[str, type[Behavior]], dict[str, str]]:
             broken[entry.name] = f"{where} loads a behavior named {loaded.name!r}"
         else:
             found[entry.name] = loaded
-    return found, broken
+    return found, broken, sources
 
 
 def registry() -> Mapping[str, type[Behavior]]:
@@ -261,6 +263,11 @@ def registry() -> Mapping[str, type[Behavior]]:
     that does not load is left out (see :func:`broken_plugins`), so it breaks only the charts
     that use it."""
     return _scan()[0]
+
+
+def plugin_packages() -> Mapping[str, tuple[str, str]]:
+    """(package, version) of the distribution that registers each behavior entry point."""
+    return _scan()[2]
 
 
 def broken_plugins() -> Mapping[str, str]:

@@ -38,8 +38,8 @@ class TurnParams(BaseModel):
 
 
 class Turn(Behavior):
-    """The leg's ``heading_deg`` (absolute), ``turn_by_deg`` (relative to the heading at the start)
-    or, with neither, the bearing of the upcoming leg's goal."""
+    """Turns in place to the leg's ``heading_deg`` (absolute), by its ``turn_by_deg`` (relative to
+    the heading at the start) or, with neither, to the bearing of the upcoming leg's goal."""
 
     name = "turn"
     outcomes = ("turn_accomplished",)
