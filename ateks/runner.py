@@ -120,13 +120,13 @@ def remembered_states(chart: Chart) -> frozenset[str]:
     for state, node in chart.nodes.items():
         if node.children:
             continue
-        parent, depth = node.parent, 1
+        parent, direct = node.parent, True
         while parent is not None:
             history = chart.nodes[parent].spec.history
-            if history == "deep" or (history == "shallow" and depth == 1):
+            if history == "deep" or (history == "shallow" and direct):
                 remembered.add(state)
                 break
-            parent, depth = chart.nodes[parent].parent, depth + 1
+            parent, direct = chart.nodes[parent].parent, False
     return frozenset(remembered)
 
 

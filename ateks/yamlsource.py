@@ -289,7 +289,7 @@ def validation_diagnostics(
     """One diagnostic per pydantic error, anchored where the offending text is."""
     diagnostics = []
     for error in exc.errors(include_url=False):
-        loc = (*base, *error["loc"])
+        loc = _written(doc, (*base, *error["loc"]), missing=error["type"] == "missing")
         if error["type"] == "extra_forbidden":
             expected = _fields_at(model, tuple(error["loc"][:-1]))
             hint = f" (expected one of: {', '.join(expected)})" if expected else ""
@@ -300,6 +300,16 @@ def validation_diagnostics(
             message = error["msg"].removeprefix("Value error, ")
             diagnostics.append(doc.diagnostic(loc, message))
     return sorted(diagnostics, key=lambda d: (d.line, d.column))
+
+
+def _written(doc: YamlDocument, loc: Loc, *, missing: bool) -> Loc:
+    """An error's path as the file writes it: pydantic's union tags (``str``, a discriminator's
+    tag) left out, a missing key kept."""
+    kept: Loc = ()
+    for element in loc:
+        if (*kept, element) in doc.value_positions or (*kept, element) in doc.key_positions:
+            kept = (*kept, element)
+    return (*kept, loc[-1]) if missing and loc and kept[-1:] != loc[-1:] else kept
 
 
 def _fields_at(model: type[BaseModel], loc: Loc) -> list[str]:

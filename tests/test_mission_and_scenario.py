@@ -156,7 +156,7 @@ def test_an_unknown_key_in_a_fault_lists_that_faults_keys(tmp_path):
     with pytest.raises(InputError) as caught:
         load_scenario(path, paper_registry())
     (problem,) = caught.value.diagnostics
-    assert problem.path == "faults.0.kinect_blackout.bogus"
+    assert problem.path == "faults.0.bogus"
     assert problem.message.startswith("unknown key (expected one of: ") and "duration" in problem.message
 
 

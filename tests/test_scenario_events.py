@@ -39,6 +39,8 @@ def test_timeline_events_are_checked_against_the_charts_on_routes(tmp_path):
     assert (f"{path}:21:16: events.1.event: chart 'ateks' routes no 'abrot' under on: "
             "(routed: abort)") in result.output
     assert f"{path}:23:9: events.1.data.speed: the chart declares no data key 'speed'" in result.output
+    late = CliRunner().invoke(app, ["check", str(scenario(tmp_path, events=[{"at": 90000, "event": "abort"}]))])
+    assert late.exit_code == 2 and "events.0.at: Input should be less than or equal to 86400" in late.output
 
 
 def test_a_timeline_is_loaded_in_time_order_with_its_data(tmp_path):

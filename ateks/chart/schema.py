@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
 
 from ateks.chart.expr import BOOL, NUMBER, STRING, Type
 
@@ -95,7 +95,18 @@ class Route(BaseModel):
     )
 
 
-RouteSpec = str | Route | Annotated[list[Route], Field(min_length=1)]
+def _route_form(value: Any) -> str:
+    """Which form a route is written in, so a mistake is reported for that form only."""
+    if isinstance(value, str):
+        return "target"
+    return "routes" if isinstance(value, list) else "route"
+
+
+RouteSpec = Annotated[
+    Annotated[str, Tag("target")] | Annotated[Route, Tag("route")]
+    | Annotated[list[Route], Field(min_length=1), Tag("routes")],
+    Discriminator(_route_form),
+]
 
 
 class RetrySpec(BaseModel):

@@ -80,3 +80,19 @@ def test_an_edge_is_written_inside_the_innermost_compound_holding_both_ends():
     mission = next(line for line in lines if line.endswith(" as mission {"))
     mission_indent = mission[: len(mission) - len(mission.lstrip())]
     assert mission_indent + "    approach --> mission_failed : no_progress" in lines
+
+
+def test_a_route_from_inside_a_history_compound_to_it_is_drawn_to_the_compound(tmp_path):
+    from tests.chart.test_scxml import RESTART
+
+    text = mermaid(chart_of(tmp_path, RESTART))
+    assert "first --> job : turn_accomplished" in text
+    assert "paused --> H_job : resume" in text
+
+
+def test_parallel_regions_are_separated():
+    text = mermaid(load_chart(REPO_ROOT / "statecharts" / "ateks_user.yaml"))
+    lines = [line.strip() for line in text.splitlines()]
+    assert lines.count("--") == 2  # mission -- user -- safety
+    first = lines.index("--")
+    assert lines[first + 1] == 'state "User commands" as user {'

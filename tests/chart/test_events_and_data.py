@@ -557,3 +557,106 @@ def test_the_charts_share_of_a_tick_leaves_the_behaviors_steps_out(tmp_path):
     result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()
     assert result.success, result.reason
     assert 0.0 < result.chart_seconds < 0.1  # the steps took 0.2 s
+
+
+class Reasons(Behavior):
+    """Logs why it is stopped; finishes after ``steps`` ticks (never, with the default)."""
+
+    name = "follow_corridor"
+    outcomes = ("follow_corridor_accomplished",)
+    log: list = []
+    steps = 10_000
+
+    def start(self, context):
+        super().start(context)
+        self.count = 0
+
+    def step(self, observation):
+        self.count += 1
+        done = self.count >= self.steps
+        return Command(0.0, 0.0, outcome="follow_corridor_accomplished" if done else None)
+
+    def stop(self, reason):
+        self.log.append((self.context.state, reason))
+
+
+def test_stop_is_told_why_its_own_or_an_enclosing_timeout_or_an_event(tmp_path):
+    text = """
+        chart: reasons
+        parallel: true
+        states:
+          work:
+            initial: job
+            states:
+              job:
+                timeout: 2.0
+                initial: own_timeout
+                states:
+                  own_timeout:
+                    behavior: follow_corridor
+                    timeout: 0.5
+                    outcomes: {follow_corridor_accomplished: outer_timeout, timeout: outer_timeout}
+                  outer_timeout:
+                    behavior: follow_corridor
+                    outcomes: {follow_corridor_accomplished: job_done}
+                  job_done: {final: true}
+                outcomes: {timeout: finished, done: finished}
+              finished: {final: true}
+          other:
+            initial: watch
+            states:
+              watch:
+                behavior: follow_corridor
+                on: {poke: other_done}
+                outcomes: {follow_corridor_accomplished: other_done}
+              other_done: {final: true}
+    """
+    Reasons.log = []
+    chart = chart_of(tmp_path, text, follow_corridor=Reasons)
+    Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0,
+           events=[TimedEvent(at=3.0, event="poke")]).run()  # fmt: skip
+    assert Reasons.log == [("own_timeout", "timeout"), ("outer_timeout", "timeout"),
+                           ("watch", "event")]  # fmt: skip
+
+
+def test_stop_is_told_done_for_its_own_outcome_and_preempted_for_anothers(tmp_path):
+    class Quick(Reasons):
+        steps = 3
+
+    text = """
+        chart: racing
+        states:
+          both:
+            parallel: true
+            states:
+              lane_a:
+                initial: fast
+                states:
+                  fast:
+                    behavior: follow_corridor
+                    outcomes: {follow_corridor_accomplished: finished}
+              lane_b:
+                initial: slow
+                states:
+                  slow:
+                    behavior: turn
+                    params: {seconds: 100}
+                    outcomes: {turn_accomplished: finished}
+          finished: {final: true}
+    """
+    stopped = []
+
+    class Slow(Reasons):
+        name = "turn"
+        outcomes = ("turn_accomplished",)
+        Params = SucceedsOnTheSecondAttempt.Params
+
+        def stop(self, reason):
+            stopped.append((self.context.state, reason))
+
+    Quick.log = []
+    text = text.replace("                    params: {seconds: 100}\n", "")
+    chart = chart_of(tmp_path, text, follow_corridor=Quick, turn=Slow)
+    result = Runner(chart, KinematicPlant(), MISSION, Pose2D(), time_limit=5.0).run()
+    assert result.success, result.reason
+    assert Quick.log == [("fast", "done")] and stopped == [("slow", "preempted")]

@@ -173,3 +173,11 @@ def test_a_whole_parameter_keeps_its_type_and_one_inside_a_string_is_written_as_
     raw = included.doc.data["states"]["wait"]
     assert raw["timeout"] == 2.5 and raw["final"] is True
     assert raw["description"] == "wait 2.5 s, loud true, x"
+
+
+def test_a_failed_include_does_not_hide_the_problems_of_the_states_after_it(tmp_path):
+    chart = CHART.replace("  door_a:\n    include: pass_door.yaml", "  door_a:\n    include: nowhere.yaml")
+    chart = chart.replace("  arrived: {final: true}", "  arrived: {final: true}\n  Late: {final: true}")
+    found = problems(write(tmp_path, chart=chart))
+    assert any("no such file" in f[4] for f in found)
+    assert any(f[3] == "states.Late" and "lower-case identifiers" in f[4] for f in found), found

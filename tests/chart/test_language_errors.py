@@ -186,3 +186,8 @@ def test_priority_on_a_final_state_and_done_when_on_a_chart_that_is_not_parallel
 def test_a_final_state_takes_no_behavior_routes_timeout_or_retry(tmp_path, extra):
     text = chart().replace("  end: {final: true}", f"  end:\n    final: true\n    {extra}")
     assert only(problems(tmp_path, text), "a final state takes no")[:3] == (13, 5, "states.end")
+
+
+def test_an_empty_list_of_routes_is_refused(tmp_path):
+    found = problems(tmp_path, chart(route="[]"))
+    assert any(p[2] == "states.go.outcomes.turn_accomplished" and "at least 1 item" in p[3] for p in found), found

@@ -84,10 +84,7 @@ def test_the_cli_writes_scxml_and_refuses_other_formats(tmp_path):
     assert result.exit_code == 2 and "unknown format 'xmi'; use scxml" in result.output
 
 
-def test_a_route_from_inside_a_history_compound_to_it_enters_it_afresh(tmp_path):
-    from tests.chart.test_runner import chart_of
-
-    chart = chart_of(tmp_path, """
+RESTART = """
         chart: restart
         states:
           job:
@@ -103,7 +100,13 @@ def test_a_route_from_inside_a_history_compound_to_it_enters_it_afresh(tmp_path)
             outcomes: {follow_corridor_accomplished: done}
             on: {resume: job}
           done: {final: true}
-    """)
+"""
+
+
+def test_a_route_from_inside_a_history_compound_to_it_enters_it_afresh(tmp_path):
+    from tests.chart.test_runner import chart_of
+
+    chart = chart_of(tmp_path, RESTART)
     root = ET.fromstring(export_scxml(chart).split("\n", 1)[1])
     targets = {(state.get("id"), t.get("event")): t.get("target")
                for state in root.iter() for t in state.findall(f"{S}transition")}  # fmt: skip
