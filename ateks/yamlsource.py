@@ -323,7 +323,7 @@ def _fields_at(model: type[BaseModel], loc: Loc) -> list[str]:
     for annotation in candidates:
         for member in _members(annotation):
             if isinstance(member, type) and issubclass(member, BaseModel):
-                return list(member.model_fields)
+                return [field.alias or name for name, field in member.model_fields.items()]
     return []
 
 

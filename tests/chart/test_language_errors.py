@@ -191,3 +191,10 @@ def test_a_final_state_takes_no_behavior_routes_timeout_or_retry(tmp_path, extra
 def test_an_empty_list_of_routes_is_refused(tmp_path):
     found = problems(tmp_path, chart(route="[]"))
     assert any(p[2] == "states.go.outcomes.turn_accomplished" and "at least 1 item" in p[3] for p in found), found
+
+
+def test_an_unknown_key_in_a_route_lists_the_keys_as_written(tmp_path):
+    found = problems(tmp_path, chart(route="{targte: end}"))
+    assert only(found, "unknown key")[2:] == ("states.go.outcomes.turn_accomplished.targte",
+                                             "unknown key (expected one of: target, when, set)")
+    assert only(found, "required key is missing")[2] == "states.go.outcomes.turn_accomplished.target"
