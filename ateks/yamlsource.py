@@ -342,8 +342,9 @@ def _step(annotation: Any, element: str | int) -> list[Any]:
     for member in _members(annotation):
         origin = typing.get_origin(member)
         if isinstance(member, type) and issubclass(member, BaseModel):
-            if isinstance(element, str) and element in member.model_fields:
-                stepped.append(member.model_fields[element].annotation)
+            written = {field.alias or name: field for name, field in member.model_fields.items()}
+            if isinstance(element, str) and element in written:
+                stepped.append(written[element].annotation)
         elif origin in (list, tuple) and isinstance(element, int):
             stepped.extend(typing.get_args(member)[:1])
         elif origin is dict:
