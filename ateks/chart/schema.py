@@ -12,7 +12,15 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    model_validator,
+)
 
 from ateks.chart.expr import BOOL, NUMBER, STRING, Type
 
@@ -21,7 +29,14 @@ IDENTIFIER = r"^[a-z][a-z0-9_]*$"
 TIMEOUT, DONE = "timeout", "done"
 
 
-DataValue = bool | float | str
+def _scalar(value: Any) -> Any:
+    """One clear error for a mapping or a list where a value belongs (not one per scalar type)."""
+    if isinstance(value, bool | int | float | str):
+        return value
+    raise ValueError("a value here is a number, a string, true or false")
+
+
+DataValue = Annotated[bool | float | str, BeforeValidator(_scalar)]
 
 
 class DataKey(BaseModel):

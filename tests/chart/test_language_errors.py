@@ -198,3 +198,9 @@ def test_an_unknown_key_in_a_route_lists_the_keys_as_written(tmp_path):
     assert only(found, "unknown key")[2:] == ("states.go.outcomes.turn_accomplished.targte",
                                              "unknown key (expected one of: target, when, set)")
     assert only(found, "required key is missing")[2] == "states.go.outcomes.turn_accomplished.target"
+
+
+def test_a_mapping_where_a_value_belongs_is_one_clear_error(tmp_path):
+    found = problems(tmp_path, chart(route="{target: end, set: {tries: {n: 1}}}"))
+    assert [p[3] for p in found if p[2].endswith("set.tries")] == [
+        "a value here is a number, a string, true or false"]
