@@ -14,11 +14,11 @@ from ateks.interrupts import StopRequest, stop_on_signals
 from ateks.resources import DEFAULT_WORLD
 
 app = typer.Typer(
-    no_args_is_help=True, add_completion=False, context_settings={"help_option_names": ["-h", "--help"]},
+    no_args_is_help=True, context_settings={"help_option_names": ["-h", "--help"]},
     help="ATEKS: wheelchair navigation on declarative state charts, in a 2.5D simulator.",
 )
 bench_app = typer.Typer(
-    no_args_is_help=True, help="Print benchmark figures as `name: value` lines."
+    no_args_is_help=True, help="Print benchmark figures as `name: value` lines (or --json)."
 )
 app.add_typer(bench_app, name="bench")
 chart_app = typer.Typer(no_args_is_help=True, help="Work with chart files.")
@@ -27,6 +27,8 @@ err = Console(stderr=True, highlight=False, soft_wrap=True, emoji=False)
 out = Console(highlight=False, soft_wrap=True, emoji=False)
 
 EXIT_BAD_INPUT = 2
+#: How much the commands say: -1 quiet (problems only), 0 normal, 1 verbose (each chart event too).
+VERBOSITY = {"level": 0, "json": False}
 
 
 def _print_version(wanted: bool) -> None:
@@ -41,8 +43,36 @@ def _print_version(wanted: bool) -> None:
 def main(
     version: Annotated[bool, typer.Option("--version", callback=_print_version, is_eager=True,
                                           help="Print the installed version and exit.")] = False,  # fmt: skip
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Say only what went wrong.")] = False,
+    verbose: Annotated[bool, typer.Option("--verbose", "-v",
+                                          help="Say more (a run: each chart event).")] = False,  # fmt: skip
 ) -> None:
     """ATEKS: wheelchair navigation on declarative state charts, in a 2.5D simulator."""
+    VERBOSITY.update(level=-1 if quiet else 1 if verbose else 0, json=False)
+
+
+def _say(text: str) -> None:
+    """A line of information on stdout, unless --quiet (or stdout carries JSON)."""
+    if VERBOSITY["level"] >= 0:
+        (err if VERBOSITY["json"] else out).print(text, markup=False)
+
+
+def _require_kind(path: Path, wanted: str) -> None:
+    """Exit 2 naming the kind a file is, when it is not the kind the command takes."""
+    from ateks.inputs import _kind
+    from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml
+
+    try:
+        doc = load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES)
+    except InputError:
+        return  # the command's own loading reports what is wrong with it
+    kind = _kind(doc)
+    if kind is not None and kind != wanted:
+        hint = ""
+        if kind == "scenario" and isinstance(doc.data, dict) and wanted in ("chart", "world"):
+            hint = f"; its {wanted} is {doc.data.get(wanted)!r}"
+        err.print(f"{path}: this is a {kind} file, not a {wanted}{hint}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
 
 
 def _warn_broken_plugins() -> None:
@@ -65,21 +95,34 @@ def check(
     files: Annotated[list[Path], typer.Argument(help="world, chart or scenario files")],
     list_events: Annotated[bool, typer.Option(
         "--list-events", help="also list each chart's events (a scenario's: its chart's)")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="one JSON report on stdout")] = False,
 ):
     """Validate files; print `file:line:column: key.path: message` per problem, exit 2 if any."""
+    import json
+
     from ateks.inputs import check_file
 
     _warn_broken_plugins()
     problems: list = []
+    report = []
     for path in files:
         try:
             kind = check_file(path)
-            out.print(f"{path}: ok ({kind})", markup=False)
-            if list_events and kind in ("chart", "scenario"):
+            report.append({"file": str(path), "kind": kind, "ok": True, "problems": []})
+            if not as_json:
+                _say(f"{path}: ok ({kind})")
+            if list_events and kind in ("chart", "scenario") and not as_json:
                 _print_events(path, kind)
         except InputError as error:
             problems.extend(error.diagnostics)
-    if problems:
+            report.append({"file": str(path), "kind": None, "ok": False, "problems": [
+                {"file": d.file, "line": d.line, "column": d.column, "path": d.path,
+                 "message": d.message} for d in error.diagnostics]})  # fmt: skip
+    if as_json:
+        out.print(json.dumps(report, indent=2), markup=False)
+        if problems:
+            raise typer.Exit(EXIT_BAD_INPUT)
+    elif problems:
         _report(InputError(list(dict.fromkeys(problems))))  # a chart two files share: once
 
 
@@ -158,7 +201,8 @@ def run(
     scenario: Annotated[Path, typer.Argument(help="scenario file")],
     rerun: Annotated[Path | None, typer.Option("--rerun", help="Rerun recording (.rrd)")] = None,
     plots: Annotated[Path | None, typer.Option("--plots", help="directory for the figures")] = None,
-    json_file: Annotated[Path | None, typer.Option("--json", help="metrics file")] = None,
+    json_file: Annotated[Path | None, typer.Option(
+        "--json", help="metrics file; `-` writes the metrics to stdout (and nothing else)")] = None,
     seed: Annotated[
         int | None, typer.Option("--seed", help="overrides the scenario's seed")
     ] = None,
@@ -220,6 +264,9 @@ def _fault(text: str):
 def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path | None,
          seed: int | None, kinect: str | None, output: Path, stop: StopRequest,
          faults: list, events: list) -> int:  # fmt: skip
+    import json
+    import tempfile
+
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from ateks.chart.checks import outside_events
@@ -229,6 +276,9 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
 
     resolution = _resolution(kinect)
     _warn_broken_plugins()
+    _require_kind(scenario, "scenario")
+    to_stdout = json_file == Path("-")
+    VERBOSITY["json"] = to_stdout
     try:
         loaded = load_scenario(scenario)
     except InputError as error:
@@ -246,32 +296,61 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
             return EXIT_BAD_INPUT
     used_seed = loaded.spec.seed if seed is None else seed
     outputs = Outputs.default(loaded, used_seed, output)
+    scratch = tempfile.TemporaryDirectory() if to_stdout else None
     if rerun or plots or json_file:
-        outputs = Outputs(rerun, plots, json_file)
-    limit = loaded.spec.time_limit
-    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.fields[sim]}"),
-                  TimeElapsedColumn(), console=err, transient=True) as bar:  # fmt: skip
-        task = bar.add_task(f"{loaded.spec.name} seed {used_seed}", total=limit, sim="")
+        metrics_file = Path(scratch.name) / "metrics.json" if scratch else json_file
+        outputs = Outputs(rerun, plots, metrics_file)
+    title = f"{loaded.spec.name} seed {used_seed}"
+    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.fields[leg]}"),
+                  TextColumn("{task.fields[sim]}"), TimeElapsedColumn(), console=err,
+                  transient=True, disable=not err.is_terminal or VERBOSITY["level"] < 0) as bar:  # fmt: skip
+        task = bar.add_task(title, total=len(loaded.mission.legs), leg="", sim="")
+        progress = _RunProgress(title, bar, task)
         result, metrics = run_scenario(
-            loaded, seed=used_seed, kinect=resolution, outputs=outputs,
-            progress=lambda t: bar.update(task, completed=t, sim=f"{t:6.1f} s simulated"),
+            loaded, seed=used_seed, kinect=resolution, outputs=outputs, progress=progress.update,
             stop_request=stop, faults=faults, events=events,
         )  # fmt: skip
-    for path in (outputs.rerun, outputs.plots, outputs.json):
+    for path in (outputs.rerun, outputs.plots, None if to_stdout else outputs.json):
         if path is not None:
-            out.print(f"wrote {path}", markup=False)
+            _say(f"wrote {path}")
+    if to_stdout and outputs.json is not None and outputs.json.exists():
+        out.print(json.dumps(json.loads(outputs.json.read_text()), indent=2), markup=False)
+    if scratch is not None:
+        scratch.cleanup()
     if metrics is not None:
-        out.print(f"simulated {metrics.sim_time:.1f} s in {metrics.wall_time:.1f} s "
-                  f"({metrics.real_time_factor:.1f}x real time), path {metrics.path_length:.1f} m, "
-                  f"contacts {metrics.contacts['count']}", markup=False)  # fmt: skip
+        _say(f"simulated {metrics.sim_time:.1f} s in {metrics.wall_time:.1f} s "
+             f"({metrics.real_time_factor:.1f}x real time), path {metrics.path_length:.1f} m, "
+             f"contacts {metrics.contacts['count']}")  # fmt: skip
     if result.interrupted or stop.signal is not None:  # a signal while the figures were written too
         err.print(result.reason if result.interrupted else f"interrupted by {stop()}", markup=False)
         return stop.exit_code
     if not result.success:
         err.print(f"mission failed: {result.reason}", markup=False)
         return 1
-    out.print("mission accomplished", markup=False)
+    _say("mission accomplished")
     return 0
+
+
+class _RunProgress:
+    """In a terminal, a bar over the mission's legs with the leg and the simulated time; without
+    one, a line per leg (and with --verbose, per chart event), so a log shows how far a run got."""
+
+    def __init__(self, title: str, bar, task):
+        self.title, self.bar, self.task = title, bar, task
+        self.leg = -1
+
+    def update(self, tick) -> None:
+        leg = f"leg {tick.leg_index + 1}/{tick.leg_count} {tick.leg_kind}" if tick.leg_kind else ""
+        if err.is_terminal:
+            self.bar.update(self.task, completed=max(tick.leg_index, 0), total=tick.leg_count,
+                            leg=leg, sim=f"{tick.time:6.1f} s simulated")  # fmt: skip
+        elif tick.leg_index != self.leg and tick.leg_kind and VERBOSITY["level"] >= 0:
+            err.print(f"{self.title}: {leg} at {tick.time:.1f} s", markup=False)
+        self.leg = tick.leg_index
+        if VERBOSITY["level"] > 0:
+            for event in tick.events:
+                where = event.origin or event.source
+                err.print(f"{tick.time:8.2f} s  {event.event}  ({where})", markup=False)
 
 
 @app.command()
@@ -283,22 +362,24 @@ def draw(
     from ateks.record.worldmap import save_world_figure
     from ateks.sim.world import load_world
 
+    _require_kind(world, "world")
     try:
         loaded = load_world(world)
     except InputError as error:
         _report(error)
-    out.print(f"wrote {save_world_figure(loaded, output)}", markup=False)
+    _say(f"wrote {save_world_figure(loaded, output)}")
 
 
 @app.command()
 def figure(
     kind: Annotated[str, typer.Argument(help="which figure: perception")],
     output: Annotated[Path, typer.Option("-o", "--output", help="PNG to write")],
-    world: Annotated[Path, typer.Option(help="world file")] = DEFAULT_WORLD,
+    world: Annotated[Path, typer.Option(help="world file",
+                                        show_default="the teknopark world")] = DEFAULT_WORLD,
     pose: Annotated[str, typer.Option(help="chair pose x,y,theta_deg")] = "12.0,9.4,55",
     goal: Annotated[str, typer.Option(help="goal x,y")] = "14.3,12.9",
 ):
-    """Draw a documentation figure (``perception``: one frame's grid, sectors and forces)."""
+    """Draw a documentation figure (perception: one frame's grid, sectors and forces)."""
     from ateks.geometry import Pose2D
     from ateks.record.perception_figure import save_perception_figure
     from ateks.sim.world import load_world
@@ -335,6 +416,7 @@ def chart_diagram(
     if format not in FORMATS:
         err.print(f"unknown format {format!r}; use {' or '.join(FORMATS)}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
+    _require_kind(chart, "chart")
     try:
         loaded = load_chart(chart)
     except InputError as error:
@@ -362,6 +444,7 @@ def chart_export(
     if format != "scxml":
         err.print(f"unknown format {format!r}; use scxml", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
+    _require_kind(chart, "chart")
     try:
         loaded = load_chart(chart)
     except InputError as error:
@@ -386,9 +469,23 @@ def schema(
 
 
 def _print_figures(figures: dict[str, float]) -> None:
+    """``name: value`` lines, or with ``ateks bench --json`` one JSON object."""
+    if VERBOSITY["json"]:
+        import json
+
+        out.print(json.dumps(figures, indent=2), markup=False)
+        return
     for name, value in figures.items():
         text = str(value) if isinstance(value, int) and not isinstance(value, bool) else f"{value:.4g}"
         out.print(f"{name}: {text}", markup=False)
+
+
+@bench_app.callback()
+def bench_main(
+    as_json: Annotated[bool, typer.Option("--json", help="the figures as one JSON object")] = False,
+) -> None:
+    """Print benchmark figures as `name: value` lines (or --json)."""
+    VERBOSITY["json"] = as_json
 
 
 @bench_app.command("sensors")
@@ -410,7 +507,7 @@ def bench_perception(repeats: Annotated[int, typer.Option(min=5)] = 100):
 @bench_app.command("scenario")
 def bench_scenario(repeats: Annotated[int, typer.Option(min=1)] = 3):
     """Real-time factor of Scenario 1 at 640x480, with the Rerun recording, and at 160x120
-    (medians over ``--repeats`` runs)."""
+    (medians over --repeats runs)."""
     from ateks.bench import bench_scenario as run
 
     _print_figures(run(repeats=repeats))

@@ -296,6 +296,8 @@ class Runner:
                 index, readings.time, truth, pose, command.v, command.w,
                 readings.measured_v, readings.measured_w, tuple(self._runtime.active()), driver,
                 tuple(events), readings, percepts, tuple(self._history.data_changes[changes_before:]),
+                self._cursor.index, len(self._cursor.plan.legs),
+                self._cursor.current.kind if self._cursor.current is not None else None,
             )  # fmt: skip
             self._history.add(tick)
             for recorder in self.recorders:

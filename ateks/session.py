@@ -78,20 +78,20 @@ class ReportRecorder:
 
 
 class ProgressRecorder:
-    """Calls ``update(simulated_time)`` every tick (the CLI's progress bar)."""
+    """Calls ``update(tick)`` every tick (the CLI's progress bar and lines)."""
 
-    def __init__(self, update: Callable[[float], None]):
+    def __init__(self, update: Callable[[TickRecord], None]):
         self.update = update
 
     def record(self, tick: TickRecord) -> None:
-        self.update(tick.time)
+        self.update(tick)
 
     def close(self, result: RunResult) -> None:
         pass
 
 
 def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[int, int] | None = None,
-                 outputs: Outputs = Outputs(), progress: Callable[[float], None] | None = None,
+                 outputs: Outputs = Outputs(), progress: Callable[[TickRecord], None] | None = None,
                  cloud_stride: int = 100,
                  stop_request: Callable[[], str | None] | None = None,
                  faults: Sequence[Fault] = (),

@@ -43,6 +43,10 @@ class TickRecord:
     frame: Readings
     percepts: PerceptionCache
     data_changes: tuple[DataChange, ...] = ()
+    #: The mission leg Decide picked last (-1 before the first), of how many, and its kind.
+    leg_index: int = -1
+    leg_count: int = 0
+    leg_kind: str | None = None
 
 
 class Recorder(Protocol):

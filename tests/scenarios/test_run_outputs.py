@@ -186,8 +186,8 @@ def test_interrupted_run_still_leaves_a_valid_recording_and_metrics(tmp_path):
     scenario = load_scenario(SCENARIO1)
     outputs = Outputs(tmp_path / "run.rrd", None, tmp_path / "metrics.json")
 
-    def interrupt(t):
-        if t >= 2.0:
+    def interrupt(tick):
+        if tick.time >= 2.0:
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
