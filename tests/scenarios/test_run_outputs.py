@@ -215,6 +215,7 @@ def test_a_signal_mid_run_exits_128_plus_it_and_leaves_outputs_marked_interrupte
     stdout, stderr = process.communicate(timeout=120)
     assert process.returncode == exit_code, stderr
     assert "Traceback" not in stderr and f"interrupted by {signal_number.name}" in stderr
+    assert f"wrote {recording}" in stdout and f"wrote {tmp_path / 'scenario1-0' / 'metrics.json'}" in stdout
     metrics = json.loads((tmp_path / "scenario1-0" / "metrics.json").read_text())
     assert metrics["interrupted"] is True and not metrics["success"]
     assert 0 < metrics["sim_time"] < 60
