@@ -156,7 +156,8 @@ def flatten(chart: ChartFile, problems: Problems, doc: YamlDocument | None = Non
                 spec.states, loc, prefix, site, chain)  # fmt: skip
             if spec.include is not None:
                 included = _include(spec, loc, site, chain)
-                if included is None:
+                if included is None:  # said why; kept as a leaf so its parent's checks hold
+                    ids.append(state_id)
                     continue
                 spec = spec.model_copy(update={"states": included.spec.states, "initial": (
                     f"{state_id}.{included.spec.initial}" if included.spec.initial else None)})

@@ -181,3 +181,13 @@ def test_a_failed_include_does_not_hide_the_problems_of_the_states_after_it(tmp_
     found = problems(write(tmp_path, chart=chart))
     assert any("no such file" in f[4] for f in found)
     assert any(f[3] == "states.Late" and "lower-case identifiers" in f[4] for f in found), found
+    assert len(found) == 2, found  # nothing that follows from the include's failure
+
+
+def test_a_failed_include_is_no_reason_for_its_parents_initial_to_be_wrong(tmp_path):
+    (tmp_path / "chart.yaml").write_text(
+        "chart: c\nstates:\n  outer:\n    initial: inner\n    states:\n      inner:\n"
+        "        include: missing.yaml\n        outcomes: {done: end}\n      end: {final: true}\n"
+        "    outcomes: {done: fin}\n  fin: {final: true}\n")
+    found = problems(tmp_path / "chart.yaml")
+    assert [f[4].split(":")[0] for f in found] == ["no such file"], found
