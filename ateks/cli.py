@@ -354,6 +354,91 @@ class _RunProgress:
 
 
 @app.command()
+def sweep(
+    scenarios: Annotated[list[Path], typer.Argument(help="scenario files")],
+    output: Annotated[Path, typer.Option("--out", help="folder for rows, table, summary, figure")],
+    seeds: Annotated[str, typer.Option(help="N, A-B, or a comma list of those")] = "0-9",
+    kinect: Annotated[list[str] | None, typer.Option(
+        "--kinect", help="Kinect resolution WxH; repeat it for a grid (default: each scenario's)")] = None,
+    fault: Annotated[list[str] | None, typer.Option(
+        "--fault", help="a fault for every run, KIND[:key=value,...]; repeat for more")] = None,
+    jobs: Annotated[int | None, typer.Option(min=1, help="worker processes (default: the cores)")] = None,
+    resume: Annotated[bool, typer.Option(help="fly only the runs OUT has no row for")] = False,
+):
+    """Fly every scenario x resolution over the seeds on a warm process pool; write
+    OUT/runs.parquet (a row per run), OUT/summary.csv (success with a 95 % interval, contacts)
+    and OUT/success.png. A failed run's row carries the command that flies it again."""
+    import os
+
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeRemainingColumn,
+    )
+
+    from ateks.faults import fault_problems
+    from ateks.scenario import load_scenario
+    from ateks.sweep.command import SweepOutputs, missing_runs
+    from ateks.sweep.command import sweep as run_sweep
+    from ateks.sweep.local import load_rows
+    from ateks.sweep.plan import grid, parse_seeds
+
+    _warn_broken_plugins()
+    try:
+        chosen_seeds = parse_seeds(seeds)
+    except ValueError as exc:
+        err.print(f"--seeds {seeds!r}: {exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    resolutions = [_resolution(text) for text in kinect] if kinect else [None]
+    faults = [_fault(text) for text in fault or ()]
+    problems = []
+    for path in scenarios:
+        _require_kind(path, "scenario")
+        try:
+            loaded = load_scenario(path)
+        except InputError as error:
+            problems.extend(error.diagnostics)
+            continue
+        sonars = [mount.name for mount in loaded.spec.sim.sonar.mounts]
+        for index, key, message in fault_problems(faults, loaded.world, sonars):
+            err.print(f"--fault {index + 1}: {key}: {message} (in {path})", markup=False)
+            raise typer.Exit(EXIT_BAD_INPUT)
+    if problems:
+        _report(InputError(problems))
+    outputs = SweepOutputs(output)
+    if load_rows(outputs.rows) and not resume:
+        err.print(f"{output} holds rows of a sweep already: add --resume to complete it, or choose "
+                  "another --out", markup=False)  # fmt: skip
+        raise typer.Exit(EXIT_BAD_INPUT)
+    runs = grid([str(path) for path in scenarios], chosen_seeds, resolutions, [tuple(fault or ())])
+    todo = len(missing_runs(runs, outputs))
+    workers = jobs or os.cpu_count() or 1
+    _say(f"{len(runs)} runs, {todo} to fly on {workers} worker(s)")
+    with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
+                  console=err, transient=True,
+                  disable=not err.is_terminal or VERBOSITY["level"] < 0) as bar:  # fmt: skip
+        task = bar.add_task("sweep", total=todo)
+
+        def done(row) -> None:
+            bar.advance(task)
+            if not err.is_terminal and VERBOSITY["level"] >= 0:
+                verdict = "ok" if row["success"] else row["reason"]
+                err.print(f"[{bar.tasks[0].completed:.0f}/{todo}] {row['label']} seed {row['seed']}: "
+                          f"{verdict}", markup=False)  # fmt: skip
+
+        summary = run_sweep(runs, outputs, workers, done)
+    for entry in summary:
+        _say(f"{entry['label']}: {entry['successes']}/{entry['runs']} accomplished "
+             f"({entry['success_low95']:.2f}-{entry['success_high95']:.2f}), contacts in "
+             f"{entry['contact_rate'] * entry['runs']:.0f}, errors {entry['errors']}")  # fmt: skip
+    for path in (outputs.parquet, outputs.summary, outputs.figure):
+        if path.exists():
+            _say(f"wrote {path}")
+
+
+@app.command()
 def draw(
     world: Annotated[Path, typer.Argument(help="world file")],
     output: Annotated[Path, typer.Option("-o", "--output", help="PNG to write")] = Path("map.png"),

@@ -1,0 +1,58 @@
+"""One run of a sweep in a worker process: fly it, and say what happened as one flat row."""
+
+from __future__ import annotations
+
+import os
+import time
+import traceback
+from typing import Any
+
+from ateks.sweep.plan import Run
+
+#: Metrics copied into each row as they are (numbers and flags), beside the fields every row has.
+METRIC_COLUMNS = ("path_length", "min_clearance", "max_abs_v", "max_abs_w", "rms_tracking_error_v",
+                  "rms_tracking_error_w", "real_time_factor", "parking_heading_error_deg")  # fmt: skip
+
+
+def warm_worker() -> None:
+    """A pool worker's start: one numba thread (two workers on two cores must not fight over
+    them), and the heavy imports done once, so each run pays only for itself."""
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+    import ateks.scenario  # noqa: F401
+    import ateks.session  # noqa: F401
+
+
+def base_row(run: Run) -> dict[str, Any]:
+    """What every row says of its run: which it is, and the command that flies it again."""
+    config = run.config
+    return {"key": run.key, "config": config.id, "label": config.label, "scenario": config.scenario,
+            "kinect": f"{config.kinect[0]}x{config.kinect[1]}" if config.kinect else "",
+            "faults": ";".join(config.faults), "seed": run.seed, "refly": config.refly(run.seed)}
+
+
+def error_row(run: Run, reason: str, wall_time: float = 0.0) -> dict[str, Any]:
+    """A run that did not fly to an end: why, in ``reason``."""
+    return {**base_row(run), "status": "error", "success": False, "contacts": 0, "reason": reason,
+            "wall_time": wall_time}
+
+
+def fly(run: Run) -> dict[str, Any]:
+    """The row of one run; an exception in it is an error row, not a lost sweep."""
+    from ateks.scenario import load_scenario
+    from ateks.session import run_scenario
+
+    config, row = run.config, base_row(run)
+    started = time.perf_counter()
+    try:
+        result, metrics = run_scenario(load_scenario(config.scenario), seed=run.seed,
+                                       kinect=config.kinect, faults=config.fault_models())  # fmt: skip
+    except Exception as exc:  # a row that says why, so the sweep goes on
+        last = traceback.extract_tb(exc.__traceback__)[-1]
+        return error_row(run, f"error: {type(exc).__name__}: {exc} ({last.filename}:{last.lineno})",
+                         time.perf_counter() - started)  # fmt: skip
+    row.update(status="flown", success=result.success, reason=result.reason,
+               contacts=len(result.contacts), sim_time=float(result.time[-1]) if len(result.time) else 0.0,
+               wall_time=time.perf_counter() - started)  # fmt: skip
+    if metrics is not None:
+        row.update({name: getattr(metrics, name) for name in METRIC_COLUMNS})
+    return row

@@ -1,0 +1,96 @@
+"""What a sweep flies: configurations (scenario x Kinect resolution x fault set) times seeds.
+
+A configuration has an id made from what it is, so a row's file name says which run it holds and
+``--resume`` knows what is missing however the sweep was stopped.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from dataclasses import dataclass
+from itertools import product
+from pathlib import Path
+
+from pydantic import TypeAdapter
+
+from ateks.faults import Fault
+
+_SEEDS = re.compile(r"^(\d+)(?:-(\d+))?$")
+#: Most seeds one range may ask for, so a typo (0-9999999) is an error, not a week of runs.
+MAX_SEEDS = 100_000
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``0-99``, ``7`` or ``0-9,20,30-31`` as a sorted list of distinct seeds."""
+    seeds: set[int] = set()
+    for part in text.split(","):
+        match = _SEEDS.match(part.strip())
+        if match is None:
+            raise ValueError(f"seeds are N, A-B or a comma list of those; got {part.strip()!r}")
+        first, last = int(match.group(1)), int(match.group(2) or match.group(1))
+        if last < first:
+            raise ValueError(f"seed range {part.strip()!r} ends before it starts")
+        if last - first + 1 + len(seeds) > MAX_SEEDS:
+            raise ValueError(f"at most {MAX_SEEDS} seeds")
+        seeds.update(range(first, last + 1))
+    return sorted(seeds)
+
+
+@dataclass(frozen=True)
+class Config:
+    """One configuration: a scenario file, a Kinect resolution (None: the scenario's), faults."""
+
+    scenario: str
+    kinect: tuple[int, int] | None = None
+    faults: tuple[str, ...] = ()
+
+    @property
+    def id(self) -> str:
+        text = json.dumps([self.scenario, self.kinect, self.faults])
+        return f"{Path(self.scenario).stem}-{hashlib.sha1(text.encode()).hexdigest()[:10]}"
+
+    @property
+    def label(self) -> str:
+        """How tables and figures name it."""
+        parts = [Path(self.scenario).stem]
+        if self.kinect is not None:
+            parts.append(f"{self.kinect[0]}x{self.kinect[1]}")
+        parts.extend(self.faults)
+        return " ".join(parts)
+
+    def fault_models(self) -> list[Fault]:
+        adapter = TypeAdapter(Fault)
+        found = []
+        for text in self.faults:
+            kind, _, rest = text.partition(":")
+            fields = dict(item.split("=", 1) for item in rest.split(",") if item)
+            found.append(adapter.validate_python({"kind": kind, **fields}))
+        return found
+
+    def refly(self, seed: int) -> str:
+        """The one command that flies this run again, alone, with its recording and figures."""
+        words = ["ateks", "run", self.scenario, "--seed", str(seed)]
+        if self.kinect is not None:
+            words += ["--kinect", f"{self.kinect[0]}x{self.kinect[1]}"]
+        for fault in self.faults:
+            words += ["--fault", fault]
+        return " ".join(words)
+
+
+@dataclass(frozen=True)
+class Run:
+    config: Config
+    seed: int
+
+    @property
+    def key(self) -> str:
+        return f"{self.config.id}-seed{self.seed}"
+
+
+def grid(scenarios: list[str], seeds: list[int], kinects: list[tuple[int, int] | None],
+         fault_sets: list[tuple[str, ...]]) -> list[Run]:  # fmt: skip
+    """Every scenario x resolution x fault set, each over every seed, in that order."""
+    configs = [Config(s, k, f) for s, k, f in product(scenarios, kinects, fault_sets)]
+    return [Run(config, seed) for config in configs for seed in seeds]

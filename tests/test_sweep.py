@@ -1,0 +1,118 @@
+"""`ateks sweep` on the local pool: a row per run, resumable, error rows for runs that fail to fly
+or take their worker down, and a summary with Wilson intervals."""
+
+import csv
+import json
+import os
+
+import pyarrow.parquet as pq
+import pytest
+from typer.testing import CliRunner
+
+from ateks.cli import app
+from ateks.resources import REPO_ROOT
+from ateks.sweep.local import fly_local, load_rows
+from ateks.sweep.plan import Config, Run, grid, parse_seeds
+from ateks.sweep.table import summarise, wilson
+
+SCENARIO1 = REPO_ROOT / "worlds" / "teknopark" / "scenario1.yaml"
+WALL = ("wall_time", "real_time_factor")
+
+
+@pytest.fixture(scope="module")
+def swept(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweep")
+    done = CliRunner().invoke(app, ["sweep", str(SCENARIO1), "--seeds", "0-1", "--kinect", "160x120",
+                                    "--jobs", "2", "--out", str(out)])
+    return done, out
+
+
+def test_a_sweep_writes_a_row_per_run_a_summary_and_a_figure(swept):
+    done, out = swept
+    assert done.exit_code == 0, done.output
+    table = pq.read_table(out / "runs.parquet").to_pylist()
+    assert [row["seed"] for row in table] == [0, 1]
+    assert all(row["success"] and row["contacts"] == 0 and row["status"] == "flown" for row in table)
+    assert table[0]["refly"] == f"ateks run {SCENARIO1} --seed 0 --kinect 160x120"
+    assert table[0]["sim_time"] > 30 and table[0]["min_clearance"] > 0
+    (summary,) = list(csv.DictReader((out / "summary.csv").open()))
+    assert (summary["runs"], summary["successes"], summary["success_rate"]) == ("2", "2", "1.0000")
+    assert float(summary["success_low95"]) == pytest.approx(wilson(2, 2)[0], abs=1e-4)
+    assert (out / "success.png").stat().st_size > 5000
+    assert "scenario1 160x120: 2/2 accomplished (0.34-1.00), contacts in 0, errors 0" in done.stdout
+
+
+def test_resume_flies_only_the_missing_rows_and_gets_the_same_row(swept):
+    _, out = swept
+    rows = out / "rows"
+    before = json.loads((rows / next(p.name for p in rows.glob("*seed1.json"))).read_text())
+    (rows / f"{before['key']}.json").unlink()
+    again = CliRunner().invoke(app, ["sweep", str(SCENARIO1), "--seeds", "0-1", "--kinect", "160x120",
+                                     "--jobs", "1", "--out", str(out)])
+    assert again.exit_code == 2 and "holds rows of a sweep already: add --resume" in again.output
+    resumed = CliRunner().invoke(app, ["sweep", str(SCENARIO1), "--seeds", "0-1", "--kinect", "160x120",
+                                       "--jobs", "1", "--out", str(out), "--resume"])
+    assert resumed.exit_code == 0, resumed.output
+    assert "2 runs, 1 to fly on 1 worker(s)" in resumed.output
+    after = load_rows(rows)[before["key"]]
+    assert {k: v for k, v in after.items() if k not in WALL} == {k: v for k, v in before.items() if k not in WALL}
+
+
+def raise_for_seed_one(run):
+    """A flyer for the pool test: seed 1 raises, seed 2 kills its worker, others give a row."""
+    from ateks.sweep.fly import base_row
+
+    if run.seed == 1:
+        raise RuntimeError("boom")
+    if run.seed == 2:
+        os._exit(9)
+    return {**base_row(run), "status": "flown", "success": True, "contacts": 0, "reason": "ok"}
+
+
+def test_a_run_that_raises_or_kills_its_worker_is_an_error_row_and_the_sweep_goes_on(tmp_path):
+    runs = [Run(Config("somewhere.yaml"), seed) for seed in range(5)]
+    rows = []
+    fly_local(runs, tmp_path, 2, rows.append, flyer=raise_for_seed_one)
+    saved = load_rows(tmp_path)
+    assert sorted(saved) == sorted(run.key for run in runs) and len(rows) == 5
+    by_seed = {row["seed"]: row for row in saved.values()}
+    assert by_seed[1]["status"] == "error" and "RuntimeError: boom" in by_seed[1]["reason"]
+    assert by_seed[2]["status"] == "error" and "its worker died" in by_seed[2]["reason"]
+    assert all(by_seed[seed]["success"] for seed in (0, 3, 4))
+
+
+def test_a_run_that_fails_to_load_is_an_error_row_with_the_command_to_fly_it_again(tmp_path):
+    from ateks.sweep.fly import fly
+
+    row = fly(Run(Config(str(tmp_path / "gone.yaml"), (160, 120)), 3))
+    assert row["status"] == "error" and row["reason"].startswith("error: InputError: ")
+    assert row["refly"] == f"ateks run {tmp_path / 'gone.yaml'} --seed 3 --kinect 160x120"
+
+
+def test_seeds_configs_and_intervals():
+    assert parse_seeds("0-3,7,5-5") == [0, 1, 2, 3, 5, 7]
+    for bad in ("3-1", "a", "0-200000", ""):
+        with pytest.raises(ValueError):
+            parse_seeds(bad)
+    runs = grid(["a.yaml", "b.yaml"], [0, 1], [None, (160, 120)], [("sonar_dropout:probability=0.3",)])
+    assert len(runs) == 8 and len({run.key for run in runs}) == 8
+    assert runs[2].config.label == "a 160x120 sonar_dropout:probability=0.3"
+    assert runs[2].config.refly(1).endswith("--kinect 160x120 --fault sonar_dropout:probability=0.3")
+    assert wilson(0, 10) == pytest.approx((0.0, 0.2775), abs=1e-4)
+    assert wilson(5, 10) == pytest.approx((0.2366, 0.7634), abs=1e-4)
+    assert wilson(10, 10) == pytest.approx((0.7225, 1.0), abs=1e-4)
+    summary = summarise([{"config": "c", "label": "c", "success": True, "contacts": 0},
+                         {"config": "c", "label": "c", "success": False, "contacts": 2, "status": "error"}])
+    assert summary[0]["contact_rate"] == 0.5 and summary[0]["errors"] == 1
+
+
+def test_bad_input_is_refused_before_anything_flies(tmp_path):
+    done = CliRunner().invoke(app, ["sweep", str(SCENARIO1), "--seeds", "9-1", "--out", str(tmp_path)])
+    assert done.exit_code == 2 and "ends before it starts" in done.output
+    chart = REPO_ROOT / "statecharts" / "ateks.yaml"
+    done = CliRunner().invoke(app, ["sweep", str(chart), "--out", str(tmp_path)])
+    assert done.exit_code == 2 and "this is a chart file, not a scenario" in done.output
+    done = CliRunner().invoke(app, ["sweep", str(SCENARIO1), "--fault", "sonar_stuck:sonar=nose",
+                                    "--out", str(tmp_path)])
+    assert done.exit_code == 2 and "--fault 1: sonar" in done.output
+    assert not (tmp_path / "rows").exists()
