@@ -135,3 +135,26 @@ def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[
     figures["chart_step_us"] = min(chart_step)  # the least disturbed: a VM's noise only adds
     figures["sim_seconds"] = float(result.time[-1])
     return figures
+
+
+def bench_sweep(seeds: int = 8, jobs: int | None = None) -> dict[str, float]:
+    """Runs per hour of Scenario 1 swept on the local pool at 160x120 and at 640x480, start-up and
+    worker imports included (what a user waits for), over ``jobs`` workers (default: the cores)."""
+    import os
+    import tempfile
+
+    from ateks.sweep.command import SweepOutputs, sweep
+    from ateks.sweep.plan import grid
+
+    scenario = str(DEFAULT_WORLD.with_name("scenario1.yaml"))
+    workers = jobs or os.cpu_count() or 1
+    figures: dict[str, float] = {"workers": workers, "seeds": seeds}
+    for width, height in ((160, 120), (640, 480)):
+        with tempfile.TemporaryDirectory() as folder:
+            runs = grid([scenario], list(range(seeds)), [(width, height)], [()])
+            started = time.perf_counter()
+            summary = sweep(runs, SweepOutputs(Path(folder)), workers)
+            elapsed = time.perf_counter() - started
+        figures[f"runs_per_hour_{width}"] = len(runs) / elapsed * 3600
+        figures[f"success_rate_{width}"] = summary[0]["success_rate"]
+    return figures

@@ -612,6 +612,18 @@ def _pair(text: str | None, option: str) -> tuple[float, float] | None:
     return low, high
 
 
+@bench_app.command("sweep")
+def bench_sweep(
+    seeds: Annotated[int, typer.Option(min=1, help="runs per resolution")] = 8,
+    jobs: Annotated[int | None, typer.Option(min=1, help="workers (default: the cores)")] = None,
+):
+    """Runs per hour of Scenario 1 swept on the local pool at 160x120 and 640x480 (start-up,
+    worker imports and the table included)."""
+    from ateks.bench import bench_sweep as run
+
+    _print_figures(run(seeds=seeds, jobs=jobs))
+
+
 @bench_app.command("nav")
 def bench_nav(
     set_name: Annotated[str, typer.Option("--set", help="office or clutter")] = "office",
