@@ -57,6 +57,17 @@ def _say(text: str) -> None:
         (err if VERBOSITY["json"] else out).print(text, markup=False)
 
 
+def _kind_of(path: Path) -> str | None:
+    """The kind of ATEKS file ``path`` is, or None (unreadable, or not one of ours)."""
+    from ateks.inputs import _kind
+    from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml
+
+    try:
+        return _kind(load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES))
+    except InputError:
+        return None
+
+
 def _require_kind(path: Path, wanted: str) -> None:
     """Exit 2 naming the kind a file is, when it is not the kind the command takes."""
     from ateks.inputs import _kind
@@ -246,18 +257,12 @@ def _event(text: str):
 
 def _fault(text: str):
     """``kinect_blackout:at=10,duration=5`` as a fault (ateks.faults), or exit 2 saying why."""
-    from pydantic import TypeAdapter, ValidationError
+    from ateks.faults import parse_fault
 
-    from ateks.faults import Fault
-
-    kind, _, rest = text.partition(":")
     try:
-        fields = dict(item.split("=", 1) for item in rest.split(",") if item)
-        return TypeAdapter(Fault).validate_python({"kind": kind, **fields})
+        return parse_fault(text)
     except ValueError as exc:
-        details = exc.errors(include_url=False) if isinstance(exc, ValidationError) else []
-        why = "; ".join(f"{'.'.join(map(str, e['loc'][1:])) or 'kind'}: {e['msg']}" for e in details)
-        err.print(f"--fault {text!r}: {why or 'write KIND[:key=value,...]'}", markup=False)
+        err.print(f"--fault {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
@@ -355,7 +360,7 @@ class _RunProgress:
 
 @app.command()
 def sweep(
-    scenarios: Annotated[list[Path], typer.Argument(help="scenario files")],
+    scenarios: Annotated[list[Path], typer.Argument(help="scenario files, or one sweep file")],
     output: Annotated[Path, typer.Option("--out", help="folder for rows, table, summary, figure")],
     seeds: Annotated[str, typer.Option(help="N, A-B, or a comma list of those")] = "0-9",
     kinect: Annotated[list[str] | None, typer.Option(
@@ -365,9 +370,10 @@ def sweep(
     jobs: Annotated[int | None, typer.Option(min=1, help="worker processes (default: the cores)")] = None,
     resume: Annotated[bool, typer.Option(help="fly only the runs OUT has no row for")] = False,
 ):
-    """Fly every scenario x resolution over the seeds on a warm process pool; write
-    OUT/runs.parquet (a row per run), OUT/summary.csv (success with a 95 % interval, contacts)
-    and OUT/success.png. A failed run's row carries the command that flies it again."""
+    """Fly every scenario x resolution over the seeds on a warm process pool (or the grid a sweep
+    file writes down); write OUT/runs.parquet (a row per run), OUT/summary.csv (success with a
+    95 % interval, contacts) and OUT/success.png. A failed run's row carries the command that
+    flies it again."""
     import os
 
     from rich.progress import (
@@ -384,35 +390,47 @@ def sweep(
     from ateks.sweep.command import sweep as run_sweep
     from ateks.sweep.local import load_rows
     from ateks.sweep.plan import grid, parse_seeds
+    from ateks.sweep.spec import load_sweep
 
     _warn_broken_plugins()
-    try:
-        chosen_seeds = parse_seeds(seeds)
-    except ValueError as exc:
-        err.print(f"--seeds {seeds!r}: {exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    resolutions = [_resolution(text) for text in kinect] if kinect else [None]
-    faults = [_fault(text) for text in fault or ()]
-    problems = []
-    for path in scenarios:
-        _require_kind(path, "scenario")
-        try:
-            loaded = load_scenario(path)
-        except InputError as error:
-            problems.extend(error.diagnostics)
-            continue
-        sonars = [mount.name for mount in loaded.spec.sim.sonar.mounts]
-        for index, key, message in fault_problems(faults, loaded.world, sonars):
-            err.print(f"--fault {index + 1}: {key}: {message} (in {path})", markup=False)
+    if len(scenarios) == 1 and _kind_of(scenarios[0]) == "sweep":
+        given = [name for name, value in (("--seeds", seeds != "0-9"), ("--kinect", kinect),
+                                          ("--fault", fault)) if value]  # fmt: skip
+        if given:
+            err.print(f"{scenarios[0]} is a sweep file: write {', '.join(given)} in it", markup=False)
             raise typer.Exit(EXIT_BAD_INPUT)
-    if problems:
-        _report(InputError(problems))
+        try:
+            runs = load_sweep(scenarios[0]).runs
+        except InputError as error:
+            _report(error)
+    else:
+        try:
+            chosen_seeds = parse_seeds(seeds)
+        except ValueError as exc:
+            err.print(f"--seeds {seeds!r}: {exc}", markup=False)
+            raise typer.Exit(EXIT_BAD_INPUT) from None
+        resolutions = [_resolution(text) for text in kinect] if kinect else [None]
+        faults = [_fault(text) for text in fault or ()]
+        problems = []
+        for path in scenarios:
+            _require_kind(path, "scenario")
+            try:
+                loaded = load_scenario(path)
+            except InputError as error:
+                problems.extend(error.diagnostics)
+                continue
+            sonars = [mount.name for mount in loaded.spec.sim.sonar.mounts]
+            for index, key, message in fault_problems(faults, loaded.world, sonars):
+                err.print(f"--fault {index + 1}: {key}: {message} (in {path})", markup=False)
+                raise typer.Exit(EXIT_BAD_INPUT)
+        if problems:
+            _report(InputError(problems))
+        runs = grid([str(path) for path in scenarios], chosen_seeds, resolutions, [tuple(fault or ())])
     outputs = SweepOutputs(output)
     if load_rows(outputs.rows) and not resume:
         err.print(f"{output} holds rows of a sweep already: add --resume to complete it, or choose "
                   "another --out", markup=False)  # fmt: skip
         raise typer.Exit(EXIT_BAD_INPUT)
-    runs = grid([str(path) for path in scenarios], chosen_seeds, resolutions, [tuple(fault or ())])
     todo = len(missing_runs(runs, outputs))
     workers = jobs or os.cpu_count() or 1
     _say(f"{len(runs)} runs, {todo} to fly on {workers} worker(s)")

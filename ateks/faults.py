@@ -230,3 +230,20 @@ def with_faults(plant: Plant, faults: Sequence[_Fault], world: WorldFile | None,
     """``plant`` itself when there is no fault, else wrapped in a :class:`FaultyPlant`."""
     return FaultyPlant(plant, faults, world, seed) if faults else plant
 
+
+
+def parse_fault(text: str) -> Fault:
+    """``kinect_blackout:at=10,duration=5`` as a fault; a ValueError says what is wrong in words
+    (``--fault`` and sweep files write faults this way)."""
+    from pydantic import TypeAdapter, ValidationError
+
+    kind, _, rest = text.partition(":")
+    try:
+        fields = dict(item.split("=", 1) for item in rest.split(",") if item)
+        return TypeAdapter(Fault).validate_python({"kind": kind, **fields})
+    except ValidationError as exc:
+        details = exc.errors(include_url=False)
+        why = "; ".join(f"{'.'.join(map(str, e['loc'][1:])) or 'kind'}: {e['msg']}" for e in details)
+        raise ValueError(f"{text!r}: {why}") from None
+    except ValueError:
+        raise ValueError(f"{text!r}: write KIND[:key=value,...]") from None

@@ -8,7 +8,7 @@ from ateks.diagnostics import Diagnostic, InputError
 from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml, validate
 
 #: A top-level key that only this kind of file has.
-MARKERS = (("mission", "scenario"), ("subchart", "subchart"), ("states", "chart"),
+MARKERS = (("mission", "scenario"), ("sweep", "sweep"), ("subchart", "subchart"), ("states", "chart"),
            ("walls", "world"), ("nodes", "world"))  # fmt: skip
 
 
@@ -35,11 +35,15 @@ def check_file(path: str | Path) -> str:
         check_scenario_document(doc)
     elif kind == "world":
         check_world_document(doc)
+    elif kind == "sweep":
+        from ateks.sweep.spec import check_sweep_document
+
+        check_sweep_document(doc)
     elif kind == "subchart":
         validate(doc, SubChartFile)  # its states are checked where a chart includes it
     else:
         message = ("not an ATEKS file: expected a top-level `mission:` (scenario), `states:` "
-                   "(chart), `subchart:` (sub-chart) or `walls:` (world) key")
+                   "(chart), `subchart:` (sub-chart), `sweep:` (sweep) or `walls:` (world) key")
         raise InputError([Diagnostic(doc.file, 1, 1, "", message)])
     return kind
 

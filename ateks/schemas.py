@@ -20,8 +20,10 @@ from ateks.chart.include import SubChartFile
 from ateks.chart.schema import ChartFile
 from ateks.scenario import ScenarioFile
 from ateks.sim.world import WorldFile
+from ateks.sweep.spec import SweepFile
 
-FILES = {"chart": ChartFile, "subchart": SubChartFile, "world": WorldFile, "scenario": ScenarioFile}
+FILES = {"chart": ChartFile, "subchart": SubChartFile, "world": WorldFile, "scenario": ScenarioFile,
+         "sweep": SweepFile}
 _RST_LITERAL = re.compile(r"``([^`]*)``")
 
 

@@ -116,3 +116,52 @@ def test_bad_input_is_refused_before_anything_flies(tmp_path):
                                     "--out", str(tmp_path)])
     assert done.exit_code == 2 and "--fault 1: sonar" in done.output
     assert not (tmp_path / "rows").exists()
+
+
+SPEC = """\
+sweep: small
+scenarios: [SCENARIO]
+seeds: 0-3
+kinect: [160x120, 640x480]
+faults: [[], ["sonar_dropout:probability=0.3"]]
+"""
+
+
+def write_spec(tmp_path, text=SPEC):
+    path = tmp_path / "sweep.yaml"
+    path.write_text(text.replace("SCENARIO", str(SCENARIO1)))
+    return path
+
+
+def test_a_sweep_file_is_a_grid_or_a_seeded_sample_of_one(tmp_path):
+    from ateks.sweep.spec import load_sweep
+
+    plan = load_sweep(write_spec(tmp_path))
+    assert len(plan.runs) == 16 and len({run.config for run in plan.runs}) == 4
+    sampled = load_sweep(write_spec(tmp_path, SPEC + "sample: {count: 5, seed: 3}\n")).runs
+    assert len(sampled) == 5 and sampled == load_sweep(write_spec(tmp_path, SPEC + "sample: {count: 5, seed: 3}\n")).runs
+    assert sampled != load_sweep(write_spec(tmp_path, SPEC + "sample: {count: 5, seed: 4}\n")).runs
+
+
+@pytest.mark.parametrize("change, where", [
+    (("kinect: [160x120, 640x480]", "kinect: [160x120, big]"), "4:9: kinect: a resolution is WIDTHxHEIGHT"),
+    (("seeds: 0-3", "seeds: 3-0"), "3:8: seeds: seed range '3-0' ends before it starts"),
+    (("probability=0.3", "probabilty=0.3"), "5:14: faults.1: 'sonar_dropout:probabilty=0.3': probability: "
+                                              "Field required; probabilty: Extra inputs are not permitted"),
+    (("[SCENARIO]", "[nowhere.yaml]"), "2:13: scenarios.0: no such file"),
+])  # fmt: skip
+def test_a_bad_sweep_file_is_located(tmp_path, change, where):
+    path = write_spec(tmp_path, SPEC.replace(*change))
+    done = CliRunner().invoke(app, ["check", str(path)])
+    assert done.exit_code == 2 and f"{path}:{where}" in done.output, done.output
+
+
+def test_the_cli_flies_a_sweep_file_and_refuses_axes_given_twice(tmp_path):
+    spec = write_spec(tmp_path, SPEC.replace("kinect: [160x120, 640x480]", "kinect: [160x120]")
+                      + "sample: {count: 1, seed: 0}\n")
+    twice = CliRunner().invoke(app, ["sweep", str(spec), "--seeds", "0-1", "--out", str(tmp_path / "a")])
+    assert twice.exit_code == 2 and "is a sweep file: write --seeds in it" in twice.output
+    done = CliRunner().invoke(app, ["sweep", str(spec), "--jobs", "1", "--out", str(tmp_path / "b")])
+    assert done.exit_code == 0, done.output
+    assert "1 runs, 1 to fly on 1 worker(s)" in done.output
+    assert len(pq.read_table(tmp_path / "b" / "runs.parquet")) == 1

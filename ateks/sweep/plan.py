@@ -13,9 +13,7 @@ from dataclasses import dataclass
 from itertools import product
 from pathlib import Path
 
-from pydantic import TypeAdapter
-
-from ateks.faults import Fault
+from ateks.faults import Fault, parse_fault
 
 _SEEDS = re.compile(r"^(\d+)(?:-(\d+))?$")
 #: Most seeds one range may ask for, so a typo (0-9999999) is an error, not a week of runs.
@@ -61,13 +59,7 @@ class Config:
         return " ".join(parts)
 
     def fault_models(self) -> list[Fault]:
-        adapter = TypeAdapter(Fault)
-        found = []
-        for text in self.faults:
-            kind, _, rest = text.partition(":")
-            fields = dict(item.split("=", 1) for item in rest.split(",") if item)
-            found.append(adapter.validate_python({"kind": kind, **fields}))
-        return found
+        return [parse_fault(text) for text in self.faults]
 
     def refly(self, seed: int) -> str:
         """The one command that flies this run again, alone, with its recording and figures."""

@@ -1,0 +1,115 @@
+"""Sweep files: a grid (or a random sample of one) written down, checked like every ATEKS file.
+
+```yaml
+sweep: door-widths
+scenarios: [../worlds/teknopark/scenario1.yaml, ../worlds/teknopark/scenario2.yaml]
+seeds: 0-49
+kinect: [160x120, 640x480]
+faults: [[], ["sonar_dropout:probability=0.3"]]   # fault sets: each is one axis value
+sample: {count: 40, seed: 1}                       # optional: 40 runs of the grid, at random
+```
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from ateks.diagnostics import InputError
+from ateks.sweep.plan import Run, grid, parse_seeds
+from ateks.yamlsource import YamlDocument, load_yaml, referenced_file, validate
+
+
+class Sample(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    count: int = Field(ge=1, le=1_000_000, description="runs drawn from the grid")
+    seed: int = Field(0, ge=0, description="seed of the draw")
+
+
+class SweepFile(BaseModel):
+    """A whole sweep file; scenario paths are relative to it."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    sweep: str = Field(description="the sweep's name")
+    description: str = ""
+    scenarios: list[str] = Field(min_length=1, max_length=1000, description="scenario files")
+    seeds: str | list[int] = Field("0-9", description="N, A-B, a comma list of those, or a list")
+    kinect: list[str] | None = Field(None, description="Kinect resolutions WxH (default: each scenario's)")
+    faults: list[list[str]] = Field(default_factory=lambda: [[]], min_length=1,
+                                    description="fault sets (each KIND[:key=value,...] strings)")
+    sample: Sample | None = Field(None, description="draw this many runs of the grid at random")
+
+    @field_validator("seeds")
+    @classmethod
+    def _seeds(cls, value: str | list[int]) -> str | list[int]:
+        if isinstance(value, str):
+            parse_seeds(value)
+        elif any(seed < 0 for seed in value) or not value:
+            raise ValueError("seeds are at least one number >= 0")
+        return value
+
+    @field_validator("kinect")
+    @classmethod
+    def _resolutions(cls, value: list[str] | None) -> list[str] | None:
+        for text in value or ():
+            parts = text.lower().split("x")
+            if len(parts) != 2 or not all(part.isdigit() and int(part) > 0 for part in parts):
+                raise ValueError(f"a resolution is WIDTHxHEIGHT, e.g. 160x120; got {text!r}")
+        return value
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    file: str
+    spec: SweepFile
+    runs: list[Run]
+
+
+def load_sweep(path: str | Path) -> SweepPlan:
+    """A sweep file's runs; raises :class:`InputError` with every problem, located."""
+    return check_sweep_document(load_yaml(path))
+
+
+def check_sweep_document(doc: YamlDocument) -> SweepPlan:
+    from ateks.faults import fault_problems
+    from ateks.scenario import load_scenario
+    from ateks.sweep.plan import Config
+
+    spec = validate(doc, SweepFile)
+    problems: list = []
+    scenarios = []
+    for index, name in enumerate(spec.scenarios):
+        path, found = referenced_file(doc, ("scenarios", index), name)
+        problems.extend(found)
+        if path is None:
+            continue
+        try:
+            loaded = load_scenario(path)
+        except InputError as error:
+            problems.extend(error.diagnostics)
+            continue
+        scenarios.append(str(path))
+        sonars = [mount.name for mount in loaded.spec.sim.sonar.mounts]
+        for set_index, fault_set in enumerate(spec.faults):
+            try:
+                models = Config(str(path), None, tuple(fault_set)).fault_models()
+            except ValueError as exc:
+                problems.append(doc.diagnostic(("faults", set_index), str(exc)))
+                continue
+            for index_in_set, key, message in fault_problems(models, loaded.world, sonars):
+                problems.append(doc.diagnostic(("faults", set_index, index_in_set), f"{key}: {message}"))
+    if problems:
+        raise InputError(list(dict.fromkeys(problems)))
+    seeds = parse_seeds(spec.seeds) if isinstance(spec.seeds, str) else sorted(set(spec.seeds))
+    resolutions = [tuple(int(p) for p in text.lower().split("x")) for text in spec.kinect] if spec.kinect \
+        else [None]  # fmt: skip
+    runs = grid(scenarios, seeds, resolutions, [tuple(fault_set) for fault_set in spec.faults])
+    if spec.sample is not None and spec.sample.count < len(runs):
+        chosen = sorted(random.Random(spec.sample.seed).sample(range(len(runs)), spec.sample.count))
+        runs = [runs[index] for index in chosen]
+    return SweepPlan(doc.file, spec, runs)
