@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated
 
@@ -514,22 +515,8 @@ def chart_diagram(
 ):
     """Print the chart as a Mermaid state diagram or as Graphviz DOT (render it with `dot -Tpng`)."""
     from ateks.chart.diagram import FORMATS, render
-    from ateks.chart.loader import load_chart
 
-    if format not in FORMATS:
-        err.print(f"unknown format {format!r}; use {' or '.join(FORMATS)}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT)
-    _require_kind(chart, "chart")
-    try:
-        loaded = load_chart(chart)
-    except InputError as error:
-        _report(error)
-    text = render(loaded, format)
-    if output is None:
-        out.print(text, markup=False)
-    else:
-        output.write_text(text)
-        out.print(f"wrote {output}", markup=False)
+    _write_chart_as(chart, format, FORMATS, output, render)
 
 
 @chart_app.command("export")
@@ -541,23 +528,30 @@ def chart_export(
     ] = None,
 ):
     """Write the chart as W3C SCXML, for other statechart tools (docs/charts.md, SCXML)."""
-    from ateks.chart.loader import load_chart
     from ateks.chart.scxml import export_scxml
 
-    if format != "scxml":
-        err.print(f"unknown format {format!r}; use scxml", markup=False)
+    _write_chart_as(chart, format, ("scxml",), output, lambda loaded, _: export_scxml(loaded))
+
+
+def _write_chart_as(chart: Path, fmt: str, formats: tuple[str, ...], output: Path | None,
+                    make: Callable) -> None:  # fmt: skip
+    """Load a chart and write ``make(chart, fmt)`` to ``output`` (stdout without one)."""
+    from ateks.chart.loader import load_chart
+
+    if fmt not in formats:
+        err.print(f"unknown format {fmt!r}; use {' or '.join(formats)}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
     _require_kind(chart, "chart")
     try:
         loaded = load_chart(chart)
     except InputError as error:
         _report(error)
-    text = export_scxml(loaded)
+    text = make(loaded, fmt)
     if output is None:
         out.print(text, markup=False, end="")
     else:
         output.write_text(text)
-        out.print(f"wrote {output}", markup=False)
+        _say(f"wrote {output}")
 
 
 @app.command()

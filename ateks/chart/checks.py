@@ -105,6 +105,15 @@ class StateNode:
         return set(self.spec.outcomes) | set(self.spec.retry.on if self.spec.retry else ())
 
 
+def inside(state: str | None, ancestor: str, nodes: Mapping[str, StateNode]) -> bool:
+    """``state`` is ``ancestor`` or one of its descendants."""
+    while state is not None:
+        if state == ancestor:
+            return True
+        state = nodes[state].parent
+    return False
+
+
 def chart_data(chart: ChartFile, nodes: Mapping[str, StateNode]) -> dict[str, DataKey]:
     """The chart's data keys: those declared, then one retry counter per state with ``retry:``."""
     data = dict(chart.data)

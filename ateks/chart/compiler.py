@@ -16,7 +16,7 @@ from typing import Any
 from statemachine import State, StateChart
 from statemachine.io import create_machine_class_from_definition
 
-from ateks.chart.checks import StateNode, chart_data
+from ateks.chart.checks import StateNode, chart_data, inside
 from ateks.chart.expr import Expr, parse, truth
 from ateks.chart.schema import DONE, ChartFile, DataKey, Route
 
@@ -71,21 +71,13 @@ def _resuming(compound: str) -> Callable[..., None]:
     return mark
 
 
-def _inside(state: str, ancestor: str, nodes: dict[str, StateNode]) -> bool:
-    while state is not None:
-        if state == ancestor:
-            return True
-        state = nodes[state].parent
-    return False
-
-
 def _transition(route: Route, guards: list, source: StateNode, nodes: dict[str, StateNode],
                 data: dict[str, DataKey], by: str) -> dict[str, Any]:  # fmt: skip
     conds = list(guards)
     if route.when is not None:
         conds.append(_when(parse(route.when)))
     target, before = route.target, []
-    if nodes[target].spec.history is not None and not _inside(source.id, target, nodes):
+    if nodes[target].spec.history is not None and not inside(source.id, target, nodes):
         target = history_id(route.target)
         before.append(_resuming(route.target))
     transition: dict[str, Any] = {"target": target}

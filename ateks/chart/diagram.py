@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+from ateks.chart.checks import inside
 from ateks.chart.compiler import history_id
 from ateks.chart.loader import Chart
 from ateks.chart.schema import TIMEOUT
@@ -38,17 +39,9 @@ def edges(chart: Chart) -> list[Edge]:
                 if route.when is not None:
                     label += f" [{route.when}]"
                 target = nodes[route.target]
-                history = target.spec.history is not None and not _inside(node.id, target.id, chart)
+                history = target.spec.history is not None and not inside(node.id, target.id, nodes)
                 found.append(Edge(node.id, route.target, label, history))
     return found
-
-
-def _inside(state: str | None, ancestor: str, chart: Chart) -> bool:
-    while state is not None:
-        if state == ancestor:
-            return True
-        state = chart.nodes[state].parent
-    return False
 
 
 def _ancestry(state: str, chart: Chart) -> list[str]:

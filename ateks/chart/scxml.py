@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import xml.etree.ElementTree as ET
 
+from ateks.chart.checks import inside
 from ateks.chart.compiler import done_event, history_id
 from ateks.chart.expr import tokens
 from ateks.chart.loader import Chart
@@ -69,11 +70,8 @@ def export_scxml(chart: Chart) -> str:
         return f"{{{ATEKS_NS}}}{name}"
 
     def target_of(source: str, target: str) -> str:
-        inside, current = False, source
-        while current is not None:
-            inside = inside or current == target
-            current = nodes[current].parent
-        return history_id(target) if nodes[target].spec.history and not inside else target
+        into_history = nodes[target].spec.history and not inside(source, target, nodes)
+        return history_id(target) if into_history else target
 
     def state(parent: ET.Element, state_id: str) -> None:
         node = nodes[state_id]
