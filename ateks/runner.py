@@ -298,6 +298,8 @@ class Runner:
                 tuple(events), readings, percepts, tuple(self._history.data_changes[changes_before:]),
                 self._cursor.index, len(self._cursor.plan.legs),
                 self._cursor.current.kind if self._cursor.current is not None else None,
+                tuple((state, active.command.v, active.command.w) for state, active in self._active.items()
+                      if active.command is not None),
             )  # fmt: skip
             self._history.add(tick)
             for recorder in self.recorders:

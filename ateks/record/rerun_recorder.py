@@ -26,9 +26,13 @@ from ateks.sim.world import WorldFile
 
 BATCH = 100
 TIMELINE = "sim"
+#: The growing path: redrawn every PATH_EVERY ticks, through every PATH_STEP-th pose.
+PATH_EVERY, PATH_STEP = 10, 5
 #: Entities written once per tick (the read-back test checks them).
 PER_TICK = (
     "world/chair",
+    "chart/driver",
+    "chart/leg",
     "world/chair/kinect/points",
     "world/chair/sonar",
     "world/chair/grid",
@@ -58,21 +62,27 @@ class _Row:
     cloud: np.ndarray
     sonar: np.ndarray
     percept: Percept
+    driver: str | None
+    leg: str
+    commands: tuple[tuple[str, float, float], ...]
 
 
 def blueprint(regions: list[str]) -> rrb.Blueprint:
-    """World view on the left; velocities, the chart's states and the events on the right."""
+    """World view on the left; velocities (the winner's and each behavior's wish), sonar ranges,
+    the chart's states with the current leg and the driving state, and the events on the right."""
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Spatial3DView(name="World", origin="/world"),
             rrb.Vertical(
                 rrb.TimeSeriesView(name="Linear velocity v [m/s]", origin="/plots/v"),
                 rrb.TimeSeriesView(name="Angular velocity w [rad/s]", origin="/plots/w"),
+                rrb.TimeSeriesView(name="Sonar ranges [m]", origin="/plots/sonar"),
                 rrb.StateTimelineView(
-                    name="Chart", origin="/chart", contents=[f"/chart/{r}" for r in regions]
+                    name="Chart", origin="/chart",
+                    contents=[*(f"/chart/{r}" for r in regions), "/chart/leg", "/chart/driver"],
                 ),  # fmt: skip
                 rrb.TextLogView(name="Events", origin="/events"),
-                row_shares=[2, 2, 1, 1],
+                row_shares=[2, 2, 1, 1, 1],
             ),
             column_shares=[3, 2],
         ),
@@ -112,13 +122,13 @@ class RerunRecorder:
             half_sizes=np.column_stack((obstacles.half[rects], (z1[rects] - z0[rects]) / 2)),
             rotation_axis_angles=[rr.RotationAxisAngle([0, 0, 1], radians=math.atan2(s, c))
                                   for c, s in zip(obstacles.cos[rects], obstacles.sin[rects], strict=True)],
-            colors=colours[rects], labels=[obstacles.labels[k] for k in rects], show_labels=False,
+            colors=colours[rects], labels=[obstacles.labels[k] for k in rects], show_labels=True,
         ), static=True)  # fmt: skip
         if len(circles):
             log("world/map/cylinders", rr.Cylinders3D(
                 lengths=z1[circles] - z0[circles], radii=obstacles.half[circles, 0],
                 centers=np.column_stack((obstacles.center[circles], (z0[circles] + z1[circles]) / 2)),
-                colors=colours[circles], labels=[obstacles.labels[k] for k in circles], show_labels=False,
+                colors=colours[circles], labels=[obstacles.labels[k] for k in circles], show_labels=True,
             ), static=True)  # fmt: skip
         names = list(world.nodes)
         log("world/map/nodes", rr.Points3D([(*world.nodes[n], 0.0) for n in names], labels=names,
@@ -127,6 +137,7 @@ class RerunRecorder:
             log("world/map/doors", rr.Points3D([(*d.center, 0.0) for d in world.doors],
                                                labels=[d.name for d in world.doors], radii=0.06,
                                                colors=[40, 160, 40]), static=True)  # fmt: skip
+        log("world/path", rr.LineStrips3D.from_fields(colors=[[30, 100, 230]]), static=True)
         chair = self.spec.chair
         log("world/chair/footprint", rr.Boxes3D(half_sizes=[[chair.length / 2, chair.width / 2, 0.4]],
                                                 centers=[[0, 0, 0.4]], colors=[[230, 160, 30]]),
@@ -140,9 +151,10 @@ class RerunRecorder:
         self._pending.append(_Row(
             tick.time, pose.x, pose.y, pose.theta, tick.v_cmd, tick.w_cmd, tick.measured_v,
             tick.measured_w, tick.active_states, tick.frame.cloud[:: self.cloud_stride].copy(),
-            tick.frame.sonar, tick.percepts.get(self.perception),
+            tick.frame.sonar, tick.percepts.get(self.perception), tick.driver,
+            f"{tick.leg_index + 1}/{tick.leg_count} {tick.leg_kind}" if tick.leg_kind else "-",
+            tick.commands,
         ))  # fmt: skip
-        self._path_xy.append((pose.x, pose.y))
         for event in tick.events:
             self.stream.set_time(TIMELINE, duration=tick.time)
             where = event.origin if event.source in ("outcome", "timeout") else (
@@ -178,6 +190,38 @@ class RerunRecorder:
         for region in self.regions:
             send(f"chart/{region}", times, rr.StateChange.columns(
                 state=[self._state_of(region, t.active_states) for t in ticks]))  # fmt: skip
+        send("chart/driver", times, rr.StateChange.columns(state=[t.driver or "-" for t in ticks]))
+        send("chart/leg", times, rr.StateChange.columns(state=[t.leg for t in ticks]))
+        self._send_wishes(ticks)
+        self._send_path(ticks)
+
+    def _send_wishes(self, ticks: list[_Row]) -> None:
+        """Each behavior's commanded v and w as its own series (``plots/v/wish/<state>``), on the
+        ticks it had an opinion; ``plots/v/command`` is the one that drove."""
+        wishes: dict[str, list[tuple[float, float, float]]] = {}
+        for tick in ticks:
+            for state, v, w in tick.commands:
+                wishes.setdefault(state, []).append((tick.time, v, w))
+        for state, rows in wishes.items():
+            at = [rr.TimeColumn(TIMELINE, duration=[row[0] for row in rows])]
+            self.stream.send_columns(f"plots/v/wish/{state}", at,
+                                     rr.Scalars.columns(scalars=[row[1] for row in rows]))  # fmt: skip
+            self.stream.send_columns(f"plots/w/wish/{state}", at,
+                                     rr.Scalars.columns(scalars=[row[2] for row in rows]))  # fmt: skip
+
+    def _send_path(self, ticks: list[_Row]) -> None:
+        """The path flown so far, growing with time: every ``PATH_EVERY`` ticks, the path up to
+        then (a point each ``PATH_STEP`` ticks), so a replay shows where the chair has been."""
+        strips, stamps = [], []
+        for tick in ticks:
+            self._path_xy.append((tick.x, tick.y))
+            if (len(self._path_xy) - 1) % PATH_EVERY == 0:
+                points = np.array(self._path_xy[::PATH_STEP] + [self._path_xy[-1]])
+                strips.append(np.column_stack((points, np.full(len(points), 0.02))))
+                stamps.append(tick.time)
+        if strips:
+            self.stream.send_columns("world/path", [rr.TimeColumn(TIMELINE, duration=stamps)],
+                                     rr.LineStrips3D.columns(strips=strips).partition([1] * len(strips)))  # fmt: skip
 
     def _send_sensors(self, ticks: list[_Row], times) -> None:
         """Sonar cones, grid cells, sector fan and force arrows, in the chair's frame."""
@@ -220,6 +264,10 @@ class RerunRecorder:
         send(
             "world/chair/sonar", times, rr.LineStrips3D.columns(strips=cones).partition(cone_counts)
         )
+        ranges = np.array([tick.sonar for tick in ticks], dtype=float)
+        ranges[~np.isfinite(ranges)] = np.nan  # no echo: a gap in the plot
+        for index, mount in enumerate(self.spec.sonar.mounts):
+            send(f"plots/sonar/{mount.name}", times, rr.Scalars.columns(scalars=ranges[:, index]))
         n = len(ticks)
         send("world/chair/grid", times, rr.Boxes3D.columns(
             centers=np.tile(np.column_stack((centres, np.zeros(len(centres)))), (n, 1)),
@@ -249,14 +297,12 @@ class RerunRecorder:
         return "/".join(inside) or "-"
 
     def close(self, result) -> None:
-        """Flush the last batch, draw the whole path and finish the file."""
+        """Flush the last batch, draw the whole path at the last tick and finish the file."""
         self._flush()
+        self.stream.set_time(TIMELINE, duration=float(result.time[-1]) if len(result.time) else 0.0)
         if self._path_xy:
             path = np.column_stack((np.array(self._path_xy), np.full(len(self._path_xy), 0.02)))
-            self.stream.log(
-                "world/path", rr.LineStrips3D([path], colors=[[30, 100, 230]]), static=True
-            )
-        self.stream.set_time(TIMELINE, duration=float(result.time[-1]) if len(result.time) else 0.0)
+            self.stream.log("world/path", rr.LineStrips3D([path]))
         self.stream.log("events", rr.TextLog(f"run ended: {result.reason}",
                                              level="INFO" if result.success else "ERROR"))  # fmt: skip
         self.stream.disconnect()

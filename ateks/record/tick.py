@@ -47,6 +47,8 @@ class TickRecord:
     leg_index: int = -1
     leg_count: int = 0
     leg_kind: str | None = None
+    #: Each active behavior's wish this tick, (state, v, w); ``driver`` names the one that won.
+    commands: tuple[tuple[str, float, float], ...] = ()
 
 
 class Recorder(Protocol):

@@ -220,3 +220,27 @@ def test_a_signal_mid_run_exits_128_plus_it_and_leaves_outputs_marked_interrupte
     assert metrics["interrupted"] is True and not metrics["success"]
     assert 0 < metrics["sim_time"] < 60
     assert verify(recording)[0] == 0
+
+
+def test_the_recording_shows_each_wish_the_driver_the_leg_the_sonar_and_a_growing_path(tmp_path):
+    scenario = load_scenario(relocated(tmp_path, "short.yaml", "time_limit: 300", "time_limit: 9"))
+    recording = tmp_path / "run.rrd"
+    result, _ = run_scenario(scenario, outputs=Outputs(recording, None, None), kinect=(160, 120))
+    drivers = dict(zip(np.round(result.time, 3), result.drivers, strict=True))
+    command = dict(zip(np.round(result.time, 3), result.command[:, 0], strict=True))
+    approach = series(recording, "/plots/v/wish/approach", "Scalars:scalars")
+    assert len(approach) > 20
+    for time_s, value in approach:  # the winner's wish is the command
+        if drivers[round(time_s, 3)] == "approach":
+            assert value[0] == pytest.approx(command[round(time_s, 3)])
+    driven = [v[0] for _, v in series(recording, "/chart/driver", "StateChange:state")]
+    assert driven == [d or "-" for d in result.drivers]
+    legs = [v[0] for _, v in series(recording, "/chart/leg", "StateChange:state")]
+    assert legs[0] == "1/7 move_in_room" and "2/7 doorway_passing" in legs
+    front = [v[0] for _, v in series(recording, "/plots/sonar/front", "Scalars:scalars")]
+    assert len(front) == len(result.time) and all(math.isnan(r) or 0 < r <= 6.5 for r in front)
+    path = series(recording, "/world/path", "LineStrips3D:strips")
+    lengths = [len(strips[0]) for _, strips in path]
+    assert lengths == sorted(lengths) and lengths[0] < lengths[-1]  # it grows with time
+    assert path[-1][0] == pytest.approx(result.time[-1])
+    np.testing.assert_allclose(np.array(path[-1][1][0])[:, :2], result.pose[:, :2], atol=1e-5)
