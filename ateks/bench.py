@@ -104,7 +104,8 @@ def bench_perception(world_path: Path = DEFAULT_WORLD, repeats: int = 100) -> di
 
 def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[str, float]:
     """Real-time factors of Scenario 1: full resolution, with the Rerun recording, at 160x120;
-    and ``chart_step_us``, the chart's side of a tick (events, transitions, arbitration).
+    ``chart_step_us``, the chart's side of a tick (events, transitions, arbitration); and
+    ``recording_kb_per_sim_s``, the size of the full-resolution recording per simulated second.
 
     Each figure is the median over ``repeats`` runs, taken in turns so that a slow spell of the
     machine touches every case alike; an untimed run first loads the compiled kernels.
@@ -118,6 +119,7 @@ def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[
     run_scenario(scenario, kinect=(160, 120), outputs=Outputs())
     samples: dict[str, list[float]] = {"rtf_full": [], "rtf_recording": [], "rtf_160x120": []}
     chart_step: list[float] = []
+    recorded: list[float] = []
     with tempfile.TemporaryDirectory() as folder:
         cases = (
             ("rtf_full", None, Outputs()),
@@ -130,9 +132,12 @@ def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[
                 result, _ = run_scenario(scenario, kinect=kinect, outputs=outputs)
                 samples[name].append(float(result.time[-1]) / (time.perf_counter() - start))
                 chart_step.append(result.chart_seconds / len(result.time) * 1e6)
+                if outputs.rerun is not None:
+                    recorded.append(outputs.rerun.stat().st_size / 1e3 / float(result.time[-1]))
     figures = {name: float(np.median(values)) for name, values in samples.items()}
     figures["rtf_full_min"] = min(samples["rtf_full"])
     figures["chart_step_us"] = min(chart_step)  # the least disturbed: a VM's noise only adds
+    figures["recording_kb_per_sim_s"] = float(np.median(recorded))
     figures["sim_seconds"] = float(result.time[-1])
     return figures
 

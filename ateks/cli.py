@@ -222,6 +222,8 @@ def run(
     output: Annotated[Path, typer.Option("--out", help="base folder of the defaults")] = Path(
         "runs"
     ),
+    rerun_points: Annotated[int, typer.Option(
+        "--rerun-points", min=1, help="keep every Nth Kinect point in the recording")] = 100,
     fault: Annotated[list[str] | None, typer.Option(
         "--fault", help="inject a fault, KIND[:key=value,...], e.g. kinect_blackout:at=10,duration=5"
     )] = None,  # fmt: skip
@@ -237,7 +239,8 @@ def run(
     faults = [_fault(text) for text in fault or ()]
     events = [_event(text) for text in event or ()]
     with stop_on_signals() as stop:
-        code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop, faults, events)
+        code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop, faults, events,
+                    rerun_points)  # fmt: skip
     raise typer.Exit(code)
 
 
@@ -269,7 +272,7 @@ def _fault(text: str):
 
 def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path | None,
          seed: int | None, kinect: str | None, output: Path, stop: StopRequest,
-         faults: list, events: list) -> int:  # fmt: skip
+         faults: list, events: list, rerun_points: int = 100) -> int:  # fmt: skip
     import json
     import tempfile
 
@@ -314,6 +317,7 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
         progress = _RunProgress(title, bar, task)
         result, metrics = run_scenario(
             loaded, seed=used_seed, kinect=resolution, outputs=outputs, progress=progress.update,
+            cloud_stride=rerun_points,
             stop_request=stop, faults=faults, events=events,
         )  # fmt: skip
     for path in (outputs.rerun, outputs.plots, None if to_stdout else outputs.json):

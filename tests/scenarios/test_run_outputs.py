@@ -244,3 +244,16 @@ def test_the_recording_shows_each_wish_the_driver_the_leg_the_sonar_and_a_growin
     assert lengths == sorted(lengths) and lengths[0] < lengths[-1]  # it grows with time
     assert path[-1][0] == pytest.approx(result.time[-1])
     np.testing.assert_allclose(np.array(path[-1][1][0])[:, :2], result.pose[:, :2], atol=1e-5)
+
+
+def test_rerun_points_thins_the_recorded_cloud(tmp_path):
+    short = relocated(tmp_path, "short.yaml", "time_limit: 300", "time_limit: 1")
+    sizes = {}
+    for stride in (50, 500):
+        recording = tmp_path / f"run{stride}.rrd"
+        done = CliRunner().invoke(app, ["run", str(short), "--kinect", "160x120", "--rerun", str(recording),
+                                        "--rerun-points", str(stride)])  # fmt: skip
+        assert done.exit_code == 1, done.output  # the 1 s time limit
+        points = series(recording, "/world/chair/kinect/points", "Points3D:positions")
+        sizes[stride] = sum(len(cloud) for _, cloud in points)
+    assert sizes[50] == pytest.approx(10 * sizes[500], rel=0.05)
