@@ -66,7 +66,8 @@ class ReportRecorder:
         self._write_json(self.metrics.as_dict())
         if self.outputs.plots is not None:
             save_run_figures(result, scenario.world, mission_leaves(scenario.chart), self.outputs.plots,
-                             scenario.spec.name, epsilon=scenario.perception.epsilon)  # fmt: skip
+                             scenario.spec.name, epsilon=scenario.perception.epsilon,
+                             footprint=(chair.length, chair.width))  # fmt: skip
 
 
     def _write_json(self, metrics: dict) -> None:

@@ -3,6 +3,7 @@ measured velocities (Fig. 11/14)."""
 
 from __future__ import annotations
 
+import zlib
 from pathlib import Path
 
 import matplotlib
@@ -15,18 +16,36 @@ from ateks.record.worldmap import draw_world  # noqa: E402
 from ateks.runner import RunResult  # noqa: E402
 from ateks.sim.world import WorldFile  # noqa: E402
 
+#: The paper's states keep their colour in every figure of every run; others take one from their name.
+STATE_COLOURS = {"start_mission": "#7f7f7f", "decide": "#bcbd22", "turn": "#9467bd",
+                 "approach": "#1f77b4", "parking": "#17becf", "door_approach": "#2ca02c",
+                 "door_align": "#98df8a", "door_pass": "#006d2c", "door_back_out": "#8c564b",
+                 "follow_corridor": "#ff7f0e", "paused": "#c7c7c7", "heading_home": "#e377c2"}  # fmt: skip
+
+
+def state_colour(state: str) -> str | tuple:
+    """A state's colour, the same in every run (a stable hash for states not listed)."""
+    if state in STATE_COLOURS:
+        return STATE_COLOURS[state]
+    return plt.get_cmap("tab20")(zlib.crc32(state.encode()) % 20)
+
 
 def _shade_states(ax, result: RunResult, states: set[str]) -> None:
-    """Colour the background by the active mission state, one legend entry per state."""
-    cmap = plt.get_cmap("tab10")
-    colours: dict[str, tuple] = {}
+    """Colour the background by the active mission state, one legend entry per state, and hatch
+    in red where the safety layer drove (collision avoidance, Fig. 13)."""
+    seen: set[str] = set()
     for interval in result.intervals:
         if interval.state not in states or interval.end <= interval.start:
             continue
-        first = interval.state not in colours
-        colour = colours.setdefault(interval.state, cmap(len(colours) % 10))
-        ax.axvspan(interval.start, interval.end, color=colour, alpha=0.15, lw=0,
-                   label=interval.state if first else None)  # fmt: skip
+        ax.axvspan(interval.start, interval.end, color=state_colour(interval.state), alpha=0.18,
+                   lw=0, label=None if interval.state in seen else interval.state)  # fmt: skip
+        seen.add(interval.state)
+    safety = np.array([d is not None and d not in states for d in result.drivers])
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], safety.astype(int), [0]))))
+    for number, (first, last) in enumerate(zip(edges[::2], edges[1::2], strict=True)):
+        end = result.time[min(last, len(result.time) - 1)]
+        ax.axvspan(result.time[first], end, facecolor="none", edgecolor="#d62728", hatch="////",
+                   lw=0, label=None if number else "collision avoidance drives")  # fmt: skip
 
 
 def _velocity_figure(result: RunResult, states: set[str], columns: tuple[np.ndarray, ...],
@@ -41,8 +60,9 @@ def _velocity_figure(result: RunResult, states: set[str], columns: tuple[np.ndar
         ax.grid(alpha=0.3)
     handles, names = axes[0].get_legend_handles_labels()
     unique = dict(zip(names, handles, strict=True))
-    axes[0].legend(unique.values(), unique.keys(), fontsize=7, ncol=4, loc="upper right")
-    axes[1].legend(fontsize=7, loc="upper right")
+    # outside the axes, so no legend hides data
+    axes[0].legend(unique.values(), unique.keys(), fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axes[1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     axes[1].set_xlabel("simulated time [s]")
     axes[0].set_title(title)
     fig.tight_layout()
@@ -52,22 +72,30 @@ def _velocity_figure(result: RunResult, states: set[str], columns: tuple[np.ndar
 
 
 def save_run_figures(result: RunResult, world: WorldFile, mission_states: set[str],
-                     directory: str | Path, name: str, epsilon: float = 0.5) -> list[Path]:  # fmt: skip
+                     directory: str | Path, name: str, epsilon: float = 0.5,
+                     footprint: tuple[float, float] = (1.10, 0.65)) -> list[Path]:  # fmt: skip
     """Write ``position.png``, ``behavior_outputs.png`` and ``measured_velocities.png``."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(12, 7.5))
-    draw_world(ax, world, epsilon=epsilon)
+    heights = draw_world(ax, world, epsilon=epsilon)
+    if heights is not None:
+        fig.colorbar(heights, ax=ax, shrink=0.7, pad=0.01, label="obstacle height [m]")
     ax.plot(result.pose[:, 0], result.pose[:, 1], color="tab:blue", lw=1.5, label="path")
     ax.plot(*result.pose[0, :2], "o", color="tab:green", label="start")
     ax.plot(*result.pose[-1, :2], "s", color="black", label="finish")
+    x, y, theta = result.pose[-1]
+    corners = np.array([(-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1)]) * np.array(footprint) / 2
+    c, s = np.cos(theta), np.sin(theta)
+    ax.plot(x + c * corners[:, 0] - s * corners[:, 1], y + s * corners[:, 0] + c * corners[:, 1],
+            color="black", lw=1.2, label="final footprint")  # fmt: skip
     avoiding = np.array([d == "avoiding" for d in result.drivers])
     if avoiding.any():
         ax.plot(result.pose[avoiding, 0], result.pose[avoiding, 1], ".", color="tab:red", ms=3,
                 label="collision avoidance")  # fmt: skip
     for contact in result.contacts:
         ax.plot(contact.x, contact.y, "X", color="red", ms=10)
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.06), ncol=5, fontsize=8)
     ax.set_title(f"{name}: position output ({'accomplished' if result.success else result.reason})")
     fig.tight_layout()
     position = directory / "position.png"
