@@ -60,25 +60,25 @@ def _say(text: str) -> None:
 
 def _kind_of(path: Path) -> str | None:
     """The kind of ATEKS file ``path`` is, or None (unreadable, or not one of ours)."""
-    from ateks.inputs import _kind
+    from ateks.inputs import kind_of
     from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml
 
     try:
-        return _kind(load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES))
+        return kind_of(load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES))
     except InputError:
         return None
 
 
 def _require_kind(path: Path, wanted: str) -> None:
     """Exit 2 naming the kind a file is, when it is not the kind the command takes."""
-    from ateks.inputs import _kind
+    from ateks.inputs import kind_of
     from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml
 
     try:
         doc = load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES)
     except InputError:
         return  # the command's own loading reports what is wrong with it
-    kind = _kind(doc)
+    kind = kind_of(doc)
     if kind is not None and kind != wanted:
         hint = ""
         if kind == "scenario" and isinstance(doc.data, dict) and wanted in ("chart", "world"):

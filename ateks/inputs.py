@@ -26,9 +26,9 @@ def check_file(path: str | Path) -> str:
             doc = load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES)
         except InputError:
             raise common from None
-        if _kind(doc) != "world":
+        if kind_of(doc) != "world":
             raise common from None
-    kind = _kind(doc)
+    kind = kind_of(doc)
     if kind == "chart":
         check_chart_document(doc)
     elif kind == "scenario":
@@ -48,7 +48,8 @@ def check_file(path: str | Path) -> str:
     return kind
 
 
-def _kind(doc) -> str | None:
+def kind_of(doc) -> str | None:
+    """Which kind of ATEKS file a parsed document is, by its top-level keys (None: none of ours)."""
     if isinstance(doc.data, dict):
         return next((k for marker, k in MARKERS if marker in doc.data), None)
     return None
