@@ -350,11 +350,11 @@ class _RunProgress:
         self.leg = -1
 
     def update(self, tick) -> None:
-        leg = f"leg {tick.leg_index + 1}/{tick.leg_count} {tick.leg_kind}" if tick.leg_kind else ""
+        leg = f"leg {tick.leg_index + 1}/{tick.leg_count} {tick.leg.kind}" if tick.leg else ""
         if err.is_terminal:
             self.bar.update(self.task, completed=max(tick.leg_index, 0), total=tick.leg_count,
                             leg=leg, sim=f"{tick.time:6.1f} s simulated")  # fmt: skip
-        elif tick.leg_index != self.leg and tick.leg_kind and VERBOSITY["level"] >= 0:
+        elif tick.leg_index != self.leg and tick.leg and VERBOSITY["level"] >= 0:
             err.print(f"{self.title}: {leg} at {tick.time:.1f} s", markup=False)
         self.leg = tick.leg_index
         if VERBOSITY["level"] > 0:

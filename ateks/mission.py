@@ -14,6 +14,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from ateks.geometry import Pose2D
 from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
 from ateks.sim.world import NodeName, Point, WorldFile
@@ -179,3 +180,38 @@ def door_control_points(plan: BuildingPlan, door_name: str, approach_from: Point
     da = math.hypot(a[0] - approach_from[0], a[1] - approach_from[1])
     db = math.hypot(b[0] - approach_from[0], b[1] - approach_from[1])
     return (a, b) if da <= db else (b, a)
+
+
+def project_on_line(point: Point, a: Point, b: Point) -> Point:
+    """The foot of the perpendicular from ``point`` onto the line through a and b."""
+    ax, ay = a
+    dx, dy = b[0] - ax, b[1] - ay
+    t = ((point[0] - ax) * dx + (point[1] - ay) * dy) / (dx * dx + dy * dy)
+    return (ax + t * dx, ay + t * dy)
+
+
+def corridor_end(plan: BuildingPlan, leg: Leg) -> tuple[Point, Point]:
+    """(start, end) of the stretch of corridor a leg follows: to the leg's node or door (projected
+    on the centreline), or to the named end."""
+    corridor = plan.corridors[leg.corridor]
+    a, b = corridor.centerline
+    if leg.toward == "start":
+        a, b = b, a
+    if leg.node is not None:
+        b = project_on_line(plan.nodes[leg.node], a, b)
+    elif leg.door is not None:
+        b = project_on_line(plan.doors[leg.door].center, a, b)
+    return a, b
+
+
+def leg_goal(plan: BuildingPlan, leg: Leg, pose: Pose2D) -> Point:
+    """Where a leg ends, for behaviors that turn toward it (Fig. 10's heading adjustment)."""
+    if leg.control_points:
+        return leg.control_points[-1]
+    if leg.corridor is not None:
+        return corridor_end(plan, leg)[1]
+    if leg.door is not None:  # the near control point: the chair lines up before the door
+        return door_control_points(plan, leg.door, (pose.x, pose.y))[0]
+    if leg.node is not None:
+        return plan.nodes[leg.node]
+    return (pose.x + math.cos(pose.theta), pose.y + math.sin(pose.theta))

@@ -297,7 +297,7 @@ class Runner:
                 readings.measured_v, readings.measured_w, tuple(self._runtime.active()), driver,
                 tuple(events), readings, percepts, tuple(self._history.data_changes[changes_before:]),
                 self._cursor.index, len(self._cursor.plan.legs),
-                self._cursor.current.kind if self._cursor.current is not None else None,
+                self._cursor.current,
                 tuple((state, active.command.v, active.command.w) for state, active in self._active.items()
                       if active.command is not None),
             )  # fmt: skip

@@ -12,7 +12,8 @@ import math
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from behaviors.navigation import corridor_end, leg_perception, limit, require_leg, require_plan
+from ateks.mission import corridor_end
+from behaviors.navigation import leg_perception, limit, require_leg, require_plan
 
 
 class CorridorParams(BaseModel):

@@ -9,7 +9,7 @@ import numpy as np
 
 from ateks.behavior import BehaviorContext
 from ateks.geometry import Pose2D, wrap_angle
-from ateks.mission import Leg, door_control_points
+from ateks.mission import Leg
 from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
 
@@ -32,41 +32,6 @@ def require_leg(context: BehaviorContext) -> Leg:
     if context.leg is None:
         raise ValueError(f"state {context.state!r} runs before Decide picked a mission leg")
     return context.leg
-
-
-def corridor_end(plan: BuildingPlan, leg: Leg) -> tuple[Point, Point]:
-    """(start, end) of the stretch of corridor a leg follows: to the leg's node or door (projected
-    on the centreline), or to the named end."""
-    corridor = plan.corridors[leg.corridor]
-    a, b = corridor.centerline
-    if leg.toward == "start":
-        a, b = b, a
-    if leg.node is not None:
-        b = project_on_line(plan.nodes[leg.node], a, b)
-    elif leg.door is not None:
-        b = project_on_line(plan.doors[leg.door].center, a, b)
-    return a, b
-
-
-def leg_goal(plan: BuildingPlan, leg: Leg, pose: Pose2D) -> Point:
-    """Where a leg ends, for behaviors that turn toward it (Fig. 10's heading adjustment)."""
-    if leg.control_points:
-        return leg.control_points[-1]
-    if leg.corridor is not None:
-        return corridor_end(plan, leg)[1]
-    if leg.door is not None:  # the near control point: the chair lines up before the door
-        return door_control_points(plan, leg.door, (pose.x, pose.y))[0]
-    if leg.node is not None:
-        return plan.nodes[leg.node]
-    return (pose.x + math.cos(pose.theta), pose.y + math.sin(pose.theta))
-
-
-def project_on_line(point: Point, a: Point, b: Point) -> Point:
-    """The foot of the perpendicular from ``point`` onto the line through a and b."""
-    ax, ay = a
-    dx, dy = b[0] - ax, b[1] - ay
-    t = ((point[0] - ax) * dx + (point[1] - ay) * dy) / (dx * dx + dy * dy)
-    return (ax + t * dx, ay + t * dy)
 
 
 def bearing_to(pose: Pose2D, point: Point) -> float:

@@ -20,7 +20,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import Pose2D, segment_distance, wrap_angle
-from behaviors.navigation import leg_perception, limit, project_on_line, require_leg, require_plan
+from ateks.mission import project_on_line
+from behaviors.navigation import leg_perception, limit, require_leg, require_plan
 
 Segment = tuple[tuple[float, float], tuple[float, float]]
 

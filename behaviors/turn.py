@@ -15,8 +15,9 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import wrap_angle
+from ateks.mission import leg_goal
 from ateks.perception import points_after, swept_clearances
-from behaviors.navigation import bearing_to, leg_goal, leg_perception, limit, require_plan
+from behaviors.navigation import bearing_to, leg_perception, limit, require_plan
 
 
 class TurnParams(BaseModel):

@@ -17,8 +17,11 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from ateks.chart.loader import Chart
+from ateks.mission import door_control_points, leg_goal
 from ateks.perception import Percept, PerceptionParams
+from ateks.perception.forces import attraction, goal_in_robot_frame, resultant
 from ateks.perception.grid import cell_centres
+from ateks.plan import BuildingPlan
 from ateks.record.tick import TickRecord
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, compile_obstacles
 from ateks.sim.simulation import SimSpec
@@ -26,11 +29,16 @@ from ateks.sim.world import WorldFile
 
 BATCH = 100
 TIMELINE = "sim"
+#: The chair-frame force arrows: attraction to the leg's goal, repulsion, their resultant.
+FORCE_COLOURS = np.array([[40, 170, 60], [230, 40, 40], [40, 90, 230]], np.uint8)
+FORCE_LABELS = np.array(["attraction", "repulsion", "resultant"])
 #: The growing path: redrawn every PATH_EVERY ticks, through every PATH_STEP-th pose.
 PATH_EVERY, PATH_STEP = 10, 5
 #: Entities written once per tick (the read-back test checks them).
 PER_TICK = (
     "world/chair",
+    "world/goal",
+    "world/control_points",
     "chart/driver",
     "chart/leg",
     "world/chair/kinect/points",
@@ -65,6 +73,9 @@ class _Row:
     driver: str | None
     leg: str
     commands: tuple[tuple[str, float, float], ...]
+    goal: tuple[float, float] | None
+    control_points: list[tuple[float, float]]
+    forces: np.ndarray  # attraction, repulsion, resultant: (3, 2), chair frame
 
 
 def blueprint(regions: list[str]) -> rrb.Blueprint:
@@ -106,6 +117,7 @@ class RerunRecorder:
         self.stream.save(self.path, default_blueprint=blueprint(self.regions))
         self._pending: list[_Row] = []
         self._path_xy: list[tuple[float, float]] = []
+        self.plan = BuildingPlan.from_world(world)
         self._log_static(world)
 
     def _log_static(self, world: WorldFile) -> None:
@@ -138,6 +150,9 @@ class RerunRecorder:
                                                labels=[d.name for d in world.doors], radii=0.06,
                                                colors=[40, 160, 40]), static=True)  # fmt: skip
         log("world/path", rr.LineStrips3D.from_fields(colors=[[30, 100, 230]]), static=True)
+        log("world/goal", rr.Points3D.from_fields(colors=[[255, 200, 0]], radii=0.12), static=True)
+        log("world/control_points", rr.Points3D.from_fields(colors=[[255, 120, 0]], radii=0.07),
+            static=True)  # fmt: skip
         chair = self.spec.chair
         log("world/chair/footprint", rr.Boxes3D(half_sizes=[[chair.length / 2, chair.width / 2, 0.4]],
                                                 centers=[[0, 0, 0.4]], colors=[[230, 160, 30]]),
@@ -146,14 +161,31 @@ class RerunRecorder:
         log("world/chair/kinect", rr.Transform3D(translation=to_robot[:3, 3], mat3x3=to_robot[:3, :3]),
             static=True)  # fmt: skip
 
+    def _targets(self, tick: TickRecord, percept: Percept):
+        """What the chair is heading for on this leg, as it knows it (the plan and its pose
+        estimate), and the paper's fields there: attraction to the goal, the perceived
+        repulsion, their resultant."""
+        leg, estimate = tick.leg, tick.pose_estimate
+        goal, controls = None, []
+        if leg is not None and (leg.control_points or leg.corridor or leg.door or leg.node):
+            goal = leg_goal(self.plan, leg, estimate)
+            controls = list(leg.control_points)
+            if leg.door is not None and not controls:
+                controls = list(door_control_points(self.plan, leg.door, (estimate.x, estimate.y)))
+        pull = attraction(goal_in_robot_frame(estimate, *goal)) if goal is not None else np.zeros(2)
+        push = np.asarray(percept.repulsion, dtype=float)
+        return goal, controls, np.array([pull, push, resultant(pull, push, self.perception)])
+
     def record(self, tick: TickRecord) -> None:
         pose = tick.true_pose
+        percept = tick.percepts.get(self.perception)
+        goal, controls, forces = self._targets(tick, percept)
         self._pending.append(_Row(
             tick.time, pose.x, pose.y, pose.theta, tick.v_cmd, tick.w_cmd, tick.measured_v,
             tick.measured_w, tick.active_states, tick.frame.cloud[:: self.cloud_stride].copy(),
-            tick.frame.sonar, tick.percepts.get(self.perception), tick.driver,
-            f"{tick.leg_index + 1}/{tick.leg_count} {tick.leg_kind}" if tick.leg_kind else "-",
-            tick.commands,
+            tick.frame.sonar, percept, tick.driver,
+            f"{tick.leg_index + 1}/{tick.leg_count} {tick.leg.kind}" if tick.leg else "-",
+            tick.commands, goal, controls, forces,
         ))  # fmt: skip
         for event in tick.events:
             self.stream.set_time(TIMELINE, duration=tick.time)
@@ -231,7 +263,7 @@ class RerunRecorder:
         cones, cone_counts = [], []
         centres = cell_centres(self.perception).reshape(-1, 2)
         cell = np.array([self.perception.cell_uy / 2, self.perception.cell_ux / 2, 0.01])
-        grid_colours, fans, fan_counts, arrows = [], [], [], []
+        grid_colours, fans, fan_counts = [], [], []
         for tick in ticks:
             echoes = 0
             for (mx, my, yaw), reading in zip(mounts, tick.sonar, strict=True):
@@ -260,7 +292,6 @@ class RerunRecorder:
                 fans.append(np.array([[0, 0, 0.02], [r * math.cos(table.bisector[k]),
                                                      r * math.sin(table.bisector[k]), 0.02]]))  # fmt: skip
             fan_counts.append(len(used))
-            arrows.append(percept.repulsion)
         send(
             "world/chair/sonar", times, rr.LineStrips3D.columns(strips=cones).partition(cone_counts)
         )
@@ -276,10 +307,18 @@ class RerunRecorder:
         send(
             "world/chair/sectors", times, rr.LineStrips3D.columns(strips=fans).partition(fan_counts)
         )
-        vectors = np.array([(a[0], a[1], 0.0) for a in arrows])
+        forces = np.concatenate([tick.forces for tick in ticks])
         send("world/chair/forces", times, rr.Arrows3D.columns(
-            origins=np.tile([0.0, 0.0, 0.05], (n, 1)), vectors=vectors, colors=np.tile([230, 40, 40], (n, 1)),
-        ))  # fmt: skip
+            origins=np.tile([0.0, 0.0, 0.05], (3 * n, 1)),
+            vectors=np.column_stack((forces, np.zeros(len(forces)))),
+            colors=np.tile(FORCE_COLOURS, (n, 1)), labels=np.tile(FORCE_LABELS, n),
+        ).partition([3] * n))  # fmt: skip
+        goals = [np.array([[*tick.goal, 0.05]]) if tick.goal else np.zeros((0, 3)) for tick in ticks]
+        send("world/goal", times, rr.Points3D.columns(positions=np.concatenate(goals)).partition(
+            [len(g) for g in goals]))  # fmt: skip
+        controls = [np.array([[x, y, 0.05] for x, y in tick.control_points]).reshape(-1, 3) for tick in ticks]
+        send("world/control_points", times, rr.Points3D.columns(
+            positions=np.concatenate(controls)).partition([len(c) for c in controls]))  # fmt: skip
 
     def _state_of(self, region: str, active: tuple[str, ...]) -> str:
         """The region's active states, outermost first, as ``move_in_room/parking``."""

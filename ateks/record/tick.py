@@ -10,6 +10,7 @@ from ateks.geometry import Pose2D
 if TYPE_CHECKING:
     from ateks.behavior import PerceptionCache
     from ateks.chart.data import DataChange
+    from ateks.mission import Leg
     from ateks.readings import Readings
     from ateks.runner import RunResult
 
@@ -43,10 +44,10 @@ class TickRecord:
     frame: Readings
     percepts: PerceptionCache
     data_changes: tuple[DataChange, ...] = ()
-    #: The mission leg Decide picked last (-1 before the first), of how many, and its kind.
+    #: The mission leg Decide picked last (None, index -1, before the first), of how many legs.
     leg_index: int = -1
     leg_count: int = 0
-    leg_kind: str | None = None
+    leg: Leg | None = None
     #: Each active behavior's wish this tick, (state, v, w); ``driver`` names the one that won.
     commands: tuple[tuple[str, float, float], ...] = ()
 

@@ -3,11 +3,11 @@
 import pytest
 
 from ateks.geometry import Pose2D
-from ateks.mission import Leg
+from ateks.mission import Leg, leg_goal
 from ateks.plan import BuildingPlan
 from ateks.resources import DEFAULT_WORLD
 from ateks.sim.world import load_world
-from behaviors.navigation import leg_goal, sonar_weights
+from behaviors.navigation import sonar_weights
 
 PLAN = BuildingPlan.from_world(load_world(DEFAULT_WORLD))
 

@@ -257,3 +257,26 @@ def test_rerun_points_thins_the_recorded_cloud(tmp_path):
         points = series(recording, "/world/chair/kinect/points", "Points3D:positions")
         sizes[stride] = sum(len(cloud) for _, cloud in points)
     assert sizes[50] == pytest.approx(10 * sizes[500], rel=0.05)
+
+
+def test_the_recording_shows_the_legs_goal_its_control_points_and_the_three_forces(tmp_path):
+    from ateks.perception import PerceptionParams
+
+    scenario = load_scenario(relocated(tmp_path, "short.yaml", "time_limit: 300", "time_limit: 9"))
+    recording = tmp_path / "run.rrd"
+    result, _ = run_scenario(scenario, outputs=Outputs(recording, None, None), kinect=(160, 120))
+    goals = series(recording, "/world/goal", "Points3D:positions")
+    first_leg = [g for t, g in goals if t < 7.0 and g]
+    assert first_leg and all(np.allclose(g[0][:2], (4.0, 4.4)) for g in first_leg)  # node 2
+    controls = [c for t, c in series(recording, "/world/control_points", "Points3D:positions") if c]
+    door = [c for c in controls if len(c) == 2]
+    assert door and np.allclose(sorted(p[1] for p in door[0]), (5.0, 7.0), atol=1e-6)  # 1 m off door-a
+    forces = series(recording, "/world/chair/forces", "Arrows3D:vectors")
+    labels = series(recording, "/world/chair/forces", "Arrows3D:labels")
+    assert labels[0][1] == ["attraction", "repulsion", "resultant"] and len(forces) == len(result.time)
+    weights = PerceptionParams()
+    for _, (pull, push, total) in forces:
+        assert np.hypot(*pull[:2]) == pytest.approx(1.0, abs=1e-6) or not any(pull)
+        bounded = np.array(push[:2]) / max(1.0, float(np.hypot(*push[:2])))
+        expected = weights.attraction_weight * np.array(pull[:2]) + weights.repulsion_weight * bounded
+        np.testing.assert_allclose(total[:2], expected, atol=1e-5)
