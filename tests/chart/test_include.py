@@ -191,3 +191,18 @@ def test_a_failed_include_is_no_reason_for_its_parents_initial_to_be_wrong(tmp_p
         "    outcomes: {done: fin}\n  fin: {final: true}\n")
     found = problems(tmp_path / "chart.yaml")
     assert [f[4].split(":")[0] for f in found] == ["no such file"], found
+
+
+def test_includes_nested_deeper_than_the_bound_are_refused(tmp_path):
+    from ateks.chart.include import MAX_INCLUDE_DEPTH
+
+    for level in range(MAX_INCLUDE_DEPTH + 2):
+        body = (f"  inner:\n    include: level{level + 1}.yaml\n    outcomes: {{done: end}}\n"
+                "  end: {final: true}\n") if level <= MAX_INCLUDE_DEPTH else "  end: {final: true}\n"
+        (tmp_path / f"level{level}.yaml").write_text(f"subchart: level{level}\nstates:\n{body}")
+    chart = tmp_path / "chart.yaml"
+    chart.write_text("chart: deep\nstates:\n  top:\n    include: level0.yaml\n    outcomes: {done: end}\n"
+                     "  end: {final: true}\n")
+    found = problems(chart)
+    assert [f[4] for f in found] == [f"includes nest more than {MAX_INCLUDE_DEPTH} deep"]
+    assert found[0][0] == f"level{MAX_INCLUDE_DEPTH - 1}.yaml"
