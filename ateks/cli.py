@@ -58,33 +58,31 @@ def _say(text: str) -> None:
         (err if VERBOSITY["json"] else out).print(text, markup=False)
 
 
-def _kind_of(path: Path) -> str | None:
-    """The kind of ATEKS file ``path`` is, or None (unreadable, or not one of ours)."""
+def _document(path: Path, wanted: str | tuple[str, ...]):
+    """Read ``path`` once, within the bounds of the kind wanted; exit 2 when it cannot be read,
+    or when it is another kind of file, naming that kind (a scenario: and the file it names)."""
     from ateks.inputs import kind_of
     from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml
 
+    wanted = (wanted,) if isinstance(wanted, str) else wanted
     try:
-        return kind_of(load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES))
-    except InputError:
-        return None
-
-
-def _require_kind(path: Path, wanted: str) -> None:
-    """Exit 2 naming the kind a file is, when it is not the kind the command takes."""
-    from ateks.inputs import kind_of
-    from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml
-
-    try:
-        doc = load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES)
-    except InputError:
-        return  # the command's own loading reports what is wrong with it
+        doc = load_yaml(path, **({"max_bytes": WORLD_MAX_BYTES, "max_values": WORLD_MAX_VALUES}
+                                 if wanted == ("world",) else {}))  # fmt: skip
+    except InputError as common:  # too big for the kind wanted: perhaps a world given by mistake
+        try:
+            doc = load_yaml(path, max_bytes=WORLD_MAX_BYTES, max_values=WORLD_MAX_VALUES)
+        except InputError:
+            _report(common)
+        if kind_of(doc) != "world":
+            _report(common)
     kind = kind_of(doc)
-    if kind is not None and kind != wanted:
+    if kind is not None and kind not in wanted:
         hint = ""
-        if kind == "scenario" and isinstance(doc.data, dict) and wanted in ("chart", "world"):
-            hint = f"; its {wanted} is {doc.data.get(wanted)!r}"
-        err.print(f"{path}: this is a {kind} file, not a {wanted}{hint}", markup=False)
+        if kind == "scenario" and isinstance(doc.data, dict) and wanted[0] in ("chart", "world"):
+            hint = f"; its {wanted[0]} is {doc.data.get(wanted[0])!r}"
+        err.print(f"{path}: this is a {kind} file, not a {wanted[0]}{hint}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
+    return doc
 
 
 def _warn_broken_plugins() -> None:
@@ -280,16 +278,16 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
 
     from ateks.chart.checks import outside_events
     from ateks.faults import fault_problems
-    from ateks.scenario import load_scenario
+    from ateks.scenario import check_scenario_document
     from ateks.session import Outputs, run_scenario
 
     resolution = _resolution(kinect)
     _warn_broken_plugins()
-    _require_kind(scenario, "scenario")
+    doc = _document(scenario, "scenario")
     to_stdout = json_file == Path("-")
     VERBOSITY["json"] = to_stdout
     try:
-        loaded = load_scenario(scenario)
+        loaded = check_scenario_document(doc)
     except InputError as error:
         _report(error)
     sonars = [mount.name for mount in loaded.spec.sim.sonar.mounts]
@@ -348,10 +346,11 @@ class _RunProgress:
     def __init__(self, title: str, bar, task):
         self.title, self.bar, self.task = title, bar, task
         self.leg = -1
+        self.terminal = err.is_terminal
 
     def update(self, tick) -> None:
         leg = f"leg {tick.leg_index + 1}/{tick.leg_count} {tick.leg.kind}" if tick.leg else ""
-        if err.is_terminal:
+        if self.terminal:
             self.bar.update(self.task, completed=max(tick.leg_index, 0), total=tick.leg_count,
                             leg=leg, sim=f"{tick.time:6.1f} s simulated")  # fmt: skip
         elif tick.leg_index != self.leg and tick.leg and VERBOSITY["level"] >= 0:
@@ -390,22 +389,24 @@ def sweep(
     )
 
     from ateks.faults import fault_problems
-    from ateks.scenario import load_scenario
+    from ateks.inputs import kind_of
+    from ateks.scenario import check_scenario_document
     from ateks.sweep.command import SweepOutputs, missing_runs
     from ateks.sweep.command import sweep as run_sweep
-    from ateks.sweep.local import load_rows
+    from ateks.sweep.local import saved_keys
     from ateks.sweep.plan import grid, parse_seeds
-    from ateks.sweep.spec import load_sweep
+    from ateks.sweep.spec import check_sweep_document
 
     _warn_broken_plugins()
-    if len(scenarios) == 1 and _kind_of(scenarios[0]) == "sweep":
+    docs = [_document(path, ("scenario", "sweep")) for path in scenarios]
+    if len(docs) == 1 and kind_of(docs[0]) == "sweep":
         given = [name for name, value in (("--seeds", seeds != "0-9"), ("--kinect", kinect),
                                           ("--fault", fault)) if value]  # fmt: skip
         if given:
             err.print(f"{scenarios[0]} is a sweep file: write {', '.join(given)} in it", markup=False)
             raise typer.Exit(EXIT_BAD_INPUT)
         try:
-            runs = load_sweep(scenarios[0]).runs
+            runs = check_sweep_document(docs[0]).runs
         except InputError as error:
             _report(error)
     else:
@@ -417,10 +418,12 @@ def sweep(
         resolutions = [_resolution(text) for text in kinect] if kinect else [None]
         faults = [_fault(text) for text in fault or ()]
         problems = []
-        for path in scenarios:
-            _require_kind(path, "scenario")
+        for path, doc in zip(scenarios, docs, strict=True):
+            if kind_of(doc) == "sweep":
+                err.print(f"{path}: a sweep file is swept alone", markup=False)
+                raise typer.Exit(EXIT_BAD_INPUT)
             try:
-                loaded = load_scenario(path)
+                loaded = check_scenario_document(doc)
             except InputError as error:
                 problems.extend(error.diagnostics)
                 continue
@@ -432,7 +435,7 @@ def sweep(
             _report(InputError(problems))
         runs = grid([str(path) for path in scenarios], chosen_seeds, resolutions, [tuple(fault or ())])
     outputs = SweepOutputs(output)
-    if load_rows(outputs.rows) and not resume:
+    if saved_keys(outputs.rows) and not resume:
         err.print(f"{output} holds rows of a sweep already: add --resume to complete it, or choose "
                   "another --out", markup=False)  # fmt: skip
         raise typer.Exit(EXIT_BAD_INPUT)
@@ -468,11 +471,10 @@ def draw(
 ):
     """Render a world map (obstacles coloured by height, doors, nodes) to a PNG."""
     from ateks.record.worldmap import save_world_figure
-    from ateks.sim.world import load_world
+    from ateks.sim.world import check_world_document
 
-    _require_kind(world, "world")
     try:
-        loaded = load_world(world)
+        loaded = check_world_document(_document(world, "world"))
     except InputError as error:
         _report(error)
     _say(f"wrote {save_world_figure(loaded, output)}")
@@ -540,14 +542,13 @@ def chart_export(
 def _write_chart_as(chart: Path, fmt: str, formats: tuple[str, ...], output: Path | None,
                     make: Callable) -> None:  # fmt: skip
     """Load a chart and write ``make(chart, fmt)`` to ``output`` (stdout without one)."""
-    from ateks.chart.loader import load_chart
+    from ateks.chart.loader import check_chart_document
 
     if fmt not in formats:
         err.print(f"unknown format {fmt!r}; use {' or '.join(formats)}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
-    _require_kind(chart, "chart")
     try:
-        loaded = load_chart(chart)
+        loaded = check_chart_document(_document(chart, "chart"))
     except InputError as error:
         _report(error)
     text = make(loaded, fmt)

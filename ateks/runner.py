@@ -192,6 +192,7 @@ class Runner:
         self.stop_on_contact = stop_on_contact
         self.stop_request = stop_request
         self.outside_events = frozenset(outside_events(chart.nodes))
+        self._data_check = ChartData(chart.data)
         self.timeline = sorted(events, key=lambda e: e.at)
         for timed in self.timeline:
             self._check_outside(timed.event, timed.data)
@@ -213,9 +214,8 @@ class Runner:
             routed = ", ".join(sorted(self.outside_events)) or "none"
             raise ValueError(f"chart {self.chart.name!r} routes no event {event!r} under on: "
                              f"(routed: {routed})")  # fmt: skip
-        check = ChartData(self.chart.data)
         for key, value in data.items():
-            check.check(key, value)
+            self._data_check.check(key, value)
 
     def run(self) -> RunResult:
         """Fly the mission to a final state, the time limit, a contact or a fault."""

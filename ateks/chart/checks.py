@@ -342,7 +342,7 @@ def check_route(route: Route, loc: Loc, data: Mapping[str, DataKey], names: Mapp
             problems.add(where, f"no data key {key!r} (keys: {known})", key=True)
             continue
         spec = data[key]
-        if isinstance(value, str) and spec.type in ("number", "bool"):
+        if spec.is_expression(value):
             try:
                 kind = parse(value).check(names)
             except ExprError as error:
@@ -350,8 +350,8 @@ def check_route(route: Route, loc: Loc, data: Mapping[str, DataKey], names: Mapp
                 continue
             if kind.kind != spec.type or kind.optional:
                 problems.add(where, f"data.{key} is a {spec.type}; this is {kind.describe()}")
-        elif spec.problem(value):
-            problems.add(where, f"data.{key}: {value!r} {spec.problem(value)}")
+        elif (problem := spec.problem(value)) is not None:
+            problems.add(where, f"data.{key}: {value!r} {problem}")
 
 
 def check_behaviors(

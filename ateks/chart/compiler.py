@@ -44,8 +44,8 @@ def _when(expr: Expr) -> Callable[..., bool]:
 def _assign(values: dict[str, Any], data: dict[str, DataKey], by: str) -> Callable[..., None]:
     """A ``set:`` as a transition's ``before`` action (its ``on`` content runs twice on a route
     into a history state in python-statemachine 3.2)."""
-    parsed = {key: parse(value) if isinstance(value, str) and data[key].type in ("number", "bool")
-              else value for key, value in values.items()}  # fmt: skip
+    parsed = {key: parse(value) if data[key].is_expression(value) else value
+              for key, value in values.items()}  # fmt: skip
 
     def assign(machine: StateChart, source: State | None = None, **_: Any) -> None:
         scope = machine.ateks_scope

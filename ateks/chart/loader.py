@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 from pydantic import BaseModel
@@ -41,7 +42,7 @@ class Chart:
     def name(self) -> str:
         return self.spec.chart
 
-    @property
+    @cached_property
     def data(self) -> dict[str, DataKey]:
         """Every data key of a run: those declared and the retry counters."""
         return chart_data(self.spec, self.nodes)

@@ -83,6 +83,10 @@ class DataKey(BaseModel):
             return Type("string", values=self.values)
         return {"number": NUMBER, "string": STRING, "bool": BOOL}[self.type]
 
+    def is_expression(self, value: Any) -> bool:
+        """A ``set:`` value for this key is an expression: a string for a number or bool key."""
+        return isinstance(value, str) and self.type in ("number", "bool")
+
     def problem(self, value: Any) -> str | None:
         """Why ``value`` cannot be stored in this key (None when it can)."""
         if self.type == "number":

@@ -118,7 +118,7 @@ def export_scxml(chart: Chart) -> str:
                     attributes[ateks("when")] = route.when
                 transition = ET.SubElement(element, tag("transition"), attributes)
                 for key, value in route.assign.items():
-                    if isinstance(value, str) and data[key].type in ("number", "bool"):
+                    if data[key].is_expression(value):
                         expr = ecmascript(value) or value
                     else:
                         expr = _literal(value)

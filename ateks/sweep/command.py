@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ateks.sweep.local import fly_local, load_rows
+from ateks.sweep.local import fly_local, load_rows, saved_keys
 from ateks.sweep.plan import Run
 from ateks.sweep.table import save_success_figure, summarise, write_parquet, write_summary
 
@@ -34,30 +34,27 @@ class SweepOutputs:
 
 def missing_runs(runs: list[Run], outputs: SweepOutputs) -> list[Run]:
     """The runs whose row is not saved yet (``--resume`` flies only these)."""
-    saved = load_rows(outputs.rows)
+    saved = saved_keys(outputs.rows)
     return [run for run in runs if run.key not in saved]
 
 
 def sweep(runs: list[Run], outputs: SweepOutputs, jobs: int, done=lambda row: None) -> list[dict[str, Any]]:
-    """Fly the missing runs, then write the outputs from every row of ``runs`` saved so far; the
-    outputs are written even when the flying is interrupted."""
+    """Fly the missing runs, then write the outputs from every row of ``runs`` saved so far (even
+    when the flying is interrupted); the summary per configuration."""
     try:
         fly_local(missing_runs(runs, outputs), outputs.rows, jobs, done)
     finally:
-        write_outputs(runs, outputs)
-    return summarise(rows_of(runs, outputs))
+        summary = write_outputs(runs, outputs)
+    return summary
 
 
-def rows_of(runs: list[Run], outputs: SweepOutputs) -> list[dict[str, Any]]:
+def write_outputs(runs: list[Run], outputs: SweepOutputs) -> list[dict[str, Any]]:
     saved = load_rows(outputs.rows)
-    return [saved[run.key] for run in runs if run.key in saved]
-
-
-def write_outputs(runs: list[Run], outputs: SweepOutputs) -> None:
-    rows = rows_of(runs, outputs)
+    rows = [saved[run.key] for run in runs if run.key in saved]
     if not rows:
-        return
+        return []
     write_parquet(rows, outputs.parquet)
     summary = summarise(rows)
     write_summary(summary, outputs.summary)
     save_success_figure(summary, outputs.figure)
+    return summary

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import time
 import traceback
 from typing import Any
@@ -15,9 +14,8 @@ METRIC_COLUMNS = ("path_length", "min_clearance", "max_abs_v", "max_abs_w", "rms
 
 
 def warm_worker() -> None:
-    """A pool worker's start: one numba thread (two workers on two cores must not fight over
-    them), and the heavy imports done once, so each run pays only for itself."""
-    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+    """A pool worker's start: the heavy imports done once, so each run pays only for itself (its
+    one numba thread comes from the environment the pool's parent sets)."""
     import ateks.scenario  # noqa: F401
     import ateks.session  # noqa: F401
 

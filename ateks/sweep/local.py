@@ -30,6 +30,11 @@ def save_row(folder: Path, row: Row) -> None:
     os.replace(partial, folder / f"{row['key']}.json")
 
 
+def saved_keys(folder: Path) -> set[str]:
+    """The keys of the rows saved so far, from their file names (no file is read)."""
+    return {path.stem for path in folder.glob("*.json")} if folder.is_dir() else set()
+
+
 def load_rows(folder: Path) -> dict[str, Row]:
     """The rows saved so far, by run key."""
     if not folder.is_dir():

@@ -55,3 +55,17 @@ def test_hand_overs_from_standstill_or_outside_the_mission_are_not_counted():
     assert moving_transitions(standing, LEAVES) == []
     outside = run_of([0.5] * 30, [("watching", 0.0, 2.0), ("follow_corridor", 2.0, 3.0)])
     assert moving_transitions(outside, LEAVES) == []
+
+
+def test_the_shipped_charts_mission_leaves_leave_the_safety_and_user_regions_out():
+    """A region with only a failure final (safety, user) does not end a mission: its states
+    are not hand-overs of the mission (the first one used to read 'watching' -> 'door_approach')."""
+    from ateks.chart.loader import load_chart
+    from ateks.record.metrics import mission_leaves
+    from ateks.resources import REPO_ROOT
+
+    paper = mission_leaves(load_chart(REPO_ROOT / "statecharts" / "ateks.yaml"))
+    assert {"approach", "door_pass", "follow_corridor", "turn"} <= paper
+    assert not paper & {"watching", "avoiding", "escaping"}
+    user = mission_leaves(load_chart(REPO_ROOT / "statecharts" / "ateks_user.yaml"))
+    assert "paused" in user and not user & {"riding", "stopped", "watching"}
