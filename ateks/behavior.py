@@ -193,6 +193,11 @@ class Behavior:
     #: runs in a state that a leg's ``start_<kind>`` enters; ``ateks check`` rejects a leg that
     #: lacks one, before the run.
     leg_needs: ClassVar[tuple[str, ...]] = ()
+    #: The profile this class implements, and the behavior it stands in for under that profile
+    #: (see :mod:`ateks.profiles`): ``paper_turn`` has ``profile = "paper"``, ``variant_of =
+    #: "turn"``, and runs wherever a chart names ``turn`` while the paper profile is on.
+    profile: ClassVar[str] = "default"
+    variant_of: ClassVar[str | None] = None
 
     def __init__(self, params: BaseModel | None = None):
         self.params = params if params is not None else self.Params()

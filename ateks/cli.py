@@ -228,6 +228,9 @@ def run(
     event: Annotated[list[str] | None, typer.Option(
         "--event", help="send an outside event at a simulated time, SECONDS:EVENT, e.g. 20:user_stop"
     )] = None,  # fmt: skip
+    profile: Annotated[str | None, typer.Option(
+        "--profile", help="behavior profile: default (ours) or paper (the paper's method); "
+        "overrides the scenario's, a leg's own still wins")] = None,  # fmt: skip
 ):
     """Fly a scenario; exit 0 when the mission is accomplished, 1 when it failed, 2 for bad input,
     130 after Ctrl-C and 143 after SIGTERM (the recording and metrics are written either way).
@@ -238,7 +241,7 @@ def run(
     events = [_event(text) for text in event or ()]
     with stop_on_signals() as stop:
         code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop, faults, events,
-                    rerun_points)  # fmt: skip
+                    rerun_points, profile)  # fmt: skip
     raise typer.Exit(code)
 
 
@@ -270,7 +273,8 @@ def _fault(text: str):
 
 def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path | None,
          seed: int | None, kinect: str | None, output: Path, stop: StopRequest,
-         faults: list, events: list, rerun_points: int = 100) -> int:  # fmt: skip
+         faults: list, events: list, rerun_points: int = 100,
+         profile: str | None = None) -> int:  # fmt: skip
     import json
     import tempfile
 
@@ -278,6 +282,7 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
 
     from ateks.chart.checks import outside_events
     from ateks.faults import fault_problems
+    from ateks.profiles import PROFILES, profile_problems
     from ateks.scenario import check_scenario_document
     from ateks.session import Outputs, run_scenario
 
@@ -301,8 +306,16 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
                       f"{timed.event!r} under on: (routed: {', '.join(sorted(routed)) or 'none'})",
                       markup=False)  # fmt: skip
             return EXIT_BAD_INPUT
+    if profile is not None:
+        problems = [f"unknown profile (known: {', '.join(PROFILES)})"] if profile not in PROFILES \
+            else profile_problems(loaded.chart, profile)  # fmt: skip
+        for problem in problems:
+            err.print(f"--profile {profile}: {problem}", markup=False)
+        if problems:
+            return EXIT_BAD_INPUT
+    used_profile = profile or loaded.spec.profile
     used_seed = loaded.spec.seed if seed is None else seed
-    outputs = Outputs.default(loaded, used_seed, output)
+    outputs = Outputs.default(loaded, used_seed, output, used_profile)
     scratch = tempfile.TemporaryDirectory() if to_stdout else None
     if rerun or plots or json_file:
         metrics_file = Path(scratch.name) / "metrics.json" if scratch else json_file
@@ -316,7 +329,7 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
         result, metrics = run_scenario(
             loaded, seed=used_seed, kinect=resolution, outputs=outputs, progress=progress.update,
             cloud_stride=rerun_points,
-            stop_request=stop, faults=faults, events=events,
+            stop_request=stop, faults=faults, events=events, profile=used_profile,
         )  # fmt: skip
     for path in (outputs.rerun, outputs.plots, None if to_stdout else outputs.json):
         if path is not None:
@@ -371,6 +384,9 @@ def sweep(
         "--kinect", help="Kinect resolution WxH; repeat it for a grid (default: each scenario's)")] = None,
     fault: Annotated[list[str] | None, typer.Option(
         "--fault", help="a fault for every run, KIND[:key=value,...]; repeat for more")] = None,
+    profile: Annotated[list[str] | None, typer.Option(
+        "--profile", help="behavior profile, default or paper; repeat it for a grid (default: each "
+        "scenario's)")] = None,  # fmt: skip
     jobs: Annotated[int | None, typer.Option(min=1, help="worker processes (default: the cores)")] = None,
     resume: Annotated[bool, typer.Option(help="fly only the runs OUT has no row for")] = False,
 ):
@@ -390,6 +406,7 @@ def sweep(
 
     from ateks.faults import fault_problems
     from ateks.inputs import kind_of
+    from ateks.profiles import PROFILES
     from ateks.scenario import check_scenario_document
     from ateks.sweep.command import SweepOutputs, missing_runs
     from ateks.sweep.command import sweep as run_sweep
@@ -401,7 +418,7 @@ def sweep(
     docs = [_document(path, ("scenario", "sweep")) for path in scenarios]
     if len(docs) == 1 and kind_of(docs[0]) == "sweep":
         given = [name for name, value in (("--seeds", seeds != "0-9"), ("--kinect", kinect),
-                                          ("--fault", fault)) if value]  # fmt: skip
+                                          ("--fault", fault), ("--profile", profile)) if value]  # fmt: skip
         if given:
             err.print(f"{scenarios[0]} is a sweep file: write {', '.join(given)} in it", markup=False)
             raise typer.Exit(EXIT_BAD_INPUT)
@@ -417,6 +434,11 @@ def sweep(
             raise typer.Exit(EXIT_BAD_INPUT) from None
         resolutions = [_resolution(text) for text in kinect] if kinect else [None]
         faults = [_fault(text) for text in fault or ()]
+        for name in profile or ():
+            if name not in PROFILES:
+                err.print(f"--profile {name}: unknown profile (known: {', '.join(PROFILES)})",
+                          markup=False)  # fmt: skip
+                raise typer.Exit(EXIT_BAD_INPUT)
         problems = []
         for path, doc in zip(scenarios, docs, strict=True):
             if kind_of(doc) == "sweep":
@@ -433,7 +455,8 @@ def sweep(
                 raise typer.Exit(EXIT_BAD_INPUT)
         if problems:
             _report(InputError(problems))
-        runs = grid([str(path) for path in scenarios], chosen_seeds, resolutions, [tuple(fault or ())])
+        runs = grid([str(path) for path in scenarios], chosen_seeds, resolutions, [tuple(fault or ())],
+                    list(profile) if profile else [None])
     outputs = SweepOutputs(output)
     if saved_keys(outputs.rows) and not resume:
         err.print(f"{output} holds rows of a sweep already: add --resume to complete it, or choose "
@@ -462,6 +485,58 @@ def sweep(
     for path in (outputs.parquet, outputs.summary, outputs.figure):
         if path.exists():
             _say(f"wrote {path}")
+
+
+@app.command()
+def compare(
+    scenarios: Annotated[list[Path], typer.Argument(help="scenario files")],
+    output: Annotated[Path, typer.Option("--out", help="folder for the sweep rows and compare.md")],
+    profiles: Annotated[str, typer.Option(help="comma list of profiles")] = "paper,default",
+    seeds: Annotated[str, typer.Option(help="N, A-B, or a comma list of those")] = "0-9",
+    kinect: Annotated[str | None, typer.Option("--kinect", help="Kinect resolution WxH")] = None,
+    jobs: Annotated[int | None, typer.Option(min=1, help="worker processes (default: the cores)")] = None,
+):
+    """Fly every scenario under each profile over the same seeds and print the comparison table
+    (success, time, path, clearance, corridor deviation, oscillation, speed kept at hand-overs)
+    as Markdown; OUT/compare.md keeps it. Rows already in OUT are reused."""
+    import os
+
+    from ateks.profiles import PROFILES
+    from ateks.scenario import check_scenario_document
+    from ateks.sweep.command import SweepOutputs, missing_runs
+    from ateks.sweep.command import sweep as run_sweep
+    from ateks.sweep.compare import comparison, markdown
+    from ateks.sweep.local import load_rows
+    from ateks.sweep.plan import grid, parse_seeds
+
+    chosen = [name.strip() for name in profiles.split(",") if name.strip()]
+    unknown = [name for name in chosen if name not in PROFILES]
+    if unknown or not chosen:
+        err.print(f"--profiles {profiles!r}: known profiles are {', '.join(PROFILES)}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    try:
+        chosen_seeds = parse_seeds(seeds)
+    except ValueError as exc:
+        err.print(f"--seeds {seeds!r}: {exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    problems = []
+    for path in scenarios:
+        try:
+            check_scenario_document(_document(path, "scenario"))
+        except InputError as error:
+            problems.extend(error.diagnostics)
+    if problems:
+        _report(InputError(problems))
+    runs = grid([str(path) for path in scenarios], chosen_seeds, [_resolution(kinect)], [()], chosen)
+    outputs = SweepOutputs(output)
+    workers = jobs or os.cpu_count() or 1
+    _say(f"{len(runs)} runs, {len(missing_runs(runs, outputs))} to fly on {workers} worker(s)")
+    run_sweep(runs, outputs, workers)
+    saved = load_rows(outputs.rows)
+    table = markdown(comparison(saved[run.key] for run in runs if run.key in saved))
+    output.mkdir(parents=True, exist_ok=True)
+    (output / "compare.md").write_text(table)
+    out.print(table, markup=False, end="")
 
 
 @app.command()

@@ -17,6 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from ateks.geometry import Pose2D
 from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
+from ateks.profiles import Profile
 from ateks.sim.world import NodeName, Point, WorldFile
 from ateks.yamlsource import Loc
 
@@ -52,6 +53,9 @@ class Leg(BaseModel):
     )
     params: dict[str, dict[str, Any]] = Field(
         default_factory=dict, description="params overrides per behavior name, for this leg only"
+    )
+    profile: Profile | None = Field(
+        None, description="profile of this leg's behaviors: default or paper (default: the run's)"
     )
 
     @model_validator(mode="after")

@@ -29,10 +29,11 @@ from ateks.chart.schema import TIMEOUT, TimedEvent
 from ateks.chart.scope import Scope
 from ateks.geometry import Pose2D
 from ateks.localization import Odometry, PoseFilter
-from ateks.mission import MissionCursor, MissionPlan
+from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.perception import NearFieldMemory, PerceptionParams
 from ateks.plan import BuildingPlan
 from ateks.plant import Plant
+from ateks.profiles import DEFAULT_PROFILE, PROFILES, variants
 from ateks.readings import PlantFrame
 from ateks.record.tick import ChartEvent, Recorder, TickRecord
 from ateks.sim.physics import Contact
@@ -180,8 +181,11 @@ class Runner:
         stop_on_contact: bool = True,
         stop_request: Callable[[], str | None] | None = None,
         events: Sequence[TimedEvent] = (),
+        profile: str = DEFAULT_PROFILE,
     ):
         self.chart = chart
+        self.profile = profile
+        self._variants = {name: variants(name) for name in PROFILES}
         self.plant = plant
         self.mission = mission
         self.start_pose = start
@@ -451,6 +455,11 @@ class Runner:
         if bound is not None:
             cls, params = bound
             leg = self._cursor.current
+            try:
+                cls, params = self._profiled(cls, params, leg)
+            except Fault as fault:
+                self._fault = self._fault or fault
+                raise
             first_start = suspended.context.start_time if resuming and suspended.context else None
             context = BehaviorContext(
                 state=state, start_time=self._time if first_start is None else first_start,
@@ -463,9 +472,6 @@ class Runner:
                     behavior = suspended
                     behavior.resume(context)
                 else:
-                    if leg is not None and cls.name in leg.params:
-                        params = cls.Params.model_validate({**params.model_dump(),
-                                                            **leg.params[cls.name]})  # fmt: skip
                     behavior = self._instance(state, cls, params, context)
                     behavior.start(context)
             except Exception as exc:
@@ -475,6 +481,23 @@ class Runner:
                     f"{type(exc).__name__}: {exc}")  # fmt: skip
                 raise self._fault from exc
         self._active[state] = _Active(behavior, self._time)
+
+    def _profiled(self, cls: type[Behavior], params: BaseModel,
+                  leg: Leg | None) -> tuple[type[Behavior], BaseModel]:  # fmt: skip
+        """The class the leg's profile (else the run's) runs for ``cls``, with the chart state's
+        params and the leg's overrides for that class (``params: {paper_turn: ...}`` for the
+        paper's Turn: params belong to one implementation)."""
+        profile = leg.profile if leg is not None and leg.profile is not None else self.profile
+        chosen = self._variants[profile].get(cls.name, cls)
+        overrides = leg.params.get(chosen.name, {}) if leg is not None else {}
+        try:
+            if chosen is not cls or overrides:
+                params = chosen.Params.model_validate(
+                    {**params.model_dump(exclude_unset=True), **overrides})
+        except ValueError as exc:
+            raise Fault(f"behavior {chosen.name!r} (profile {profile}) does not take the params "
+                        f"given for {cls.name!r}: {exc}") from exc  # fmt: skip
+        return chosen, params
 
     def _completions(self, final: str) -> list[_Pending]:
         """A final state completes its region; a ``done_when: any`` parallel state completes

@@ -20,6 +20,7 @@ from ateks.faults import Fault, fault_problems
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
+from ateks.profiles import DEFAULT_PROFILE, PROFILES, Profile, profile_problems, variants
 from ateks.sim.simulation import SimSpec
 from ateks.sim.world import Coordinate, NodeName, WorldFile, load_world
 from ateks.yamlsource import (
@@ -64,6 +65,8 @@ class ScenarioFile(BaseModel):
         default_factory=dict, description="PerceptionParams overrides"
     )
     sim: SimSpec = Field(default_factory=SimSpec, description="chair and sensor specs")
+    profile: Profile = Field(DEFAULT_PROFILE, description="behavior profile: default (ours) or "
+                             "paper (the paper's method); a leg's own profile wins for its leg")
     mission: list[Leg] = Field(min_length=1)
     faults: list[Fault] = Field(default_factory=list, max_length=100,
                                 description="sensor and actuator faults to inject (ateks.faults)")
@@ -97,7 +100,13 @@ class Scenario:
 def _leg_params_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) -> list:
     """Each leg's ``params`` must name behaviors of the chart and validate against their Params."""
     problems = []
-    bound = {cls.name: (cls, params) for cls, params in chart.behaviors.values()}
+    bound = {}
+    for cls, params in chart.behaviors.values():
+        bound[cls.name] = (cls, params)
+        for profile in PROFILES:  # a leg may tune the class a profile runs in its place
+            variant = variants(profile).get(cls.name)
+            if variant is not None:
+                bound[variant.name] = (variant, params)
     for index, leg in enumerate(mission.legs):
         for name, overrides in leg.params.items():
             base = ("mission", index, "params", name)
@@ -108,7 +117,7 @@ def _leg_params_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) 
                 continue
             cls, params = bound[name]
             try:
-                cls.Params.model_validate({**params.model_dump(), **overrides})
+                cls.Params.model_validate({**params.model_dump(exclude_unset=True), **overrides})
             except ValidationError as exc:
                 problems.extend(validation_diagnostics(doc, exc, cls.Params, base=base))
     return problems
@@ -202,6 +211,12 @@ def check_scenario_document(
         problems.append(doc.diagnostic(("mission", index, key), message))
     problems.extend(_leg_params_problems(doc, mission, chart))
     problems.extend(_leg_target_problems(doc, mission, chart))
+    problems.extend(doc.diagnostic(("profile",) if "profile" in data else (), message)
+                    for message in profile_problems(chart, spec.profile))  # fmt: skip
+    for index, leg in enumerate(mission.legs):
+        if leg.profile is not None and leg.profile != spec.profile:
+            problems.extend(doc.diagnostic(("mission", index, "profile"), message)
+                            for message in profile_problems(chart, leg.profile))  # fmt: skip
     routed = {outcome for node in chart.nodes.values() for outcome in node.routed()}
     for index, leg in enumerate(mission.legs):
         if leg.event() not in routed:

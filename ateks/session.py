@@ -15,6 +15,7 @@ from pathlib import Path
 from ateks.chart.schema import TimedEvent
 from ateks.faults import Fault, with_faults
 from ateks.plant import SimulatedPlant
+from ateks.profiles import DEFAULT_PROFILE
 from ateks.record.metrics import Metrics, compute_metrics, mission_leaves
 from ateks.record.plots import save_run_figures
 from ateks.record.rerun_recorder import RerunRecorder
@@ -33,8 +34,12 @@ class Outputs:
     json: Path | None = None
 
     @classmethod
-    def default(cls, scenario: Scenario, seed: int, base: Path = Path("runs")) -> Outputs:
-        folder = base / f"{scenario.spec.name}-{seed}"
+    def default(cls, scenario: Scenario, seed: int, base: Path = Path("runs"),
+                profile: str = DEFAULT_PROFILE) -> Outputs:  # fmt: skip
+        """``base/<scenario>-<seed>``, or ``base/<scenario>-<profile>-<seed>`` for another
+        profile than the default, so two profiles' runs sit side by side."""
+        tag = "" if profile == DEFAULT_PROFILE else f"-{profile}"
+        folder = base / f"{scenario.spec.name}{tag}-{seed}"
         if folder.resolve().parent != base.resolve():
             raise ValueError(f"run folder {folder} is not inside {base}")
         return cls(folder / "run.rrd", folder / "plots", folder / "metrics.json")
@@ -43,9 +48,10 @@ class Outputs:
 class ReportRecorder:
     """Writes metrics (JSON) and the paper's figures when the run closes, however it closed."""
 
-    def __init__(self, scenario: Scenario, outputs: Outputs):
+    def __init__(self, scenario: Scenario, outputs: Outputs, profile: str = DEFAULT_PROFILE):
         self.scenario = scenario
         self.outputs = outputs
+        self.profile = profile
         self.started = time.perf_counter()
         self.metrics: Metrics | None = None
 
@@ -66,15 +72,20 @@ class ReportRecorder:
         self._write_json(self.metrics.as_dict())
         if self.outputs.plots is not None:
             save_run_figures(result, scenario.world, mission_leaves(scenario.chart), self.outputs.plots,
-                             scenario.spec.name, epsilon=scenario.perception.epsilon,
+                             self._title(), epsilon=scenario.perception.epsilon,
                              footprint=(chair.length, chair.width))  # fmt: skip
 
+
+    def _title(self) -> str:
+        name = self.scenario.spec.name
+        return name if self.profile == DEFAULT_PROFILE else f"{name} (profile {self.profile})"
 
     def _write_json(self, metrics: dict) -> None:
         if self.outputs.json is None:
             return
         self.outputs.json.parent.mkdir(parents=True, exist_ok=True)
-        report = {"scenario": self.scenario.spec.name, "file": self.scenario.file, **metrics}
+        report = {"scenario": self.scenario.spec.name, "file": self.scenario.file,
+                  "profile": self.profile, **metrics}  # fmt: skip
         self.outputs.json.write_text(json.dumps(report, indent=2) + "\n")
 
 
@@ -97,9 +108,11 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
                  stop_request: Callable[[], str | None] | None = None,
                  faults: Sequence[Fault] = (),
                  events: Sequence[TimedEvent] = (),
+                 profile: str | None = None,
                  ) -> tuple[RunResult, Metrics | None]:  # fmt: skip
     """Fly a scenario in the simulator and write the requested outputs; ``faults`` are injected
-    on top of the scenario's own, ``events`` sent on top of its timeline."""
+    on top of the scenario's own, ``events`` sent on top of its timeline; ``profile`` replaces
+    the scenario's."""
     spec = scenario.spec.sim
     if kinect is not None:
         width, height = kinect
@@ -107,7 +120,8 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
             {**spec.kinect.model_dump(), "width": width, "height": height})})  # fmt: skip
     seed = scenario.spec.seed if seed is None else seed
     simulation = Simulation(scenario.world, spec, seed=seed)
-    report = ReportRecorder(scenario, outputs)
+    profile = scenario.spec.profile if profile is None else profile
+    report = ReportRecorder(scenario, outputs, profile)
     recorders: list = []
     if outputs.rerun is not None:
         recorders.append(RerunRecorder(outputs.rerun, scenario.world, scenario.chart, spec,
@@ -120,6 +134,6 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
     runner = Runner(scenario.chart, plant, scenario.mission, scenario.start,
                     world=scenario.world, perception=scenario.perception, recorders=tuple(recorders),
                     time_limit=scenario.spec.time_limit, stop_request=stop_request,
-                    events=[*scenario.spec.events, *events])  # fmt: skip
+                    events=[*scenario.spec.events, *events], profile=profile)  # fmt: skip
     result = runner.run()
     return result, report.metrics

@@ -31,7 +31,15 @@ from ateks.perception import (
 )
 from ateks.plan import BuildingPlan
 from ateks.routing import ClearanceGrid, RouteCosts, carrot, plan_route
-from behaviors.navigation import leg_perception, limit, require_leg, require_plan, sonar_weights
+from behaviors.navigation import (
+    ProgressWatch,
+    leg_perception,
+    limit,
+    require_leg,
+    require_plan,
+    sonar_weights,
+    way_left,
+)
 
 FRONT_SONARS = {"front": 0.5, "front_left": 0.5, "front_right": 0.5, "left": 0.3, "right": 0.3}
 HEADINGS = np.radians(np.arange(-90.0, 90.1, 5.0))
@@ -94,7 +102,7 @@ class MoveInRoom(Behavior):
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
         self.heading: float | None = None
         self.last: tuple[float, float] | None = None  # (time, v) of the previous command
-        self.best: tuple[float, float] | None = None  # (time, way left) of the last progress
+        self.progress = ProgressWatch(self.params.progress_distance, self.params.progress_time)
         self.walls = _walls_without_doors(plan)
         self.route: np.ndarray | None = None
         self.grid: ClearanceGrid | None = None
@@ -132,20 +140,9 @@ class MoveInRoom(Behavior):
         arrived = max(self.perception.epsilon - self.params.arrive_margin, self.perception.epsilon / 2)
         if len(self.waypoints) == 1 and goal_reached(pose, *goal, arrived):
             outcome = "start_parking" if self.context.leg.park else "move_in_room_accomplished"
-        elif self._stalled(observation):
+        elif self.progress.stalled(observation.time, way_left(pose, self.waypoints)):
             outcome = "no_progress"
         return Command(v, w, outcome=outcome)
-
-    def _stalled(self, observation: Observation) -> bool:
-        """The way left to the node has not shrunk by ``progress_distance`` in ``progress_time``:
-        a pocket or a gap narrower than the chair, which no amount of waiting opens."""
-        pose, points = observation.pose, self.waypoints
-        left = pose.distance_to(*points[0]) + sum(
-            math.dist(a, b) for a, b in zip(points, points[1:], strict=False)
-        )
-        if self.best is None or left <= self.best[1] - self.params.progress_distance:
-            self.best = (observation.time, left)
-        return observation.time - self.best[0] >= self.params.progress_time
 
     def _speed(self, force: np.ndarray, obstacles: np.ndarray) -> tuple[float, float]:
         """Vmax times the resultant's forward share, slowed as the free way straight ahead shrinks;

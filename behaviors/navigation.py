@@ -49,3 +49,24 @@ def limit(v: float, w: float, params: PerceptionParams) -> tuple[float, float]:
 def sonar_weights(names: tuple[str, ...], weights: Mapping[str, float]) -> np.ndarray:
     """Per-sonar reliability factors in ring order; sonars not named get 0 (ignored)."""
     return np.array([float(weights.get(name, 0.0)) for name in names])
+
+
+def way_left(pose: Pose2D, points: list[Point]) -> float:
+    """Distance from the chair through the waypoints still ahead to the last one."""
+    return pose.distance_to(*points[0]) + sum(
+        math.dist(a, b) for a, b in zip(points, points[1:], strict=False)
+    )
+
+
+class ProgressWatch:
+    """A leg fails when the way left has not shrunk by ``distance`` in ``seconds``: a pocket or a
+    gap narrower than the chair, which no amount of waiting opens."""
+
+    def __init__(self, distance: float, seconds: float):
+        self.distance, self.seconds = distance, seconds
+        self.best: tuple[float, float] | None = None  # (time, way left) of the last progress
+
+    def stalled(self, time: float, left: float) -> bool:
+        if self.best is None or left <= self.best[1] - self.distance:
+            self.best = (time, left)
+        return time - self.best[0] >= self.seconds

@@ -13,7 +13,7 @@ from ateks.cli import app
 from ateks.resources import REPO_ROOT
 from ateks.sweep.local import fly_local, load_rows
 from ateks.sweep.plan import Config, Run, grid, parse_seeds
-from ateks.sweep.table import summarise, wilson
+from ateks.sweep.table import save_success_figure, summarise, wilson
 
 SCENARIO1 = REPO_ROOT / "worlds" / "teknopark" / "scenario1.yaml"
 WALL = ("wall_time", "real_time_factor")
@@ -104,6 +104,21 @@ def test_seeds_configs_and_intervals():
     summary = summarise([{"config": "c", "label": "c", "success": True, "contacts": 0},
                          {"config": "c", "label": "c", "success": False, "contacts": 2, "status": "error"}])
     assert summary[0]["contact_rate"] == 0.5 and summary[0]["errors"] == 1
+
+
+def test_a_profile_axis_names_its_runs_and_leaves_older_ids_alone():
+    plain = grid(["a.yaml"], [0], [None], [()])
+    both = grid(["a.yaml"], [0], [None], [()], ["paper", None])
+    assert both[1].key == plain[0].key  # the scenario's own profile: the id of a sweep without one
+    assert both[0].key != plain[0].key
+    assert both[0].config.label == "a profile=paper"
+    assert both[0].config.refly(3) == "ateks run a.yaml --seed 3 --profile paper"
+
+
+def test_a_sweep_where_every_run_succeeds_draws_its_figure(tmp_path):
+    """Wilson's upper bound at 10 of 10 is 1 - 1e-16: the error bar must not go negative."""
+    rows = [{"config": "c", "label": "c", "success": True, "contacts": 0} for _ in range(10)]
+    assert save_success_figure(summarise(rows), tmp_path / "s.png").stat().st_size > 0
 
 
 def test_bad_input_is_refused_before_anything_flies(tmp_path):

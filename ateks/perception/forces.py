@@ -110,6 +110,20 @@ def velocity_command(force: np.ndarray, params: PerceptionParams) -> tuple[float
     return v, w
 
 
+def field_resultant(goal_force: np.ndarray, repulsion: np.ndarray) -> np.ndarray:
+    """The paper's resultant: the attraction (eq. 5) plus the summed repulsions (eq. 3-4), neither
+    scaled nor capped."""
+    return np.asarray(goal_force, dtype=float) + np.asarray(repulsion, dtype=float)
+
+
+def ratio_velocities(force: np.ndarray, params: PerceptionParams) -> tuple[float, float]:
+    """The paper's ratio law: v = Vmax * Fx and w = wmax * Fy, the shares clipped to [0, 1] and
+    [-1, 1]. v is never negative: the Kinect looks forward, so the chair does not back up on
+    forces (a resultant pointing back stops it and turns it)."""
+    fx, fy = float(force[0]), float(force[1])
+    return params.v_max * min(max(fx, 0.0), 1.0), params.w_max * min(max(fy, -1.0), 1.0)
+
+
 def goal_reached(pose: Pose2D, goal_x: float, goal_y: float, epsilon: float) -> bool:
     """The chair's centre lies inside the eps neighbourhood of the goal."""
     return pose.distance_to(goal_x, goal_y) <= epsilon

@@ -16,22 +16,35 @@ from ateks.sim.world import WorldFile, object_faces
 
 #: A hand-over counts when the chair was commanded at least this fast just before it [m/s].
 MOVING = 0.1
-#: Speed is kept when the commanded v stays at or above this share of its value before, for 1 s.
-KEPT_SHARE = 0.9
+#: The window after a hand-over in which the lowest commanded speed is read [s].
+RATIO_WINDOW = 0.5
+#: Below this commanded speed the chair is stood still: the next state stops it on purpose [m/s].
+STANDSTILL = 0.02
+#: Corridor figures are read after this much of the corridor leg, once the chair has settled [m].
+SETTLING = 2.0
+#: A swing of w counts when w crosses from beyond -this to beyond +this, or back [rad/s]: noise
+#: around zero is not an oscillation.
+SWING = 0.01
 
 
 @dataclass
 class Transition:
+    """A hand-over between mission states while the chair moves: ``speed_ratio`` is the lowest
+    commanded v within ``RATIO_WINDOW`` after it over v just before (1: no speed lost, the
+    paper's Fig. 10 and 13 claim); ``stop`` when the next state stood the chair still in that
+    window on purpose (a turn in place, an alignment)."""
+
     time: float
     source: str
     target: str
     v_before: float
-    v_min_after: float
+    speed_ratio: float
+    stop: bool
 
-    @property
-    def kept_speed(self) -> bool:
-        """Commanded v stayed within 10 % of its value before, through the next second."""
-        return self.v_min_after >= KEPT_SHARE * self.v_before - 1e-9
+    def as_dict(self) -> dict:
+        return {"time": self.time, "from": self.source, "to": self.target,
+                "v_before": round(self.v_before, 4), "speed_ratio": round(self.speed_ratio, 4),
+                "stop": self.stop}  # fmt: skip
 
 
 @dataclass
@@ -53,6 +66,10 @@ class Metrics:
     corridor: dict
     parking_heading_error_deg: float | None
     collision_avoidance: list[dict] = field(default_factory=list)
+    #: Swings of the commanded w (across +-SWING) per metre travelled, over the whole run.
+    oscillation_per_m: float | None = None
+    #: The lowest speed_ratio of the hand-overs that are not stops (None: there are none).
+    lowest_speed_ratio: float | None = None
     interrupted: bool = False
     events: list[dict] = field(default_factory=list)
     data: dict = field(default_factory=dict)
@@ -93,6 +110,8 @@ def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_t
         inside = np.flatnonzero(np.hypot(pose[:, 0] - x, pose[:, 1] - y) <= epsilon)
         if len(inside):
             reached[name] = round(float(t[inside[0]]), 2)
+    path = float(np.hypot(steps[:, 0], steps[:, 1]).sum()) if len(steps) else 0.0
+    transitions = moving_transitions(result, mission_leaves(chart))
     contacts = {"count": len(result.contacts)}
     if result.contacts:
         first = result.contacts[0]
@@ -106,7 +125,7 @@ def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_t
         sim_time=sim_time,
         wall_time=wall_time,
         real_time_factor=sim_time / wall_time if wall_time > 0 else math.inf,
-        path_length=float(np.hypot(steps[:, 0], steps[:, 1]).sum()) if len(steps) else 0.0,
+        path_length=path,
         nodes_reached=dict(sorted(reached.items(), key=lambda item: item[1])),
         contacts=contacts,
         min_clearance=min_clearance(pose, world, footprint),
@@ -114,10 +133,9 @@ def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_t
         max_abs_w=float(np.abs(result.command[:, 1]).max()) if len(t) else 0.0,
         rms_tracking_error_v=_rms(result.command[:, 0] - result.measured[:, 0]),
         rms_tracking_error_w=_rms(result.command[:, 1] - result.measured[:, 1]),
-        transitions=[
-            asdict(tr) | {"kept_speed": tr.kept_speed}
-            for tr in moving_transitions(result, mission_leaves(chart))
-        ],  # fmt: skip
+        transitions=[tr.as_dict() for tr in transitions],
+        oscillation_per_m=w_swings(result.command[:, 1]) / path if path > 0 else None,
+        lowest_speed_ratio=min((tr.speed_ratio for tr in transitions if not tr.stop), default=None),
         corridor=corridor_quality(result, world, corridor_states),
         parking_heading_error_deg=parking_error(result, world, parking_states),
         collision_avoidance=[
@@ -165,7 +183,7 @@ def min_clearance(pose: np.ndarray, world: WorldFile, footprint: tuple[float, fl
 
 def moving_transitions(result: RunResult, leaves: set[str]) -> list[Transition]:
     """Every hand-over between mission states while the chair moves (a Turn that stops the chair
-    included), with the least speed commanded in the second after it."""
+    included), with the speed kept through the half second after it."""
     intervals = sorted((i for i in result.intervals if i.state in leaves and i.end > i.start),
                        key=lambda i: i.start)  # fmt: skip
     found = []
@@ -175,11 +193,12 @@ def moving_transitions(result: RunResult, leaves: set[str]) -> list[Transition]:
         if k == 0 or k >= len(v):
             continue
         v_before = float(v[k - 1])
-        window = (result.time >= after.start - 1e-9) & (result.time <= after.start + 1.0 + 1e-9)
         if v_before < MOVING:
             continue
+        window = (result.time >= after.start - 1e-9) & (result.time <= after.start + RATIO_WINDOW + 1e-9)
+        lowest = float(v[window].min())
         found.append(Transition(round(after.start, 2), before.state, after.state, v_before,
-                                float(v[window].min())))  # fmt: skip
+                                max(lowest, 0.0) / v_before, lowest < STANDSTILL))  # fmt: skip
     return found
 
 
@@ -202,9 +221,23 @@ def corridor_quality(result: RunResult, world: WorldFile, states: tuple[str, ...
     w = result.command[mask, 1]
     nonzero = w[w != 0]
     changes = int(np.sum(np.sign(nonzero[1:]) != np.sign(nonzero[:-1]))) if len(nonzero) > 1 else 0
-    travelled = float(np.hypot(*np.diff(points, axis=0).T).sum()) if len(points) > 1 else 0.0
+    steps = np.hypot(*np.diff(points, axis=0).T) if len(points) > 1 else np.zeros(0)
+    travelled = np.concatenate(([0.0], np.cumsum(steps)))
+    settled = travelled >= SETTLING
+    distance = float(travelled[-1])
+    swings = w_swings(w[settled])
+    past = distance - SETTLING
     return {"lateral_std": float(np.std(lateral)), "lateral_max": float(np.max(np.abs(lateral))),
-            "w_sign_changes": changes, "distance": travelled}  # fmt: skip
+            "w_sign_changes": changes, "distance": distance,
+            "lateral_std_settled": float(np.std(lateral[settled])) if settled.any() else None,
+            "w_swings_settled": swings,
+            "w_swings_per_2m": swings / past * 2.0 if past > 0 else None}  # fmt: skip
+
+
+def w_swings(w: np.ndarray, band: float = SWING) -> int:
+    """How often w swings from one side of ``band`` to the other (noise inside it is no swing)."""
+    sides = np.sign(w[np.abs(w) >= band])
+    return int(np.sum(sides[1:] != sides[:-1])) if len(sides) > 1 else 0
 
 
 def parking_error(result: RunResult, world: WorldFile, states: tuple[str, ...]) -> float | None:

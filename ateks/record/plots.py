@@ -12,6 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ateks.record.metrics import Transition, moving_transitions  # noqa: E402
 from ateks.record.worldmap import draw_world  # noqa: E402
 from ateks.runner import RunResult  # noqa: E402
 from ateks.sim.world import WorldFile  # noqa: E402
@@ -48,9 +49,21 @@ def _shade_states(ax, result: RunResult, states: set[str]) -> None:
                    lw=0, label=None if number else "collision avoidance drives")  # fmt: skip
 
 
+def _mark_transitions(ax, transitions: list[Transition]) -> None:
+    """Each hand-over made on the move, with the share of its speed kept (its speed_ratio)."""
+    for number, tr in enumerate(transitions):
+        ax.plot(tr.time, tr.v_before, "v", color="black", ms=5,
+                label=None if number else "hand-over (speed kept)")  # fmt: skip
+        ax.annotate(f"{tr.speed_ratio:.2f}", (tr.time, tr.v_before), textcoords="offset points",
+                    xytext=(3, 4), fontsize=7)  # fmt: skip
+
+
 def _velocity_figure(result: RunResult, states: set[str], columns: tuple[np.ndarray, ...],
-                     labels: tuple[str, ...], title: str, path: Path) -> Path:  # fmt: skip
+                     labels: tuple[str, ...], title: str, path: Path,
+                     transitions: list[Transition] | None = None) -> Path:  # fmt: skip
     fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
+    if transitions:
+        _mark_transitions(axes[0], transitions)
     for ax, unit, name in zip(axes, ("m/s", "rad/s"), ("v", "w"), strict=True):
         _shade_states(ax, result, states)
         for values, label in zip(columns, labels, strict=True):
@@ -103,7 +116,8 @@ def save_run_figures(result: RunResult, world: WorldFile, mission_states: set[st
     plt.close(fig)
     outputs = _velocity_figure(result, mission_states, (result.command,), ("command",),
                                f"{name}: behavior outputs (commanded v and w), active state shaded",
-                               directory / "behavior_outputs.png")  # fmt: skip
+                               directory / "behavior_outputs.png",
+                               moving_transitions(result, mission_states))  # fmt: skip
     measured = _velocity_figure(result, mission_states, (result.command, result.measured),
                                 ("command", "measured"), f"{name}: measured velocities",
                                 directory / "measured_velocities.png")  # fmt: skip

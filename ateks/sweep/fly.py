@@ -10,7 +10,8 @@ from ateks.sweep.plan import Run
 
 #: Metrics copied into each row as they are (numbers and flags), beside the fields every row has.
 METRIC_COLUMNS = ("path_length", "min_clearance", "max_abs_v", "max_abs_w", "rms_tracking_error_v",
-                  "rms_tracking_error_w", "real_time_factor", "parking_heading_error_deg")  # fmt: skip
+                  "rms_tracking_error_w", "real_time_factor", "parking_heading_error_deg",
+                  "oscillation_per_m", "lowest_speed_ratio")  # fmt: skip
 
 
 def warm_worker() -> None:
@@ -25,7 +26,8 @@ def base_row(run: Run) -> dict[str, Any]:
     config = run.config
     return {"key": run.key, "config": config.id, "label": config.label, "scenario": config.scenario,
             "kinect": f"{config.kinect[0]}x{config.kinect[1]}" if config.kinect else "",
-            "faults": ";".join(config.faults), "seed": run.seed, "refly": config.refly(run.seed)}
+            "faults": ";".join(config.faults), "profile": config.profile or "", "seed": run.seed,
+            "refly": config.refly(run.seed)}
 
 
 def error_row(run: Run, reason: str, wall_time: float = 0.0) -> dict[str, Any]:
@@ -43,7 +45,8 @@ def fly(run: Run) -> dict[str, Any]:
     started = time.perf_counter()
     try:
         result, metrics = run_scenario(load_scenario(config.scenario), seed=run.seed,
-                                       kinect=config.kinect, faults=config.fault_models())  # fmt: skip
+                                       kinect=config.kinect, faults=config.fault_models(),
+                                       profile=config.profile)  # fmt: skip
     except Exception as exc:  # a row that says why, so the sweep goes on
         last = traceback.extract_tb(exc.__traceback__)[-1]
         return error_row(run, f"error: {type(exc).__name__}: {exc} ({last.filename}:{last.lineno})",
@@ -53,4 +56,6 @@ def fly(run: Run) -> dict[str, Any]:
                wall_time=time.perf_counter() - started)  # fmt: skip
     if metrics is not None:
         row.update({name: getattr(metrics, name) for name in METRIC_COLUMNS})
+        row["corridor_lateral_std"] = metrics.corridor.get("lateral_std_settled")
+        row["corridor_w_swings_per_2m"] = metrics.corridor.get("w_swings_per_2m")
     return row

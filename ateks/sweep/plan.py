@@ -1,4 +1,4 @@
-"""What a sweep flies: configurations (scenario x Kinect resolution x fault set) times seeds.
+"""What a sweep flies: configurations (scenario x profile x Kinect resolution x fault set) times seeds.
 
 A configuration has an id made from what it is, so a row's file name says which run it holds and
 ``--resume`` knows what is missing however the sweep was stopped.
@@ -38,15 +38,20 @@ def parse_seeds(text: str) -> list[int]:
 
 @dataclass(frozen=True)
 class Config:
-    """One configuration: a scenario file, a Kinect resolution (None: the scenario's), faults."""
+    """One configuration: a scenario file, a Kinect resolution (None: the scenario's), faults, a
+    behavior profile (None: the scenario's)."""
 
     scenario: str
     kinect: tuple[int, int] | None = None
     faults: tuple[str, ...] = ()
+    profile: str | None = None
 
     @property
     def id(self) -> str:
-        text = json.dumps([self.scenario, self.kinect, self.faults])
+        parts: list = [self.scenario, self.kinect, self.faults]
+        if self.profile is not None:  # ids of sweeps without profiles stay as they were
+            parts.append(self.profile)
+        text = json.dumps(parts)
         return f"{Path(self.scenario).stem}-{hashlib.sha1(text.encode()).hexdigest()[:10]}"
 
     @property
@@ -55,6 +60,8 @@ class Config:
         parts = [Path(self.scenario).stem]
         if self.kinect is not None:
             parts.append(f"{self.kinect[0]}x{self.kinect[1]}")
+        if self.profile is not None:
+            parts.append(f"profile={self.profile}")
         parts.extend(self.faults)
         return " ".join(parts)
 
@@ -66,6 +73,8 @@ class Config:
         words = ["ateks", "run", self.scenario, "--seed", str(seed)]
         if self.kinect is not None:
             words += ["--kinect", f"{self.kinect[0]}x{self.kinect[1]}"]
+        if self.profile is not None:
+            words += ["--profile", self.profile]
         for fault in self.faults:
             words += ["--fault", fault]
         return " ".join(words)
@@ -82,7 +91,7 @@ class Run:
 
 
 def grid(scenarios: list[str], seeds: list[int], kinects: list[tuple[int, int] | None],
-         fault_sets: list[tuple[str, ...]]) -> list[Run]:  # fmt: skip
-    """Every scenario x resolution x fault set, each over every seed, in that order."""
-    configs = [Config(s, k, f) for s, k, f in product(scenarios, kinects, fault_sets)]
+         fault_sets: list[tuple[str, ...]], profiles: list[str | None] = (None,)) -> list[Run]:  # fmt: skip
+    """Every scenario x profile x resolution x fault set, each over every seed, in that order."""
+    configs = [Config(s, k, f, p) for s, p, k, f in product(scenarios, profiles, kinects, fault_sets)]
     return [Run(config, seed) for config in configs for seed in seeds]

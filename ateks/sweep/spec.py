@@ -19,6 +19,7 @@ from pathlib import Path
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from ateks.diagnostics import InputError
+from ateks.profiles import Profile
 from ateks.sweep.plan import Run, grid, parse_seeds
 from ateks.yamlsource import YamlDocument, load_yaml, referenced_file, validate
 
@@ -40,6 +41,7 @@ class SweepFile(BaseModel):
     scenarios: list[str] = Field(min_length=1, max_length=1000, description="scenario files")
     seeds: str | list[int] = Field("0-9", description="N, A-B, a comma list of those, or a list")
     kinect: list[str] | None = Field(None, description="Kinect resolutions WxH (default: each scenario's)")
+    profiles: list[Profile] | None = Field(None, description="behavior profiles (default: each scenario's)")
     faults: list[list[str]] = Field(default_factory=lambda: [[]], min_length=1,
                                     description="fault sets (each KIND[:key=value,...] strings)")
     sample: Sample | None = Field(None, description="draw this many runs of the grid at random")
@@ -108,7 +110,8 @@ def check_sweep_document(doc: YamlDocument) -> SweepPlan:
     seeds = parse_seeds(spec.seeds) if isinstance(spec.seeds, str) else sorted(set(spec.seeds))
     resolutions = [tuple(int(p) for p in text.lower().split("x")) for text in spec.kinect] if spec.kinect \
         else [None]  # fmt: skip
-    runs = grid(scenarios, seeds, resolutions, [tuple(fault_set) for fault_set in spec.faults])
+    runs = grid(scenarios, seeds, resolutions, [tuple(fault_set) for fault_set in spec.faults],
+                list(spec.profiles) if spec.profiles else [None])
     if spec.sample is not None and spec.sample.count < len(runs):
         chosen = sorted(random.Random(spec.sample.seed).sample(range(len(runs)), spec.sample.count))
         runs = [runs[index] for index in chosen]

@@ -72,8 +72,8 @@ def save_success_figure(summary: list[dict[str, Any]], path: Path) -> Path:
 
     labels = [entry["label"] for entry in summary]
     rates = [entry["success_rate"] for entry in summary]
-    below = [entry["success_rate"] - entry["success_low95"] for entry in summary]
-    above = [entry["success_high95"] - entry["success_rate"] for entry in summary]
+    below = [max(0.0, entry["success_rate"] - entry["success_low95"]) for entry in summary]
+    above = [max(0.0, entry["success_high95"] - entry["success_rate"]) for entry in summary]
     figure, axes = plt.subplots(figsize=(max(4.0, 1.2 * len(labels) + 2), 3.5))
     axes.bar(range(len(labels)), rates, color="#4c72b0")
     axes.errorbar(range(len(labels)), rates, yerr=[below, above], fmt="none", ecolor="black", capsize=4)

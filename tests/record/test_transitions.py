@@ -1,5 +1,5 @@
-"""The hand-over metric reports the speed lost at each state change, as the paper's Fig. 10 and 13
-claim none is lost: a drop by half, or a Turn that stops the chair, is a loss."""
+"""The hand-over metric reports the speed kept at each state change (the paper's Fig. 10 and 13
+claim none is lost): the lowest commanded speed in the half second after over the speed before."""
 
 import numpy as np
 import pytest
@@ -29,25 +29,29 @@ def hand_over(after: list[float]) -> RunResult:
 LEAVES = {"follow_corridor", "doorway_passing", "turn"}
 
 
-@pytest.mark.parametrize(("after", "kept"), [
-    ([0.5] * 15, True),
-    ([0.47] * 15, True),  # a 6 % dip
-    ([0.25] * 15, False),  # down by half
-    ([0.5] * 5 + [0.3] * 10, False),  # down within the second after
-    ([0.5] * 11 + [0.0] * 4, True),  # a stop more than a second later is the behavior's own
+@pytest.mark.parametrize(("after", "ratio", "stop"), [
+    ([0.5] * 15, 1.0, False),
+    ([0.47] * 15, 0.94, False),  # a 6 % dip
+    ([0.25] * 15, 0.5, False),  # down by half
+    ([0.5] * 3 + [0.3] * 12, 0.6, False),  # down within the half second after
+    ([0.5] * 6 + [0.0] * 9, 1.0, False),  # a stop more than half a second later is the state's own
+    ([0.5] * 2 + [0.0] * 13, 0.0, True),  # stood still at once: a stop
 ])  # fmt: skip
-def test_a_hand_over_keeps_speed_only_within_ten_percent(after, kept):
+def test_the_speed_ratio_is_the_lowest_speed_in_the_half_second_after_over_the_speed_before(
+        after, ratio, stop):  # fmt: skip
     [transition] = moving_transitions(hand_over(after), LEAVES)
     assert (transition.source, transition.target) == ("follow_corridor", "doorway_passing")
     assert transition.v_before == pytest.approx(0.5)
-    assert transition.kept_speed is kept
+    assert transition.speed_ratio == pytest.approx(ratio)
+    assert transition.stop is stop
+    assert transition.as_dict()["from"] == "follow_corridor" and transition.as_dict()["to"] == "doorway_passing"
 
 
-def test_a_turn_that_stops_the_chair_is_a_lost_hand_over():
+def test_a_turn_that_stops_the_chair_loses_all_its_speed():
     speeds = [0.5] * 20 + [0.0] * 20
     result = run_of(speeds, [("follow_corridor", 0.0, 2.0), ("turn", 2.0, 4.0)])
     [transition] = moving_transitions(result, LEAVES)
-    assert transition.target == "turn" and not transition.kept_speed
+    assert transition.target == "turn" and transition.speed_ratio == 0.0 and transition.stop
 
 
 def test_hand_overs_from_standstill_or_outside_the_mission_are_not_counted():

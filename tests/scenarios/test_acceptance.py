@@ -42,7 +42,7 @@ def test_metrics_report_every_hand_over_made_on_the_move(name):
     """Fig. 10 and 13 claim no speed is lost at state changes; the metrics say where it is, the
     hand-overs into a Turn (which stops the chair first) included."""
     result, metrics = flown(name, 0)
-    reported = {(t["time"], t["target"]) for t in metrics.transitions}
+    reported = {(t["time"], t["to"]) for t in metrics.transitions}
     turns = [i for i in result.intervals if i.state == "turn"]
     assert len(turns) == 2
     for turn in turns:
@@ -50,7 +50,8 @@ def test_metrics_report_every_hand_over_made_on_the_move(name):
         if result.command[k - 1, 0] >= 0.1:
             assert (round(turn.start, 2), "turn") in reported
     for transition in metrics.transitions:
-        assert transition["kept_speed"] == (transition["v_min_after"] >= 0.9 * transition["v_before"] - 1e-9)
+        assert transition["speed_ratio"] >= 0.0
+        assert transition["stop"] == (transition["speed_ratio"] * transition["v_before"] < 0.02)
 
 
 @pytest.mark.parametrize("seed", SEEDS)

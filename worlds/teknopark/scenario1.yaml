@@ -10,9 +10,9 @@ start: {node: 1, theta_deg: 45}
 time_limit: 300
 mission:
   - {kind: move_in_room, node: 2}
-  - {kind: doorway_passing, door: door-a}
+  - {kind: doorway_passing, door: door-a, perception: {epsilon: 0.1}}
   - {kind: turn}                                  # toward the next leg's goal
   - {kind: follow_corridor, corridor: main, node: 4}
   - {kind: turn}                                  # Fig. 10: face the door before passing it
-  - {kind: doorway_passing, door: door-e}
-  - {kind: move_in_room, node: 6}
+  - {kind: doorway_passing, door: door-e, perception: {epsilon: 0.1}}
+  - {kind: move_in_room, node: 6, max_distance: 1.2}

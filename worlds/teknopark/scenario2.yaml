@@ -10,13 +10,13 @@ start: {node: 7, theta_deg: -70}
 time_limit: 300
 mission:
   - {kind: move_in_room, node: 8}
-  - {kind: doorway_passing, door: door-f}
+  - {kind: doorway_passing, door: door-f, perception: {epsilon: 0.1}}
   - {kind: turn}
   - {kind: follow_corridor, corridor: main, toward: start, node: 10}
   - {kind: turn}                                  # face door C before passing it
-  - {kind: doorway_passing, door: door-c}         # ends at node 11
+  - {kind: doorway_passing, door: door-c, perception: {epsilon: 0.1}}         # ends at node 11
   # Past the leg of table C. The paper's run shows collision avoidance acting at the leg, so this
   # leg steers by free headings as the paper does: a planned route would keep 0.4 m clear of the
   # leg and the safety layer would never act.
   - {kind: move_in_room, node: 12, min_distance: 0.4, params: {move_in_room: {route: false}}}
-  - {kind: move_in_room, node: 13, park: outer, park_gap: 0.3, min_distance: 0.1}
+  - {kind: move_in_room, node: 13, park: outer, park_gap: 0.3, min_distance: 0.1, max_distance: 1.0}
