@@ -125,7 +125,8 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
     recorders: list = []
     if outputs.rerun is not None:
         recorders.append(RerunRecorder(outputs.rerun, scenario.world, scenario.chart, spec,
-                                       scenario.perception, cloud_stride=cloud_stride))  # fmt: skip
+                                       scenario.perception, cloud_stride=cloud_stride,
+                                       profile=profile))  # fmt: skip
     if progress is not None:
         recorders.append(ProgressRecorder(progress))
     recorders.append(report)

@@ -52,6 +52,10 @@ class DoorwayParams(BaseModel):
     control_offset: float = Field(1.0, gt=0, description="control points before/after the door [m]")
     approach_radius: float = Field(0.12, gt=0, description="the near control point is reached [m]")
     approach_speed: float = Field(0.35, gt=0, description="fastest approach [m/s]")
+    approach_ease: float = Field(0.15, gt=0, description="how fast a faster arrival slows to "
+                                 "approach_speed [m/s^2]")
+    approach_braking: float = Field(0.3, gt=0, description="deceleration that stops it at the "
+                                    "control point [m/s^2]")
     align_tolerance_deg: float = Field(1.5, gt=0, description="heading error that counts as aligned")
     settle_rate: float = Field(0.04, gt=0, description="turn rate that counts as stopped [rad/s]")
     turn_gain: float = Field(1.2, gt=0, description="turn rate per radian while aligning [1/s]")
@@ -162,6 +166,7 @@ class DoorwayPassing(Behavior):
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
         self.door: DoorAxis | None = None
         self.blocked_since: float | None = None
+        self.arrival: tuple[float, float] | None = None  # (time, measured speed) at the first step
         self.tight_ticks = 0
         names = context.sonar_names
         self.side_pairs = [(names.index(a), names.index(b)) for a, b in SIDE_PAIRS
@@ -238,8 +243,17 @@ class DoorwayPassing(Behavior):
         pull = attraction(goal_in_robot_frame(pose, *goal))
         force = resultant(pull, percept.repulsion, self.perception)
         v, w = velocity_command(force, self.perception)
-        v = min(v, p.approach_speed, max(0.08, 0.6 * distance))
+        braking = math.sqrt(2 * p.approach_braking * max(distance - p.approach_radius, 0.0))
+        v = min(v, self._arrival_cap(observation), max(0.08, braking))
         return Command(*limit(v, w, self.perception))
+
+    def _arrival_cap(self, observation: Observation) -> float:
+        """``approach_speed``, reached gently from the speed the chair arrived at: a hand-over
+        from a faster leg keeps its speed (the paper's Fig. 10: no velocity loss at a transition)."""
+        if self.arrival is None:
+            self.arrival = (observation.time, observation.measured_v)
+        since, speed = observation.time - self.arrival[0], self.arrival[1]
+        return max(self.params.approach_speed, speed - self.params.approach_ease * since)
 
     # align -------------------------------------------------------------------------------------
     def _align(self, observation: Observation) -> Command:

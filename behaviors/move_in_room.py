@@ -82,6 +82,9 @@ class MoveInRoomParams(BaseModel):
         1.25, ge=1, description="how much dearer the route followed may be than the best before it switches"
     )
     replan_period: float = Field(1.0, gt=0, description="time between route searches [s]")
+    park_speed: float = Field(
+        0.25, gt=0, description="speed it reaches a node it parks at with (parking's speed) [m/s]"
+    )
 
 
 class MoveInRoom(Behavior):
@@ -134,6 +137,8 @@ class MoveInRoom(Behavior):
         if self.last is not None and ahead >= self.params.slow_distance:  # ease off, do not brake
             last_time, last_v = self.last
             v = max(v, last_v - self.params.ease_off * (observation.time - last_time))
+        if self.context.leg.park and len(self.waypoints) == 1:
+            v = min(v, self._parking_cap(pose.distance_to(*goal)))
         v, w = limit(v, w, self.perception)
         self.last = (observation.time, v)
         outcome = None
@@ -143,6 +148,12 @@ class MoveInRoom(Behavior):
         elif self.progress.stalled(observation.time, way_left(pose, self.waypoints)):
             outcome = "no_progress"
         return Command(v, w, outcome=outcome)
+
+    def _parking_cap(self, distance: float) -> float:
+        """Braking at ``ease_off`` to ``park_speed`` by the node: parking begins at the speed the
+        leg ends with, so the hand-over loses none."""
+        left = max(distance - self.perception.epsilon, 0.0)
+        return math.sqrt(self.params.park_speed**2 + 2 * self.params.ease_off * left)
 
     def _speed(self, force: np.ndarray, obstacles: np.ndarray) -> tuple[float, float]:
         """Vmax times the resultant's forward share, slowed as the free way straight ahead shrinks;

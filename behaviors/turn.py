@@ -1,8 +1,12 @@
 """Turn: rotate in place to a heading, by an angle (a U-turn is 180 degrees), or toward the next goal.
 
-Ends with ``turn_accomplished`` once the heading is within the tolerance and the chair has
-stopped rotating. The rate is proportional to the remaining angle, never above wmax. Where the
-swept footprint would touch something, it manoeuvres (arcs and creeps, forward and back, found by a
+A chair that arrives moving keeps moving: it turns on an arc at its speed (Fig. 10's heading
+adjusted toward the next goal at a constant w, with no stop before the door) where the footprint
+swept along the arc stays ``arc_clearance`` from everything sensed and the arc leaves the goal
+reachable; it ends with ``turn_accomplished`` once the heading is within the tolerance. Otherwise
+it turns in place and ends once the heading is within the tolerance and the chair has stopped
+rotating. The rate is proportional to the remaining angle, never above wmax. Where the swept
+footprint would touch something, it manoeuvres (arcs and creeps, forward and back, found by a
 small search) until the rest of the turn can be spun.
 """
 
@@ -15,7 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import wrap_angle
-from ateks.mission import leg_goal
+from ateks.mission import Leg, leg_goal
 from ateks.perception import points_after, swept_clearances
 from behaviors.navigation import bearing_to, leg_perception, limit, require_plan
 
@@ -36,6 +40,9 @@ class TurnParams(BaseModel):
     creep_speed: float = Field(0.1, gt=0, description="speed of the arcs and creeps [m/s]")
     manoeuvre_depth: int = Field(3, ge=1, description="motions in a series where it cannot spin")
     manoeuvre_beam: int = Field(8, ge=1, description="series kept per depth of that search")
+    arc: bool = Field(True, description="turn on an arc where a moving chair has room (False: in place)")
+    arc_min_speed: float = Field(0.1, ge=0, description="slowest arrival that turns on an arc [m/s]")
+    arc_clearance: float = Field(0.08, ge=0, description="swept footprint's least gap on an arc [m]")
 
 
 class Turn(Behavior):
@@ -52,6 +59,9 @@ class Turn(Behavior):
         self.target: float | None = None
         self.move: tuple[float, float] | None = None  # the manoeuvre under way when it cannot spin
         self.move_until = -math.inf
+        self.arcing: bool | None = None  # decided at the first step, from the arrival speed
+        self.speed = 0.0
+        self.arc_speed: float | None = None  # the speed of the arc once begun
 
     def _target(self, observation: Observation) -> float:
         leg = self.context.leg
@@ -66,6 +76,14 @@ class Turn(Behavior):
         return pose.theta + bearing_to(pose, leg_goal(require_plan(self.context), upcoming, pose))
 
     def step(self, observation: Observation) -> Command:
+        if self.arcing is None:
+            self.speed = min(observation.measured_v, self.limits.v_max)
+            self.arcing = self.params.arc and self.speed >= self.params.arc_min_speed
+        if self.arcing:
+            command = self._arc(observation)
+            if command is not None:
+                return command
+            self.arcing, self.target = False, None  # no room: the rest of the turn in place
         if self.target is None:
             self.target = self._target(observation)
         error = float(wrap_angle(self.target - observation.pose.theta))
@@ -79,6 +97,45 @@ class Turn(Behavior):
             return Command(0.0, 0.0)
         v, w = self._clear_motion(observation, *limit(0.0, rate, self.limits), error)
         return Command(v, w)
+
+    def _faced_leg(self) -> Leg | None:
+        """The upcoming leg when the turn faces its goal (no heading or angle of its own)."""
+        leg = self.context.leg
+        if leg is not None and (leg.heading_deg is not None or leg.turn_by_deg is not None):
+            return None
+        return self.context.mission.upcoming
+
+    def _arc(self, observation: Observation) -> Command | None:
+        """One tick on the arc, or None where there is no room for it. A turn toward a goal
+        re-reads the goal's bearing each tick (it moves as the chair does) and slows the arc,
+        never below ``arc_min_speed``, until its turning circle leaves the goal outside it."""
+        p, pose = self.params, observation.pose
+        upcoming = self._faced_leg()
+        if self.target is None or upcoming is not None:
+            self.target = self._target(observation)
+        error = float(wrap_angle(self.target - pose.theta))
+        if abs(error) <= math.radians(p.tolerance_deg):
+            return Command(*limit(self.speed, 0.0, self.limits), outcome="turn_accomplished")
+        w = math.copysign(min(self.limits.w_max, p.gain * abs(error)), error)
+        v = self.speed
+        if upcoming is not None:
+            goal = pose.to_local(np.array([leg_goal(require_plan(self.context), upcoming, pose)]))[0]
+            lateral = abs(float(goal[1]))
+            if lateral > 1e-6:  # the circle through the goal tangent to the heading: r = d^2 / 2|y|
+                v = min(v, 0.8 * self.limits.w_max * float(goal @ goal) / (2 * lateral))
+        points = observation.sensed_points(self.limits)
+        sweep = max(abs(error) / self.limits.w_max, 0.2)  # the rest of the arc
+        # Begun, an arc goes on while it keeps the leg's own safety gap: the swept footprint's
+        # least gap falls as the arc closes in on the wall it turns along.
+        needed = p.arc_clearance if self.arc_speed is None else min(
+            p.arc_clearance, self.context.leg.safety_distance + 0.02 if self.context.leg else p.arc_clearance)
+        speeds = (v, 0.8 * v) if self.arc_speed is None else (min(v, self.arc_speed),)
+        for speed in speeds:  # a tighter arc a little slower, where the wide one has no room
+            if speed >= p.arc_min_speed and swept_clearances(
+                    points, np.array([(speed, w)]), sweep, self.limits, 8)[0] >= needed:  # fmt: skip
+                self.arc_speed = speed
+                return Command(*limit(speed, w, self.limits))
+        return None
 
     def _clear_motion(self, observation: Observation, v: float, w: float,
                       error: float) -> tuple[float, float]:  # fmt: skip

@@ -180,3 +180,30 @@ def test_the_cli_flies_a_sweep_file_and_refuses_axes_given_twice(tmp_path):
     assert done.exit_code == 0, done.output
     assert "1 runs, 1 to fly on 1 worker(s)" in done.output
     assert len(pq.read_table(tmp_path / "b" / "runs.parquet")) == 1
+
+
+def test_the_profile_comparison_groups_by_scenario_and_profile_and_reads_accomplished_runs():
+    from ateks.sweep.compare import comparison, markdown
+
+    def row(profile, success, time, ratio, stops=1, lateral=0.01):
+        return {"scenario": "w/scenario1.yaml", "profile": profile, "success": success,
+                "contacts": 0 if success else 1, "sim_time": time, "path_length": 20.0,
+                "min_clearance": 0.1 if success else 0.0, "corridor_lateral_std": lateral,
+                "oscillation_per_m": 0.5, "stopping_hand_overs": stops, "lowest_speed_ratio": ratio}  # fmt: skip
+
+    rows = [row("paper", True, 90.0, 0.8), row("paper", False, 300.0, 0.3),
+            row("default", True, 70.0, 0.9, stops=2), row("default", True, 72.0, None, stops=1)]
+    paper, default = comparison(rows)
+    assert (paper["scenario"], paper["profile"], paper["runs"], paper["successes"]) == ("scenario1", "paper", 2, 1)
+    assert paper["time"] == 90.0  # the failed run's 300 s is not a mission time
+    assert paper["contacts"] == 1 and paper["min_clearance"] == 0.0 and paper["lowest_speed_ratio"] == 0.3
+    assert default["stopping_hand_overs"] == 1.5 and default["lowest_speed_ratio"] == 0.9
+    table = markdown([paper, default]).splitlines()
+    assert len(table) == 4 and table[2].startswith("| scenario1 | paper | 2 | 0.50 (")
+    assert table[3].split(" | ")[-1] == "0.90 |"
+
+
+def test_compare_refuses_an_unknown_profile(tmp_path):
+    done = CliRunner().invoke(app, ["compare", str(SCENARIO1), "--profiles", "paper,papier",
+                                    "--out", str(tmp_path / "c")])  # fmt: skip
+    assert done.exit_code == 2 and "known profiles" in done.output

@@ -18,10 +18,15 @@ from ateks.sim.world import WorldFile, object_faces
 MOVING = 0.1
 #: The window after a hand-over in which the lowest commanded speed is read [s].
 RATIO_WINDOW = 0.5
-#: Below this commanded speed the chair is stood still: the next state stops it on purpose [m/s].
+#: Below this commanded speed the chair is stood still [m/s].
 STANDSTILL = 0.02
+#: A hand-over is into a stop when the chair is stood still before it has been commanded this far
+#: after it: the next state stops it on purpose (a turn in place, a control point to align at) [m].
+STOP_DISTANCE = 1.0
 #: Corridor figures are read after this much of the corridor leg, once the chair has settled [m].
 SETTLING = 2.0
+#: The stretch of travel over which "at most one swing of w" is read [m].
+SWING_STRETCH = 2.0
 #: A swing of w counts when w crosses from beyond -this to beyond +this, or back [rad/s]: noise
 #: around zero is not an oscillation.
 SWING = 0.01
@@ -30,9 +35,9 @@ SWING = 0.01
 @dataclass
 class Transition:
     """A hand-over between mission states while the chair moves: ``speed_ratio`` is the lowest
-    commanded v within ``RATIO_WINDOW`` after it over v just before (1: no speed lost, the
-    paper's Fig. 10 and 13 claim); ``stop`` when the next state stood the chair still in that
-    window on purpose (a turn in place, an alignment)."""
+    commanded v within ``RATIO_WINDOW`` after it over v just before (1: no speed lost, as the
+    paper's Fig. 10 and 13 claim); ``stop`` when the chair stands still within ``STOP_DISTANCE``
+    after it (the next state stops it: a turn in place, a control point to align at)."""
 
     time: float
     source: str
@@ -70,6 +75,8 @@ class Metrics:
     oscillation_per_m: float | None = None
     #: The lowest speed_ratio of the hand-overs that are not stops (None: there are none).
     lowest_speed_ratio: float | None = None
+    #: How many of the hand-overs made on the move led into a stop.
+    stopping_hand_overs: int = 0
     interrupted: bool = False
     events: list[dict] = field(default_factory=list)
     data: dict = field(default_factory=dict)
@@ -136,6 +143,7 @@ def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_t
         transitions=[tr.as_dict() for tr in transitions],
         oscillation_per_m=w_swings(result.command[:, 1]) / path if path > 0 else None,
         lowest_speed_ratio=min((tr.speed_ratio for tr in transitions if not tr.stop), default=None),
+        stopping_hand_overs=sum(tr.stop for tr in transitions),
         corridor=corridor_quality(result, world, corridor_states),
         parking_heading_error_deg=parking_error(result, world, parking_states),
         collision_avoidance=[
@@ -197,9 +205,17 @@ def moving_transitions(result: RunResult, leaves: set[str]) -> list[Transition]:
             continue
         window = (result.time >= after.start - 1e-9) & (result.time <= after.start + RATIO_WINDOW + 1e-9)
         lowest = float(v[window].min())
+        stops = _stands_still_within(result.time[k:], v[k:], STOP_DISTANCE)
         found.append(Transition(round(after.start, 2), before.state, after.state, v_before,
-                                max(lowest, 0.0) / v_before, lowest < STANDSTILL))  # fmt: skip
+                                max(lowest, 0.0) / v_before, stops))  # fmt: skip
     return found
+
+
+def _stands_still_within(time: np.ndarray, v: np.ndarray, distance: float) -> bool:
+    """The commanded speed drops under STANDSTILL before the chair is commanded ``distance``."""
+    travelled = np.concatenate(([0.0], np.cumsum(np.abs(v[:-1]) * np.diff(time))))
+    still = np.flatnonzero(np.abs(v) < STANDSTILL)
+    return bool(len(still)) and bool(travelled[still[0]] <= distance)
 
 
 def corridor_quality(result: RunResult, world: WorldFile, states: tuple[str, ...]) -> dict:
@@ -225,19 +241,31 @@ def corridor_quality(result: RunResult, world: WorldFile, states: tuple[str, ...
     travelled = np.concatenate(([0.0], np.cumsum(steps)))
     settled = travelled >= SETTLING
     distance = float(travelled[-1])
-    swings = w_swings(w[settled])
-    past = distance - SETTLING
+    at = swing_places(w[settled], travelled[settled])
     return {"lateral_std": float(np.std(lateral)), "lateral_max": float(np.max(np.abs(lateral))),
             "w_sign_changes": changes, "distance": distance,
             "lateral_std_settled": float(np.std(lateral[settled])) if settled.any() else None,
-            "w_swings_settled": swings,
-            "w_swings_per_2m": swings / past * 2.0 if past > 0 else None}  # fmt: skip
+            "w_swings_settled": len(at), "w_swings_in_2m": most_within(at, SWING_STRETCH)}  # fmt: skip
+
+
+def swing_places(w: np.ndarray, where: np.ndarray, band: float = SWING) -> np.ndarray:
+    """``where`` (e.g. the distance travelled) at each swing of w from one side of ``band`` to
+    the other; noise inside the band is no swing."""
+    outside = np.abs(w) >= band
+    sides, places = np.sign(w[outside]), where[outside]
+    return places[1:][sides[1:] != sides[:-1]]
+
+
+def most_within(places: np.ndarray, stretch: float) -> int:
+    """The most of the sorted ``places`` that lie within any one ``stretch`` of them."""
+    if len(places) == 0:
+        return 0
+    return int((np.searchsorted(places, places + stretch, side="right") - np.arange(len(places))).max())
 
 
 def w_swings(w: np.ndarray, band: float = SWING) -> int:
-    """How often w swings from one side of ``band`` to the other (noise inside it is no swing)."""
-    sides = np.sign(w[np.abs(w) >= band])
-    return int(np.sum(sides[1:] != sides[:-1])) if len(sides) > 1 else 0
+    """How often w swings from one side of ``band`` to the other."""
+    return len(swing_places(w, np.arange(len(w), dtype=float), band))
 
 
 def parking_error(result: RunResult, world: WorldFile, states: tuple[str, ...]) -> float | None:

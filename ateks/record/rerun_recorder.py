@@ -19,9 +19,10 @@ import rerun.blueprint as rrb
 from ateks.chart.loader import Chart
 from ateks.mission import door_control_points, leg_goal
 from ateks.perception import Percept, PerceptionParams
-from ateks.perception.forces import attraction, goal_in_robot_frame, resultant
+from ateks.perception.forces import attraction, field_resultant, goal_in_robot_frame, resultant
 from ateks.perception.grid import cell_centres
 from ateks.plan import BuildingPlan
+from ateks.profiles import DEFAULT_PROFILE
 from ateks.record.tick import TickRecord
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, compile_obstacles
 from ateks.sim.simulation import SimSpec
@@ -105,8 +106,10 @@ class RerunRecorder:
     """Receives ticks from the runner and writes them to an ``.rrd`` file."""
 
     def __init__(self, path: str | Path, world: WorldFile, chart: Chart, spec: SimSpec,
-                 perception: PerceptionParams, *, cloud_stride: int = 100):  # fmt: skip
+                 perception: PerceptionParams, *, cloud_stride: int = 100,
+                 profile: str = DEFAULT_PROFILE):  # fmt: skip
         self.path = Path(path)
+        self.profile = profile
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.chart = chart
         self.spec = spec
@@ -174,7 +177,9 @@ class RerunRecorder:
                 controls = list(door_control_points(self.plan, leg.door, (estimate.x, estimate.y)))
         pull = attraction(goal_in_robot_frame(estimate, *goal)) if goal is not None else np.zeros(2)
         push = np.asarray(percept.repulsion, dtype=float)
-        return goal, controls, np.array([pull, push, resultant(pull, push, self.perception)])
+        profile = leg.profile if leg is not None and leg.profile is not None else self.profile
+        total = field_resultant(pull, push) if profile == "paper" else resultant(pull, push, self.perception)
+        return goal, controls, np.array([pull, push, total])
 
     def record(self, tick: TickRecord) -> None:
         pose = tick.true_pose

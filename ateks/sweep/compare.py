@@ -15,7 +15,7 @@ from ateks.sweep.table import wilson
 #: (column heading, how it is read from a group's rows)
 HEADINGS = ("scenario", "profile", "runs", "success (95 %)", "contacts", "time [s]", "path [m]",
             "min clearance [m]", "corridor lateral std [cm]", "w swings per m",
-            "lowest speed ratio")  # fmt: skip
+            "stops at hand-overs", "lowest speed ratio (others)")  # fmt: skip
 
 
 def _mean(values: Iterable[float | None]) -> float | None:
@@ -31,8 +31,9 @@ def _least(values: Iterable[float | None]) -> float | None:
 def comparison(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
     """One entry per (scenario, profile), in first-seen order: success rate with its Wilson
     interval, runs with a contact, means over the accomplished runs (time, path, corridor
-    lateral std after settling, w swings per metre), the least clearance and the lowest speed
-    ratio of a hand-over that is not a stop, over every run."""
+    lateral std after settling, w swings per metre, hand-overs made on the move that led into a
+    stop), the least clearance and the lowest speed ratio of a hand-over that is not a stop,
+    over every run."""
     groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for row in rows:
         groups.setdefault((Path(row["scenario"]).stem, row.get("profile") or "scenario's"), []).append(row)
@@ -49,6 +50,7 @@ def comparison(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
             "min_clearance": _least(row.get("min_clearance") for row in members),
             "corridor_lateral_std": _mean(row.get("corridor_lateral_std") for row in won),
             "oscillation_per_m": _mean(row.get("oscillation_per_m") for row in won),
+            "stopping_hand_overs": _mean(row.get("stopping_hand_overs") for row in won),
             "lowest_speed_ratio": _least(row.get("lowest_speed_ratio") for row in members),
         })  # fmt: skip
     return table
@@ -67,6 +69,7 @@ def markdown(table: list[dict[str, Any]]) -> str:
         cells = [entry["scenario"], entry["profile"], str(entry["runs"]), success,
                  str(entry["contacts"]), _cell(entry["time"], 1), _cell(entry["path"], 1),
                  _cell(entry["min_clearance"], 3), _cell(entry["corridor_lateral_std"], 1, 100),
-                 _cell(entry["oscillation_per_m"], 2), _cell(entry["lowest_speed_ratio"], 2)]  # fmt: skip
+                 _cell(entry["oscillation_per_m"], 2), _cell(entry["stopping_hand_overs"], 1),
+                 _cell(entry["lowest_speed_ratio"], 2)]  # fmt: skip
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

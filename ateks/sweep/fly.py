@@ -11,7 +11,7 @@ from ateks.sweep.plan import Run
 #: Metrics copied into each row as they are (numbers and flags), beside the fields every row has.
 METRIC_COLUMNS = ("path_length", "min_clearance", "max_abs_v", "max_abs_w", "rms_tracking_error_v",
                   "rms_tracking_error_w", "real_time_factor", "parking_heading_error_deg",
-                  "oscillation_per_m", "lowest_speed_ratio")  # fmt: skip
+                  "oscillation_per_m", "lowest_speed_ratio", "stopping_hand_overs")  # fmt: skip
 
 
 def warm_worker() -> None:
@@ -57,5 +57,5 @@ def fly(run: Run) -> dict[str, Any]:
     if metrics is not None:
         row.update({name: getattr(metrics, name) for name in METRIC_COLUMNS})
         row["corridor_lateral_std"] = metrics.corridor.get("lateral_std_settled")
-        row["corridor_w_swings_per_2m"] = metrics.corridor.get("w_swings_per_2m")
+        row["corridor_w_swings_in_2m"] = metrics.corridor.get("w_swings_in_2m")
     return row

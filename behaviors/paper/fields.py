@@ -25,6 +25,10 @@ from ateks.perception import (
 #: the other behaviors trust the front-side ones most (the factors are ours: the paper gives none).
 ROOM_TRUST = {"front_left": 1.0, "front_right": 1.0, "left": 0.5, "right": 0.5}
 DOOR_TRUST = {"front_left": 0.5, "front_right": 0.5, "left": 1.0, "right": 1.0}
+#: In a corridor both walls push all the way along, so every factor is lower: at 1 the front-side
+#: sonars, reading the walls at a slant, brake the chair to 0.13 m/s and the walls' pushes make
+#: w swing at every opening (measured on teknopark's corridor, docs/behaviors.md).
+CORRIDOR_TRUST = {"front_left": 0.25, "front_right": 0.25, "left": 0.5, "right": 0.5}
 
 
 @dataclass(frozen=True, slots=True)

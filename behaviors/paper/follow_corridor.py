@@ -17,14 +17,14 @@ from ateks.mission import corridor_end
 from ateks.perception import goal_reached
 from behaviors.follow_corridor import FollowCorridor
 from behaviors.navigation import leg_perception, limit, require_leg, require_plan, sonar_weights
-from behaviors.paper.fields import ROOM_TRUST, field_step
+from behaviors.paper.fields import CORRIDOR_TRUST, field_step
 
 
 class PaperCorridorParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     sonar_reliability: dict[str, float] = Field(
-        default_factory=lambda: dict(ROOM_TRUST), description="reliability factor per sonar name"
+        default_factory=lambda: dict(CORRIDOR_TRUST), description="reliability factor per sonar name"
     )
 
 

@@ -39,11 +39,23 @@ def test_approach_counts_the_axis_between_control_point_and_door_as_arrived_but_
     assert tick("approach", Pose2D(4.3, 5.4, NORTH)).outcome is None  # 0.3 m off the axis
 
 
-def test_approach_slows_to_six_tenths_of_the_distance_left():
+def test_approach_brakes_to_arrive_slowly_at_the_control_point():
+    """At ``approach_braking``: v = sqrt(2 a d) with d the way left to the reached radius."""
     near = tick("approach", Pose2D(4.0, 4.8, NORTH))  # 0.2 m short of the control point
-    assert near.v == pytest.approx(0.12) and near.outcome is None
+    params = DoorwayParams()
+    left = 0.2 - params.approach_radius
+    assert near.v == pytest.approx(math.sqrt(2 * params.approach_braking * left)) and near.outcome is None
     far = tick("approach", Pose2D(4.0, 2.0, NORTH))
     assert far.v == pytest.approx(DoorwayParams().approach_speed)
+
+
+def test_an_approach_entered_faster_slows_to_its_speed_gently():
+    """A hand-over from a 0.5 m/s leg keeps its speed: approach_speed is reached at approach_ease."""
+    behavior, params = started("approach"), DoorwayParams()
+    far = Pose2D(4.0, 1.0, NORTH)
+    assert step(behavior, far, time=0.0, measured_v=0.5).v == pytest.approx(0.5)
+    assert step(behavior, far, time=0.5, measured_v=0.5).v == pytest.approx(0.5 - 0.5 * params.approach_ease)
+    assert step(behavior, far, time=5.0, measured_v=0.4).v == pytest.approx(params.approach_speed)
 
 
 def test_align_turns_in_place_toward_the_opening_centre_at_turn_gain():

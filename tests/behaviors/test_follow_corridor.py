@@ -82,3 +82,16 @@ def test_near_the_corridor_end_the_carrot_runs_on_past_it_and_the_end_is_reached
 def test_facing_away_from_the_carrot_it_turns_in_place_toward_it():
     command = corridor_tick(Pose2D(5.0, 7.1, -math.radians(60)))  # 60 degrees right of the axis
     assert (command.v, command.w) == (0.0, pytest.approx(0.4))
+
+
+def test_follows_the_walls_it_senses_not_the_plans_centreline():
+    """The plan draws the centreline 0.3 m off the middle between the walls (a map a little
+    wrong): the chair keeps to the middle its side sonars measure."""
+    shifted = {**CORRIDOR, "corridors": [{"name": "c", "centerline": [[0, 0.3], [14, 0.3]], "width": 2.1}]}
+    result, sim = fly(shifted, [{"kind": "follow_corridor", "corridor": "c"}], Pose2D(0.0, 0.0, 0.0),
+                      "follow_corridor", safety=True)  # fmt: skip
+    assert result.success, result.reason
+    x, y = result.pose[:, 0], result.pose[:, 1]
+    settled = (x >= 3.0) & (x <= 12.0)
+    assert np.abs(y[settled]).max() <= 0.08
+    assert not sim.contacts

@@ -76,3 +76,33 @@ def test_a_manoeuvre_under_way_is_dropped_once_it_is_no_longer_clear():
     observation = observation_at(Pose2D(), time=1.0, remembered=walls)
     v, w = behavior._clear_motion(observation, 0.0, 0.4, math.radians(90))
     assert v <= 0.0  # not the blocked creep: a reverse, or standing
+
+
+def test_a_chair_arriving_on_the_move_turns_on_an_arc_where_it_has_room_and_in_place_where_not():
+    """Fig. 10: the heading is adjusted while moving; beside a wall the arc would touch, in place."""
+    from ateks.mission import Leg
+    from behaviors.turn import Turn, TurnParams
+    from tests.behaviors.harness import observation_at, started
+
+    leg = Leg(kind="turn", turn_by_deg=90)
+    arcing = started(Turn(TurnParams()), leg)
+    command = arcing.step(observation_at(Pose2D(), measured_v=0.3))
+    assert command.v == pytest.approx(0.3) and command.w == pytest.approx(0.4) and command.outcome is None
+    xs = np.linspace(-1.0, 1.5, 126)
+    wall = np.column_stack((xs, np.full(126, 0.9)))  # clear of a spin (0.64 m), not of the arc
+    boxed = started(Turn(TurnParams()), leg)
+    assert boxed.step(observation_at(Pose2D(), measured_v=0.3, remembered=wall)).v == 0.0
+    standing = started(Turn(TurnParams()), leg)
+    assert standing.step(observation_at(Pose2D(), measured_v=0.0)).v == 0.0
+    in_place = started(Turn(TurnParams(arc=False)), leg)
+    assert in_place.step(observation_at(Pose2D(), measured_v=0.3)).v == 0.0
+
+
+def test_an_arc_ends_the_turn_still_moving_once_the_heading_is_within_the_tolerance():
+    from ateks.mission import Leg
+    from behaviors.turn import Turn, TurnParams
+    from tests.behaviors.harness import observation_at, started
+
+    behavior = started(Turn(TurnParams()), Leg(kind="turn", heading_deg=0.5))
+    command = behavior.step(observation_at(Pose2D(), measured_v=0.3))
+    assert command.outcome == "turn_accomplished" and command.v == pytest.approx(0.3)

@@ -75,7 +75,7 @@ PLANTS = (
           "w = abs(params.w_max * min(max(bearing / math.radians(params.turn_saturation_deg), -1.0), 1.0))",
           ("tests/perception/test_forces.py",)),
     Plant("a leg's params ignored by the behavior it names", "ateks/runner.py",
-          "if leg is not None and cls.name in leg.params:", "if False:",
+          "overrides = leg.params.get(chosen.name, {}) if leg is not None else {}", "overrides = {}",
           ("tests/test_mission_and_scenario.py::test_leg_params_override_one_behavior_for_one_leg",
            "tests/chart/test_runner.py::test_leg_params_apply_to_that_legs_behavior_only"),
           at_least=2),

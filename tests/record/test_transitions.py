@@ -34,7 +34,8 @@ LEAVES = {"follow_corridor", "doorway_passing", "turn"}
     ([0.47] * 15, 0.94, False),  # a 6 % dip
     ([0.25] * 15, 0.5, False),  # down by half
     ([0.5] * 3 + [0.3] * 12, 0.6, False),  # down within the half second after
-    ([0.5] * 6 + [0.0] * 9, 1.0, False),  # a stop more than half a second later is the state's own
+    ([0.5] * 6 + [0.2] * 9 + [0.0] * 10, 1.0, True),  # stood still within 1 m: into a stop
+    ([0.5] * 22 + [0.0] * 9, 1.0, False),  # a stop 1.1 m later is the state's own
     ([0.5] * 2 + [0.0] * 13, 0.0, True),  # stood still at once: a stop
 ])  # fmt: skip
 def test_the_speed_ratio_is_the_lowest_speed_in_the_half_second_after_over_the_speed_before(
@@ -73,3 +74,16 @@ def test_the_shipped_charts_mission_leaves_leave_the_safety_and_user_regions_out
     assert not paper & {"watching", "avoiding", "escaping"}
     user = mission_leaves(load_chart(REPO_ROOT / "statecharts" / "ateks_user.yaml"))
     assert "paused" in user and not user & {"riding", "stopped", "watching"}
+
+
+def test_a_swing_of_w_is_a_crossing_beyond_the_band_and_counted_per_stretch_of_travel():
+    from ateks.record.metrics import most_within, swing_places, w_swings
+
+    travelled = np.arange(40) * 0.1
+    w = np.where(travelled < 1.0, 0.02, np.where(travelled < 1.5, -0.02, 0.02))
+    w[30:] = 0.005 * (-1) ** np.arange(10)  # noise inside the band: no swing
+    assert swing_places(w, travelled) == pytest.approx([1.0, 1.5])
+    assert w_swings(w) == 2
+    assert most_within(np.array([1.0, 1.5, 4.0]), 2.0) == 2
+    assert most_within(np.array([1.0, 3.5, 6.0]), 2.0) == 1
+    assert most_within(np.array([]), 2.0) == 0
