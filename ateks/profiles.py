@@ -34,13 +34,6 @@ def variants(profile: str,
             if cls.profile == profile and cls.variant_of is not None}  # fmt: skip
 
 
-def variant_of(cls: type[Behavior], profile: str,
-               behaviors: Mapping[str, type[Behavior]] | None = None) -> type[Behavior]:  # fmt: skip
-    """The class that runs where a chart names ``cls`` under ``profile`` (``cls`` itself when
-    the profile has no variant of it)."""
-    return variants(profile, behaviors).get(cls.name, cls)
-
-
 def rebind(cls: type[Behavior], params: BaseModel) -> BaseModel:
     """A chart state's params for the class that runs there: only the keys the chart gave, so a
     variant gets its own defaults; a key the variant does not take is a ValueError."""

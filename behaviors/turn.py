@@ -127,8 +127,9 @@ class Turn(Behavior):
         sweep = max(abs(error) / self.limits.w_max, 0.2)  # the rest of the arc
         # Begun, an arc goes on while it keeps the leg's own safety gap: the swept footprint's
         # least gap falls as the arc closes in on the wall it turns along.
-        needed = p.arc_clearance if self.arc_speed is None else min(
-            p.arc_clearance, self.context.leg.safety_distance + 0.02 if self.context.leg else p.arc_clearance)
+        needed = p.arc_clearance
+        if self.arc_speed is not None and self.context.leg is not None:
+            needed = min(needed, self.context.leg.safety_distance + 0.02)
         speeds = (v, 0.8 * v) if self.arc_speed is None else (min(v, self.arc_speed),)
         for speed in speeds:  # a tighter arc a little slower, where the wide one has no room
             if speed >= p.arc_min_speed and swept_clearances(
