@@ -39,6 +39,9 @@ class ParkingParams(BaseModel):
     settle_length: float = Field(
         0.3, ge=0, description="straight run along the face after the arc [m]"
     )
+    back_beyond: float = Field(
+        0.4, gt=0, description="how far past the node it may end before it backs up to it [m]"
+    )
     lookahead: float = Field(0.6, gt=0, description="pure-pursuit carrot on the parking line [m]")
     k_rho: float = Field(0.4, gt=0, description="fallback controller: speed per metre [1/s]")
     k_alpha: float = Field(1.0, gt=0, description="fallback controller: rate per radian of bearing")
@@ -172,6 +175,7 @@ class Parking(Behavior):
         self.maneuver: Maneuver | None = None
         self.fallback: Pose2D | None = None
         self.phase = "plan"
+        self.backing = False  # reversing along the line to beside the node
 
     def _known_points(self, observation: Observation) -> np.ndarray:
         """What the chair knows is there, world frame, within 5 m: the plan's walls and what the
@@ -198,13 +202,19 @@ class Parking(Behavior):
                 continue
             path = maneuver.poses()
             end = path[-1]
-            path.append(Pose2D(end.x + p.settle_length * math.cos(end.theta),
-                               end.y + p.settle_length * math.sin(end.theta), end.theta))  # fmt: skip
+            # On along the line to beside the node (the line's origin) when the arc lands short
+            # of it, else for settle_length; a landing past the node costs the way back to it.
+            landed = float(line.to_local(np.array([[end.x, end.y]]))[0][0])
+            run = max(p.settle_length, -landed)
+            path.extend(Pose2D(end.x + d * math.cos(end.theta), end.y + d * math.sin(end.theta),
+                               end.theta) for d in np.arange(0.15, run + 1e-9, 0.15))  # fmt: skip
+            path.extend(line.compose(Pose2D(d, 0.0, 0.0))  # the way back beside the node
+                        for d in np.arange(0.0, landed + run, 0.15))  # fmt: skip
             if all(footprint_is_free(obstacles, q, limits.footprint_length, limits.footprint_width)
                    for q in path[1:]):  # fmt: skip
-                options.append(maneuver)
+                options.append((maneuver.length + run + 2 * max(landed, 0.0), maneuver))
         if options:
-            self.maneuver = min(options, key=lambda m: m.length)
+            self.maneuver = min(options, key=lambda option: option[0])[1]
             self.phase = "straight" if self.maneuver.straight > 0 else "arc"
             return
         lines = [
@@ -242,10 +252,13 @@ class Parking(Behavior):
             self.phase = "settle"
             self.settle_from = m.line.to_local(np.array([[pose.x, pose.y]]))[0][0]
         along = m.line.to_local(np.array([[pose.x, pose.y]]))[0][0]
-        if along - self.settle_from < p.settle_length:
-            carrot = m.line.compose(Pose2D(along + p.lookahead, 0.0, 0.0))
-            return Command(*self._pursue(pose, carrot))
         heading_error = float(wrap_angle(m.line.theta - pose.theta))
+        if along < max(self.settle_from + p.settle_length, 0.0) and not self.backing:
+            carrot = m.line.compose(Pose2D(along + p.lookahead, 0.0, 0.0))  # on to beside the node
+            return Command(*self._pursue(pose, carrot))
+        if along > p.back_beyond or (self.backing and along > 0.05):  # ended past it: back up
+            self.backing = True
+            return Command(*limit(-p.speed / 2, p.k_alpha * heading_error, self.limits))
         if (
             abs(heading_error) <= math.radians(p.heading_tolerance_deg)
             and abs(observation.measured_w) <= p.settle_rate

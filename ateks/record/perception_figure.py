@@ -56,8 +56,10 @@ def save_perception_figure(world: WorldFile, pose: Pose2D, goal: tuple[float, fl
                                    params.cell_ux, params.cell_uy,
                                    facecolor="tab:red" if occupied else "none",
                                    alpha=0.35 if occupied else 1.0, edgecolor="0.6", lw=0.5))  # fmt: skip
-            if percept.counts[i, j]:
-                ax.text(-y, x, str(percept.counts[i, j]), ha="center", va="center", fontsize=5)
+            if percept.counts[i, j]:  # on a white plate above the points, so it can be read
+                ax.text(-y + params.cell_ux / 2 - 0.03, x + params.cell_uy / 2 - 0.03,
+                        str(percept.counts[i, j]), ha="right", va="top", fontsize=6, zorder=5,
+                        bbox={"facecolor": "white", "alpha": 0.85, "lw": 0, "pad": 0.8})  # fmt: skip
     table = percept.sectors
     for k, bisector in enumerate(table.bisector):
         half = params.sector_angle_deg / 2

@@ -10,12 +10,14 @@ import math
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ateks.geometry import Pose2D  # noqa: E402
 from ateks.record.worldmap import draw_world  # noqa: E402
+from ateks.resources import DEFAULT_CHART  # noqa: E402
 from ateks.sim.world import WorldFile  # noqa: E402
 from tests.behaviors import (  # noqa: E402
     test_collision_avoidance,
@@ -33,7 +35,7 @@ RUNS = {
                      Pose2D(0, 0, 0), True),
     "parking": (test_parking.ROOM, [{"kind": "parking", "node": "spot", "park": "south",
                                      "park_gap": 0.3}], Pose2D(0.0, 2.0, -0.6), True),
-    "doorway_passing": (test_doorway_passing.WORLD, [{"kind": "doorway_passing", "door": "d"}],
+    "doorway_passing": (test_doorway_passing.door_world(), test_doorway_passing.LEG,
                         Pose2D(-1.5, -2.5, math.radians(45)), True),
     "follow_corridor": (test_follow_corridor.CORRIDOR, [{"kind": "follow_corridor", "corridor": "c"}],
                         Pose2D(0.0, 0.3, 0.1), True),
@@ -69,6 +71,11 @@ def draw(name: str, directory: Path) -> Path:
         ax.plot(result.pose[avoiding, 0], result.pose[avoiding, 1], ".", color="tab:red", ms=3,
                 label="collision avoidance drives")  # fmt: skip
     ax.plot(*result.pose[0, :2], "o", color="tab:green", label="start")
+    x, y, theta = result.pose[-1]
+    corners = np.array([(-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1)]) * np.array([0.55, 0.325])
+    c, s = np.cos(theta), np.sin(theta)
+    ax.plot(x + c * corners[:, 0] - s * corners[:, 1], y + s * corners[:, 0] + c * corners[:, 1],
+            color="black", lw=1.2, label="final footprint")  # fmt: skip
     ax.set_title(f"{name}: {result.reason}, {result.time[-1]:.1f} s, contacts {len(sim.contacts)}")
     ax.legend(fontsize=7, loc="best")
     path = directory / f"behavior_{name}.png"
@@ -79,6 +86,8 @@ def draw(name: str, directory: Path) -> Path:
 
 
 def _fly(world, legs, start, behavior, safety, spawner):
+    if behavior == "doorway_passing":  # its phases are states of the shipped chart
+        return fly(world, legs, start, chart=DEFAULT_CHART)
     if spawner is None:
         return fly(world, legs, start, behavior, safety=safety)
     from tests.behaviors import harness

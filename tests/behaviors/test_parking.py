@@ -31,6 +31,7 @@ def test_parks_parallel_to_a_wall_at_the_requested_gap(start):
     heading_error = abs(math.degrees(math.remainder(sim.pose.theta, math.pi)))
     assert heading_error <= 5.0
     assert side_gap(sim.pose, WALL_FACE) == pytest.approx(0.3, abs=0.10)
+    assert abs(sim.pose.x - 2.0) <= 0.7  # beside the spot: the node lies along the footprint
     assert not sim.contacts
     assert_within_limits(result)
 
