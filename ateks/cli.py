@@ -12,7 +12,7 @@ from rich.console import Console
 
 from ateks.diagnostics import InputError
 from ateks.interrupts import StopRequest, stop_on_signals
-from ateks.resources import DEFAULT_WORLD
+from ateks.resources import DEFAULT_WORLD, builtin
 
 app = typer.Typer(
     no_args_is_help=True, context_settings={"help_option_names": ["-h", "--help"]},
@@ -65,6 +65,7 @@ def _document(path: Path, wanted: str | tuple[str, ...]):
     from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml
 
     wanted = (wanted,) if isinstance(wanted, str) else wanted
+    path = builtin(path)
     try:
         doc = load_yaml(path, **({"max_bytes": WORLD_MAX_BYTES, "max_values": WORLD_MAX_VALUES}
                                  if wanted == ("world",) else {}))  # fmt: skip
@@ -115,7 +116,7 @@ def check(
     _warn_broken_plugins()
     problems: list = []
     report = []
-    for path in files:
+    for path in map(builtin, files):
         try:
             kind = check_file(path)
             report.append({"file": str(path), "kind": kind, "ok": True, "problems": []})
@@ -208,7 +209,7 @@ def _resolution(text: str | None) -> tuple[int, int] | None:
 
 @app.command()
 def run(
-    scenario: Annotated[Path, typer.Argument(help="scenario file")],
+    scenario: Annotated[Path, typer.Argument(help="scenario file, or a built-in one by short name: teknopark/scenario1")],
     rerun: Annotated[Path | None, typer.Option("--rerun", help="Rerun recording (.rrd)")] = None,
     plots: Annotated[Path | None, typer.Option("--plots", help="directory for the figures")] = None,
     json_file: Annotated[Path | None, typer.Option(
@@ -415,6 +416,7 @@ def sweep(
     from ateks.sweep.spec import check_sweep_document
 
     _warn_broken_plugins()
+    scenarios = [builtin(path) for path in scenarios]
     docs = [_document(path, ("scenario", "sweep")) for path in scenarios]
     if len(docs) == 1 and kind_of(docs[0]) == "sweep":
         given = [name for name, value in (("--seeds", seeds != "0-9"), ("--kinect", kinect),
@@ -520,6 +522,7 @@ def compare(
         err.print(f"--seeds {seeds!r}: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     problems = []
+    scenarios = [builtin(path) for path in scenarios]
     for path in scenarios:
         try:
             check_scenario_document(_document(path, "scenario"))

@@ -41,12 +41,12 @@ class FaultRun:
 
 
 def _fly(args: tuple[str, int, str]) -> FaultRun:
-    from ateks.resources import REPO_ROOT
+    from ateks.resources import WORLDS
     from ateks.scenario import load_scenario
     from ateks.session import run_scenario
 
     name, seed, fault = args
-    scenario = load_scenario(REPO_ROOT / "worlds" / "teknopark" / f"{name}.yaml")
+    scenario = load_scenario(WORLDS / "teknopark" / f"{name}.yaml")
     injected = TypeAdapter(Fault).validate_python(BENCH_FAULTS[fault])
     result, _ = run_scenario(scenario, seed=seed, faults=[injected])
     return FaultRun(name, seed, fault, result.success, bool(result.contacts), result.reason)

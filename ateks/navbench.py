@@ -130,12 +130,12 @@ def run_bench(cases: list[NavCase], jobs: int | None = None,
 
 
 def _fly_teknopark(args: tuple[str, int, bool]) -> tuple[str, int, bool, bool, bool, str]:
-    from ateks.resources import REPO_ROOT
+    from ateks.resources import WORLDS
     from ateks.scenario import load_scenario
     from ateks.session import run_scenario
 
     name, seed, pose_noise = args
-    scenario = load_scenario(REPO_ROOT / "worlds" / "teknopark" / f"{name}.yaml")
+    scenario = load_scenario(WORLDS / "teknopark" / f"{name}.yaml")
     if pose_noise:
         sim = scenario.spec.sim
         noisy = sim.model_copy(update={"positioning": sim.positioning.model_copy(update=POSE_NOISE)})

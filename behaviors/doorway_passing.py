@@ -23,13 +23,19 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
+from ateks.behaviors.navigation import (
+    leg_perception,
+    limit,
+    require_leg,
+    require_plan,
+    sonar_weights,
+)
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import door_control_points
 from ateks.perception import attraction, goal_in_robot_frame, resultant, velocity_command
-from behaviors.navigation import leg_perception, limit, require_leg, require_plan, sonar_weights
 
 SIDE_TRUST = {"left": 1.0, "right": 1.0, "rear_left_side": 1.0, "rear_right_side": 1.0,
               "front_left": 0.6, "front_right": 0.6, "front": 0.3}  # fmt: skip

@@ -20,11 +20,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.mission import corridor_end
-from behaviors.navigation import leg_perception, limit, require_leg, require_plan
 
 #: (left, right) sonars facing either side at one point of the chair, front pair first.
 SIDE_PAIRS = (("left", "right"), ("rear_left_side", "rear_right_side"))

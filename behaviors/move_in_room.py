@@ -17,6 +17,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from ateks.behaviors.navigation import (
+    ProgressWatch,
+    leg_perception,
+    limit,
+    require_leg,
+    require_plan,
+    sonar_weights,
+    way_left,
+)
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
@@ -31,15 +40,6 @@ from ateks.perception import (
 )
 from ateks.plan import BuildingPlan
 from ateks.routing import ClearanceGrid, RouteCosts, carrot, plan_route
-from behaviors.navigation import (
-    ProgressWatch,
-    leg_perception,
-    limit,
-    require_leg,
-    require_plan,
-    sonar_weights,
-    way_left,
-)
 
 FRONT_SONARS = {"front": 0.5, "front_left": 0.5, "front_right": 0.5, "left": 0.3, "right": 0.3}
 HEADINGS = np.radians(np.arange(-90.0, 90.1, 5.0))

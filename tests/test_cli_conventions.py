@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 from importlib.metadata import version
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -103,3 +104,19 @@ def test_help_shows_no_paths_of_the_checkout_and_no_rst_markup():
 def test_shell_completion_can_be_installed():
     code, out, _ = invoke("--help")
     assert "--install-completion" in out and "--show-completion" in out
+
+
+def test_a_built_in_file_is_named_by_its_short_name(tmp_path, monkeypatch):
+    """`ateks run teknopark/scenario1` from any folder, as a wheel install is used."""
+    from ateks.resources import WORLDS, builtin
+
+    assert builtin(Path("teknopark/scenario1")) == WORLDS / "teknopark" / "scenario1.yaml"
+    assert builtin(Path("teknopark/world.yaml")) == WORLDS / "teknopark" / "world.yaml"
+    mine = tmp_path / "teknopark" / "scenario1.yaml"
+    mine.parent.mkdir()
+    mine.write_text("name: mine\n")
+    monkeypatch.chdir(tmp_path)
+    assert builtin(Path("teknopark/scenario1.yaml")) == Path("teknopark/scenario1.yaml")  # a file there wins
+    assert builtin(Path("teknopark/nothing")) == Path("teknopark/nothing")  # reported as given
+    code, out, err = invoke("check", "teknopark/scenario2")
+    assert code == 0, err

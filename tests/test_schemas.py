@@ -22,7 +22,7 @@ SHIPPED = {
 
 
 def builtin_behaviors():
-    return {name: cls for name, cls in registry().items() if cls.__module__.startswith("behaviors.")}
+    return {name: cls for name, cls in registry().items() if cls.__module__.startswith("ateks.behaviors.")}
 
 
 def check_jsonschema(kind: str, *files: Path) -> subprocess.CompletedProcess:

@@ -14,13 +14,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
+from ateks.behaviors.navigation import leg_perception, limit, sonar_weights
+from ateks.behaviors.paper.fields import ROOM_TRUST
 from pydantic import Field
 
 from ateks.behavior import Command, Observation
 from ateks.perception import footprint_clearance
-from behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
-from behaviors.navigation import leg_perception, limit, sonar_weights
-from behaviors.paper.fields import ROOM_TRUST
 
 
 class PaperCollisionParams(CollisionParams):

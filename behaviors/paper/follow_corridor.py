@@ -10,14 +10,20 @@ from __future__ import annotations
 
 import math
 
+from ateks.behaviors.follow_corridor import FollowCorridor
+from ateks.behaviors.navigation import (
+    leg_perception,
+    limit,
+    require_leg,
+    require_plan,
+    sonar_weights,
+)
+from ateks.behaviors.paper.fields import CORRIDOR_TRUST, field_step
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.mission import corridor_end
 from ateks.perception import goal_reached
-from behaviors.follow_corridor import FollowCorridor
-from behaviors.navigation import leg_perception, limit, require_leg, require_plan, sonar_weights
-from behaviors.paper.fields import CORRIDOR_TRUST, field_step
 
 
 class PaperCorridorParams(BaseModel):

@@ -7,12 +7,8 @@ when the way left has not shrunk for a while (a bound the paper does not have: f
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field
-
-from ateks.behavior import Behavior, Command, Observation
-from ateks.perception import goal_reached
-from behaviors.move_in_room import MoveInRoom
-from behaviors.navigation import (
+from ateks.behaviors.move_in_room import MoveInRoom
+from ateks.behaviors.navigation import (
     ProgressWatch,
     leg_perception,
     limit,
@@ -21,7 +17,11 @@ from behaviors.navigation import (
     sonar_weights,
     way_left,
 )
-from behaviors.paper.fields import ROOM_TRUST, field_step
+from ateks.behaviors.paper.fields import ROOM_TRUST, field_step
+from pydantic import BaseModel, ConfigDict, Field
+
+from ateks.behavior import Behavior, Command, Observation
+from ateks.perception import goal_reached
 
 
 class PaperRoomParams(BaseModel):

@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import math
 
+from ateks.behaviors.navigation import limit
+from ateks.behaviors.paper.fields import heading_rate
+from ateks.behaviors.turn import Turn
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Command, Observation
 from ateks.geometry import wrap_angle
-from behaviors.navigation import limit
-from behaviors.paper.fields import heading_rate
-from behaviors.turn import Turn
 
 
 class PaperTurnParams(BaseModel):

@@ -1,13 +1,13 @@
 import math
 
 import numpy as np
+from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
 
 from ateks.behavior import BehaviorContext
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.perception import PerceptionParams, swept_clearances
 from ateks.sim.world import WorldFile
-from behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
 from tests.behaviors import harness
 from tests.behaviors.conftest import assert_within_limits
 from tests.behaviors.harness import fly, ticks_in

@@ -5,10 +5,10 @@ import math
 
 import numpy as np
 import pytest
+from ateks.behaviors.doorway_passing import DoorwayParams, DoorwayPassing
 
 from ateks.geometry import Pose2D
 from ateks.mission import Leg
-from behaviors.doorway_passing import DoorwayParams, DoorwayPassing
 from tests.behaviors import harness
 from tests.behaviors.harness import observation_at
 

@@ -1,13 +1,13 @@
 """The helpers every built-in behavior shares: where a leg ends, and sonar reliability."""
 
 import pytest
+from ateks.behaviors.navigation import sonar_weights
 
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, leg_goal
 from ateks.plan import BuildingPlan
 from ateks.resources import DEFAULT_WORLD
 from ateks.sim.world import load_world
-from behaviors.navigation import sonar_weights
 
 PLAN = BuildingPlan.from_world(load_world(DEFAULT_WORLD))
 

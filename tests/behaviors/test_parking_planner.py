@@ -1,9 +1,9 @@
 import math
 
 import pytest
+from ateks.behaviors.parking import plan_maneuver
 
 from ateks.geometry import Pose2D
-from behaviors.parking import plan_maneuver
 from tests.behaviors.harness import observation_at, started
 
 
@@ -24,7 +24,7 @@ def test_too_tight_or_facing_away_has_no_maneuver():
 
 
 def test_a_maneuvers_length_is_its_straight_run_plus_its_arc():
-    from behaviors.parking import Maneuver
+    from ateks.behaviors.parking import Maneuver
 
     line, start = Pose2D(0.0, 0.0, 1.0), Pose2D(0.0, -1.0, 1.5)  # 0.5 rad to turn
     assert Maneuver(line, start, 0.3, 2.0, -1.0).length == pytest.approx(0.3 + 2.0 * 0.5)
@@ -42,7 +42,7 @@ def test_within_three_degrees_and_five_centimetres_the_chair_is_already_on_the_l
 
 def test_the_parking_line_runs_gap_plus_half_a_width_off_the_nearest_face_on_the_nodes_side():
     """Two faces; the node (2, 1.5) is nearest the one along y = 1 (from x = 0 to 4), above it."""
-    from behaviors.parking import parking_line
+    from ateks.behaviors.parking import parking_line
 
     faces = [((0.0, 1.0), (4.0, 1.0)), ((6.0, -3.0), (6.0, 3.0))]
     along = parking_line(faces, (2.0, 1.5), gap=0.3, width=0.64, facing=1)
@@ -59,8 +59,7 @@ def test_the_parking_line_runs_gap_plus_half_a_width_off_the_nearest_face_on_the
 
 def test_a_footprint_is_free_only_with_two_centimetres_all_round():
     import numpy as np
-
-    from behaviors.parking import footprint_is_free
+    from ateks.behaviors.parking import footprint_is_free
 
     pose = Pose2D(1.0, 1.0, math.pi / 2)  # 1.10 m along y, 0.65 m along x
     assert footprint_is_free(np.array([[1.0 + 0.325 + 0.03, 1.0]]), pose, 1.10, 0.65)
@@ -72,8 +71,7 @@ def test_a_footprint_is_free_only_with_two_centimetres_all_round():
 
 def test_the_sensed_face_is_the_line_of_points_next_to_the_node_and_needs_eight():
     import numpy as np
-
-    from behaviors.parking import sensed_face
+    from ateks.behaviors.parking import sensed_face
 
     ys = np.linspace(0.0, 1.0, 8)
     wall = np.column_stack((np.full(8, 3.0), ys))
@@ -88,8 +86,9 @@ def test_the_sensed_face_is_the_line_of_points_next_to_the_node_and_needs_eight(
 
 def parker():
     """Parking on a leg to teknopark's node 13 beside the outer wall, started, nothing sensed."""
+    from ateks.behaviors.parking import Parking, ParkingParams
+
     from ateks.mission import Leg
-    from behaviors.parking import Parking, ParkingParams
 
     return started(Parking(ParkingParams()), Leg(kind="move_in_room", node="13", park="outer"))
 
@@ -106,7 +105,7 @@ def test_the_fallback_controller_stops_on_the_spot_turns_there_and_backs_to_a_sp
 
 
 def test_settled_on_the_line_the_parking_ends_standing():
-    from behaviors.parking import Maneuver
+    from ateks.behaviors.parking import Maneuver
 
     behavior = parker()
     line = Pose2D(5.0, 2.0, 0.0)

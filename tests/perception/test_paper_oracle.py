@@ -8,6 +8,8 @@ v; it departs on purpose in w (a bearing law) and in capping the repulsion: the 
 import math
 
 import numpy as np
+from ateks.behaviors.paper.fields import ROOM_TRUST
+from ateks.behaviors.paper.move_in_room import PaperMoveInRoom
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -24,8 +26,6 @@ from ateks.perception import (
     velocity_command,
 )
 from ateks.perception.oracle import grid_matrix, sector_matrix
-from behaviors.paper.fields import ROOM_TRUST
-from behaviors.paper.move_in_room import PaperMoveInRoom
 from tests.behaviors.harness import SONAR, TEKNOPARK_PLAN, observation_at, started
 from tests.oracles import paper_fields as paper
 
