@@ -100,3 +100,18 @@ def test_every_chart_key_has_an_example_in_a_yaml_block():
     missing = [f"{m.__name__}.{key}" for m in models for key in schema_keys(m)
                if not re.search(rf"(^|[\s{{,]){key}:", written, flags=re.M)]  # fmt: skip
     assert missing == []
+
+
+def test_the_cli_reference_is_generated_from_every_command():
+    """The docs site's CLI page (mkdocs_hooks.py) is written from the commands at each build."""
+    import typer
+
+    from ateks.cli import app
+    from mkdocs_hooks import cli_reference
+
+    reference = cli_reference()
+    commands = typer.main.get_command(app).commands
+    assert {"run", "check", "compare", "sweep", "behaviors"} <= set(commands)
+    for name in commands:
+        assert f"## `ateks {name}`" in reference
+    assert "--profile" in reference
