@@ -390,11 +390,16 @@ def sweep(
         "scenario's)")] = None,  # fmt: skip
     jobs: Annotated[int | None, typer.Option(min=1, help="worker processes (default: the cores)")] = None,
     resume: Annotated[bool, typer.Option(help="fly only the runs OUT has no row for")] = False,
+    backend: Annotated[str, typer.Option(help="local (a process pool) or ray (Ray tasks; pip install "
+                                         "'ateks[ray]')")] = "local",
+    address: Annotated[str | None, typer.Option(help="the Ray cluster to join (default: start one "
+                                                "on this machine)")] = None,
 ):
     """Fly every scenario x resolution over the seeds on a warm process pool (or the grid a sweep
     file writes down); write OUT/runs.parquet (a row per run), OUT/summary.csv (success with a
     95 % interval, contacts) and OUT/success.png. A failed run's row carries the command that
     flies it again."""
+    import importlib.util
     import os
 
     from rich.progress import (
@@ -409,7 +414,7 @@ def sweep(
     from ateks.inputs import kind_of
     from ateks.profiles import PROFILES
     from ateks.scenario import check_scenario_document
-    from ateks.sweep.command import SweepOutputs, missing_runs
+    from ateks.sweep.command import BACKENDS, SweepOutputs, missing_runs
     from ateks.sweep.command import sweep as run_sweep
     from ateks.sweep.local import saved_keys
     from ateks.sweep.plan import grid, parse_seeds
@@ -459,6 +464,12 @@ def sweep(
             _report(InputError(problems))
         runs = grid([str(path) for path in scenarios], chosen_seeds, resolutions, [tuple(fault or ())],
                     list(profile) if profile else [None])
+    if backend not in BACKENDS:
+        err.print(f"--backend {backend}: choose {' or '.join(BACKENDS)}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if backend == "ray" and importlib.util.find_spec("ray") is None:
+        err.print("--backend ray needs Ray: pip install 'ateks[ray]'", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
     outputs = SweepOutputs(output)
     if saved_keys(outputs.rows) and not resume:
         err.print(f"{output} holds rows of a sweep already: add --resume to complete it, or choose "
@@ -466,7 +477,8 @@ def sweep(
         raise typer.Exit(EXIT_BAD_INPUT)
     todo = len(missing_runs(runs, outputs))
     workers = jobs or os.cpu_count() or 1
-    _say(f"{len(runs)} runs, {todo} to fly on {workers} worker(s)")
+    where = f"Ray ({address or 'a cluster started here'})" if backend == "ray" else f"{workers} worker(s)"
+    _say(f"{len(runs)} runs, {todo} to fly on {where}")
     with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
                   console=err, transient=True,
                   disable=not err.is_terminal or VERBOSITY["level"] < 0) as bar:  # fmt: skip
@@ -479,7 +491,7 @@ def sweep(
                 err.print(f"[{bar.tasks[0].completed:.0f}/{todo}] {row['label']} seed {row['seed']}: "
                           f"{verdict}", markup=False)  # fmt: skip
 
-        summary = run_sweep(runs, outputs, workers, done)
+        summary = run_sweep(runs, outputs, workers, done, backend, address)
     for entry in summary:
         _say(f"{entry['label']}: {entry['successes']}/{entry['runs']} accomplished "
              f"({entry['success_low95']:.2f}-{entry['success_high95']:.2f}), contacts in "

@@ -207,3 +207,9 @@ def test_compare_refuses_an_unknown_profile(tmp_path):
     done = CliRunner().invoke(app, ["compare", str(SCENARIO1), "--profiles", "paper,papier",
                                     "--out", str(tmp_path / "c")])  # fmt: skip
     assert done.exit_code == 2 and "known profiles" in done.output
+
+
+def test_the_cli_refuses_an_unknown_backend(tmp_path):
+    done = CliRunner().invoke(app, ["sweep", str(SCENARIO1), "--backend", "slurm", "--out", str(tmp_path / "s")])
+    assert done.exit_code == 2 and "choose local or ray" in done.output
+    assert not (tmp_path / "s").exists()

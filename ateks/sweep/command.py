@@ -8,6 +8,7 @@ from typing import Any
 
 from ateks.sweep.local import fly_local, load_rows, saved_keys
 from ateks.sweep.plan import Run
+from ateks.sweep.ray_backend import fly_ray
 from ateks.sweep.table import save_success_figure, summarise, write_parquet, write_summary
 
 
@@ -38,11 +39,19 @@ def missing_runs(runs: list[Run], outputs: SweepOutputs) -> list[Run]:
     return [run for run in runs if run.key not in saved]
 
 
-def sweep(runs: list[Run], outputs: SweepOutputs, jobs: int, done=lambda row: None) -> list[dict[str, Any]]:
-    """Fly the missing runs, then write the outputs from every row of ``runs`` saved so far (even
+BACKENDS = ("local", "ray")
+
+
+def sweep(runs: list[Run], outputs: SweepOutputs, jobs: int, done=lambda row: None,
+          backend: str = "local", address: str | None = None) -> list[dict[str, Any]]:  # fmt: skip
+    """Fly the missing runs on ``backend`` (a local pool of ``jobs`` workers, or Ray tasks on the
+    cluster at ``address``), then write the outputs from every row of ``runs`` saved so far (even
     when the flying is interrupted); the summary per configuration."""
     try:
-        fly_local(missing_runs(runs, outputs), outputs.rows, jobs, done)
+        if backend == "ray":
+            fly_ray(missing_runs(runs, outputs), outputs.rows, address, done)
+        else:
+            fly_local(missing_runs(runs, outputs), outputs.rows, jobs, done)
     finally:
         summary = write_outputs(runs, outputs)
     return summary
