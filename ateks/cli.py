@@ -232,6 +232,9 @@ def run(
     profile: Annotated[str | None, typer.Option(
         "--profile", help="behavior profile: default (ours) or paper (the paper's method); "
         "overrides the scenario's, a leg's own still wins")] = None,  # fmt: skip
+    override: Annotated[list[str] | None, typer.Option(
+        "--set", help="change a parameter for this run, OWNER.KEY=VALUE: a behavior's param "
+        "(turn.gain=1.5, on every leg) or perception.FIELD (perception.d_max=2.0)")] = None,  # fmt: skip
 ):
     """Fly a scenario; exit 0 when the mission is accomplished, 1 when it failed, 2 for bad input,
     130 after Ctrl-C and 143 after SIGTERM (the recording and metrics are written either way).
@@ -242,7 +245,7 @@ def run(
     events = [_event(text) for text in event or ()]
     with stop_on_signals() as stop:
         code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop, faults, events,
-                    rerun_points, profile)  # fmt: skip
+                    rerun_points, profile, override or [])  # fmt: skip
     raise typer.Exit(code)
 
 
@@ -275,7 +278,7 @@ def _fault(text: str):
 def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path | None,
          seed: int | None, kinect: str | None, output: Path, stop: StopRequest,
          faults: list, events: list, rerun_points: int = 100,
-         profile: str | None = None) -> int:  # fmt: skip
+         profile: str | None = None, overrides: list[str] = ()) -> int:  # fmt: skip
     import json
     import tempfile
 
@@ -283,6 +286,7 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
 
     from ateks.chart.checks import outside_events
     from ateks.faults import fault_problems
+    from ateks.overrides import with_overrides
     from ateks.profiles import PROFILES, profile_problems
     from ateks.scenario import check_scenario_document
     from ateks.session import Outputs, run_scenario
@@ -293,9 +297,12 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
     to_stdout = json_file == Path("-")
     VERBOSITY["json"] = to_stdout
     try:
-        loaded = check_scenario_document(doc)
+        loaded = with_overrides(check_scenario_document(doc), overrides)
     except InputError as error:
         _report(error)
+    except ValueError as exc:  # a --set
+        err.print(str(exc), markup=False)
+        return EXIT_BAD_INPUT
     sonars = [mount.name for mount in loaded.spec.sim.sonar.mounts]
     for index, key, message in fault_problems(faults, loaded.world, sonars):
         err.print(f"--fault {index + 1}: {key}: {message}", markup=False)
@@ -388,6 +395,9 @@ def sweep(
     profile: Annotated[list[str] | None, typer.Option(
         "--profile", help="behavior profile, default or paper; repeat it for a grid (default: each "
         "scenario's)")] = None,  # fmt: skip
+    override: Annotated[list[str] | None, typer.Option(
+        "--set", help="a parameter changed for every run, OWNER.KEY=VALUE (as ateks run --set); "
+        "repeat for more")] = None,  # fmt: skip
     jobs: Annotated[int | None, typer.Option(min=1, help="worker processes (default: the cores)")] = None,
     resume: Annotated[bool, typer.Option(help="fly only the runs OUT has no row for")] = False,
     backend: Annotated[str, typer.Option(help="local (a process pool) or ray (Ray tasks; pip install "
@@ -412,6 +422,7 @@ def sweep(
 
     from ateks.faults import fault_problems
     from ateks.inputs import kind_of
+    from ateks.overrides import parse_set
     from ateks.profiles import PROFILES
     from ateks.scenario import check_scenario_document
     from ateks.sweep.command import BACKENDS, SweepOutputs, missing_runs
@@ -425,7 +436,8 @@ def sweep(
     docs = [_document(path, ("scenario", "sweep")) for path in scenarios]
     if len(docs) == 1 and kind_of(docs[0]) == "sweep":
         given = [name for name, value in (("--seeds", seeds != "0-9"), ("--kinect", kinect),
-                                          ("--fault", fault), ("--profile", profile)) if value]  # fmt: skip
+                                          ("--fault", fault), ("--profile", profile),
+                                          ("--set", override)) if value]  # fmt: skip
         if given:
             err.print(f"{scenarios[0]} is a sweep file: write {', '.join(given)} in it", markup=False)
             raise typer.Exit(EXIT_BAD_INPUT)
@@ -441,6 +453,12 @@ def sweep(
             raise typer.Exit(EXIT_BAD_INPUT) from None
         resolutions = [_resolution(text) for text in kinect] if kinect else [None]
         faults = [_fault(text) for text in fault or ()]
+        for text in override or ():
+            try:
+                parse_set(text)
+            except ValueError as exc:
+                err.print(str(exc), markup=False)
+                raise typer.Exit(EXIT_BAD_INPUT) from None
         for name in profile or ():
             if name not in PROFILES:
                 err.print(f"--profile {name}: unknown profile (known: {', '.join(PROFILES)})",
@@ -463,7 +481,7 @@ def sweep(
         if problems:
             _report(InputError(problems))
         runs = grid([str(path) for path in scenarios], chosen_seeds, resolutions, [tuple(fault or ())],
-                    list(profile) if profile else [None])
+                    list(profile) if profile else [None], [tuple(override or ())])
     if backend not in BACKENDS:
         err.print(f"--backend {backend}: choose {' or '.join(BACKENDS)}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)

@@ -26,7 +26,8 @@ def base_row(run: Run) -> dict[str, Any]:
     config = run.config
     return {"key": run.key, "config": config.id, "label": config.label, "scenario": config.scenario,
             "kinect": f"{config.kinect[0]}x{config.kinect[1]}" if config.kinect else "",
-            "faults": ";".join(config.faults), "profile": config.profile or "", "seed": run.seed,
+            "faults": ";".join(config.faults), "profile": config.profile or "",
+            "sets": ";".join(config.sets), "seed": run.seed,
             "refly": config.refly(run.seed)}
 
 
@@ -38,13 +39,15 @@ def error_row(run: Run, reason: str, wall_time: float = 0.0) -> dict[str, Any]:
 
 def fly(run: Run) -> dict[str, Any]:
     """The row of one run; an exception in it is an error row, not a lost sweep."""
+    from ateks.overrides import with_overrides
     from ateks.scenario import load_scenario
     from ateks.session import run_scenario
 
     config, row = run.config, base_row(run)
     started = time.perf_counter()
     try:
-        result, metrics = run_scenario(load_scenario(config.scenario), seed=run.seed,
+        scenario = with_overrides(load_scenario(config.scenario), config.sets)
+        result, metrics = run_scenario(scenario, seed=run.seed,
                                        kinect=config.kinect, faults=config.fault_models(),
                                        profile=config.profile)  # fmt: skip
     except Exception as exc:  # a row that says why, so the sweep goes on

@@ -45,12 +45,15 @@ class Config:
     kinect: tuple[int, int] | None = None
     faults: tuple[str, ...] = ()
     profile: str | None = None
+    sets: tuple[str, ...] = ()  # --set KEY=VALUE overrides (ateks.overrides)
 
     @property
     def id(self) -> str:
         parts: list = [self.scenario, self.kinect, self.faults]
         if self.profile is not None:  # ids of sweeps without profiles stay as they were
             parts.append(self.profile)
+        if self.sets:
+            parts.append(self.sets)
         text = json.dumps(parts)
         return f"{Path(self.scenario).stem}-{hashlib.sha1(text.encode()).hexdigest()[:10]}"
 
@@ -62,6 +65,7 @@ class Config:
             parts.append(f"{self.kinect[0]}x{self.kinect[1]}")
         if self.profile is not None:
             parts.append(f"profile={self.profile}")
+        parts.extend(self.sets)
         parts.extend(self.faults)
         return " ".join(parts)
 
@@ -75,6 +79,8 @@ class Config:
             words += ["--kinect", f"{self.kinect[0]}x{self.kinect[1]}"]
         if self.profile is not None:
             words += ["--profile", self.profile]
+        for override in self.sets:
+            words += ["--set", override]
         for fault in self.faults:
             words += ["--fault", fault]
         return " ".join(words)
@@ -91,7 +97,10 @@ class Run:
 
 
 def grid(scenarios: list[str], seeds: list[int], kinects: list[tuple[int, int] | None],
-         fault_sets: list[tuple[str, ...]], profiles: list[str | None] = (None,)) -> list[Run]:  # fmt: skip
-    """Every scenario x profile x resolution x fault set, each over every seed, in that order."""
-    configs = [Config(s, k, f, p) for s, p, k, f in product(scenarios, profiles, kinects, fault_sets)]
+         fault_sets: list[tuple[str, ...]], profiles: list[str | None] = (None,),
+         override_sets: list[tuple[str, ...]] = ((),)) -> list[Run]:  # fmt: skip
+    """Every scenario x profile x override set x resolution x fault set, each over every seed, in
+    that order."""
+    configs = [Config(s, k, f, p, o) for s, p, o, k, f
+               in product(scenarios, profiles, override_sets, kinects, fault_sets)]  # fmt: skip
     return [Run(config, seed) for config in configs for seed in seeds]

@@ -42,6 +42,8 @@ class SweepFile(BaseModel):
     seeds: str | list[int] = Field("0-9", description="N, A-B, a comma list of those, or a list")
     kinect: list[str] | None = Field(None, description="Kinect resolutions WxH (default: each scenario's)")
     profiles: list[Profile] | None = Field(None, description="behavior profiles (default: each scenario's)")
+    sets: list[list[str]] = Field(default_factory=lambda: [[]], min_length=1,
+                                  description="override sets (each OWNER.KEY=VALUE strings, as --set)")
     faults: list[list[str]] = Field(default_factory=lambda: [[]], min_length=1,
                                     description="fault sets (each KIND[:key=value,...] strings)")
     sample: Sample | None = Field(None, description="draw this many runs of the grid at random")
@@ -105,13 +107,21 @@ def check_sweep_document(doc: YamlDocument) -> SweepPlan:
                 continue
             for index_in_set, key, message in fault_problems(models, loaded.world, sonars):
                 problems.append(doc.diagnostic(("faults", set_index, index_in_set), f"{key}: {message}"))
+    from ateks.overrides import parse_set
+
+    for set_index, group in enumerate(spec.sets):
+        for index_in_set, text in enumerate(group):
+            try:
+                parse_set(text)
+            except ValueError as exc:
+                problems.append(doc.diagnostic(("sets", set_index, index_in_set), str(exc)))
     if problems:
         raise InputError(list(dict.fromkeys(problems)))
     seeds = parse_seeds(spec.seeds) if isinstance(spec.seeds, str) else sorted(set(spec.seeds))
     resolutions = [tuple(int(p) for p in text.lower().split("x")) for text in spec.kinect] if spec.kinect \
         else [None]  # fmt: skip
     runs = grid(scenarios, seeds, resolutions, [tuple(fault_set) for fault_set in spec.faults],
-                list(spec.profiles) if spec.profiles else [None])
+                list(spec.profiles) if spec.profiles else [None], [tuple(group) for group in spec.sets])
     if spec.sample is not None and spec.sample.count < len(runs):
         chosen = sorted(random.Random(spec.sample.seed).sample(range(len(runs)), spec.sample.count))
         runs = [runs[index] for index in chosen]
