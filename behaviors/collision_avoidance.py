@@ -17,10 +17,10 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-from ateks.behaviors.navigation import leg_perception, limit
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
+from ateks.behaviors.navigation import leg_perception, limit
 from ateks.mission import DEFAULT_MIN_DISTANCE
 from ateks.perception import footprint_clearance, swept_clearances
 

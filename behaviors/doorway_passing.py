@@ -23,6 +23,9 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import (
     leg_perception,
     limit,
@@ -30,9 +33,6 @@ from ateks.behaviors.navigation import (
     require_plan,
     sonar_weights,
 )
-from pydantic import BaseModel, ConfigDict, Field
-
-from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import door_control_points
 from ateks.perception import attraction, goal_in_robot_frame, resultant, velocity_command

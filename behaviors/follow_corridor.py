@@ -20,10 +20,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
+from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
 from ateks.mission import corridor_end
 
 #: (left, right) sonars facing either side at one point of the chair, front pair first.

@@ -17,6 +17,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import (
     ProgressWatch,
     leg_perception,
@@ -26,9 +29,6 @@ from ateks.behaviors.navigation import (
     sonar_weights,
     way_left,
 )
-from pydantic import BaseModel, ConfigDict, Field
-
-from ateks.behavior import Behavior, Command, Observation
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.perception import (
     free_distances,

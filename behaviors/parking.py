@@ -16,10 +16,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
+from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
 from ateks.geometry import Pose2D, segment_distance, wrap_angle
 from ateks.mission import project_on_line
 

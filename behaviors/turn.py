@@ -15,10 +15,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from ateks.behaviors.navigation import bearing_to, leg_perception, limit, require_plan
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
+from ateks.behaviors.navigation import bearing_to, leg_perception, limit, require_plan
 from ateks.geometry import wrap_angle
 from ateks.mission import Leg, leg_goal
 from ateks.perception import points_after, swept_clearances

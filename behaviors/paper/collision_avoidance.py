@@ -14,12 +14,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
-from ateks.behaviors.navigation import leg_perception, limit, sonar_weights
-from ateks.behaviors.paper.fields import ROOM_TRUST
 from pydantic import Field
 
 from ateks.behavior import Command, Observation
+from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
+from ateks.behaviors.navigation import leg_perception, limit, sonar_weights
+from ateks.behaviors.paper.fields import ROOM_TRUST
 from ateks.perception import footprint_clearance
 
 

@@ -13,12 +13,12 @@ from __future__ import annotations
 
 import math
 
-from ateks.behaviors.doorway_passing import DoorwayParams, DoorwayPassing
-from ateks.behaviors.navigation import bearing_to, limit
-from ateks.behaviors.paper.fields import DOOR_TRUST, field_step, heading_rate
 from pydantic import Field
 
 from ateks.behavior import Command, Observation
+from ateks.behaviors.doorway_passing import DoorwayParams, DoorwayPassing
+from ateks.behaviors.navigation import bearing_to, limit
+from ateks.behaviors.paper.fields import DOOR_TRUST, field_step, heading_rate
 from ateks.geometry import wrap_angle
 from ateks.perception import goal_reached
 

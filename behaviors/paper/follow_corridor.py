@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import math
 
+from pydantic import BaseModel, ConfigDict, Field
+
+from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.follow_corridor import FollowCorridor
 from ateks.behaviors.navigation import (
     leg_perception,
@@ -19,9 +22,6 @@ from ateks.behaviors.navigation import (
     sonar_weights,
 )
 from ateks.behaviors.paper.fields import CORRIDOR_TRUST, field_step
-from pydantic import BaseModel, ConfigDict, Field
-
-from ateks.behavior import Behavior, Command, Observation
 from ateks.mission import corridor_end
 from ateks.perception import goal_reached
 

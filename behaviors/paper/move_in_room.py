@@ -7,6 +7,9 @@ when the way left has not shrunk for a while (a bound the paper does not have: f
 
 from __future__ import annotations
 
+from pydantic import BaseModel, ConfigDict, Field
+
+from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.move_in_room import MoveInRoom
 from ateks.behaviors.navigation import (
     ProgressWatch,
@@ -18,9 +21,6 @@ from ateks.behaviors.navigation import (
     way_left,
 )
 from ateks.behaviors.paper.fields import ROOM_TRUST, field_step
-from pydantic import BaseModel, ConfigDict, Field
-
-from ateks.behavior import Behavior, Command, Observation
 from ateks.perception import goal_reached
 
 

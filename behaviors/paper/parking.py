@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import math
 
-from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
-from ateks.behaviors.paper.fields import heading_rate
-from ateks.behaviors.parking import Parking, parking_line
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
+from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
+from ateks.behaviors.paper.fields import heading_rate
+from ateks.behaviors.parking import Parking, parking_line
 from ateks.geometry import wrap_angle
 
 

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import math
 
-from ateks.behaviors.navigation import limit
-from ateks.behaviors.paper.fields import heading_rate
-from ateks.behaviors.turn import Turn
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Command, Observation
+from ateks.behaviors.navigation import limit
+from ateks.behaviors.paper.fields import heading_rate
+from ateks.behaviors.turn import Turn
 from ateks.geometry import wrap_angle
 
 

@@ -1,9 +1,9 @@
 import math
 
 import numpy as np
-from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
 
 from ateks.behavior import BehaviorContext
+from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.perception import PerceptionParams, swept_clearances

@@ -5,8 +5,8 @@ import math
 
 import numpy as np
 import pytest
-from ateks.behaviors.doorway_passing import DoorwayParams, DoorwayPassing
 
+from ateks.behaviors.doorway_passing import DoorwayParams, DoorwayPassing
 from ateks.geometry import Pose2D
 from ateks.mission import Leg
 from tests.behaviors import harness

@@ -58,7 +58,6 @@ def test_slows_for_something_in_its_path():
 def corridor_tick(pose: Pose2D, **leg):
     """One step of follow_corridor on teknopark's main corridor ((0.6, 7.1) -> (23.4, 7.1))."""
     from ateks.behaviors.follow_corridor import CorridorParams, FollowCorridor
-
     from ateks.mission import Leg
 
     behavior = started(FollowCorridor(CorridorParams()), Leg(kind="follow_corridor", corridor="main", **leg))

@@ -67,7 +67,6 @@ def test_a_cluttered_room_that_traps_free_headings_is_crossed_by_the_route(tmp_p
 def mover():
     """Move In Room on a leg to teknopark's node 2, started but not stepped."""
     from ateks.behaviors.move_in_room import MoveInRoom, MoveInRoomParams
-
     from ateks.mission import Leg
 
     return started(MoveInRoom(MoveInRoomParams()), Leg(kind="move_in_room", node="2"))

@@ -1,8 +1,8 @@
 """The helpers every built-in behavior shares: where a leg ends, and sonar reliability."""
 
 import pytest
-from ateks.behaviors.navigation import sonar_weights
 
+from ateks.behaviors.navigation import sonar_weights
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, leg_goal
 from ateks.plan import BuildingPlan

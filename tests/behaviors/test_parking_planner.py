@@ -1,8 +1,8 @@
 import math
 
 import pytest
-from ateks.behaviors.parking import plan_maneuver
 
+from ateks.behaviors.parking import plan_maneuver
 from ateks.geometry import Pose2D
 from tests.behaviors.harness import observation_at, started
 
@@ -59,6 +59,7 @@ def test_the_parking_line_runs_gap_plus_half_a_width_off_the_nearest_face_on_the
 
 def test_a_footprint_is_free_only_with_two_centimetres_all_round():
     import numpy as np
+
     from ateks.behaviors.parking import footprint_is_free
 
     pose = Pose2D(1.0, 1.0, math.pi / 2)  # 1.10 m along y, 0.65 m along x
@@ -71,6 +72,7 @@ def test_a_footprint_is_free_only_with_two_centimetres_all_round():
 
 def test_the_sensed_face_is_the_line_of_points_next_to_the_node_and_needs_eight():
     import numpy as np
+
     from ateks.behaviors.parking import sensed_face
 
     ys = np.linspace(0.0, 1.0, 8)
@@ -87,7 +89,6 @@ def test_the_sensed_face_is_the_line_of_points_next_to_the_node_and_needs_eight(
 def parker():
     """Parking on a leg to teknopark's node 13 beside the outer wall, started, nothing sensed."""
     from ateks.behaviors.parking import Parking, ParkingParams
-
     from ateks.mission import Leg
 
     return started(Parking(ParkingParams()), Leg(kind="move_in_room", node="13", park="outer"))

@@ -62,8 +62,8 @@ def test_a_manoeuvre_under_way_is_dropped_once_it_is_no_longer_clear():
     """The chair was creeping forward to make room for its turn; now a wall stands 3 cm ahead of
     its front: that creep is not kept, whatever time it had left."""
     import numpy as np
-    from ateks.behaviors.turn import Turn, TurnParams
 
+    from ateks.behaviors.turn import Turn, TurnParams
     from ateks.mission import Leg
     from tests.behaviors.harness import observation_at, started
 
@@ -81,7 +81,6 @@ def test_a_manoeuvre_under_way_is_dropped_once_it_is_no_longer_clear():
 def test_a_chair_arriving_on_the_move_turns_on_an_arc_where_it_has_room_and_in_place_where_not():
     """Fig. 10: the heading is adjusted while moving; beside a wall the arc would touch, in place."""
     from ateks.behaviors.turn import Turn, TurnParams
-
     from ateks.mission import Leg
     from tests.behaviors.harness import observation_at, started
 
@@ -101,7 +100,6 @@ def test_a_chair_arriving_on_the_move_turns_on_an_arc_where_it_has_room_and_in_p
 
 def test_an_arc_ends_the_turn_still_moving_once_the_heading_is_within_the_tolerance():
     from ateks.behaviors.turn import Turn, TurnParams
-
     from ateks.mission import Leg
     from tests.behaviors.harness import observation_at, started
 

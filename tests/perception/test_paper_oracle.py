@@ -8,11 +8,11 @@ v; it departs on purpose in w (a bearing law) and in capping the repulsion: the 
 import math
 
 import numpy as np
-from ateks.behaviors.paper.fields import ROOM_TRUST
-from ateks.behaviors.paper.move_in_room import PaperMoveInRoom
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from ateks.behaviors.paper.fields import ROOM_TRUST
+from ateks.behaviors.paper.move_in_room import PaperMoveInRoom
 from ateks.geometry import Pose2D
 from ateks.mission import Leg
 from ateks.perception import (

@@ -3,8 +3,8 @@ the corridor for 5 s and resumes it, and the corridor leg carries on where it wa
 
 import numpy as np
 import pytest
-from ateks.behaviors.follow_corridor import FollowCorridor
 
+from ateks.behaviors.follow_corridor import FollowCorridor
 from ateks.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.session import Outputs, run_scenario
