@@ -743,7 +743,7 @@ def bench_sweep(
     jobs: Annotated[int | None, typer.Option(min=1, help="workers (default: the cores)")] = None,
 ):
     """Runs per hour of Scenario 1 swept on the local pool at 160x120 and 640x480 (start-up,
-    worker imports and the table included)."""
+    worker imports and the table included), and on Ray when it is installed."""
     from ateks.bench import bench_sweep as run
 
     _print_figures(run(seeds=seeds, jobs=jobs))
