@@ -34,10 +34,12 @@ def variants(profile: str,
             if cls.profile == profile and cls.variant_of is not None}  # fmt: skip
 
 
-def rebind(cls: type[Behavior], params: BaseModel) -> BaseModel:
-    """A chart state's params for the class that runs there: only the keys the chart gave, so a
-    variant gets its own defaults; a key the variant does not take is a ValueError."""
-    return cls.Params.model_validate(params.model_dump(exclude_unset=True))
+def rebind(cls: type[Behavior], params: BaseModel,
+           overrides: Mapping[str, object] | None = None) -> BaseModel:  # fmt: skip
+    """A chart state's params for the class that runs there, with a leg's ``overrides``: only the
+    keys the chart gave, so a variant gets its own defaults; a key the class does not take is a
+    ValueError."""
+    return cls.Params.model_validate({**params.model_dump(exclude_unset=True), **(overrides or {})})
 
 
 def profile_problems(chart: Chart, profile: str) -> list[str]:

@@ -33,7 +33,7 @@ from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.perception import NearFieldMemory, PerceptionParams
 from ateks.plan import BuildingPlan
 from ateks.plant import Plant
-from ateks.profiles import DEFAULT_PROFILE, PROFILES, variants
+from ateks.profiles import DEFAULT_PROFILE, PROFILES, rebind, variants
 from ateks.readings import PlantFrame
 from ateks.record.tick import ChartEvent, Recorder, TickRecord
 from ateks.sim.physics import Contact
@@ -492,8 +492,7 @@ class Runner:
         overrides = leg.params.get(chosen.name, {}) if leg is not None else {}
         try:
             if chosen is not cls or overrides:
-                params = chosen.Params.model_validate(
-                    {**params.model_dump(exclude_unset=True), **overrides})
+                params = rebind(chosen, params, overrides)
         except ValueError as exc:
             raise Fault(f"behavior {chosen.name!r} (profile {profile}) does not take the params "
                         f"given for {cls.name!r}: {exc}") from exc  # fmt: skip

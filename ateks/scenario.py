@@ -20,7 +20,7 @@ from ateks.faults import Fault, fault_problems
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
-from ateks.profiles import DEFAULT_PROFILE, PROFILES, Profile, profile_problems, variants
+from ateks.profiles import DEFAULT_PROFILE, PROFILES, Profile, profile_problems, rebind, variants
 from ateks.sim.simulation import SimSpec
 from ateks.sim.world import Coordinate, NodeName, WorldFile, load_world
 from ateks.yamlsource import (
@@ -101,12 +101,11 @@ def _leg_params_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) 
     """Each leg's ``params`` must name behaviors of the chart and validate against their Params."""
     problems = []
     bound = {}
+    found = [variants(profile) for profile in PROFILES]
     for cls, params in chart.behaviors.values():
         bound[cls.name] = (cls, params)
-        for profile in PROFILES:  # a leg may tune the class a profile runs in its place
-            variant = variants(profile).get(cls.name)
-            if variant is not None:
-                bound[variant.name] = (variant, params)
+        for variant in (by_name[cls.name] for by_name in found if cls.name in by_name):
+            bound[variant.name] = (variant, params)  # a leg may tune what a profile runs instead
     for index, leg in enumerate(mission.legs):
         for name, overrides in leg.params.items():
             base = ("mission", index, "params", name)
@@ -117,7 +116,7 @@ def _leg_params_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) 
                 continue
             cls, params = bound[name]
             try:
-                cls.Params.model_validate({**params.model_dump(exclude_unset=True), **overrides})
+                rebind(cls, params, overrides)
             except ValidationError as exc:
                 problems.extend(validation_diagnostics(doc, exc, cls.Params, base=base))
     return problems

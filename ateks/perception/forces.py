@@ -38,9 +38,7 @@ def near_repulsion(points: np.ndarray, params: PerceptionParams, reach: float,
     with (1 - gap/reach), where gap is its distance from the footprint (not in the paper)."""
     if len(points) == 0:
         return np.zeros(2)
-    gap_x = np.maximum(np.abs(points[:, 0]) - params.footprint_length / 2, 0.0)
-    gap_y = np.maximum(np.abs(points[:, 1]) - params.footprint_width / 2, 0.0)
-    gap = np.hypot(gap_x, gap_y)
+    gap = footprint_gaps(points, params)
     close = gap < reach
     if not close.any():
         return np.zeros(2)
@@ -127,6 +125,12 @@ def ratio_velocities(force: np.ndarray, params: PerceptionParams) -> tuple[float
 def goal_reached(pose: Pose2D, goal_x: float, goal_y: float, epsilon: float) -> bool:
     """The chair's centre lies inside the eps neighbourhood of the goal."""
     return pose.distance_to(goal_x, goal_y) <= epsilon
+
+
+def footprint_gaps(points: np.ndarray, params: PerceptionParams) -> np.ndarray:
+    """Each robot-frame (x, y) point's distance from the chair's footprint rectangle (0 inside)."""
+    return np.hypot(np.maximum(np.abs(points[:, 0]) - params.footprint_length / 2, 0.0),
+                    np.maximum(np.abs(points[:, 1]) - params.footprint_width / 2, 0.0))  # fmt: skip
 
 
 def footprint_clearance(points: np.ndarray, params: PerceptionParams) -> tuple[float, float]:

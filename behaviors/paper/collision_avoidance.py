@@ -20,7 +20,7 @@ from ateks.behavior import Command, Observation
 from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
 from ateks.behaviors.navigation import leg_perception, limit, sonar_weights
 from ateks.behaviors.paper.fields import ROOM_TRUST
-from ateks.perception import footprint_clearance
+from ateks.perception import footprint_gaps
 
 
 class PaperCollisionParams(CollisionParams):
@@ -43,14 +43,13 @@ class PaperCollisionAvoidance(CollisionAvoidance):
         percept = observation.perceive(perception, sonar_reliability=weights)
         readings = np.concatenate((percept.near_points, percept.sonar_points))
         minimum = self._min_distance()
-        clearance = footprint_clearance(readings, perception)[0]
+        gaps = footprint_gaps(readings, perception)
+        clearance = float(gaps.min()) if len(gaps) else math.inf
         if self.params.mode == "watch":
             return Command(0.0, 0.0, outcome="collision_imminent") if clearance < minimum else None
         self.clear_for = self.clear_for + 1 if clearance >= minimum + self.params.side_margin else 0
         if self.clear_for >= self.params.clear_ticks:
             return Command(0.0, 0.0, outcome="path_clear")
-        gaps = np.hypot(np.maximum(np.abs(readings[:, 0]) - perception.footprint_length / 2, 0.0),
-                        np.maximum(np.abs(readings[:, 1]) - perception.footprint_width / 2, 0.0))
         nearest = readings[int(np.argmin(gaps))] if len(readings) else (1.0, 0.0)
         away = -math.copysign(1.0, nearest[1]) if abs(nearest[1]) > 1e-6 else 1.0
         return Command(*limit(0.0, away * perception.w_max, perception))
