@@ -45,6 +45,7 @@ from ateks.perception import (
 from ateks.readings import Readings
 
 if TYPE_CHECKING:
+    from ateks.building.goals import GoalPlanner
     from ateks.chart.data import DataWriter
     from ateks.mission import Leg, MissionCursor
     from ateks.plan import BuildingPlan
@@ -174,6 +175,9 @@ class BehaviorContext:
     data: DataWriter | None = None
     #: Where the run started (the pose the chair was put at).
     home: Pose2D | None = None
+    #: The goal's planner when the mission was planned from a goal (it plans again around a
+    #: failed door); None for a hand-written mission.
+    planner: GoalPlanner | None = None
 
     @property
     def leg(self) -> Leg | None:

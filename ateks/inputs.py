@@ -8,8 +8,9 @@ from ateks.diagnostics import Diagnostic, InputError
 from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml, validate
 
 #: A top-level key that only this kind of file has.
-MARKERS = (("mission", "scenario"), ("sweep", "sweep"), ("subchart", "subchart"), ("states", "chart"),
-           ("walls", "world"), ("nodes", "world"))  # fmt: skip
+MARKERS = (("mission", "scenario"), ("goal", "scenario"), ("sweep", "sweep"), ("subchart", "subchart"),
+           ("states", "chart"), ("walls", "world"), ("rooms", "annotations"), ("closed", "annotations"),
+           ("doors", "annotations"), ("nodes", "world"))  # fmt: skip
 
 
 def check_file(path: str | Path) -> str:
@@ -39,11 +40,16 @@ def check_file(path: str | Path) -> str:
         from ateks.sweep.spec import check_sweep_document
 
         check_sweep_document(doc)
+    elif kind == "annotations":
+        from ateks.building.annotations import Annotations
+
+        validate(doc, Annotations)  # its names are checked on a graph (ateks graph, a goal scenario)
     elif kind == "subchart":
         validate(doc, SubChartFile)  # its states are checked where a chart includes it
     else:
-        message = ("not an ATEKS file: expected a top-level `mission:` (scenario), `states:` "
-                   "(chart), `subchart:` (sub-chart), `sweep:` (sweep) or `walls:` (world) key")
+        message = ("not an ATEKS file: expected a top-level `mission:` or `goal:` (scenario), "
+                   "`states:` (chart), `subchart:` (sub-chart), `sweep:` (sweep), `walls:` (world) "
+                   "or `rooms:` (annotations) key")
         raise InputError([Diagnostic(doc.file, 1, 1, "", message)])
     return kind
 

@@ -20,6 +20,7 @@ import numpy as np
 from pydantic import BaseModel
 
 from ateks.behavior import Behavior, BehaviorContext, Command, Observation, PerceptionCache
+from ateks.building.goals import GoalPlanner
 from ateks.chart.checks import outside_events
 from ateks.chart.compiler import done_event
 from ateks.chart.data import ChartData, DataChange
@@ -182,6 +183,8 @@ class Runner:
         stop_request: Callable[[], str | None] | None = None,
         events: Sequence[TimedEvent] = (),
         profile: str = DEFAULT_PROFILE,
+        plan: BuildingPlan | None = None,
+        planner: GoalPlanner | None = None,
     ):
         self.chart = chart
         self.profile = profile
@@ -189,7 +192,8 @@ class Runner:
         self.plant = plant
         self.mission = mission
         self.start_pose = start
-        self.plan = BuildingPlan.from_world(world) if world is not None else None
+        self.plan = plan if plan is not None else BuildingPlan.from_world(world) if world is not None else None
+        self.planner = planner
         self.perception = perception or PerceptionParams()
         self.recorders = recorders
         self.time_limit = time_limit
@@ -237,7 +241,7 @@ class Runner:
         self._time = 0.0
         self._chart_seconds = self._stepping = 0.0
         self._data = ChartData(self.chart.data, self._data_changed)
-        self._scope = Scope(self._data, self._cursor, self._entered_at)
+        self._scope = Scope(self._data, self._cursor, self._entered_at, self.planner)
         self._due = list(self.timeline)
         self._emitted: list[_Pending] = []
         self._sending: tuple[str | None, str] | None = None
@@ -465,7 +469,7 @@ class Runner:
                 state=state, start_time=self._time if first_start is None else first_start,
                 mission=self._cursor, plan=self.plan, perception=self.perception,
                 sonar_names=self.plant.sonar_names, data=self._data.writer(f"state {state!r}"),
-                home=self.start_pose,
+                home=self.start_pose, planner=self.planner,
             )  # fmt: skip
             try:
                 if resuming:

@@ -11,6 +11,9 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ateks.behavior import Behavior
+from ateks.building.annotations import load_annotations
+from ateks.building.goals import Goal, GoalPlanner, PlanError
+from ateks.building.graph import build_graph
 from ateks.chart.checks import outside_events
 from ateks.chart.data import ChartData
 from ateks.chart.loader import Chart, load_chart
@@ -20,6 +23,7 @@ from ateks.faults import Fault, fault_problems
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
+from ateks.plan import BuildingPlan
 from ateks.profiles import DEFAULT_PROFILE, PROFILES, Profile, profile_problems, rebind, variants
 from ateks.sim.simulation import SimSpec
 from ateks.sim.world import Coordinate, NodeName, WorldFile, load_world
@@ -67,7 +71,11 @@ class ScenarioFile(BaseModel):
     sim: SimSpec = Field(default_factory=SimSpec, description="chair and sensor specs")
     profile: Profile = Field(DEFAULT_PROFILE, description="behavior profile: default (ours) or "
                              "paper (the paper's method); a leg's own profile wins for its leg")
-    mission: list[Leg] = Field(min_length=1)
+    mission: list[Leg] | None = Field(None, min_length=1, description="the legs to fly (or goal:)")
+    goal: Goal | None = Field(None, description="where to go; the legs are planned on the building "
+                              "graph (instead of mission:)")
+    annotations: str | None = Field(None, description="annotations file for the building graph "
+                                    "(room and door names, nodes, closed doors)")
     faults: list[Fault] = Field(default_factory=list, max_length=100,
                                 description="sensor and actuator faults to inject (ateks.faults)")
     events: list[TimedEvent] = Field(default_factory=list, max_length=1000,
@@ -83,6 +91,12 @@ class ScenarioFile(BaseModel):
                              "characters, no / or \\, not . or ..")
         return name
 
+    @model_validator(mode="after")
+    def _mission_or_goal(self) -> ScenarioFile:
+        if (self.mission is None) == (self.goal is None):
+            raise ValueError("give either mission: (the legs) or goal: (where to go), not both")
+        return self
+
 
 @dataclass(frozen=True)
 class Scenario:
@@ -95,6 +109,10 @@ class Scenario:
     mission: MissionPlan
     perception: PerceptionParams
     start: Pose2D
+    #: With a goal: the planner (which plans again when a door fails) and the plan the behaviors
+    #: see (detected doors and corridors, planned nodes); else None, and the world's plan is used.
+    planner: GoalPlanner | None = None
+    plan: BuildingPlan | None = None
 
 
 def _leg_params_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) -> list:
@@ -205,9 +223,16 @@ def check_scenario_document(
             problems.extend(error.diagnostics)
     if problems or spec is None or world is None or chart is None:
         raise InputError(problems)
-    mission = MissionPlan(legs=spec.mission)
-    for (index, key), message in mission.problems(world):
-        problems.append(doc.diagnostic(("mission", index, key), message))
+    planner = plan = None
+    nodes = world.nodes
+    if spec.goal is not None:
+        planner, plan = _planned(doc, spec, world)
+        mission = MissionPlan(legs=planner.last.legs)
+        nodes = plan.nodes
+    else:
+        mission = MissionPlan(legs=spec.mission)
+        for (index, key), message in mission.problems(world):
+            problems.append(doc.diagnostic(("mission", index, key), message))
     problems.extend(_leg_params_problems(doc, mission, chart))
     problems.extend(_leg_target_problems(doc, mission, chart))
     problems.extend(doc.diagnostic(("profile",) if "profile" in data else (), message)
@@ -232,15 +257,44 @@ def check_scenario_document(
     sonar_names = [mount.name for mount in spec.sim.sonar.mounts]
     for index, key, message in fault_problems(spec.faults, world, sonar_names):
         problems.append(doc.diagnostic(("faults", index, key), message))
-    if spec.start.node is not None and spec.start.node not in world.nodes:
+    if spec.start.node is not None and spec.start.node not in nodes:
         problems.append(
             doc.diagnostic(("start", "node"), f"no node {spec.start.node!r} in the world")
         )
     if problems:
         raise InputError(problems)
+    start = _start_pose(spec, nodes)
+    return Scenario(doc.file, spec, world, chart, mission, perception, start, planner, plan)
+
+
+def _start_pose(spec: ScenarioFile, nodes: Mapping[str, tuple[float, float]]) -> Pose2D:
     if spec.start.node is not None:
-        x, y = world.nodes[spec.start.node]
+        x, y = nodes[spec.start.node]
     else:
         x, y = spec.start.x, spec.start.y
-    start = Pose2D(x, y, math.radians(spec.start.theta_deg))
-    return Scenario(doc.file, spec, world, chart, mission, perception, start)
+    return Pose2D(x, y, math.radians(spec.start.theta_deg))
+
+
+def _planned(doc: YamlDocument, spec: ScenarioFile, world: WorldFile) -> tuple[GoalPlanner, BuildingPlan]:
+    """The goal planned on the world's building graph (with the scenario's annotations): the
+    planner, holding the first plan, and the plan the behaviors see. Problems are InputErrors
+    located in the scenario (the goal, the start) or the annotations file."""
+    annotations = None
+    if spec.annotations is not None:
+        path, found = referenced_file(doc, ("annotations",), spec.annotations)
+        if found:
+            raise InputError(found)
+        notes, annotations = load_annotations(path)
+    graph, found = build_graph(world, annotations)
+    if found:
+        raise InputError([notes.diagnostic(loc, message) for loc, message in found])
+    planner = GoalPlanner(graph, spec.goal, spec.sim.chair.width)
+    if spec.start.node is not None and spec.start.node not in graph.nodes:
+        raise InputError([doc.diagnostic(("start", "node"), f"no node {spec.start.node!r} in the "
+                                         "world or its annotations")])  # fmt: skip
+    start = _start_pose(spec, graph.nodes)
+    try:
+        planned = planner.plan((start.x, start.y))
+    except PlanError as error:
+        raise InputError([doc.diagnostic(error.key, str(error))]) from None
+    return planner, graph.building_plan(planned.nodes)

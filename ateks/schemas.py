@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from ateks.behavior import Behavior, registry
+from ateks.building.annotations import Annotations
 from ateks.chart.include import SubChartFile
 from ateks.chart.schema import ChartFile
 from ateks.scenario import ScenarioFile
@@ -23,7 +24,7 @@ from ateks.sim.world import WorldFile
 from ateks.sweep.spec import SweepFile
 
 FILES = {"chart": ChartFile, "subchart": SubChartFile, "world": WorldFile, "scenario": ScenarioFile,
-         "sweep": SweepFile}
+         "sweep": SweepFile, "annotations": Annotations}
 _RST_LITERAL = re.compile(r"``([^`]*)``")
 
 

@@ -9,9 +9,10 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
+from ateks.building.goals import GoalPlanner
 from ateks.chart.schema import TimedEvent
 from ateks.faults import Fault, with_faults
 from ateks.plant import SimulatedPlant
@@ -54,6 +55,8 @@ class ReportRecorder:
         self.profile = profile
         self.started = time.perf_counter()
         self.metrics: Metrics | None = None
+        #: The goal's planner of this run, whose plans (the first and each replan) the metrics list.
+        self.planner: GoalPlanner | None = None
 
     def record(self, tick: TickRecord) -> None:
         pass
@@ -86,6 +89,8 @@ class ReportRecorder:
         self.outputs.json.parent.mkdir(parents=True, exist_ok=True)
         report = {"scenario": self.scenario.spec.name, "file": self.scenario.file,
                   "profile": self.profile, **metrics}  # fmt: skip
+        if self.planner is not None:
+            report["plans"] = self.planner.history
         self.outputs.json.write_text(json.dumps(report, indent=2) + "\n")
 
 
@@ -122,11 +127,14 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
     simulation = Simulation(scenario.world, spec, seed=seed)
     profile = scenario.spec.profile if profile is None else profile
     report = ReportRecorder(scenario, outputs, profile)
+    # A goal mission's planner and plan are the run's own: a replan closes doors and adds nodes.
+    planner = report.planner = scenario.planner.fresh() if scenario.planner is not None else None
+    plan = scenario.plan and replace(scenario.plan, nodes=dict(scenario.plan.nodes))
     recorders: list = []
     if outputs.rerun is not None:
         recorders.append(RerunRecorder(outputs.rerun, scenario.world, scenario.chart, spec,
                                        scenario.perception, cloud_stride=cloud_stride,
-                                       profile=profile))  # fmt: skip
+                                       profile=profile, plan=plan, planner=planner))  # fmt: skip
     if progress is not None:
         recorders.append(ProgressRecorder(progress))
     recorders.append(report)
@@ -135,6 +143,7 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
     runner = Runner(scenario.chart, plant, scenario.mission, scenario.start,
                     world=scenario.world, perception=scenario.perception, recorders=tuple(recorders),
                     time_limit=scenario.spec.time_limit, stop_request=stop_request,
-                    events=[*scenario.spec.events, *events], profile=profile)  # fmt: skip
+                    events=[*scenario.spec.events, *events], profile=profile,
+                    plan=plan, planner=planner)  # fmt: skip
     result = runner.run()
     return result, report.metrics

@@ -5,6 +5,9 @@
 #          -> Decide ... -> Mission Accomplished. Move In Room is compound: it approaches its node
 #          and, when the leg asks for it, parks (the paper's Parking sub-state). Doorway Passing is
 #          compound too: approach, align, pass, back out (and align again), each with a timeout.
+#          A mission planned from a goal (`goal:` in the scenario) that gives up on a door replans:
+#          the door is shut in the building graph and the rest of the legs planned again from
+#          where the chair is, up to the planner's bound; a hand-written mission fails there.
 # safety:  collision avoidance watches every reading against the active leg's minimum distance and,
 #          when one is violated, takes over with a higher priority until the way is clear; when that
 #          takes too long it backs out the way the chair came, and fails the mission if even that
@@ -74,7 +77,9 @@ states:
             timeout: 60
             outcomes:
               at_control_point: door_align
-              timeout: mission_failed
+              timeout:
+                - {target: replan, when: "mission.replans_left > 0"}
+                - {target: mission_failed}
           door_align:
             description: Align on the door axis, outside the frame
             behavior: doorway_passing
@@ -100,13 +105,21 @@ states:
             timeout: 30
             outcomes:
               backed_out: door_align
-              gave_up: mission_failed
+              gave_up:
+                - {target: replan, when: "mission.replans_left > 0"}
+                - {target: mission_failed}
               timeout: mission_failed
           door_done:
             final: true
         outcomes:
           done: decide
           timeout: mission_failed
+      replan:
+        description: Replan (shut the failed door, plan the rest of the goal mission again)
+        behavior: replan
+        outcomes:
+          replanned: decide
+          no_route: mission_failed
       follow_corridor:
         description: Follow Corridor
         behavior: follow_corridor

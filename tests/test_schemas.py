@@ -18,6 +18,7 @@ SHIPPED = {
     "chart": sorted((REPO_ROOT / "statecharts").glob("*.yaml")),
     "world": sorted((REPO_ROOT / "worlds").glob("*/world.yaml")),
     "scenario": sorted((REPO_ROOT / "worlds").glob("*/scenario*.yaml")),
+    "annotations": sorted((REPO_ROOT / "worlds").glob("*/annotations.yaml")),
 }
 
 

@@ -3,8 +3,9 @@
 - ``data.KEY``: the chart's ``data:`` keys;
 - ``leg.FIELD``: the current mission leg's fields (``leg.kind``, ``leg.park``, ...), unset before
   the first leg and where the leg leaves them out;
-- ``mission.index`` (0-based, -1 before the first leg) and ``mission.remaining`` (legs not yet
-  started);
+- ``mission.index`` (0-based, -1 before the first leg), ``mission.remaining`` (legs not yet
+  started) and ``mission.replans_left`` (how often a goal mission may still plan again around a
+  failed door; 0 for a hand-written mission);
 - ``obs.*``: a summary of the last observation: ``obs.time``, the pose estimate ``obs.x``,
   ``obs.y``, ``obs.heading_deg``, the encoders' ``obs.v`` and ``obs.w``, and ``obs.sonar_min``,
   the shortest sonar range;
@@ -25,6 +26,7 @@ from ateks.chart.schema import DataKey
 
 if TYPE_CHECKING:
     from ateks.behavior import Observation
+    from ateks.building.goals import GoalPlanner
     from ateks.mission import MissionCursor
 
 #: Leg fields a guard cannot use: lists and mappings.
@@ -33,7 +35,7 @@ _UNGUARDED_LEG_FIELDS = ("control_points", "perception", "params")
 OBSERVATION_NAMES: dict[str, Type] = {
     f"obs.{name}": NUMBER for name in ("time", "x", "y", "heading_deg", "v", "w", "sonar_min")
 }
-MISSION_NAMES = {"mission.index": NUMBER, "mission.remaining": NUMBER}
+MISSION_NAMES = {"mission.index": NUMBER, "mission.remaining": NUMBER, "mission.replans_left": NUMBER}
 STATE_NAMES = {"state.elapsed": NUMBER}
 
 
@@ -74,10 +76,12 @@ class Scope:
     """The values behind the guard names during a run; the runner keeps ``observation`` current."""
 
     def __init__(self, data: ChartData, cursor: MissionCursor | None = None,
-                 entered: Callable[[str], float | None] | None = None):  # fmt: skip
+                 entered: Callable[[str], float | None] | None = None,
+                 planner: GoalPlanner | None = None):  # fmt: skip
         self.data = data
         self.cursor = cursor
         self.entered = entered
+        self.planner = planner
         self.observation: Observation | None = None
 
     def lookup_for(self, state: str | None) -> Callable[[str], Any]:
@@ -104,6 +108,8 @@ class Scope:
         raise KeyError(name)
 
     def _mission(self, field: str) -> float:
+        if field == "replans_left":
+            return float(self.planner.replans_left) if self.planner is not None else 0.0
         if self.cursor is None:
             return -1.0 if field == "index" else 0.0
         index = self.cursor.index

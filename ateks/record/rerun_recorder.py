@@ -16,6 +16,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from ateks.building.goals import GoalPlanner
 from ateks.chart.loader import Chart
 from ateks.mission import door_control_points, leg_goal
 from ateks.perception import Percept, PerceptionParams
@@ -23,6 +24,7 @@ from ateks.perception.forces import attraction, field_resultant, goal_in_robot_f
 from ateks.perception.grid import cell_centres
 from ateks.plan import BuildingPlan
 from ateks.profiles import DEFAULT_PROFILE
+from ateks.record.graph_log import log_graph, log_route
 from ateks.record.tick import TickRecord
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, compile_obstacles
 from ateks.sim.simulation import SimSpec
@@ -107,7 +109,8 @@ class RerunRecorder:
 
     def __init__(self, path: str | Path, world: WorldFile, chart: Chart, spec: SimSpec,
                  perception: PerceptionParams, *, cloud_stride: int = 100,
-                 profile: str = DEFAULT_PROFILE):  # fmt: skip
+                 profile: str = DEFAULT_PROFILE, plan: BuildingPlan | None = None,
+                 planner: GoalPlanner | None = None):  # fmt: skip
         self.path = Path(path)
         self.profile = profile
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -120,8 +123,12 @@ class RerunRecorder:
         self.stream.save(self.path, default_blueprint=blueprint(self.regions))
         self._pending: list[_Row] = []
         self._path_xy: list[tuple[float, float]] = []
-        self.plan = BuildingPlan.from_world(world)
+        self.plan = plan if plan is not None else BuildingPlan.from_world(world)
+        self.planner = planner
+        self._plans_logged = 0
         self._log_static(world)
+        if planner is not None:
+            log_graph(self.stream, planner.graph)
 
     def _log_static(self, world: WorldFile) -> None:
         log = self.stream.log
@@ -145,8 +152,9 @@ class RerunRecorder:
                 centers=np.column_stack((obstacles.center[circles], (z0[circles] + z1[circles]) / 2)),
                 colors=colours[circles], labels=[obstacles.labels[k] for k in circles], show_labels=True,
             ), static=True)  # fmt: skip
-        names = list(world.nodes)
-        log("world/map/nodes", rr.Points3D([(*world.nodes[n], 0.0) for n in names], labels=names,
+        nodes = self.plan.nodes
+        names = list(nodes)
+        log("world/map/nodes", rr.Points3D([(*nodes[n], 0.0) for n in names], labels=names,
                                            radii=0.08, colors=[220, 40, 40]), static=True)  # fmt: skip
         if world.doors:
             log("world/map/doors", rr.Points3D([(*d.center, 0.0) for d in world.doors],
@@ -192,6 +200,11 @@ class RerunRecorder:
             f"{tick.leg_index + 1}/{tick.leg_count} {tick.leg.kind}" if tick.leg else "-",
             tick.commands, goal, controls, forces,
         ))  # fmt: skip
+        if self.planner is not None and len(self.planner.history) > self._plans_logged:
+            self.stream.set_time(TIMELINE, duration=tick.time)
+            for plan in self.planner.history[self._plans_logged:]:
+                log_route(self.stream, self.planner, plan)
+            self._plans_logged = len(self.planner.history)
         for event in tick.events:
             self.stream.set_time(TIMELINE, duration=tick.time)
             where = event.origin if event.source in ("outcome", "timeout") else (

@@ -104,10 +104,11 @@ class CollisionAvoidance(Behavior):
 
 
 def paper_registry(**overrides) -> dict[str, type[Behavior]]:
-    """The built-in Decide and Start Mission plus scripted mission and safety behaviors."""
+    """The built-in Decide, Start Mission and Replan plus scripted mission and safety behaviors."""
     behaviors = {
         "decide": registry()["decide"],
         "start_mission": registry()["start_mission"],
+        "replan": registry()["replan"],
         "turn": scripted("turn", "turn_accomplished", v=0.0, w=0.4),
         "move_in_room": MoveInRoom,
         "parking": scripted("parking", "parking_accomplished", v=0.1, w=0.1),

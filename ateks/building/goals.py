@@ -1,0 +1,309 @@
+"""Missions planned from a goal: the route through the building graph, then the paper's legs.
+
+The route is the shortest chain of open doors (each at least the chair's width and ``door_margin``
+wide) from the start's region to the goal's, measured door centre to door centre. It becomes the
+leg idiom of the paper's hand-written plans (and of ours):
+
+- in a room, Move In Room to a node ``setback`` before the next door, then Doorway Passing;
+- out of a door into a corridor, Turn (toward the next goal), then Follow Corridor to the level of
+  the next door (left out when that door is within ``level`` metres along the corridor), Turn to
+  face it (Fig. 10) and Doorway Passing;
+- in the goal's region, Move In Room to the goal (parking when the goal asks for it) or Follow
+  Corridor to it, and a last Turn when the goal gives a heading.
+
+Nodes the legs need (before each door, the goal) are added to the plan the behaviors see.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import networkx as nx
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from ateks.building.graph import BuildingGraph, GraphDoor
+from ateks.mission import Leg, project_on_line
+from ateks.sim.world import Coordinate, NodeName
+from ateks.yamlsource import Loc
+
+Point = tuple[float, float]
+#: The leg overrides every planned door leg carries: the paper profile needs its goals reached
+#: within 0.1 m before a door (docs/perception.md); the default profile does not read it.
+DOOR_LEG = {"perception": {"epsilon": 0.1}}
+
+
+class Goal(BaseModel):
+    """Where a mission goes: a node, a room, or a point with an optional heading and parking."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    node: NodeName | None = Field(None, description="a node of the world or the annotations")
+    room: str | None = Field(None, description="a room of the building graph (or an annotated place)")
+    x: Coordinate | None = Field(None, description="goal x [m]")
+    y: Coordinate | None = Field(None, description="goal y [m]")
+    theta_deg: float | None = Field(None, description="heading to turn to at the goal [deg]")
+    park: str | None = Field(None, description="object or wall to park beside at the goal; "
+                             "'wall': the wall nearest the goal")
+    park_gap: float = Field(0.3, gt=0, description="gap to leave when parking [m]")
+
+    @model_validator(mode="after")
+    def _one_target(self) -> Goal:
+        given = [self.node is not None, self.room is not None,
+                 self.x is not None or self.y is not None]  # fmt: skip
+        if sum(given) != 1:
+            raise ValueError("give one of node, room, or x and y")
+        if given[2] and (self.x is None or self.y is None):
+            raise ValueError("give both x and y")
+        return self
+
+
+class PlanError(ValueError):
+    """A goal that cannot be planned; ``key`` is where in the goal the problem lies."""
+
+    def __init__(self, key: Loc, message: str):
+        super().__init__(message)
+        self.key = key
+
+
+@dataclass(frozen=True)
+class PlanningParams:
+    setback: float = 1.5  # [m] a room node before its door (the office generator's door_setback)
+    level: float = 1.5  # [m] doors closer than this along a corridor need no Follow Corridor leg
+    door_margin: float = 0.1  # [m] a door must be this much wider than the chair
+    goal_clearance: float = 0.45  # [m] the least clearance of a goal (the chair's centre)
+    door_cost: float = 1.0  # [m] what passing a door costs on top of its distance (fewer doors win)
+
+
+@dataclass(frozen=True)
+class PlannedMission:
+    """The legs, the nodes they add, and the route: regions and doors in order."""
+
+    legs: list[Leg]
+    nodes: dict[str, Point]
+    regions: list[str]
+    doors: list[str]
+    target: Point
+
+    def summary(self) -> dict[str, Any]:
+        return {"regions": self.regions, "doors": self.doors, "target": list(self.target),
+                "legs": [leg.model_dump(exclude_defaults=True) for leg in self.legs]}
+
+
+@dataclass
+class GoalPlanner:
+    """Plans a goal on a graph, and plans again with a door closed when a leg fails there, up to
+    ``max_replans`` times; ``history`` lists every plan made."""
+
+    graph: BuildingGraph
+    goal: Goal
+    chair_width: float
+    params: PlanningParams = field(default_factory=PlanningParams)
+    max_replans: int = 3
+    closed: set[str] = field(default_factory=set)
+    history: list[dict[str, Any]] = field(default_factory=list)
+    last: PlannedMission | None = None
+
+    def fresh(self) -> GoalPlanner:
+        """A planner for one run: the same graph, goal and first plan, nothing closed since."""
+        return replace(self, closed=set(), history=self.history[:1])
+
+    def target(self) -> tuple[Point, str]:
+        """The goal's point and region; a PlanError when it is unknown or unreachable."""
+        graph, goal = self.graph, self.goal
+        if goal.node is not None:
+            if goal.node not in graph.nodes:
+                raise PlanError(("goal", "node"), f"no node {goal.node!r} in the world or its annotations "
+                                f"(nodes: {', '.join(sorted(map(str, graph.nodes))) or 'none'})")  # fmt: skip
+            point = graph.nodes[goal.node]
+            key: Loc = ("goal", "node")
+        elif goal.room is not None:
+            if goal.room in graph.places:
+                point = graph.places[goal.room]
+            elif goal.room in graph.regions and graph.regions[goal.room].kind == "room":
+                point = graph.regions[goal.room].centre
+            else:
+                rooms = sorted({*graph.places, *(r.name for r in graph.regions.values() if r.kind == "room")})
+                raise PlanError(("goal", "room"), f"no room {goal.room!r} in the building graph "
+                                f"(rooms: {', '.join(rooms) or 'none'})")  # fmt: skip
+            key = ("goal", "room")
+        else:
+            point, key = (float(goal.x), float(goal.y)), ("goal", "x")
+        clearance = graph.raster.clearance_at(point)
+        if clearance < self.params.goal_clearance:
+            raise PlanError(key, f"the goal ({point[0]:.2f}, {point[1]:.2f}) is {clearance:.2f} m from "
+                            f"a wall: the chair's centre needs {self.params.goal_clearance:.2f} m "
+                            "(inside a wall, outside the building, or too tight a spot)")  # fmt: skip
+        region = graph.region_at(point, reach=0.0)
+        if region is None:
+            raise PlanError(key, f"the goal ({point[0]:.2f}, {point[1]:.2f}) lies in no room or "
+                            "corridor of the building graph")  # fmt: skip
+        return point, region
+
+    def passable(self, door: GraphDoor) -> bool:
+        return (door.regions is not None and not door.closed and door.name not in self.closed
+                and door.width >= self.chair_width + self.params.door_margin)  # fmt: skip
+
+    def plan(self, start: Point) -> PlannedMission:
+        """Legs from ``start`` to the goal; a PlanError when no open route leads there."""
+        point, target_region = self.target()
+        start_region = self.graph.region_at(start)
+        if start_region is None:
+            raise PlanError(("start",), f"the start ({start[0]:.2f}, {start[1]:.2f}) lies in no room or "
+                            "corridor of the building graph")  # fmt: skip
+        doors = self._route(start, start_region, point, target_region)
+        legs, nodes, regions = self._legs(start, start_region, doors, point)
+        planned = PlannedMission(legs, nodes, regions, [door.name for door in doors],
+                                 (round(point[0], 3), round(point[1], 3)))  # fmt: skip
+        self.history.append({"from": [round(start[0], 3), round(start[1], 3)],
+                             "closed": sorted(self.closed), **planned.summary()})  # fmt: skip
+        self.last = planned
+        return planned
+
+    @property
+    def replans_left(self) -> int:
+        return max(self.max_replans - (len(self.history) - 1), 0)
+
+    def replan(self, start: Point, closing: str) -> PlannedMission | None:
+        """A new plan from ``start`` with door ``closing`` shut; None when the bound is reached
+        or no open route is left (the reason is in ``history``)."""
+        start = (round(start[0], 3), round(start[1], 3))
+        if self.replans_left == 0:
+            self.history.append({"from": list(start), "closed": sorted({*self.closed, closing}),
+                                 "error": f"gave up after {self.max_replans} replans"})  # fmt: skip
+            return None
+        self.closed.add(closing)
+        try:
+            return self.plan(start)
+        except PlanError as error:
+            self.history.append({"from": list(start), "closed": sorted(self.closed), "error": str(error)})
+            return None
+
+    def _route(self, start: Point, start_region: str, goal: Point, goal_region: str) -> list[GraphDoor]:
+        """The doors of the shortest route. Its vertices are a door seen from one of its regions,
+        arriving (``in``) or leaving (``out``), so a route crosses every door it reaches: it never
+        passes a door's centre as a mere waypoint on its way along a corridor."""
+        if start_region == goal_region:
+            return []
+        routes = nx.DiGraph()
+        doors_of: dict[str, list[GraphDoor]] = {}
+        for door in self.graph.doors.values():
+            if self.passable(door):
+                a, b = door.regions
+                routes.add_edge((door.name, a, "out"), (door.name, b, "in"), weight=self.params.door_cost)
+                routes.add_edge((door.name, b, "out"), (door.name, a, "in"), weight=self.params.door_cost)
+                doors_of.setdefault(a, []).append(door)
+                doors_of.setdefault(b, []).append(door)
+        for region, doors in doors_of.items():
+            for entry in doors:
+                for leave in doors:
+                    if leave is not entry:
+                        routes.add_edge((entry.name, region, "in"), (leave.name, region, "out"),
+                                        weight=math.dist(entry.center, leave.center))  # fmt: skip
+        for door in doors_of.get(start_region, ()):
+            routes.add_edge("start", (door.name, start_region, "out"), weight=math.dist(start, door.center))
+        for door in doors_of.get(goal_region, ()):
+            routes.add_edge((door.name, goal_region, "in"), "goal", weight=math.dist(door.center, goal))
+        try:
+            path = nx.shortest_path(routes, "start", "goal", weight="weight")
+        except (nx.NetworkXNoPath, nx.NodeNotFound):
+            shut = sorted(d.name for d in self.graph.doors.values() if d.regions and not self.passable(d))
+            raise PlanError(("goal",), f"no open route from {start_region!r} to {goal_region!r}"
+                            + (f" (closed or too narrow for the chair: {', '.join(shut)})" if shut else
+                               f" ({goal_region!r} has no door to it)")) from None  # fmt: skip
+        return [self.graph.doors[vertex[0]] for vertex in path[1:-1] if vertex[2] == "out"]
+
+    def _before(self, door: GraphDoor, region: str) -> Point:
+        """A node ``setback`` before ``door`` on ``region``'s side, nearer where it is too tight."""
+        sign = 1.0 if self._side(door, region) > 0 else -1.0
+        cx, cy = door.center
+        nx_, ny_ = door.normal
+        point = (cx + sign * nx_, cy + sign * ny_)
+        for step in (self.params.setback, 1.4, 1.3, 1.2, 1.1):
+            candidate = (cx + sign * step * nx_, cy + sign * step * ny_)
+            if (self.graph.raster.clearance_at(candidate) >= self.params.goal_clearance
+                    and self.graph.region_at(candidate, reach=0.0) == region):  # fmt: skip
+                point = candidate
+                break
+        return (round(point[0], 3), round(point[1], 3))
+
+    def _side(self, door: GraphDoor, region: str) -> float:
+        """+1 when ``region`` lies on the side the door's normal points to, else -1."""
+        cx, cy = door.center
+        ahead = self.graph.region_at((cx + 0.8 * door.normal[0], cy + 0.8 * door.normal[1]))
+        return 1.0 if ahead == region else -1.0
+
+    def _legs(self, start: Point, region: str, doors: list[GraphDoor],
+              goal: Point) -> tuple[list[Leg], dict[str, Point], list[str]]:  # fmt: skip
+        legs: list[Leg] = []
+        nodes: dict[str, Point] = {}
+        regions = [region]
+        here = start
+        for door in doors:
+            corridor = self.graph.corridors.get(region) if self.graph.regions[region].kind == "corridor" else None
+            if corridor is not None:
+                if not legs:
+                    legs.append(Leg(kind="turn"))
+                legs += self._along(corridor, here, door.center, door=door.name)
+                legs.append(Leg(kind="turn"))
+            else:
+                name = f"before-{door.name}"
+                nodes[name] = self._before(door, region)
+                legs.append(Leg(kind="move_in_room", node=name))
+            legs.append(Leg(kind="doorway_passing", door=door.name, **DOOR_LEG))
+            region = next(r for r in door.regions if r != region)
+            regions.append(region)
+            here = door.center
+            if self.graph.regions[region].kind == "corridor":
+                legs.append(Leg(kind="turn"))
+        goal_name = "goal" if self.goal.node is None else self.goal.node
+        if self.goal.node is None:
+            nodes["goal"] = (round(goal[0], 3), round(goal[1], 3))
+        if self.graph.regions[region].kind == "corridor":
+            if not legs:
+                legs.append(Leg(kind="turn"))
+            legs += self._along(self.graph.corridors[region], here, goal, node=goal_name)
+        else:
+            legs.append(Leg(kind="move_in_room", node=goal_name, **self._park(goal)))
+        if self.goal.theta_deg is not None:
+            legs.append(Leg(kind="turn", heading_deg=self.goal.theta_deg))
+        return _without_double_turns(legs), nodes, regions
+
+    def _along(self, corridor, here: Point, there: Point, **end: str) -> list[Leg]:
+        """A Follow Corridor leg from ``here`` to the level of ``there``; none when that is
+        within ``level`` metres along the corridor."""
+        a, b = corridor.centerline
+        length = math.dist(a, b)
+        ux, uy = (b[0] - a[0]) / length, (b[1] - a[1]) / length
+        t_here = (here[0] - a[0]) * ux + (here[1] - a[1]) * uy
+        foot = project_on_line(there, a, b)
+        t_there = (foot[0] - a[0]) * ux + (foot[1] - a[1]) * uy
+        if abs(t_there - t_here) < self.params.level:
+            return []
+        toward = "end" if t_there > t_here else "start"
+        return [Leg(kind="follow_corridor", corridor=corridor.name, toward=toward, **end)]
+
+    def _park(self, goal: Point) -> dict[str, Any]:
+        if self.goal.park is None:
+            return {}
+        park = self.goal.park
+        if park == "wall":
+            park = self.graph.nearest_wall(goal)
+            if park is None:
+                raise PlanError(("goal", "park"), "no wall to park beside near the goal")
+        elif park not in {wall.name for wall in self.graph.walls}:
+            raise PlanError(("goal", "park"), f"no wall {park!r} to park beside (give a wall's "
+                            "name, or 'wall' for the one nearest the goal)")  # fmt: skip
+        return {"park": park, "park_gap": self.goal.park_gap}
+
+
+def _without_double_turns(legs: list[Leg]) -> list[Leg]:
+    """Two turns in a row with no target are one."""
+    kept: list[Leg] = []
+    for leg in legs:
+        if kept and leg.kind == "turn" and kept[-1] == Leg(kind="turn"):
+            kept[-1] = leg
+        else:
+            kept.append(leg)
+    return kept
