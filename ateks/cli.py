@@ -599,6 +599,7 @@ def graph(
     """Derive the building graph of a world (rooms, corridors, doors, nodes), print it and draw it."""
     import json
 
+    VERBOSITY["json"] = as_json
     from ateks.building.annotations import load_annotations
     from ateks.building.graph import build_graph
     from ateks.record.graph_figure import save_graph_figure
@@ -639,6 +640,7 @@ def plan(
     -o), or its hand-written mission."""
     import json
 
+    VERBOSITY["json"] = as_json
     from ateks.record.graph_figure import save_graph_figure
     from ateks.scenario import check_scenario_document
 
@@ -871,6 +873,45 @@ def bench_nav(
 
     outcomes = run_bench(cases, jobs, report)
     _print_figures(summarise(outcomes))
+    for outcome in outcomes:
+        if not outcome.success:
+            out.print(f"failure: seed {outcome.case.seed}: {outcome.reason}", markup=False)
+            out.print(f"  re-fly: {outcome.case.command()}", markup=False)
+
+
+@bench_app.command("goals")
+def bench_goals(
+    world: Annotated[Path, typer.Argument(help="world file (built-in short names work)")],
+    annotations: Annotated[Path | None, typer.Option(help="annotations file of the world")] = None,
+    count: Annotated[int, typer.Option(min=1, help="missions to fly")] = 10,
+    seed: Annotated[int, typer.Option(min=0, help="seed of the first mission")] = 0,
+    min_distance: Annotated[float, typer.Option("--min-distance", min=0, help="least start-goal "
+                                                "distance [m]")] = 8.0,
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly COUNT goal missions between random reachable points of a world (planned on its
+    building graph); print success and contact rates, then each failure with its reason and the
+    command that re-flies it."""
+    from ateks.building.goalbench import GoalCase, run_goals
+
+    cases = [GoalCase(str(world), seed + i, str(annotations) if annotations else None, min_distance)
+             for i in range(count)]  # fmt: skip
+    done = []
+
+    def report(outcome) -> None:
+        done.append(outcome)
+        verdict = "ok" if outcome.success else ("CONTACT" if outcome.contact else "failed")
+        why = "" if outcome.success else f": {outcome.reason}"
+        err.print(f"[{len(done)}/{count}] seed {outcome.case.seed}: {verdict} {outcome.distance:.1f} m "
+                  f"in {outcome.sim_time:.1f} s{why}", markup=False)  # fmt: skip
+
+    outcomes = run_goals(cases, jobs, report)
+    successes = [o for o in outcomes if o.success]
+    _print_figures({"missions": len(outcomes), "success_rate": len(successes) / len(outcomes),
+                    "contact_rate": sum(o.contact for o in outcomes) / len(outcomes),
+                    "mean_distance_m": sum(o.distance for o in outcomes) / len(outcomes),
+                    "mean_time_s": (sum(o.sim_time for o in successes) / len(successes)
+                                    if successes else 0.0)})  # fmt: skip
     for outcome in outcomes:
         if not outcome.success:
             out.print(f"failure: seed {outcome.case.seed}: {outcome.reason}", markup=False)

@@ -18,10 +18,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import networkx as nx
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
+from scipy import ndimage
 
 from ateks.building.graph import BuildingGraph, GraphDoor
 from ateks.mission import Leg, project_on_line
@@ -74,6 +77,10 @@ class PlanningParams:
     door_margin: float = 0.1  # [m] a door must be this much wider than the chair
     goal_clearance: float = 0.45  # [m] the least clearance of a goal (the chair's centre)
     door_cost: float = 1.0  # [m] what passing a door costs on top of its distance (fewer doors win)
+    #: [m] the clearance Move In Room's route keeps (half the chair's width, its leg's 0.12 m
+    #: min distance and 0.03 m route gap) and a cell for the raster: two points of a room are
+    #: joined for a room leg only where a way between them keeps it.
+    room_clearance: float = 0.5
 
 
 @dataclass(frozen=True)
@@ -104,6 +111,26 @@ class GoalPlanner:
     closed: set[str] = field(default_factory=set)
     history: list[dict[str, Any]] = field(default_factory=list)
     last: PlannedMission | None = None
+
+    @cached_property
+    def _roomable(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Components of the floor a room leg can cross, each cell's distance to the nearest
+        such floor and that cell's index."""
+        floor = self.graph.raster.clearance >= self.params.room_clearance
+        labels, _ = ndimage.label(floor)
+        distance, nearest = ndimage.distance_transform_edt(~floor, sampling=self.graph.raster.cell,
+                                                           return_indices=True)  # fmt: skip
+        return labels, distance, nearest
+
+    def foothold(self, point: Point, reach: float = 0.5) -> int:
+        """Which room-leg component holds ``point`` (or lies within ``reach``); 0: none."""
+        index = self.graph.raster.index(point)
+        if index is None:
+            return 0
+        labels, distance, nearest = self._roomable
+        if labels[index]:
+            return int(labels[index])
+        return int(labels[tuple(nearest[:, index[0], index[1]])]) if distance[index] <= reach else 0
 
     def fresh(self) -> GoalPlanner:
         """A planner for one run: the same graph, goal and first plan, nothing closed since."""
@@ -184,7 +211,7 @@ class GoalPlanner:
         """The doors of the shortest route. Its vertices are a door seen from one of its regions,
         arriving (``in``) or leaving (``out``), so a route crosses every door it reaches: it never
         passes a door's centre as a mere waypoint on its way along a corridor."""
-        if start_region == goal_region:
+        if start_region == goal_region and self._joined(start_region, start, goal):
             return []
         routes = nx.DiGraph()
         doors_of: dict[str, list[GraphDoor]] = {}
@@ -198,21 +225,33 @@ class GoalPlanner:
         for region, doors in doors_of.items():
             for entry in doors:
                 for leave in doors:
-                    if leave is not entry:
+                    if leave is not entry and self._joined(region, self._before(entry, region),
+                                                           self._before(leave, region)):  # fmt: skip
                         routes.add_edge((entry.name, region, "in"), (leave.name, region, "out"),
                                         weight=math.dist(entry.center, leave.center))  # fmt: skip
         for door in doors_of.get(start_region, ()):
-            routes.add_edge("start", (door.name, start_region, "out"), weight=math.dist(start, door.center))
+            if self._joined(start_region, start, self._before(door, start_region)):
+                routes.add_edge("start", (door.name, start_region, "out"), weight=math.dist(start, door.center))
         for door in doors_of.get(goal_region, ()):
-            routes.add_edge((door.name, goal_region, "in"), "goal", weight=math.dist(door.center, goal))
+            if self._joined(goal_region, self._before(door, goal_region), goal):
+                routes.add_edge((door.name, goal_region, "in"), "goal", weight=math.dist(door.center, goal))
         try:
             path = nx.shortest_path(routes, "start", "goal", weight="weight")
         except (nx.NetworkXNoPath, nx.NodeNotFound):
             shut = sorted(d.name for d in self.graph.doors.values() if d.regions and not self.passable(d))
-            raise PlanError(("goal",), f"no open route from {start_region!r} to {goal_region!r}"
-                            + (f" (closed or too narrow for the chair: {', '.join(shut)})" if shut else
-                               f" ({goal_region!r} has no door to it)")) from None  # fmt: skip
+            why = (f"closed or too narrow for the chair: {', '.join(shut)}" if shut else
+                   f"no way keeps the {self.params.room_clearance:.2f} m clearance a room leg needs"
+                   " and no door leads around")  # fmt: skip
+            raise PlanError(("goal",), f"no open route from {start_region!r} to {goal_region!r} ({why})") from None
         return [self.graph.doors[vertex[0]] for vertex in path[1:-1] if vertex[2] == "out"]
+
+    def _joined(self, region: str, a: Point, b: Point) -> bool:
+        """Whether a leg in ``region`` gets from a to b: along a corridor always (Follow Corridor
+        keeps to its middle), in a room where one room-leg component holds both."""
+        if self.graph.regions[region].kind == "corridor":
+            return True
+        here = self.foothold(a)
+        return here != 0 and here == self.foothold(b)
 
     def _before(self, door: GraphDoor, region: str) -> Point:
         """A node ``setback`` before ``door`` on ``region``'s side, nearer where it is too tight."""

@@ -40,7 +40,7 @@ class GraphParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     cell: float = Field(0.05, gt=0.01, le=0.5, description="raster cell [m]")
-    pass_clearance: float = Field(0.38, gt=0, description="least clearance of the chair's centre "
+    pass_clearance: float = Field(0.34, gt=0, description="least clearance of the chair's centre "
                                   "[m]: half its width and a margin; narrower floor is no region")
     door_max_width: float = Field(1.4, gt=0, description="widest opening that is a door [m]")
     bulge: float = Field(0.2, gt=0, description="a narrowing by less than this is no door [m]")
