@@ -16,6 +16,7 @@ nav:
   - Simulator: simulator.md
   - Sweeps: sweeps.md
   - Maps: maps.md
+  - Goals: goals.md
   - Testing: testing.md
   - CLI reference: cli.md
 markdown_extensions:

@@ -44,12 +44,15 @@ class PlanWall:
 
 @dataclass(frozen=True)
 class PlanDoor:
-    """A door: its centre, width and unit normal (from the world file or its wall)."""
+    """A door: its centre, width and unit normal (from the world file or its wall); ``drawn``
+    when the plan's walls run across it (a world's declared door, not one the building graph
+    found in a gap)."""
 
     name: str
     center: Point
     width: float
     normal: Point
+    drawn: bool = True
 
 
 @dataclass(frozen=True)

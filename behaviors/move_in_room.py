@@ -252,9 +252,10 @@ class MoveInRoom(Behavior):
 
 
 def _walls_without_doors(plan: BuildingPlan) -> np.ndarray:
-    """Points along the plan's wall faces, doorways left open (the plan draws walls across them)."""
+    """Points along the plan's wall faces, doorways left open (the plan draws walls across its
+    declared doors; a door the building graph found is a gap, its jambs are real)."""
     points = plan.wall_points()
     for door in plan.doors.values():
-        if len(points):
+        if len(points) and door.drawn:
             points = points[np.hypot(*(points - door.center).T) > door.width / 2 + 0.05]
     return points

@@ -77,7 +77,7 @@ class GraphDoor:
     closed: bool = False
 
     def as_plan_door(self) -> PlanDoor:
-        return PlanDoor(self.name, self.center, self.width, self.normal)
+        return PlanDoor(self.name, self.center, self.width, self.normal, drawn=self.declared)
 
 
 @dataclass
@@ -359,6 +359,7 @@ def build_graph(world: WorldFile, annotations: Annotations | None = None,
             rooms += 1
             names[label] = f"room-{rooms}"
     places: dict[str, Point] = {}
+    named: dict[int, list[str]] = {}
     for name, point in (annotations.rooms.items() if annotations else ()):
         index = raster.index(point)
         label = int(labels[index]) if index is not None else 0
@@ -370,8 +371,10 @@ def build_graph(world: WorldFile, annotations: Annotations | None = None,
                                               f"{corridor_of[label]!r}, not a room"))
         else:
             places[name] = point
-            if names[label].startswith("room-"):  # the first name given to a region names it
-                names[label] = name
+            named.setdefault(label, []).append(name)
+    for label, given in named.items():  # a region holding one named place takes its name
+        if len(given) == 1:
+            names[label] = given[0]
     region_of = {label: Region(names[label], "corridor" if label in corridor_of else "room", label,
                                regions[label]["centre"], regions[label]["area"])
                  for label in regions}  # fmt: skip
