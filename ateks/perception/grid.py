@@ -1,7 +1,8 @@
 """Point cloud to occupancy-grid counts (paper eq. 6), fused with the frame transform (eq. 1-2).
 
 One pass over the cloud does the camera-to-robot transform, the height cut, the cell index and the
-nearest-obstacle clearance; the cloud is split over the cores (about 0.8 ms for 640x480 on two).
+nearest-obstacle clearance; a large cloud is split over the cores (about 0.8 ms for 640x480 on
+two), a small one counted on one thread.
 """
 
 from __future__ import annotations
@@ -87,6 +88,18 @@ def _count_cells(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, h
             math.sqrt(gaps.min()), aheads.min())  # fmt: skip
 
 
+@numba.njit(cache=True, nogil=True)
+def _count_cells_serial(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l,
+                        half_w, nx, ny, near_cell, nfx, nfy):  # fmt: skip
+    """The same counts in one pass on this thread: no parallel region to open or wait on."""
+    counts = np.zeros((nx, ny), np.int32)
+    near = np.zeros((nfx, nfy), np.int32)
+    gap, ahead = _count_range(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l,
+                              half_w, near_cell, nfy * near_cell / 2, 0, points.shape[0], counts,
+                              near)  # fmt: skip
+    return counts, near, math.sqrt(gap), ahead
+
+
 @dataclass(frozen=True, slots=True)
 class GridCounts:
     """One pass over a cloud: eq. 6 counts, the fine near-field counts and two clearances."""
@@ -115,15 +128,15 @@ def grid_counts(
     cloud = np.ascontiguousarray(points, dtype=np.float32).reshape(-1, 3)
     transform = np.eye(4) if to_robot is None else np.ascontiguousarray(to_robot, dtype=np.float64)
     nx, ny = params.grid_shape
-    chunks = numba.get_num_threads() if len(cloud) >= PARALLEL_MIN_POINTS else 1
     nfx, nfy = params.near_shape
-    counts, near, clearance, ahead = _count_cells(
-        cloud, transform, to_robot is not None,
-        params.grid_rx, params.grid_ry, params.cell_ux, params.cell_uy,
-        params.floor_cut, params.height_cut,
-        params.footprint_length / 2, params.footprint_width / 2, nx, ny,
-        params.near_cell, nfx, nfy, chunks,
-    )  # fmt: skip
+    geometry = (params.grid_rx, params.grid_ry, params.cell_ux, params.cell_uy, params.floor_cut,
+             params.height_cut, params.footprint_length / 2, params.footprint_width / 2, nx, ny,
+             params.near_cell, nfx, nfy)  # fmt: skip
+    threads = numba.get_num_threads()
+    if len(cloud) < PARALLEL_MIN_POINTS or threads == 1:
+        counts, near, clearance, ahead = _count_cells_serial(cloud, transform, to_robot is not None, *geometry)
+    else:
+        counts, near, clearance, ahead = _count_cells(cloud, transform, to_robot is not None, *geometry, threads)
     return GridCounts(counts, near, float(clearance), float(ahead))
 
 

@@ -5,7 +5,8 @@ angular-overlap test), ordered by a lower bound on how near each can be along th
 each pixel then intersects its own 3D ray with those prisms (side, top or bottom face) and with the
 floor, and stops at the first primitive that cannot beat the nearest hit so far. Rays are scaled to
 unit depth, so ray parameters are planar depths. Noise (Nguyen et al. 2012) and disparity
-quantisation run as a separate, vectorised pass over each row; rows render in parallel. Points come
+quantisation run as a separate, vectorised pass over each row; rows render in parallel (on one
+thread below ``PARALLEL_MIN_PIXELS``). Points come
 back in the optical camera frame (x right, y down, z forward), float32, invalid pixels dropped.
 """
 
@@ -20,6 +21,10 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from ateks.geometry import MountPose, Pose2D
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, Obstacles
 from ateks.sim.raycast import entry_exit, footprint_distance
+
+#: Below this many pixels a frame renders on one thread: opening a parallel region costs more than
+#: it saves, and on a core another process keeps busy it waits for the slowest thread.
+PARALLEL_MIN_PIXELS = 40_000
 
 
 class KinectSpec(BaseModel):
@@ -125,16 +130,10 @@ def _angle_between(a, b):
     return d
 
 
-@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
-def _render(xn, yn, rot, floor_depth, col_mid, col_half, cam_x, cam_y, cam_z, yaw,
-            kind, cx, cy, hx, hy, pc, ps, zmin, zmax, near, near_angle, ang_mid, ang_half,
-            min_depth, max_depth, noise_seed, noise, quant_step, depths):  # fmt: skip
-    """Renders the depth image into ``depths`` (inf where nothing is seen); returns the number of
-    depths in range per row.
-
-    ``rot`` turns a camera-frame ray (xn, yn, 1) into the world frame, so a ray's parameter is depth.
-    """
-    height, width = yn.shape[0], xn.shape[0]
+@numba.njit(cache=True, nogil=True)
+def _prepare(col_mid, col_half, cam_x, cam_y, yaw, kind, cx, cy, hx, hy, pc, ps, near, near_angle,
+             ang_mid, ang_half):  # fmt: skip
+    """The camera in each primitive's frame, and each column's candidate primitives."""
     n_prims = kind.shape[0]
     local_x = np.empty(n_prims)
     local_y = np.empty(n_prims)
@@ -151,53 +150,88 @@ def _render(xn, yn, rot, floor_depth, col_mid, col_half, cam_x, cam_y, cam_z, ya
         col_mid, col_half, yaw, kind, local_x, local_y, hx, hy, pc, ps, near, near_angle,
         ang_mid, ang_half,
     )  # fmt: skip
+    return local_x, local_y, candidates, bound2, n_candidates
+
+
+@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _render_row(v, xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx, hy, pc, ps, zmin,
+                zmax, candidates, bound2, n_candidates, min_depth, max_depth, noise_seed, noise,
+                quant_step, depths):  # fmt: skip
+    """Renders image row ``v`` into ``depths[v]`` (inf where nothing is seen); returns how many
+    of its depths are in range."""
+    width = xn.shape[0]
+    y_n = yn[v]
+    row_x = y_n * rot[0, 1] + rot[0, 2]
+    row_y = y_n * rot[1, 1] + rot[1, 2]
+    row_z = y_n * rot[2, 1] + rot[2, 2]
+    row = depths[v]
+    for u in range(width):
+        dx = xn[u] * rot[0, 0] + row_x
+        dy = xn[u] * rot[1, 0] + row_y
+        s = xn[u] * rot[2, 0] + row_z
+        best = min(max_depth, floor_depth[v, u])
+        found = best < max_depth
+        horizontal2 = dx * dx + dy * dy
+        for c in range(n_candidates[u]):
+            if bound2[u, c] >= best * best * horizontal2:
+                break
+            k = candidates[u, c]
+            t_in, t_out, _ = entry_exit(kind[k], local_x[k], local_y[k], hx[k], hy[k], pc[k],
+                                      ps[k], dx, dy)  # fmt: skip
+            if t_in >= best:
+                continue
+            z_in = cam_z + s * t_in
+            z_out = cam_z + s * t_out
+            if zmin[k] <= z_in <= zmax[k]:
+                t = t_in
+            elif z_in > zmax[k] and z_out <= zmax[k]:
+                t = (zmax[k] - cam_z) / s
+            elif z_in < zmin[k] and z_out >= zmin[k]:
+                t = (zmin[k] - cam_z) / s
+            else:
+                continue
+            if t < best:
+                best = t
+                found = True
+        row[u] = best if found else math.inf
+    if noise:
+        _add_noise(row, noise_seed, v * width)
+    if quant_step > 0.0:
+        _quantize(row, quant_step)
+    valid = 0
+    for u in range(width):
+        valid += min_depth <= row[u] <= max_depth
+    return valid
+
+
+@numba.njit(cache=True, nogil=True, parallel=True, error_model="numpy")
+def _render_parallel(xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx, hy, pc, ps, zmin,
+                     zmax, candidates, bound2, n_candidates, min_depth, max_depth, noise_seed, noise,
+                     quant_step, depths):  # fmt: skip
+    """Every row, on the threads; returns the number of depths in range per row."""
+    height = yn.shape[0]
     row_count = np.zeros(height, np.int64)
     half = (height + 1) // 2
     for k in numba.prange(height):
         # Interleave the top and bottom of the image so each thread gets sky, walls and floor.
         v = k // 2 if k % 2 == 0 else half + k // 2
-        y_n = yn[v]
-        row_x = y_n * rot[0, 1] + rot[0, 2]
-        row_y = y_n * rot[1, 1] + rot[1, 2]
-        row_z = y_n * rot[2, 1] + rot[2, 2]
-        row = depths[v]
-        for u in range(width):
-            dx = xn[u] * rot[0, 0] + row_x
-            dy = xn[u] * rot[1, 0] + row_y
-            s = xn[u] * rot[2, 0] + row_z
-            best = min(max_depth, floor_depth[v, u])
-            found = best < max_depth
-            horizontal2 = dx * dx + dy * dy
-            for c in range(n_candidates[u]):
-                if bound2[u, c] >= best * best * horizontal2:
-                    break
-                k = candidates[u, c]
-                t_in, t_out, _ = entry_exit(kind[k], local_x[k], local_y[k], hx[k], hy[k], pc[k],
-                                          ps[k], dx, dy)  # fmt: skip
-                if t_in >= best:
-                    continue
-                z_in = cam_z + s * t_in
-                z_out = cam_z + s * t_out
-                if zmin[k] <= z_in <= zmax[k]:
-                    t = t_in
-                elif z_in > zmax[k] and z_out <= zmax[k]:
-                    t = (zmax[k] - cam_z) / s
-                elif z_in < zmin[k] and z_out >= zmin[k]:
-                    t = (zmin[k] - cam_z) / s
-                else:
-                    continue
-                if t < best:
-                    best = t
-                    found = True
-            row[u] = best if found else math.inf
-        if noise:
-            _add_noise(row, noise_seed, v * width)
-        if quant_step > 0.0:
-            _quantize(row, quant_step)
-        valid = 0
-        for u in range(width):
-            valid += min_depth <= row[u] <= max_depth
-        row_count[v] = valid
+        row_count[v] = _render_row(v, xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx,
+                                   hy, pc, ps, zmin, zmax, candidates, bound2, n_candidates,
+                                   min_depth, max_depth, noise_seed, noise, quant_step, depths)  # fmt: skip
+    return row_count
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _render_serial(xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx, hy, pc, ps, zmin,
+                   zmax, candidates, bound2, n_candidates, min_depth, max_depth, noise_seed, noise,
+                   quant_step, depths):  # fmt: skip
+    """Every row, on this thread: no parallel region to open, none to wait on (a small frame)."""
+    height = yn.shape[0]
+    row_count = np.zeros(height, np.int64)
+    for v in range(height):
+        row_count[v] = _render_row(v, xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx,
+                                   hy, pc, ps, zmin, zmax, candidates, bound2, n_candidates,
+                                   min_depth, max_depth, noise_seed, noise, quant_step, depths)  # fmt: skip
     return row_count
 
 
@@ -219,23 +253,45 @@ def _quantize(row, step):
         row[u] = 1.0 / (level * step) if depth < math.inf else depth
 
 
-@numba.njit(cache=True, nogil=True, parallel=True)
-def _points(depths, xn, yn, row_count, min_depth, max_depth):
-    """The camera-frame points of every depth in range, row by row, in one new array."""
-    height, width = depths.shape
+@numba.njit(cache=True, nogil=True)
+def _row_offsets(row_count):
+    height = row_count.shape[0]
     offsets = np.zeros(height + 1, np.int64)
     for v in range(height):
         offsets[v + 1] = offsets[v] + row_count[v]
-    out = np.empty((offsets[height], 3), np.float32)
-    for v in numba.prange(height):
-        n = offsets[v]
-        for u in range(width):
-            depth = depths[v, u]
-            if min_depth <= depth <= max_depth:
-                out[n, 0] = depth * xn[u]
-                out[n, 1] = depth * yn[v]
-                out[n, 2] = depth
-                n += 1
+    return offsets
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _row_points(v, first, depths, xn, yn, min_depth, max_depth, out):
+    """Row ``v``'s camera-frame points of depths in range, into ``out`` from index ``first``."""
+    n = first
+    for u in range(depths.shape[1]):
+        depth = depths[v, u]
+        if min_depth <= depth <= max_depth:
+            out[n, 0] = depth * xn[u]
+            out[n, 1] = depth * yn[v]
+            out[n, 2] = depth
+            n += 1
+
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def _points_parallel(depths, xn, yn, row_count, min_depth, max_depth):
+    """The camera-frame points of every depth in range, rows on the threads, in one new array."""
+    offsets = _row_offsets(row_count)
+    out = np.empty((offsets[-1], 3), np.float32)
+    for v in numba.prange(depths.shape[0]):
+        _row_points(v, offsets[v], depths, xn, yn, min_depth, max_depth, out)
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _points_serial(depths, xn, yn, row_count, min_depth, max_depth):
+    """The same on this thread."""
+    offsets = _row_offsets(row_count)
+    out = np.empty((offsets[-1], 3), np.float32)
+    for v in range(depths.shape[0]):
+        _row_points(v, offsets[v], depths, xn, yn, min_depth, max_depth, out)
     return out
 
 
@@ -287,19 +343,23 @@ class Kinect:
         ang_mid, ang_half = _angular_extent(obs, prims, origin, near)
         c, s = math.cos(pose.theta), math.sin(pose.theta)
         rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ self.to_robot[:3, :3]
-        rows = _render(
-            self.xn, self.yn, rot, self.floor_depth, self.col_mid, self.col_half,
-            ox, oy, oz, pose.theta,
-            obs.kind[prims].astype(np.int64), obs.center[prims, 0], obs.center[prims, 1],
-            obs.half[prims, 0], obs.half[prims, 1], obs.cos[prims], obs.sin[prims],
-            obs.z[prims, 0], obs.z[prims, 1], near, _nearest_point_angle(obs, prims, origin),
-            ang_mid, ang_half, self.spec.min_range, self.spec.max_range,
-            np.uint64(self.rng.integers(2**63)), self.spec.noise,
-            self.spec.disparity_step if self.spec.quantization else 0.0,
+        kind = obs.kind[prims].astype(np.int64)
+        hx, hy, pc, ps = obs.half[prims, 0], obs.half[prims, 1], obs.cos[prims], obs.sin[prims]
+        local_x, local_y, candidates, bound2, n_candidates = _prepare(
+            self.col_mid, self.col_half, ox, oy, pose.theta, kind, obs.center[prims, 0],
+            obs.center[prims, 1], hx, hy, pc, ps, near, _nearest_point_angle(obs, prims, origin),
+            ang_mid, ang_half,
+        )  # fmt: skip
+        serial = self.spec.width * self.spec.height < PARALLEL_MIN_PIXELS or numba.get_num_threads() == 1
+        render, points = (_render_serial, _points_serial) if serial else (_render_parallel, _points_parallel)
+        rows = render(
+            self.xn, self.yn, rot, self.floor_depth, oz, kind, local_x, local_y, hx, hy, pc, ps,
+            obs.z[prims, 0], obs.z[prims, 1], candidates, bound2, n_candidates,
+            self.spec.min_range, self.spec.max_range, np.uint64(self.rng.integers(2**63)),
+            self.spec.noise, self.spec.disparity_step if self.spec.quantization else 0.0,
             self._depths,
         )  # fmt: skip
-        return _points(self._depths, self.xn, self.yn, rows, self.spec.min_range,
-                       self.spec.max_range)  # fmt: skip
+        return points(self._depths, self.xn, self.yn, rows, self.spec.min_range, self.spec.max_range)
 
 
 def _angular_extent(

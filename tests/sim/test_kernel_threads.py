@@ -2,7 +2,9 @@
 
 The suite runs each xdist worker with one numba thread (tests/conftest.py), so a race in a
 ``prange`` loop would not show anywhere else; here each thread count renders Kinect frames along a
-path through teknopark and grids them, in a process of its own.
+path through teknopark and grids them, in a process of its own. One thread takes the kernels'
+serial versions (``_render_serial``, ``_count_cells_serial``), so this also holds them to the
+parallel ones bit for bit.
 """
 
 import os
