@@ -50,7 +50,9 @@ class NearFieldMemory:
             ij = np.floor(world / cell).astype(np.int64)
             new_keys = ij[:, 0] * 1_000_003 + ij[:, 1]
             new_keys, first = np.unique(new_keys, return_index=True)
-            old = ~np.isin(keys, new_keys)
+            # Sorted by np.unique: a binary search finds the cells seen again (np.isin sorts both).
+            at = np.minimum(np.searchsorted(new_keys, keys), len(new_keys) - 1)
+            old = new_keys[at] != keys
             keys = np.concatenate((keys[old], new_keys))
             points = np.concatenate((points[old], (ij[first] + 0.5) * cell))
             seen = np.concatenate((seen[old], np.full(len(new_keys), time)))

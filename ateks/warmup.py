@@ -1,0 +1,26 @@
+"""Whether numba's cache holds the sensor kernels: a first run on a machine compiles them (10-20 s
+on two cores), and ``ateks run`` says so instead of sitting silent."""
+
+from __future__ import annotations
+
+import importlib
+import os
+
+#: The modules whose numba kernels every run calls.
+KERNEL_MODULES = ("ateks.sim.kinect", "ateks.sim.raycast", "ateks.perception.grid")
+
+
+def uncached_kernels() -> list[str]:
+    """The cached kernels (``cache=True``, not inlined) that have no cache index yet."""
+    from numba.core.dispatcher import Dispatcher
+
+    missing = []
+    for module_name in KERNEL_MODULES:
+        module = importlib.import_module(module_name)
+        for name, value in vars(module).items():
+            if not isinstance(value, Dispatcher) or value.targetoptions.get("inline") == "always":
+                continue
+            index = getattr(getattr(getattr(value, "_cache", None), "_cache_file", None), "_index_path", None)
+            if index is not None and not os.path.exists(index):
+                missing.append(f"{module_name}.{name}")
+    return missing

@@ -1,0 +1,26 @@
+"""`ateks run` knows when numba's cache lacks the sensor kernels (a first run compiles them)."""
+
+import os
+import subprocess
+import sys
+
+from ateks.resources import REPO_ROOT
+
+SCRIPT = """
+import numpy as np
+from ateks.warmup import uncached_kernels
+before = uncached_kernels()
+from ateks.sim import kinect
+kinect._row_offsets(np.zeros(3, np.int64))  # compiles one small kernel into the cache
+after = uncached_kernels()
+print(len(before), "ateks.sim.kinect._render_serial" in before, "ateks.sim.kinect._row_offsets" in after)
+"""
+
+
+def test_an_empty_numba_cache_lists_every_kernel_and_a_compiled_one_leaves_the_list(tmp_path):
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path), "PYTHONPATH": str(REPO_ROOT)}
+    done = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True,
+                          cwd=tmp_path, check=False)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    count, render_listed, compiled_listed = done.stdout.split()
+    assert int(count) >= 8 and render_listed == "True" and compiled_listed == "False"
