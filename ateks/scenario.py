@@ -285,7 +285,10 @@ def _planned(doc: YamlDocument, spec: ScenarioFile, world: WorldFile) -> tuple[G
         if found:
             raise InputError(found)
         notes, annotations = load_annotations(path)
-    graph, found = build_graph(world, annotations)
+    try:
+        graph, found = build_graph(world, annotations)
+    except ValueError as error:  # a world with no walls
+        raise InputError([doc.diagnostic(("goal",), f"cannot plan a goal: {error}")]) from None
     if found:
         raise InputError([notes.diagnostic(loc, message) for loc, message in found])
     planner = GoalPlanner(graph, spec.goal, spec.sim.chair.width)

@@ -32,9 +32,14 @@ from ateks.sim.world import Coordinate, NodeName
 from ateks.yamlsource import Loc
 
 Point = tuple[float, float]
-#: The leg overrides every planned door leg carries: the paper profile needs its goals reached
-#: within 0.1 m before a door (docs/perception.md); the default profile does not read it.
+#: What the paper profile needs of a mission plan (measured on teknopark, docs/perception.md): door
+#: legs reach their goals within 0.1 m, room legs read 1.2 m (at 2.5 m the summed pushes stop the
+#: chair in front of clutter). The room legs say it to the paper's behavior alone: our Move In
+#: Room, reading 1.2 m, takes 15 % longer in the AWS house. A leg that parks keeps the full 2.5 m:
+#: the hand-written parking leg's 1 m comes after a waypoint round table C, and without it the
+#: paper's fields at 1 m run the chair into the table's top.
 DOOR_LEG = {"perception": {"epsilon": 0.1}}
+ROOM_LEG = {"params": {"paper_move_in_room": {"reach": 1.2}}}
 
 
 class Goal(BaseModel):
@@ -289,22 +294,25 @@ class GoalPlanner:
             else:
                 name = f"before-{door.name}"
                 nodes[name] = self._before(door, region)
-                legs.append(Leg(kind="move_in_room", node=name))
+                legs.append(Leg(kind="move_in_room", node=name, **ROOM_LEG))
             legs.append(Leg(kind="doorway_passing", door=door.name, **DOOR_LEG))
             region = next(r for r in door.regions if r != region)
             regions.append(region)
             here = door.center
             if self.graph.regions[region].kind == "corridor":
                 legs.append(Leg(kind="turn"))
-        goal_name = "goal" if self.goal.node is None else self.goal.node
-        if self.goal.node is None:
-            nodes["goal"] = (round(goal[0], 3), round(goal[1], 3))
+        goal_name = self.goal.node
+        if goal_name is None:  # a room or a point: a node of its own, named apart from the world's
+            goal_name = next(name for name in ("goal", "planned-goal", "planned-goal-2")
+                             if name not in self.graph.nodes)  # fmt: skip
+            nodes[goal_name] = (round(goal[0], 3), round(goal[1], 3))
         if self.graph.regions[region].kind == "corridor":
             if not legs:
                 legs.append(Leg(kind="turn"))
             legs += self._along(self.graph.corridors[region], here, goal, node=goal_name)
         else:
-            legs.append(Leg(kind="move_in_room", node=goal_name, **self._park(goal)))
+            park = self._park(goal)
+            legs.append(Leg(kind="move_in_room", node=goal_name, **({} if park else ROOM_LEG), **park))
         if self.goal.theta_deg is not None:
             legs.append(Leg(kind="turn", heading_deg=self.goal.theta_deg))
         return _without_double_turns(legs), nodes, regions

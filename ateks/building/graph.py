@@ -307,30 +307,27 @@ def _corridor_axis(raster: FloorRaster, cells: np.ndarray, params: GraphParams) 
     return ((ax, ay), (bx, by)), round(width, 3)
 
 
-def build_graph(world: WorldFile, annotations: Annotations | None = None,
-                params: GraphParams | None = None) -> tuple[BuildingGraph, list[tuple[Loc, str]]]:  # fmt: skip
-    """The building graph of ``world`` with ``annotations`` applied, and the annotations'
-    problems as ``(location in the annotations file, message)``."""
-    params = params or GraphParams()
-    plan = BuildingPlan.from_world(world)
-    raster = floor_raster(plan, params.cell, _shut_lines(plan, 0.1))
-    labels = _segment(raster, params)
-    problems: list[tuple[Loc, str]] = []
-    cells_of = ndimage.find_objects(labels)
+def _region_table(labels: np.ndarray, raster: FloorRaster) -> dict[int, dict]:
+    """Each label's cells, area and most open point (of the near-ties, a rectangle's whole
+    ridge, the one nearest the middle)."""
     regions: dict[int, dict] = {}
-    for label, box in enumerate(cells_of, start=1):
+    for label, box in enumerate(ndimage.find_objects(labels), start=1):
         if box is None:
             continue
-        inside = labels[box] == label
-        cells = np.argwhere(inside) + [box[0].start, box[1].start]
+        cells = np.argwhere(labels[box] == label) + [box[0].start, box[1].start]
         values = raster.clearance[cells[:, 0], cells[:, 1]]
-        # The most open point, of the near-ties (a rectangle's whole ridge) the one nearest the middle.
         open_cells = cells[values >= values.max() - raster.cell]
-        middle = cells.mean(axis=0)
-        row, col = open_cells[np.argmin(((open_cells - middle) ** 2).sum(axis=1))]
+        row, col = open_cells[np.argmin(((open_cells - cells.mean(axis=0)) ** 2).sum(axis=1))]
         cx, cy = raster.centre(int(row), int(col))
         regions[label] = {"centre": (round(cx, 3), round(cy, 3)),
                           "area": float(len(cells) * raster.cell ** 2), "cells": cells}  # fmt: skip
+    return regions
+
+
+def _region_names(plan: BuildingPlan, labels: np.ndarray, raster: FloorRaster, regions: dict[int, dict],
+                  params: GraphParams) -> tuple[dict[int, str], dict[int, str], dict[str, PlanCorridor]]:  # fmt: skip
+    """Names for the regions by position (``room-N``), the corridors among them (declared ones by
+    their name, detected ones ``corridor-N``) and every corridor's plan."""
     corridors = dict(plan.corridors)
     corridor_of: dict[int, str] = {}
     for corridor in plan.corridors.values():
@@ -338,26 +335,33 @@ def build_graph(world: WorldFile, annotations: Annotations | None = None,
         index = raster.index(((ax + bx) / 2, (ay + by) / 2))
         if index is not None and labels[index] > 0:
             corridor_of[int(labels[index])] = corridor.name
-    by_position = sorted(regions, key=lambda lab: (round(regions[lab]["centre"][1], 1),
-                                                   round(regions[lab]["centre"][0], 1)))  # fmt: skip
-    detected_corridors = 0
     names: dict[int, str] = {}
-    rooms = 0
-    for label in by_position:
+    rooms = detected = 0
+    for label in sorted(regions, key=lambda lab: (round(regions[lab]["centre"][1], 1),
+                                                  round(regions[lab]["centre"][0], 1))):  # fmt: skip
         if label in corridor_of:
             names[label] = corridor_of[label]
-            continue
-        axis = _corridor_axis(raster, regions[label]["cells"], params)
-        if axis is not None:
-            detected_corridors += 1
-            name = f"corridor-{detected_corridors}"
-            while name in corridors:
-                name += "'"
+        elif (axis := _corridor_axis(raster, regions[label]["cells"], params)) is not None:
+            detected += 1
+            name = _unused(f"corridor-{detected}", corridors)
             corridors[name] = PlanCorridor(name, axis[0], axis[1])
             corridor_of[label] = names[label] = name
         else:
             rooms += 1
             names[label] = f"room-{rooms}"
+    return names, corridor_of, corridors
+
+
+def _unused(name: str, taken) -> str:
+    while name in taken:
+        name += "'"
+    return name
+
+
+def _named_places(annotations: Annotations | None, labels: np.ndarray, raster: FloorRaster,
+                  names: dict[int, str], corridor_of: dict[int, str],
+                  problems: list[tuple[Loc, str]]) -> dict[str, Point]:  # fmt: skip
+    """The annotated rooms as places; a region holding one of them takes its name."""
     places: dict[str, Point] = {}
     named: dict[int, list[str]] = {}
     for name, point in (annotations.rooms.items() if annotations else ()):
@@ -372,12 +376,16 @@ def build_graph(world: WorldFile, annotations: Annotations | None = None,
         else:
             places[name] = point
             named.setdefault(label, []).append(name)
-    for label, given in named.items():  # a region holding one named place takes its name
+    for label, given in named.items():
         if len(given) == 1:
             names[label] = given[0]
-    region_of = {label: Region(names[label], "corridor" if label in corridor_of else "room", label,
-                               regions[label]["centre"], regions[label]["area"])
-                 for label in regions}  # fmt: skip
+    return places
+
+
+def _doors(plan: BuildingPlan, labels: np.ndarray, raster: FloorRaster,
+           region_of: dict[int, Region]) -> dict[str, GraphDoor]:  # fmt: skip
+    """The declared doors with the regions either side, then the detected ones (``door-N``, in
+    order of position) at the regions' other meeting places."""
     doors: dict[str, GraphDoor] = {}
     for door in plan.doors.values():
         a = _side_label(labels, raster, door.center, door.normal, 1.0)
@@ -394,35 +402,57 @@ def build_graph(world: WorldFile, annotations: Annotations | None = None,
             normal = (-normal[0], -normal[1])
         detected.append(((round(center[1], 2), round(center[0], 2)), center, 2 * width, normal, a, b))
     for number, (_, center, width, normal, a, b) in enumerate(sorted(detected), start=1):
-        name = f"door-{number}"
-        while name in doors:
-            name += "'"
+        name = _unused(f"door-{number}", doors)
         doors[name] = GraphDoor(name, (round(center[0], 3), round(center[1], 3)), round(width, 3),
                                 (round(normal[0], 4), round(normal[1], 4)),
                                 (region_of[a].name, region_of[b].name), False)  # fmt: skip
+    return doors
+
+
+def _annotated_doors(doors: dict[str, GraphDoor], annotations: Annotations,
+                     problems: list[tuple[Loc, str]]) -> dict[str, GraphDoor]:  # fmt: skip
+    """The doors renamed by the annotations' points and shut where they say so."""
+    renamed: dict[str, str] = {}
+    for name, point in annotations.doors.items():
+        near = min(doors.values(), key=lambda d: math.dist(d.center, point), default=None)
+        if near is None or math.dist(near.center, point) > 1.5:
+            problems.append((("doors", name), f"no door within 1.5 m of ({point[0]}, {point[1]})"))
+        elif near.name in renamed:
+            problems.append((("doors", name), f"door {near.name!r} is already named {renamed[near.name]!r}"))
+        else:
+            renamed[near.name] = name
+    doors = {renamed.get(name, name): replace(door, name=renamed.get(name, name))
+             for name, door in doors.items()}  # fmt: skip
+    for index, name in enumerate(annotations.closed):
+        if name in doors:
+            doors[name] = replace(doors[name], closed=True)
+            continue
+        hint = difflib.get_close_matches(name, sorted(doors), n=1)
+        problems.append((("closed", index), f"no door {name!r} in the graph (doors: "
+                         f"{', '.join(sorted(doors)) or 'none'})"
+                         + (f"; did you mean {hint[0]!r}?" if hint else "")))  # fmt: skip
+    return doors
+
+
+def build_graph(world: WorldFile, annotations: Annotations | None = None,
+                params: GraphParams | None = None) -> tuple[BuildingGraph, list[tuple[Loc, str]]]:  # fmt: skip
+    """The building graph of ``world`` with ``annotations`` applied, and the annotations'
+    problems as ``(location in the annotations file, message)``."""
+    params = params or GraphParams()
+    plan = BuildingPlan.from_world(world)
+    raster = floor_raster(plan, params.cell, _shut_lines(plan, 0.1))
+    labels = _segment(raster, params)
+    problems: list[tuple[Loc, str]] = []
+    regions = _region_table(labels, raster)
+    names, corridor_of, corridors = _region_names(plan, labels, raster, regions, params)
+    places = _named_places(annotations, labels, raster, names, corridor_of, problems)
+    region_of = {label: Region(names[label], "corridor" if label in corridor_of else "room", label,
+                               regions[label]["centre"], regions[label]["area"])
+                 for label in regions}  # fmt: skip
+    doors = _doors(plan, labels, raster, region_of)
     if annotations:
-        renamed: dict[str, str] = {}
-        for name, point in annotations.doors.items():
-            near = min(doors.values(), key=lambda d: math.dist(d.center, point), default=None)
-            if near is None or math.dist(near.center, point) > 1.5:
-                problems.append((("doors", name), f"no door within 1.5 m of ({point[0]}, {point[1]})"))
-            elif near.name in renamed:
-                problems.append((("doors", name), f"door {near.name!r} is already named "
-                                                  f"{renamed[near.name]!r}"))
-            else:
-                renamed[near.name] = name
-        doors = {renamed.get(name, name): replace(door, name=renamed.get(name, name))
-                 for name, door in doors.items()}  # fmt: skip
-        for index, name in enumerate(annotations.closed):
-            if name not in doors:
-                hint = difflib.get_close_matches(name, sorted(doors), n=1)
-                problems.append((("closed", index), f"no door {name!r} in the graph (doors: "
-                                 f"{', '.join(sorted(doors)) or 'none'})"
-                                 + (f"; did you mean {hint[0]!r}?" if hint else "")))  # fmt: skip
-            else:
-                doors[name] = replace(doors[name], closed=True)
+        doors = _annotated_doors(doors, annotations, problems)
     nodes = {**world.nodes, **(annotations.nodes if annotations else {})}
     graph = BuildingGraph(plan, raster, labels, {r.name: r for r in region_of.values()}, doors,
                           corridors, nodes, places, params)  # fmt: skip
     return graph, problems
-

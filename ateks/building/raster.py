@@ -19,6 +19,9 @@ from ateks.plan import BuildingPlan
 Point = tuple[float, float]
 #: Free cells round the walls' bounding box, so the outside of the building is one region.
 MARGIN = 1.0
+#: Most cells a raster has (about 1 GB of working memory for the graph); a larger building gets
+#: coarser cells.
+MAX_CELLS = 16_000_000
 
 
 @dataclass(frozen=True)
@@ -60,7 +63,8 @@ def _pixels(points: np.ndarray, origin: Point, cell: float) -> np.ndarray:
 
 def floor_raster(plan: BuildingPlan, cell: float = 0.05, shut: list[tuple[Point, Point]] = ()) -> FloorRaster:
     """The plan's walls (and the segments ``shut``, e.g. door openings) drawn 4-connected, so
-    neither 4- nor 8-connected free space leaks through a drawn line; at least one cell thick."""
+    neither 4- nor 8-connected free space leaks through a drawn line; at least one cell thick.
+    Cells are ``cell`` metres, or coarser when that would make more than ``MAX_CELLS``."""
     import cv2
 
     lines = [np.asarray(wall.points, dtype=float) for wall in plan.walls]
@@ -72,6 +76,7 @@ def floor_raster(plan: BuildingPlan, cell: float = 0.05, shut: list[tuple[Point,
     every = np.concatenate(lines)
     lower = every.min(axis=0) - MARGIN
     upper = every.max(axis=0) + MARGIN
+    cell = max(cell, math.sqrt(float(np.prod(upper - lower)) / MAX_CELLS))
     cols, rows = (np.ceil((upper - lower) / cell).astype(int) + 1).tolist()
     origin = (float(lower[0]), float(lower[1]))
     canvas = np.zeros((rows, cols), np.uint8)

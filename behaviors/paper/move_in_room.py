@@ -32,6 +32,8 @@ class PaperRoomParams(BaseModel):
     )
     progress_distance: float = Field(0.5, gt=0, description="progress that resets the stall clock [m]")
     progress_time: float = Field(40.0, gt=0, description="time without progress that fails the leg [s]")
+    reach: float | None = Field(None, gt=0, description="how far the sectors read when the leg "
+                                "gives no max_distance [m] (default: dmax)")
 
 
 class PaperMoveInRoom(Behavior):
@@ -48,7 +50,7 @@ class PaperMoveInRoom(Behavior):
         if leg.node is None:
             raise ValueError("a move_in_room leg needs a node")
         self.perception = leg_perception(context)
-        self.reach = leg.max_distance or self.perception.d_max
+        self.reach = leg.max_distance or self.params.reach or self.perception.d_max
         self.waypoints = [*leg.control_points, require_plan(context).nodes[leg.node]]
         self.reliability = sonar_weights(context.sonar_names, self.params.sonar_reliability)
         self.progress = ProgressWatch(self.params.progress_distance, self.params.progress_time)

@@ -181,3 +181,24 @@ def test_ateks_graph_prints_and_draws_the_graph(tmp_path):
     graph = json.loads(done.stdout)
     assert {r["name"] for r in graph["regions"]} == {"main", *(f"room-{c}" for c in "abcdef")}
     assert (tmp_path / "graph.png").stat().st_size > 10_000
+
+
+def test_a_goal_in_a_world_with_no_walls_is_an_error_at_the_goal(tmp_path):
+    (tmp_path / "world.yaml").write_text("name: open\nnodes: {a: [0, 0], b: [5, 0]}\n")
+    path = tmp_path / "scenario.yaml"
+    path.write_text(yaml.safe_dump({"name": "open", "world": "world.yaml",
+                                    "chart": str(REPO_ROOT / "statecharts" / "ateks.yaml"),
+                                    "start": {"node": "a"}, "goal": {"node": "b"}}))  # fmt: skip
+    with pytest.raises(InputError, match="cannot plan a goal: world 'open' has no walls"):
+        load_scenario(path)
+
+
+def test_a_large_building_gets_coarser_cells_not_a_huge_raster(monkeypatch):
+    monkeypatch.setattr("ateks.building.raster.MAX_CELLS", 200_000)
+    from ateks.building.raster import MAX_CELLS
+
+    world = WorldFile.model_validate({"name": "hangar", "walls": [
+        {"points": [[0, 0], [400, 0], [400, 300], [0, 300], [0, 0]], "thickness": 0.2}]})
+    graph, _ = build_graph(world)
+    assert graph.raster.occupied.size <= MAX_CELLS * 1.01 and graph.raster.cell > 0.05
+    assert len(graph.regions) == 1
