@@ -14,13 +14,12 @@ import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import BaseModel
 
 from ateks.behavior import Behavior, BehaviorContext, Command, Observation, PerceptionCache
-from ateks.building.goals import GoalPlanner
 from ateks.chart.checks import outside_events
 from ateks.chart.compiler import done_event
 from ateks.chart.data import ChartData, DataChange
@@ -39,6 +38,9 @@ from ateks.readings import PlantFrame
 from ateks.record.tick import ChartEvent, Recorder, TickRecord
 from ateks.sim.physics import Contact
 from ateks.sim.world import WorldFile
+
+if TYPE_CHECKING:
+    from ateks.building.goals import GoalPlanner
 
 #: Chart steps one tick may take before the runner calls it a livelock.
 MAX_MICROSTEPS = 32

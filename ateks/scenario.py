@@ -95,6 +95,8 @@ class ScenarioFile(BaseModel):
     def _mission_or_goal(self) -> ScenarioFile:
         if (self.mission is None) == (self.goal is None):
             raise ValueError("give either mission: (the legs) or goal: (where to go), not both")
+        if self.annotations is not None and self.goal is None:
+            raise ValueError("annotations: name places for a goal: mission; this one gives mission:")
         return self
 
 

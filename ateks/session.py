@@ -11,8 +11,8 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ateks.building.goals import GoalPlanner
 from ateks.chart.schema import TimedEvent
 from ateks.faults import Fault, with_faults
 from ateks.plant import SimulatedPlant
@@ -24,6 +24,9 @@ from ateks.record.tick import TickRecord
 from ateks.runner import Runner, RunResult
 from ateks.scenario import Scenario
 from ateks.sim import KinectSpec, Simulation
+
+if TYPE_CHECKING:
+    from ateks.building.goals import GoalPlanner
 
 
 @dataclass(frozen=True)

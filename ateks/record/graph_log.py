@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import rerun as rr
 
-from ateks.building.goals import GoalPlanner
-from ateks.building.graph import BuildingGraph
+if TYPE_CHECKING:
+    from ateks.building.goals import GoalPlanner
+    from ateks.building.graph import BuildingGraph
 
 DOOR_COLOUR, CLOSED_COLOUR, ROUTE_COLOUR = [40, 160, 40], [200, 40, 40], [250, 120, 200]
 #: Just above the floor, so the graph is not hidden in it.

@@ -11,12 +11,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from ateks.building.goals import GoalPlanner
 from ateks.chart.loader import Chart
 from ateks.mission import door_control_points, leg_goal
 from ateks.perception import Percept, PerceptionParams
@@ -29,6 +29,9 @@ from ateks.record.tick import TickRecord
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, compile_obstacles
 from ateks.sim.simulation import SimSpec
 from ateks.sim.world import WorldFile
+
+if TYPE_CHECKING:
+    from ateks.building.goals import GoalPlanner
 
 BATCH = 100
 TIMELINE = "sim"

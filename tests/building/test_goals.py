@@ -202,3 +202,11 @@ def test_a_large_building_gets_coarser_cells_not_a_huge_raster(monkeypatch):
     graph, _ = build_graph(world)
     assert graph.raster.occupied.size <= MAX_CELLS * 1.01 and graph.raster.cell > 0.05
     assert len(graph.regions) == 1
+
+
+def test_annotations_on_a_hand_written_mission_are_an_error_not_ignored(tmp_path):
+    path = write_goal_scenario(tmp_path, {"node": 6}, {"closed": ["door-e"]})
+    text = path.read_text().replace("goal:\n  node: 6\n", "mission:\n- kind: turn\n")
+    path.write_text(text)
+    with pytest.raises(InputError, match="annotations: name places for a goal: mission"):
+        load_scenario(path)
