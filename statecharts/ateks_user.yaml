@@ -5,7 +5,8 @@
 #          it for `paused` (the chair brakes to a stop and holds), `resume` re-enters it where it
 #          was: the same state, the same behavior instance carrying on with its progress.
 #          `go_home` replaces the rest of the mission with the way back to the start node
-#          (the legs flown so far, retraced) and flies it from Decide.
+#          (the legs flown so far, retraced) and flies it from Decide. A goal mission replans
+#          around a door that fails, as in the paper chart.
 # user:    mirrors what the user asked for (riding or stopped) and owns `emergency`, which ends
 #          the run in a failed state whatever the mission is doing.
 # safety:  the paper chart's collision-avoidance region, unchanged.
@@ -83,7 +84,9 @@ states:
                 timeout: 60
                 outcomes:
                   at_control_point: door_align
-                  timeout: mission_failed
+                  timeout:
+                    - {target: replan, when: "mission.replans_left > 0"}
+                    - {target: mission_failed}
               door_align:
                 description: Align on the door axis, outside the frame
                 behavior: doorway_passing
@@ -109,13 +112,21 @@ states:
                 timeout: 30
                 outcomes:
                   backed_out: door_align
-                  gave_up: mission_failed
+                  gave_up:
+                    - {target: replan, when: "mission.replans_left > 0"}
+                    - {target: mission_failed}
                   timeout: mission_failed
               door_done:
                 final: true
             outcomes:
               done: decide
               timeout: mission_failed
+          replan:
+            description: Replan (shut the failed door, plan the rest of the goal mission again)
+            behavior: replan
+            outcomes:
+              replanned: decide
+              no_route: mission_failed
           follow_corridor:
             description: Follow Corridor
             behavior: follow_corridor

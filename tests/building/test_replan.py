@@ -2,6 +2,7 @@
 
 import json
 
+import pytest
 import rerun.chunk as rc
 
 from ateks.resources import REPO_ROOT
@@ -11,12 +12,17 @@ from ateks.session import Outputs, run_scenario
 WORLDS = REPO_ROOT / "worlds"
 
 
-def test_a_blocked_door_replans_through_the_other_rooms_and_arrives(tmp_path):
+@pytest.mark.parametrize("chart", ["ateks.yaml", "ateks_user.yaml"])
+def test_a_blocked_door_replans_through_the_other_rooms_and_arrives(tmp_path, chart):
     """door-ac is the short way and the plan takes it; the crate behind it (which the plan does
     not know) makes the pass give up, the planner shuts the door and routes through room B."""
+    folder = WORLDS / "blocked_door"
+    scenario = tmp_path / "scenario.yaml"
+    scenario.write_text((folder / "scenario.yaml").read_text()
+                        .replace("world.yaml", str(folder / "world.yaml"))
+                        .replace("../../statecharts/ateks.yaml", str(REPO_ROOT / "statecharts" / chart)))  # fmt: skip
     outputs = Outputs(rerun=tmp_path / "run.rrd", json=tmp_path / "metrics.json")
-    result, _ = run_scenario(load_scenario(WORLDS / "blocked_door" / "scenario.yaml"), outputs=outputs,
-                             kinect=(160, 120))
+    result, _ = run_scenario(load_scenario(scenario), outputs=outputs, kinect=(160, 120))
     assert result.success, result.reason
     assert not result.contacts
     plans = json.loads((tmp_path / "metrics.json").read_text())["plans"]
