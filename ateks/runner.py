@@ -194,7 +194,9 @@ class Runner:
         self.plant = plant
         self.mission = mission
         self.start_pose = start
-        self.plan = plan if plan is not None else BuildingPlan.from_world(world) if world is not None else None
+        if plan is None and world is not None:
+            plan = BuildingPlan.from_world(world)
+        self.plan = plan
         self.planner = planner
         self.perception = perception or PerceptionParams()
         self.recorders = recorders

@@ -18,13 +18,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from functools import cached_property
 from typing import Any
 
 import networkx as nx
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
-from scipy import ndimage
 
 from ateks.building.graph import BuildingGraph, GraphDoor
 from ateks.mission import Leg, project_on_line
@@ -117,22 +114,12 @@ class GoalPlanner:
     history: list[dict[str, Any]] = field(default_factory=list)
     last: PlannedMission | None = None
 
-    @cached_property
-    def _roomable(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Components of the floor a room leg can cross, each cell's distance to the nearest
-        such floor and that cell's index."""
-        floor = self.graph.raster.clearance >= self.params.room_clearance
-        labels, _ = ndimage.label(floor)
-        distance, nearest = ndimage.distance_transform_edt(~floor, sampling=self.graph.raster.cell,
-                                                           return_indices=True)  # fmt: skip
-        return labels, distance, nearest
-
     def foothold(self, point: Point, reach: float = 0.5) -> int:
         """Which room-leg component holds ``point`` (or lies within ``reach``); 0: none."""
         index = self.graph.raster.index(point)
         if index is None:
             return 0
-        labels, distance, nearest = self._roomable
+        labels, distance, nearest = self.graph.floor_components(self.params.room_clearance)
         if labels[index]:
             return int(labels[index])
         return int(labels[tuple(nearest[:, index[0], index[1]])]) if distance[index] <= reach else 0
@@ -227,18 +214,20 @@ class GoalPlanner:
                 routes.add_edge((door.name, b, "out"), (door.name, a, "in"), weight=self.params.door_cost)
                 doors_of.setdefault(a, []).append(door)
                 doors_of.setdefault(b, []).append(door)
+        before = {(door.name, region): self._before(door, region)
+                  for region, doors in doors_of.items() for door in doors}  # fmt: skip
         for region, doors in doors_of.items():
             for entry in doors:
                 for leave in doors:
-                    if leave is not entry and self._joined(region, self._before(entry, region),
-                                                           self._before(leave, region)):  # fmt: skip
+                    if leave is not entry and self._joined(region, before[entry.name, region],
+                                                           before[leave.name, region]):  # fmt: skip
                         routes.add_edge((entry.name, region, "in"), (leave.name, region, "out"),
                                         weight=math.dist(entry.center, leave.center))  # fmt: skip
         for door in doors_of.get(start_region, ()):
-            if self._joined(start_region, start, self._before(door, start_region)):
+            if self._joined(start_region, start, before[door.name, start_region]):
                 routes.add_edge("start", (door.name, start_region, "out"), weight=math.dist(start, door.center))
         for door in doors_of.get(goal_region, ()):
-            if self._joined(goal_region, self._before(door, goal_region), goal):
+            if self._joined(goal_region, before[door.name, goal_region], goal):
                 routes.add_edge((door.name, goal_region, "in"), "goal", weight=math.dist(door.center, goal))
         try:
             path = nx.shortest_path(routes, "start", "goal", weight="weight")

@@ -3,10 +3,12 @@
 Regions are the free space the chair fits in (clearance of at least ``pass_clearance``), split by
 a watershed on the clearance from the places wider than any door (clearance above half of
 ``door_max_width``), so the flood fronts meet where the floor narrows. Two regions whose meeting
-place is hardly narrower than the smaller of them (by less than ``bulge``) are one region; every
-other meeting place is a door: its centre is the widest point of the meeting line, its width twice
-the clearance there, its normal across the line to the nearest jamb. Declared doors are drawn
-shut first and win: they divide their two regions and are never detected again.
+place is hardly narrower than the smaller of them (by less than ``bulge``) are one region, as are
+a sliver and its neighbour, and two regions joined by a narrow place deeper than ``door_depth``
+(an aisle, not a doorway); every other meeting place is a door: its centre is the widest point of
+the meeting line, its width twice the clearance there, its normal across the line to the nearest
+jamb. Declared doors are drawn shut first and win: they divide their two regions and are never
+detected again.
 
 A region is a corridor when the world declares one through it, or when it is long, narrow and
 straight (what Follow Corridor can follow: one straight centreline).
@@ -27,6 +29,7 @@ from skimage.segmentation import watershed
 
 from ateks.building.annotations import Annotations
 from ateks.building.raster import FloorRaster, floor_raster
+from ateks.geometry import segment_distance
 from ateks.plan import BuildingPlan, PlanCorridor, PlanDoor, PlanWall
 from ateks.sim.world import WorldFile
 from ateks.yamlsource import Loc
@@ -95,6 +98,19 @@ class BuildingGraph:
     #: region, so several names (kitchen, living room) may share a region.
     places: dict[str, Point] = field(default_factory=dict)
     params: GraphParams = field(default_factory=GraphParams)
+    _floors: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = field(default_factory=dict, repr=False)
+
+    def floor_components(self, clearance: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Components of the floor with at least ``clearance`` (labels), each cell's distance to
+        the nearest such floor and that cell's index; computed once per clearance, so every
+        planner on this graph shares them."""
+        if clearance not in self._floors:
+            floor = self.raster.clearance >= clearance
+            labels, _ = ndimage.label(floor)
+            distance, nearest = ndimage.distance_transform_edt(~floor, sampling=self.raster.cell,
+                                                               return_indices=True)  # fmt: skip
+            self._floors[clearance] = (labels, distance, nearest)
+        return self._floors[clearance]
 
     def region_at(self, point: Point, reach: float = 0.6) -> str | None:
         """The region holding ``point``, or the nearest within ``reach`` metres (a point by a wall
@@ -144,7 +160,7 @@ class BuildingGraph:
         best, name = math.inf, None
         for wall in self.walls:
             for a, b in wall.faces():
-                distance = _segment_distance(point, a, b)
+                distance = segment_distance(point, a, b)
                 if distance < best:
                     best, name = distance, wall.name
         return name
@@ -155,13 +171,6 @@ class BuildingGraph:
         return BuildingPlan(self.plan.name, self.walls,
                             {name: door.as_plan_door() for name, door in self.doors.items()},
                             dict(self.corridors), {**self.nodes, **(extra_nodes or {})})  # fmt: skip
-
-
-def _segment_distance(point: Point, a: Point, b: Point) -> float:
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    length2 = dx * dx + dy * dy
-    t = 0.0 if length2 == 0 else max(0.0, min(1.0, ((point[0] - a[0]) * dx + (point[1] - a[1]) * dy) / length2))
-    return math.dist(point, (a[0] + t * dx, a[1] + t * dy))
 
 
 def _shut_lines(plan: BuildingPlan, reach: float) -> list[tuple[Point, Point]]:
@@ -208,14 +217,14 @@ def _segment(raster: FloorRaster, params: GraphParams) -> np.ndarray:
     mask = clearance >= params.pass_clearance
     cores, _ = ndimage.label(mask & (clearance > params.door_max_width / 2))
     labels = watershed(-clearance, cores, mask=mask, connectivity=1)
-    rest, count = ndimage.label(mask & (labels == 0))
+    rest, _ = ndimage.label(mask & (labels == 0))
     labels = np.where(rest > 0, rest + labels.max(), labels)
     count = int(labels.max())
     if count == 0:
         return labels
     index = np.arange(1, count + 1)
     peak = dict(zip(index.tolist(), ndimage.maximum(clearance, labels, index), strict=True))
-    area = dict(zip(index.tolist(), ndimage.sum(np.ones_like(clearance), labels, index) * raster.cell ** 2,
+    area = dict(zip(index.tolist(), np.bincount(labels.ravel(), minlength=count + 1)[1:] * raster.cell ** 2,
                     strict=True))  # fmt: skip
     parent = {label: label for label in index.tolist()}
 

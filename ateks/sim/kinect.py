@@ -158,7 +158,10 @@ def _render_row(v, xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx, 
                 zmax, candidates, bound2, n_candidates, min_depth, max_depth, noise_seed, noise,
                 quant_step, depths):  # fmt: skip
     """Renders image row ``v`` into ``depths[v]`` (inf where nothing is seen); returns how many
-    of its depths are in range."""
+    of its depths are in range.
+
+    ``rot`` turns a camera-frame ray (xn, yn, 1) into the world frame, so a ray's parameter is depth.
+    """
     width = xn.shape[0]
     y_n = yn[v]
     row_x = y_n * rot[0, 1] + rot[0, 2]

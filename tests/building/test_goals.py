@@ -210,3 +210,35 @@ def test_annotations_on_a_hand_written_mission_are_an_error_not_ignored(tmp_path
     path.write_text(text)
     with pytest.raises(InputError, match="annotations: name places for a goal: mission"):
         load_scenario(path)
+
+
+def test_park_wall_parks_beside_the_wall_nearest_the_goal():
+    graph, _ = build_graph(two_rooms(0.9))
+    planned = GoalPlanner(graph, Goal(x=8.0, y=0.6, park="wall"), 0.65).plan((2.0, 2.0))
+    assert planned.legs[-1].park == "wall-0"  # the outer wall (unnamed: named by its index)
+    assert planned.legs[-1].park_gap == 0.3
+
+
+def test_a_point_goal_does_not_take_the_name_of_a_world_node():
+    world = WorldFile.model_validate(yaml.safe_load(
+        (REPO_ROOT / "worlds" / "blocked_door" / "world.yaml").read_text()))  # it has a node "goal"
+    graph, _ = build_graph(world)
+    planned = GoalPlanner(graph, Goal(x=8.0, y=3.0), 0.65).plan((1.5, 2.5))
+    assert planned.legs[-1].node == "planned-goal" and planned.nodes == {
+        "before-door-ac": planned.nodes["before-door-ac"], "planned-goal": (8.0, 3.0)}
+    assert graph.building_plan(planned.nodes).nodes["goal"] == (8.5, 2.5)
+
+
+def test_a_bench_mission_is_drawn_far_apart_with_room_to_turn_and_an_open_route():
+    from ateks.building.goalbench import GOAL_CLEARANCE, START_CLEARANCE, draw_mission
+
+    graph, _ = build_graph(WorldFile.model_validate(yaml.safe_load(
+        (REPO_ROOT / "worlds" / "blocked_door" / "world.yaml").read_text())))
+    for seed in range(5):
+        (x, y, heading), goal = draw_mission(graph, seed, 6.0, 0.65)
+        assert math.dist((x, y), goal) >= 6.0 and -180 <= heading <= 180
+        assert graph.raster.clearance_at((x, y)) >= START_CLEARANCE
+        assert graph.raster.clearance_at(goal) >= GOAL_CLEARANCE
+        GoalPlanner(graph, Goal(x=goal[0], y=goal[1]), 0.65).plan((x, y))  # raises if no route
+    with pytest.raises(ValueError, match="no two reachable points 30 m apart"):
+        draw_mission(graph, 0, 30.0, 0.65)

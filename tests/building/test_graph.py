@@ -130,3 +130,20 @@ def test_an_imported_map_has_one_large_region_holding_most_of_its_free_floor(nam
     graph, _ = build_graph(load_world(REPO_ROOT / "worlds" / name / "world.yaml"))
     areas = sorted((region.area for region in graph.regions.values()), reverse=True)
     assert areas[0] > 0.8 * sum(areas)
+
+
+def test_move_in_room_opens_a_declared_doorway_but_keeps_a_detected_doors_jambs():
+    """The plan draws its walls across a declared door, so Move In Room takes them out there; a
+    door the graph found is a gap whose edges are real jambs, and they stay."""
+    from dataclasses import replace
+
+    from ateks.behaviors.move_in_room import _walls_without_doors
+    from ateks.plan import BuildingPlan
+
+    plan = BuildingPlan.from_world(two_rooms(0.9, declared=True))
+    assert plan.doors["between"].drawn
+    assert len(_walls_without_doors(plan)) < len(plan.wall_points())
+    found = replace(plan, doors={"between": replace(plan.doors["between"], drawn=False)})
+    assert len(_walls_without_doors(found)) == len(plan.wall_points())
+    detected, _ = build_graph(two_rooms(0.9))
+    assert not any(door.drawn for door in detected.building_plan().doors.values())
