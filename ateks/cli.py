@@ -838,7 +838,7 @@ def bench_sweep(
 
 @bench_app.command("nav")
 def bench_nav(
-    set_name: Annotated[str, typer.Option("--set", help="office or clutter")] = "office",
+    set_name: Annotated[str, typer.Option("--set", help="office, clutter or shop")] = "office",
     count: Annotated[int, typer.Option(min=1, help="missions to fly")] = 20,
     seed: Annotated[int, typer.Option(min=0, help="seed of the first mission")] = 0,
     pose_noise: Annotated[
@@ -860,8 +860,8 @@ def bench_nav(
     with its reason and the command that re-flies it."""
     from ateks.navbench import NavCase, run_bench, summarise
 
-    if set_name not in ("office", "clutter"):
-        err.print(f"--set takes office or clutter; got {set_name!r}", markup=False)
+    if set_name not in ("office", "clutter", "shop"):
+        err.print(f"--set takes office, clutter or shop; got {set_name!r}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
     cases = [NavCase(set_name, seed + i, pose_noise, _resolution(kinect),
                      _pair(door_width, "--door-width"), density, min_side_margin)
@@ -973,6 +973,23 @@ def generate_clutter_cmd(
     try:
         generated = generate_clutter(seed, ClutterParams(density=density, min_side_margin=min_side_margin))
     except NotPassable as exc:
+        err.print(str(exc), markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    _write_generated(generated, output)
+
+
+@generate_app.command("shop")
+def generate_shop_cmd(
+    seed: Annotated[int, typer.Option(min=0, help="seed of the shop floor and its mission")] = 0,
+    output: Annotated[Path, typer.Option("-o", "--output", help="folder to write")] = Path("shop"),
+):
+    """A shop floor (rows of shelves with 1.0-1.3 m aisles, some dead ends, display tables) with
+    a goal mission into, out of or between its aisles."""
+    from ateks.generate import NoShopMission, generate_shop
+
+    try:
+        generated = generate_shop(seed)
+    except NoShopMission as exc:
         err.print(str(exc), markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     _write_generated(generated, output)

@@ -16,9 +16,15 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Literal
 
-from ateks.generate import ClutterParams, OfficeParams, generate_clutter, generate_office
+from ateks.generate import (
+    ClutterParams,
+    OfficeParams,
+    generate_clutter,
+    generate_office,
+    generate_shop,
+)
 
-NavSet = Literal["office", "clutter"]
+NavSet = Literal["office", "clutter", "shop"]
 #: The pose noise of ``--pose-noise``: what a real indoor fix gives (10 cm, 3 degrees).
 POSE_NOISE = {"sigma_xy": 0.1, "sigma_theta_deg": 3.0}
 
@@ -54,6 +60,8 @@ class NavCase:
         if self.set == "office":
             extra = {} if self.door_width is None else {"door_width": self.door_width}
             return generate_office(self.seed, OfficeParams(**extra))
+        if self.set == "shop":
+            return generate_shop(self.seed)
         extra = {k: v for k, v in (("density", self.density),
                                    ("min_side_margin", self.min_side_margin)) if v is not None}  # fmt: skip
         return generate_clutter(self.seed, ClutterParams(**extra))

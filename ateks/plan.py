@@ -41,6 +41,27 @@ class PlanWall:
             faces.append(((a[0] - nx, a[1] - ny), (b[0] - nx, b[1] - ny)))
         return faces
 
+    def outline(self) -> list[Segment]:
+        """The wall's whole outline as the simulator builds it: each segment's faces run on half
+        the thickness past its ends, and the polyline's two ends are closed. For obstacle points:
+        a 0.6 m shelf ends 0.3 m past its centre line's end, and a chair turning there meets it."""
+        outline: list[Segment] = []
+        points = [p for p, q in zip(self.points, (*self.points[1:], None), strict=True) if q != p]
+        last = len(points) - 2 if points[0] != points[-1] else None  # a closed polyline has no ends
+        for index, (a, b) in enumerate(zip(points, points[1:], strict=False)):
+            dx, dy = b[0] - a[0], b[1] - a[1]
+            length = math.hypot(dx, dy)
+            ux, uy = dx / length * self.thickness / 2, dy / length * self.thickness / 2
+            nx, ny = -uy, ux
+            start, end = (a[0] - ux, a[1] - uy), (b[0] + ux, b[1] + uy)
+            outline.append(((start[0] + nx, start[1] + ny), (end[0] + nx, end[1] + ny)))
+            outline.append(((start[0] - nx, start[1] - ny), (end[0] - nx, end[1] - ny)))
+            if index == 0 and last is not None:
+                outline.append(((start[0] + nx, start[1] + ny), (start[0] - nx, start[1] - ny)))
+            if index == last:
+                outline.append(((end[0] + nx, end[1] + ny), (end[0] - nx, end[1] - ny)))
+        return outline
+
 
 @dataclass(frozen=True)
 class PlanDoor:
@@ -98,10 +119,10 @@ class BuildingPlan:
         return [face for wall in self.walls if wall.name == name for face in wall.faces()]
 
     def wall_points(self, spacing: float = 0.05) -> np.ndarray:
-        """Points every ``spacing`` metres along every wall face, (N, 2) world frame."""
+        """Points every ``spacing`` metres along every wall's outline, (N, 2) world frame."""
         chunks = []
         for wall in self.walls:
-            for (ax, ay), (bx, by) in wall.faces():
+            for (ax, ay), (bx, by) in wall.outline():
                 count = max(2, math.ceil(math.hypot(bx - ax, by - ay) / spacing) + 1)
                 t = np.linspace(0.0, 1.0, count)[:, None]
                 chunks.append(np.hstack((ax + t * (bx - ax), ay + t * (by - ay))))

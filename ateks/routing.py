@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.ndimage import distance_transform_edt
+from scipy.spatial import cKDTree
 from skimage.graph import MCP_Geometric
 
 Point = tuple[float, float]
@@ -78,6 +79,32 @@ class ClearanceGrid:
         t = np.linspace(0.0, 1.0, steps)[:, None]
         points = np.asarray(a) + t * (np.asarray(b) - np.asarray(a))
         return float(self.at(points).min())
+
+
+class KnownWalls:
+    """The plan's wall points, and what a search adds to them of what was sensed.
+
+    A sensed cell on a wall's face is that wall, drawn a few centimetres off by the cell size and
+    the pose estimate; in a 1 m aisle those centimetres are all the chair has to spare, so a search
+    takes the wall from the plan and only what was sensed away from every wall (``explained``).
+    """
+
+    def __init__(self, walls: np.ndarray, explained: float = 0.1):
+        self.walls = np.asarray(walls, float).reshape(-1, 2)
+        self.explained = explained
+        self.tree = cKDTree(self.walls) if len(self.walls) else None
+
+    def distance(self, x: float, y: float) -> float:
+        """How far the nearest wall point is from (x, y); inf without walls."""
+        return math.inf if self.tree is None else float(self.tree.query((x, y))[0])
+
+    def with_sensed(self, sensed: np.ndarray) -> np.ndarray:
+        """The walls and the sensed points (world frame, (N, 2)) no wall explains."""
+        sensed = np.asarray(sensed, float).reshape(-1, 2)
+        if self.tree is None or len(sensed) == 0:
+            return np.concatenate((self.walls, sensed))
+        gaps, _ = self.tree.query(sensed, distance_upper_bound=self.explained)
+        return np.concatenate((self.walls, sensed[gaps > self.explained]))
 
 
 @dataclass(frozen=True)

@@ -293,7 +293,7 @@ def _planned(doc: YamlDocument, spec: ScenarioFile, world: WorldFile) -> tuple[G
         raise InputError([doc.diagnostic(("goal",), f"cannot plan a goal: {error}")]) from None
     if found:
         raise InputError([notes.diagnostic(loc, message) for loc, message in found])
-    planner = GoalPlanner(graph, spec.goal, spec.sim.chair.width)
+    planner = GoalPlanner(graph, spec.goal, spec.sim.chair.width, chair_length=spec.sim.chair.length)
     if spec.start.node is not None and spec.start.node not in graph.nodes:
         raise InputError([doc.diagnostic(("start", "node"), f"no node {spec.start.node!r} in the "
                                          "world or its annotations")])  # fmt: skip

@@ -30,6 +30,7 @@ from ateks.behaviors.navigation import (
     way_left,
 )
 from ateks.geometry import Pose2D, wrap_angle
+from ateks.manoeuvring import ManoeuvreSettings, Manoeuvring
 from ateks.perception import (
     free_distances,
     goal_in_robot_frame,
@@ -39,7 +40,7 @@ from ateks.perception import (
     velocity_command,
 )
 from ateks.plan import BuildingPlan
-from ateks.routing import ClearanceGrid, RouteCosts, carrot, plan_route
+from ateks.routing import ClearanceGrid, KnownWalls, RouteCosts, carrot, plan_route
 
 FRONT_SONARS = {"front": 0.5, "front_left": 0.5, "front_right": 0.5, "left": 0.3, "right": 0.3}
 HEADINGS = np.radians(np.arange(-90.0, 90.1, 5.0))
@@ -76,7 +77,7 @@ class MoveInRoomParams(BaseModel):
     route_comfort: float = Field(0.25, ge=0, description="further gap a route prefers [m]")
     route_lookahead: float = Field(1.5, gt=0, description="how far along the route it steers [m]")
     route_margin: float = Field(
-        5.0, ge=0, description="search area beyond the chair and node, inside the plan's walls [m]"
+        10.0, ge=0, description="search area beyond the chair and node, inside the plan's walls [m]"
     )
     route_hold: float = Field(
         1.25, ge=1, description="how much dearer the route followed may be than the best before it switches"
@@ -85,6 +86,13 @@ class MoveInRoomParams(BaseModel):
     park_speed: float = Field(
         0.25, gt=0, description="speed it reaches a node it parks at with (parking's speed) [m/s]"
     )
+    manoeuvre: bool = Field(
+        True, description="plan the footprint's turns and reversing where the route is tight"
+    )
+    tight_clearance: float = Field(
+        0.6, gt=0, description="route clearance below which it plans the footprint's way [m]"
+    )
+    manoeuvre_speed: float = Field(0.3, gt=0, description="speed along a manoeuvre [m/s]")
 
 
 class MoveInRoom(Behavior):
@@ -106,10 +114,15 @@ class MoveInRoom(Behavior):
         self.heading: float | None = None
         self.last: tuple[float, float] | None = None  # (time, v) of the previous command
         self.progress = ProgressWatch(self.params.progress_distance, self.params.progress_time)
-        self.walls = _walls_without_doors(plan)
+        self.walls = KnownWalls(_walls_without_doors(plan))
         self.route: np.ndarray | None = None
         self.grid: ClearanceGrid | None = None
         self.planned_at = -math.inf
+        self.manoeuvring = Manoeuvring(ManoeuvreSettings(
+            self.perception.footprint_length, self.perception.footprint_width, leg.safety_distance,
+            speed=self.params.manoeuvre_speed, turn_rate=self.perception.w_max,
+            tight_clearance=self.params.tight_clearance))  # fmt: skip
+        self.measured_plans = 0
 
     def step(self, observation: Observation) -> Command:
         pose = observation.pose
@@ -125,6 +138,40 @@ class MoveInRoom(Behavior):
         percept = observation.perceive(self.perception, reach, self.reliability)
         obstacles = np.concatenate((observation.remembered, percept.sonar_points, observation.echoes))
         heading = self._route_heading(observation, goal, goal_robot, percept.near_points, obstacles)
+        manoeuvre = self.manoeuvring.command(pose)
+        if manoeuvre is not None:
+            v, w = manoeuvre
+        elif self.manoeuvring.boxed_in:  # stand; the stall clock ends the leg if nothing opens
+            v, w = 0.0, 0.0
+        else:
+            v, w = self._field_command(observation, percept, heading, goal_robot, obstacles)
+        if self.context.leg.park and len(self.waypoints) == 1:
+            v = min(v, self._parking_cap(pose.distance_to(*goal)))
+        v, w = limit(v, w, self.perception)
+        self.last = (observation.time, v)
+        outcome = None
+        arrived = max(self.perception.epsilon - self.params.arrive_margin, self.perception.epsilon / 2)
+        if len(self.waypoints) == 1 and goal_reached(pose, *goal, arrived):
+            outcome = "start_parking" if self.context.leg.park else "move_in_room_accomplished"
+        elif self.progress.stalled(observation.time, self._way_left(pose)):
+            outcome = "no_progress"
+        return Command(v, w, outcome=outcome)
+
+    def _way_left(self, pose: Pose2D) -> float:
+        """Along the manoeuvre while one is flown (measured on from each new one), else straight
+        through the waypoints left."""
+        if self.manoeuvring.plans != self.measured_plans:
+            self.measured_plans = self.manoeuvring.plans
+            left = self.manoeuvring.left(pose, self.waypoints[-1])
+            if left is not None:
+                self.progress.rebase(left)
+        left = self.manoeuvring.left(pose, self.waypoints[-1])
+        return way_left(pose, self.waypoints) if left is None else left
+
+    def _field_command(self, observation: Observation, percept, heading: float | None,
+                       goal_robot: np.ndarray, obstacles: np.ndarray) -> tuple[float, float]:  # fmt: skip
+        """Potential fields: the pull along ``heading`` (the free heading nearest the goal when
+        None), pushed off what was sensed, at the speed the way ahead allows."""
         if heading is None:
             heading = self._free_heading(goal_robot, obstacles)
         pull = np.array([math.cos(heading), math.sin(heading)])
@@ -137,17 +184,7 @@ class MoveInRoom(Behavior):
         if self.last is not None and ahead >= self.params.slow_distance:  # ease off, do not brake
             last_time, last_v = self.last
             v = max(v, last_v - self.params.ease_off * (observation.time - last_time))
-        if self.context.leg.park and len(self.waypoints) == 1:
-            v = min(v, self._parking_cap(pose.distance_to(*goal)))
-        v, w = limit(v, w, self.perception)
-        self.last = (observation.time, v)
-        outcome = None
-        arrived = max(self.perception.epsilon - self.params.arrive_margin, self.perception.epsilon / 2)
-        if len(self.waypoints) == 1 and goal_reached(pose, *goal, arrived):
-            outcome = "start_parking" if self.context.leg.park else "move_in_room_accomplished"
-        elif self.progress.stalled(observation.time, way_left(pose, self.waypoints)):
-            outcome = "no_progress"
-        return Command(v, w, outcome=outcome)
+        return v, w
 
     def _parking_cap(self, distance: float) -> float:
         """Braking at ``ease_off`` to ``park_speed`` by the node: parking begins at the speed the
@@ -183,12 +220,22 @@ class MoveInRoom(Behavior):
         distance = float(np.hypot(*goal_robot))
         bearing = np.array([math.atan2(goal_robot[1], goal_robot[0])])
         sensed = np.concatenate((observation.mapped, near, obstacles))  # obstacles: memory, sonar
-        if free_distances(sensed, bearing, self._blocked(), distance)[0] >= distance:
+        # A straight way wide enough to turn the chair anywhere on it needs no search, when the
+        # chair can turn where it stands too; a straight way through a tight place gets one, and
+        # a manoeuvre along it. A manoeuvre under way is flown to its end.
+        free_width = max(self._blocked(), p.tight_clearance) if p.manoeuvre else self._blocked()
+        if ((not p.manoeuvre or (not self.manoeuvring.active and self._can_turn(pose, sensed)))
+                and free_distances(sensed, bearing, free_width, distance)[0] >= distance):  # fmt: skip
             self.route, self.planned_at = None, -math.inf
+            self.manoeuvring.drop()
             return None
         if observation.time >= self.planned_at + p.replan_period:
-            self._plan(pose, goal, np.concatenate((observation.mapped, observation.remembered, near)))
+            sensed_world = pose.to_parent(np.concatenate((observation.mapped, observation.remembered, near)))
+            obstacles = self.walls.with_sensed(sensed_world)
+            self._plan(pose, goal, obstacles)
             self.planned_at = observation.time
+            if p.manoeuvre:
+                self.manoeuvring.update(pose, self.route, self.grid, obstacles)
         if self.route is None or self.grid is None:
             return None
         ahead = self._route_ahead(pose)
@@ -196,6 +243,15 @@ class MoveInRoom(Behavior):
             return None
         target = carrot(self.grid, ahead, p.route_lookahead, self._blocked())
         return float(wrap_angle(math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.theta))
+
+    def _can_turn(self, pose: Pose2D, sensed: np.ndarray) -> bool:
+        """Whether the footprint, turned on the spot, keeps the leg's min distance from the plan's
+        walls and what was sensed (robot frame): a turn beside a shelf's end the Kinect no longer
+        sees sweeps a corner into it."""
+        reach = math.hypot(self.perception.footprint_length, self.perception.footprint_width) / 2
+        needed = reach + require_leg(self.context).safety_distance
+        near_sensed = float(np.hypot(*sensed.T).min()) if len(sensed) else math.inf
+        return min(near_sensed, self.walls.distance(pose.x, pose.y)) >= needed
 
     def _blocked(self) -> float:
         """Least clearance of the chair's centre on a route: half its width, the leg's min distance
@@ -210,17 +266,18 @@ class MoveInRoom(Behavior):
         nearest = int(np.argmin(np.hypot(*(self.route - (pose.x, pose.y)).T)))
         return np.vstack(((pose.x, pose.y), self.route[nearest + 1:]))
 
-    def _plan(self, pose: Pose2D, goal: tuple[float, float], sensed_robot: np.ndarray) -> None:
-        """Search a route from the chair to ``goal`` through the sensed cells and the plan's walls;
-        keep the route it follows while that is still open and not much dearer (switching between
-        two near-equal ways around an obstacle leaves the chair in front of it)."""
+    def _plan(self, pose: Pose2D, goal: tuple[float, float], obstacles: np.ndarray) -> None:
+        """Search a route from the chair to ``goal`` among ``obstacles`` (world frame: the plan's
+        walls and what was sensed); keep the route it follows while that is still open and not
+        much dearer (switching between two near-equal ways around an obstacle leaves the chair in
+        front of it)."""
         p = self.params
-        obstacles = np.concatenate((pose.to_parent(sensed_robot), self.walls))
+        walls = self.walls.walls
         corners = np.array([(pose.x, pose.y), goal])
         lower, upper = corners.min(axis=0) - p.route_margin, corners.max(axis=0) + p.route_margin
-        if len(self.walls):  # nothing to search beyond the building's outer walls
-            lower = np.maximum(lower, np.minimum(self.walls.min(axis=0) - p.route_cell, corners.min(axis=0)))
-            upper = np.minimum(upper, np.maximum(self.walls.max(axis=0) + p.route_cell, corners.max(axis=0)))
+        if len(walls):  # nothing to search beyond the building's outer walls
+            lower = np.maximum(lower, np.minimum(walls.min(axis=0) - p.route_cell, corners.min(axis=0)))
+            upper = np.minimum(upper, np.maximum(walls.max(axis=0) + p.route_cell, corners.max(axis=0)))
         self.grid = ClearanceGrid.build(obstacles, tuple(lower), tuple(upper), p.route_cell)
         blocked = self._blocked()
         costs = RouteCosts.build(self.grid, (pose.x, pose.y), blocked, blocked + p.route_comfort)

@@ -66,6 +66,12 @@ class ProgressWatch:
         self.distance, self.seconds = distance, seconds
         self.best: tuple[float, float] | None = None  # (time, way left) of the last progress
 
+    def rebase(self, left: float) -> None:
+        """Measure on from ``left`` (the way left by a new plan), the clock running on: the way
+        a manoeuvre takes round the shelves is longer than the straight one it replaces."""
+        if self.best is not None:
+            self.best = (self.best[0], left)
+
     def stalled(self, time: float, left: float) -> bool:
         if self.best is None or left <= self.best[1] - self.distance:
             self.best = (time, left)

@@ -8,8 +8,10 @@ from ateks.generate import (
     ClutterParams,
     NotPassable,
     OfficeParams,
+    ShopParams,
     generate_clutter,
     generate_office,
+    generate_shop,
 )
 from ateks.generate.route import clearance_map, widest_route
 from ateks.navbench import NavCase, summarise
@@ -45,6 +47,22 @@ def test_clutter_rooms_leave_the_margin_they_report(tmp_path, seed):
                         abs_tol=0.002)
     start, goal = scenario.world.nodes["start"], scenario.world.nodes["goal"]
     assert math.dist(start, goal) == pytest.approx(params.leg_length, abs=1e-3)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_shop_aisles_stay_in_the_range_and_the_goal_mission_plans_narrow_legs(tmp_path, seed):
+    generated = generate_shop(seed, ShopParams(aisle_width=(1.0, 1.1)))
+    _, scenario_path = generated.write(tmp_path)
+    scenario = load_scenario(scenario_path)
+    shelves = sorted((wall for wall in scenario.world.walls if wall.name.startswith("shelf-")),
+                     key=lambda wall: wall.points[0][0])  # fmt: skip
+    faces = [(w.points[0][0] - w.thickness / 2, w.points[0][0] + w.thickness / 2) for w in shelves]
+    gaps = [right[0] - left[1] for left, right in zip(faces, faces[1:], strict=False)]
+    assert all(1.0 - 1e-3 <= gap <= 1.1 + 1e-3 for gap in gaps)
+    assert generated.stats["narrowest_aisle"] >= 1.0 - 1e-3
+    legs = scenario.mission.legs
+    assert [leg.kind for leg in legs] == ["move_in_room"] and legs[0].min_distance == 0.06
+    assert generate_shop(seed).world == generate_shop(seed).world
 
 
 def test_widest_route_finds_the_gap_between_two_pillars():

@@ -79,3 +79,29 @@ def test_carrot_is_the_farthest_point_in_sight_within_the_lookahead():
     # an obstacle beside the corner hides (1, 0.5) from the start, not (1, 0)
     corner = ClearanceGrid.build(np.array([(0.6, 0.45)]), (-1.0, -1.0), (3.0, 3.0), 0.05)
     assert carrot(corner, route, lookahead=1.6, blocked=0.2) == (1.0, 0.0)
+
+
+def test_a_thick_walls_points_run_round_its_ends_as_the_simulator_builds_it():
+    """A 0.6 m shelf drawn from (0, 0) to (0, 5) stands from y = -0.3 to 5.3 in the simulator."""
+    import numpy as np
+
+    from ateks.plan import PlanWall
+
+    outline = PlanWall("shelf", ((0.0, 0.0), (0.0, 5.0)), 0.6).outline()
+    points = np.array([point for face in outline for point in face])
+    assert points[:, 1].min() == -0.3 and points[:, 1].max() == 5.3
+    assert len(outline) == 4  # two faces and two ends
+    closed = PlanWall("room", ((0, 0), (4, 0), (4, 4), (0, 4), (0, 0)), 0.2).outline()
+    assert len(closed) == 8  # a closed polyline has no ends
+
+
+def test_sensed_points_on_a_walls_face_are_the_wall_and_others_are_kept():
+    import numpy as np
+
+    from ateks.routing import KnownWalls
+
+    walls = KnownWalls(np.array([(x, 0.0) for x in np.linspace(0.0, 5.0, 101)]))
+    sensed = np.array([(1.0, 0.04), (2.0, -0.08), (3.0, 0.5)])
+    merged = walls.with_sensed(sensed)
+    assert len(merged) == 101 + 1 and tuple(merged[-1]) == (3.0, 0.5)
+    assert walls.distance(2.5, 0.3) == 0.3

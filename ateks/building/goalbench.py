@@ -60,8 +60,8 @@ class GoalOutcome:
     distance: float
 
 
-def draw_mission(graph: BuildingGraph, seed: int, min_distance: float,
-                 chair_width: float) -> tuple[tuple[float, float, float], tuple[float, float]]:  # fmt: skip
+def draw_mission(graph: BuildingGraph, seed: int, min_distance: float, chair_width: float,
+                 chair_length: float = 1.10) -> tuple[tuple[float, float, float], tuple[float, float]]:  # fmt: skip
     """A start pose (x, y, heading in degrees) and a goal point with an open route between them;
     a ValueError when ``DRAWS`` draws find none."""
     rng = np.random.default_rng(seed)
@@ -78,7 +78,8 @@ def draw_mission(graph: BuildingGraph, seed: int, min_distance: float,
         for goal in far[:4]:
             target = (round(float(goal[0]), 3), round(float(goal[1]), 3))
             try:
-                GoalPlanner(graph, Goal(x=target[0], y=target[1]), chair_width).plan(start)
+                GoalPlanner(graph, Goal(x=target[0], y=target[1]), chair_width,
+                            chair_length=chair_length).plan(start)  # fmt: skip
             except PlanError:
                 continue
             return (round(start[0], 3), round(start[1], 3), round(heading, 1)), target
@@ -111,7 +112,8 @@ def fly(case: GoalCase) -> GoalOutcome:
     notes = load_annotations(notes_path)[1] if notes_path else None
     graph, _ = build_graph(load_world(world_path), notes)
     try:
-        start, goal = draw_mission(graph, case.seed, case.min_distance, ChairSpec().width)
+        chair = ChairSpec()
+        start, goal = draw_mission(graph, case.seed, case.min_distance, chair.width, chair.length)
     except ValueError as error:  # the world has no such mission: a failure with its reason
         return GoalOutcome(case, False, False, f"no mission drawn: {error}", 0.0, 0.0)
     with tempfile.TemporaryDirectory(prefix="ateks-goals-") as folder:

@@ -24,6 +24,7 @@ import networkx as nx
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.building.graph import BuildingGraph, GraphDoor
+from ateks.manoeuvring import ManoeuvreSettings
 from ateks.mission import Leg, project_on_line
 from ateks.sim.world import Coordinate, NodeName
 from ateks.yamlsource import Loc
@@ -37,6 +38,10 @@ Point = tuple[float, float]
 #: paper's fields at 1 m run the chair into the table's top.
 DOOR_LEG = {"perception": {"epsilon": 0.1}}
 ROOM_LEG = {"params": {"paper_move_in_room": {"reach": 1.2}}}
+#: A room leg whose way is narrower than ``PlanningParams.roomy_clearance`` (a bookshop's 1 m
+#: aisles) keeps 6 cm instead of a room's 12 cm, as a doorway leg keeps 3 cm: a 0.65 m chair with
+#: 12 cm either side and the margin its manoeuvre keeps over that does not fit a 1 m aisle.
+NARROW_LEG = {"min_distance": 0.06}
 
 
 class Goal(BaseModel):
@@ -79,10 +84,12 @@ class PlanningParams:
     door_margin: float = 0.1  # [m] a door must be this much wider than the chair
     goal_clearance: float = 0.45  # [m] the least clearance of a goal (the chair's centre)
     door_cost: float = 1.0  # [m] what passing a door costs on top of its distance (fewer doors win)
-    #: [m] the clearance Move In Room's route keeps (half the chair's width, its leg's 0.12 m
-    #: min distance and 0.03 m route gap) and a cell for the raster: two points of a room are
-    #: joined for a room leg only where a way between them keeps it.
-    room_clearance: float = 0.5
+    #: [m] the clearance Move In Room's route keeps on a narrow leg (half the chair's width, the
+    #: leg's 0.06 m min distance and 0.03 m route gap) and a cell for the raster: two points of a
+    #: room are joined for a room leg only where a way between them keeps it.
+    room_clearance: float = 0.45
+    #: [m] a room leg whose way keeps less clearance than this is narrow (``NARROW_LEG``)
+    roomy_clearance: float = 0.6
 
 
 @dataclass(frozen=True)
@@ -109,17 +116,19 @@ class GoalPlanner:
     goal: Goal
     chair_width: float
     params: PlanningParams = field(default_factory=PlanningParams)
+    chair_length: float = 1.10
     max_replans: int = 3
     closed: set[str] = field(default_factory=set)
     history: list[dict[str, Any]] = field(default_factory=list)
     last: PlannedMission | None = None
 
-    def foothold(self, point: Point, reach: float = 0.5) -> int:
-        """Which room-leg component holds ``point`` (or lies within ``reach``); 0: none."""
+    def foothold(self, point: Point, reach: float = 0.5, clearance: float | None = None) -> int:
+        """Which component of the floor with ``clearance`` (a room leg's by default) holds
+        ``point`` (or lies within ``reach``); 0: none."""
         index = self.graph.raster.index(point)
         if index is None:
             return 0
-        labels, distance, nearest = self.graph.floor_components(self.params.room_clearance)
+        labels, distance, nearest = self.graph.floor_components(clearance or self.params.room_clearance)
         if labels[index]:
             return int(labels[index])
         return int(labels[tuple(nearest[:, index[0], index[1]])]) if distance[index] <= reach else 0
@@ -247,6 +256,23 @@ class GoalPlanner:
         here = self.foothold(a)
         return here != 0 and here == self.foothold(b)
 
+    def _room_leg(self, region: str, a: Point, b: Point) -> dict[str, Any]:
+        """The fields of a room leg from a to b: narrow unless one piece of the floor that keeps
+        ``roomy_clearance`` holds both ends (or lies within a metre of each). A narrow leg is
+        planned for the chair's whole footprint too (turns on the spot, reversing); a PlanError
+        when that does not fit."""
+        ends = [self.foothold(point, reach=1.0, clearance=self.params.roomy_clearance) for point in (a, b)]
+        if ends[0] != 0 and ends[0] == ends[1]:
+            return dict(ROOM_LEG)
+        settings = ManoeuvreSettings(self.chair_length, self.chair_width, NARROW_LEG["min_distance"])
+        lattice = self.graph.footprint(settings)
+        allowed = self.graph.labels == self.graph.regions[region].label
+        if lattice.plan((*a, 0.0), b, settings.goal_radius, allowed, any_heading=True) is None:
+            raise PlanError(("goal",), f"the chair ({self.chair_length:.2f} x {self.chair_width:.2f} m) "
+                            f"cannot get from ({a[0]:.2f}, {a[1]:.2f}) to ({b[0]:.2f}, {b[1]:.2f}) in "
+                            f"{region!r}: the way is open for its width but too narrow to turn it into")  # fmt: skip
+        return {**ROOM_LEG, **NARROW_LEG}
+
     def _before(self, door: GraphDoor, region: str) -> Point:
         """A node ``setback`` before ``door`` on ``region``'s side, nearer where it is too tight."""
         sign = 1.0 if self._side(door, region) > 0 else -1.0
@@ -272,7 +298,7 @@ class GoalPlanner:
         legs: list[Leg] = []
         nodes: dict[str, Point] = {}
         regions = [region]
-        here = start
+        here = inside = start
         for door in doors:
             corridor = self.graph.corridors.get(region) if self.graph.regions[region].kind == "corridor" else None
             if corridor is not None:
@@ -283,11 +309,12 @@ class GoalPlanner:
             else:
                 name = f"before-{door.name}"
                 nodes[name] = self._before(door, region)
-                legs.append(Leg(kind="move_in_room", node=name, **ROOM_LEG))
+                legs.append(Leg(kind="move_in_room", node=name, **self._room_leg(region, inside, nodes[name])))
             legs.append(Leg(kind="doorway_passing", door=door.name, **DOOR_LEG))
             region = next(r for r in door.regions if r != region)
             regions.append(region)
             here = door.center
+            inside = self._before(door, region)  # where the next room leg is judged narrow from
             if self.graph.regions[region].kind == "corridor":
                 legs.append(Leg(kind="turn"))
         goal_name = self.goal.node
@@ -301,7 +328,10 @@ class GoalPlanner:
             legs += self._along(self.graph.corridors[region], here, goal, node=goal_name)
         else:
             park = self._park(goal)
-            legs.append(Leg(kind="move_in_room", node=goal_name, **({} if park else ROOM_LEG), **park))
+            room_leg = self._room_leg(region, inside, goal)
+            if park:
+                room_leg.pop("params")
+            legs.append(Leg(kind="move_in_room", node=goal_name, **room_leg, **park))
         if self.goal.theta_deg is not None:
             legs.append(Leg(kind="turn", heading_deg=self.goal.theta_deg))
         return _without_double_turns(legs), nodes, regions

@@ -30,7 +30,10 @@ from skimage.segmentation import watershed
 from ateks.building.annotations import Annotations
 from ateks.building.raster import FloorRaster, floor_raster
 from ateks.geometry import segment_distance
+from ateks.lattice import FootprintLattice
+from ateks.manoeuvring import ManoeuvreSettings
 from ateks.plan import BuildingPlan, PlanCorridor, PlanDoor, PlanWall
+from ateks.routing import ClearanceGrid
 from ateks.sim.world import WorldFile
 from ateks.yamlsource import Loc
 
@@ -99,6 +102,18 @@ class BuildingGraph:
     places: dict[str, Point] = field(default_factory=dict)
     params: GraphParams = field(default_factory=GraphParams)
     _floors: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = field(default_factory=dict, repr=False)
+    _footprints: dict[ManoeuvreSettings, FootprintLattice] = field(default_factory=dict, repr=False)
+
+    def footprint(self, settings: ManoeuvreSettings) -> FootprintLattice:
+        """The footprint lattice of the plan (declared doors shut) for a chair and its margins;
+        one per settings, so every planner on this graph shares the gaps it has found."""
+        if settings not in self._footprints:
+            shut = [np.linspace(a, b, max(2, math.ceil(math.dist(a, b) / 0.05) + 1))
+                    for a, b in _shut_lines(self.plan, 0.1)]  # fmt: skip
+            points = np.concatenate([self.plan.wall_points(), *shut])
+            grid = ClearanceGrid(self.raster.origin, self.raster.cell, self.raster.clearance)
+            self._footprints[settings] = FootprintLattice(points, grid, settings.lattice())
+        return self._footprints[settings]
 
     def floor_components(self, clearance: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Components of the floor with at least ``clearance`` (labels), each cell's distance to

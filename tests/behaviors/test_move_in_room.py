@@ -64,12 +64,12 @@ def test_a_cluttered_room_that_traps_free_headings_is_crossed_by_the_route(tmp_p
     assert result.success, result.reason
 
 
-def mover():
+def mover(**params):
     """Move In Room on a leg to teknopark's node 2, started but not stepped."""
     from ateks.behaviors.move_in_room import MoveInRoom, MoveInRoomParams
     from ateks.mission import Leg
 
-    return started(MoveInRoom(MoveInRoomParams()), Leg(kind="move_in_room", node="2"))
+    return started(MoveInRoom(MoveInRoomParams(**params)), Leg(kind="move_in_room", node="2"))
 
 
 def test_the_route_ahead_starts_at_the_chair_and_skips_the_point_it_has_passed():
@@ -105,7 +105,7 @@ def test_the_route_search_covers_route_margin_beyond_chair_and_node_inside_the_w
     the low side stops at teknopark's outer wall (x, y = -0.1) rather than at -4 and -3."""
     import numpy as np
 
-    behavior = mover()
+    behavior = mover(route_margin=5.0)
     behavior._plan(Pose2D(1.0, 2.0, 0.0), (4.0, 4.4), np.zeros((0, 2)))
     grid = behavior.grid
     rows, cols = grid.clearance.shape
