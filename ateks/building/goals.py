@@ -40,8 +40,11 @@ DOOR_LEG = {"perception": {"epsilon": 0.1}}
 ROOM_LEG = {"params": {"paper_move_in_room": {"reach": 1.2}}}
 #: A room leg whose way is narrower than ``PlanningParams.roomy_clearance`` (a bookshop's 1 m
 #: aisles) keeps 6 cm instead of a room's 12 cm, as a doorway leg keeps 3 cm: a 0.65 m chair with
-#: 12 cm either side and the margin its manoeuvre keeps over that does not fit a 1 m aisle.
-NARROW_LEG = {"min_distance": 0.06}
+#: 12 cm either side and the margin its manoeuvre keeps over that does not fit a 1 m aisle. It is
+#: flown by the default profile whatever the run's: the paper's fields and collision avoidance
+#: plan nothing for the footprint, and at 6 cm they touched the shelves in 3 of 3 bookstore
+#: missions tried (1 of 3 at 12 cm).
+NARROW_LEG = {"min_distance": 0.06, "profile": "default"}
 
 
 class Goal(BaseModel):

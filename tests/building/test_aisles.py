@@ -20,7 +20,8 @@ def test_a_room_leg_into_an_aisle_is_narrow_and_one_across_open_floor_is_not():
     into = GoalPlanner(graph, Goal(node="aisle-west-end"), 0.65).plan((1.5, 6.5))
     across = GoalPlanner(graph, Goal(node="east"), 0.65).plan((1.5, 6.5))
     assert into.legs[-1].min_distance == NARROW_LEG["min_distance"]
-    assert across.legs[-1].min_distance is None
+    assert into.legs[-1].profile == "default"  # the paper's fields plan nothing for the footprint
+    assert across.legs[-1].min_distance is None and across.legs[-1].profile is None
 
 
 def test_a_chair_too_long_to_swing_round_a_corner_of_two_aisles_gets_a_plan_error():

@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../../schemas/scenario.schema.json
 # A goal mission on the imported AWS bookstore: from the south tables to the centre aisle. The
-# store's aisles are about 1 m wide; longer missions across it mostly stall (see docs/goals.md).
+# store's aisles are about 1 m wide: the leg is narrow, flown on manoeuvres (docs/goals.md).
 name: bookstore_to_centre_aisle
 description: south tables to the centre aisle of the AWS bookstore, planned from the goal
 world: world.yaml
