@@ -20,6 +20,8 @@ from ateks.lattice import TURN, Manoeuvre
 
 @dataclass(frozen=True)
 class TrackParams:
+    """Speeds [m/s, rad/s], how close counts as on a run's end or heading, and the pursuit."""
+
     speed: float = 0.3
     reverse_speed: float = 0.15
     turn_rate: float = 0.4
