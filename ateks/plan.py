@@ -47,6 +47,8 @@ class PlanWall:
         a 0.6 m shelf ends 0.3 m past its centre line's end, and a chair turning there meets it."""
         outline: list[Segment] = []
         points = [p for p, q in zip(self.points, (*self.points[1:], None), strict=True) if q != p]
+        if len(points) < 2:
+            return outline
         last = len(points) - 2 if points[0] != points[-1] else None  # a closed polyline has no ends
         for index, (a, b) in enumerate(zip(points, points[1:], strict=False)):
             dx, dy = b[0] - a[0], b[1] - a[1]

@@ -268,9 +268,11 @@ class GoalPlanner:
         if ends[0] != 0 and ends[0] == ends[1]:
             return dict(ROOM_LEG)
         settings = ManoeuvreSettings(self.chair_length, self.chair_width, NARROW_LEG["min_distance"])
-        lattice = self.graph.footprint(settings)
-        allowed = self.graph.labels == self.graph.regions[region].label
-        if lattice.plan((*a, 0.0), b, settings.goal_radius, allowed, any_heading=True) is None:
+        footprint = self.graph.footprint(settings, region)
+        if footprint is None:  # too large a region to search: the leg is flown unchecked
+            return {**ROOM_LEG, **NARROW_LEG}
+        lattice, inside = footprint
+        if lattice.plan((*a, 0.0), b, settings.goal_radius, inside, any_heading=True) is None:
             raise PlanError(("goal",), f"the chair ({self.chair_length:.2f} x {self.chair_width:.2f} m) "
                             f"cannot get from ({a[0]:.2f}, {a[1]:.2f}) to ({b[0]:.2f}, {b[1]:.2f}) in "
                             f"{region!r}: the way is open for its width but too narrow to turn it into")  # fmt: skip

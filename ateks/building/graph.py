@@ -38,6 +38,9 @@ from ateks.sim.world import WorldFile
 from ateks.yamlsource import Loc
 
 Point = tuple[float, float]
+#: The most cells a region's footprint lattice may have (50 x 50 m at 5 cm); a larger region's narrow
+#: legs are not checked for the footprint before the run.
+FOOTPRINT_MAX_CELLS = 1_000_000
 
 
 class GraphParams(BaseModel):
@@ -102,18 +105,32 @@ class BuildingGraph:
     places: dict[str, Point] = field(default_factory=dict)
     params: GraphParams = field(default_factory=GraphParams)
     _floors: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = field(default_factory=dict, repr=False)
-    _footprints: dict[ManoeuvreSettings, FootprintLattice] = field(default_factory=dict, repr=False)
+    _footprints: dict[tuple[ManoeuvreSettings, str], tuple[FootprintLattice, np.ndarray] | None] = field(
+        default_factory=dict, repr=False)
 
-    def footprint(self, settings: ManoeuvreSettings) -> FootprintLattice:
-        """The footprint lattice of the plan (declared doors shut) for a chair and its margins;
-        one per settings, so every planner on this graph shares the gaps it has found."""
-        if settings not in self._footprints:
-            shut = [np.linspace(a, b, max(2, math.ceil(math.dist(a, b) / 0.05) + 1))
-                    for a, b in _shut_lines(self.plan, 0.1)]  # fmt: skip
-            points = np.concatenate([self.plan.wall_points(), *shut])
-            grid = ClearanceGrid(self.raster.origin, self.raster.cell, self.raster.clearance)
-            self._footprints[settings] = FootprintLattice(points, grid, settings.lattice())
-        return self._footprints[settings]
+    def footprint(self, settings: ManoeuvreSettings, region: str) -> tuple[FootprintLattice, np.ndarray] | None:
+        """The footprint lattice of ``region`` (its cells and a metre round them; the plan's walls,
+        declared doors shut) for a chair and its margins, and which of its cells are the region's;
+        shared by every planner on this graph. None for a region of more than
+        ``FOOTPRINT_MAX_CELLS`` (its search would take gigabytes)."""
+        key = (settings, region)
+        if key not in self._footprints:
+            rows, cols = np.nonzero(self.labels == self.regions[region].label)
+            pad = math.ceil(1.0 / self.raster.cell)
+            low = (max(rows.min() - pad, 0), max(cols.min() - pad, 0))
+            high = (min(rows.max() + pad + 1, self.raster.shape[0]), min(cols.max() + pad + 1, self.raster.shape[1]))
+            lattice = None
+            if (high[0] - low[0]) * (high[1] - low[1]) <= FOOTPRINT_MAX_CELLS:
+                shut = [np.linspace(a, b, max(2, math.ceil(math.dist(a, b) / 0.05) + 1))
+                        for a, b in _shut_lines(self.plan, 0.1)]  # fmt: skip
+                points = np.concatenate([self.plan.wall_points(), *shut])
+                origin = self.raster.centre(*low)
+                grid = ClearanceGrid((origin[0] - self.raster.cell / 2, origin[1] - self.raster.cell / 2),
+                                     self.raster.cell, self.raster.clearance[low[0]:high[0], low[1]:high[1]])  # fmt: skip
+                inside = self.labels[low[0]:high[0], low[1]:high[1]] == self.regions[region].label
+                lattice = (FootprintLattice(points, grid, settings.lattice()), inside)
+            self._footprints[key] = lattice
+        return self._footprints[key]
 
     def floor_components(self, clearance: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Components of the floor with at least ``clearance`` (labels), each cell's distance to
