@@ -45,6 +45,13 @@ def segment_distance(point: tuple[float, float], a: tuple[float, float],
     return math.hypot(point[0] - ax - t * (bx - ax), point[1] - ay - t * (by - ay))
 
 
+def segment_points(a: tuple[float, float], b: tuple[float, float], spacing: float) -> np.ndarray:
+    """Points from ``a`` to ``b`` (both ends included) at most ``spacing`` apart, (N, 2)."""
+    count = max(2, math.ceil(math.dist(a, b) / spacing) + 1)
+    t = np.linspace(0.0, 1.0, count)[:, None]
+    return np.asarray(a, float) + t * (np.asarray(b, float) - np.asarray(a, float))
+
+
 def footprint_outline(length: float, width: float, along: int = 9, across: int = 5) -> np.ndarray:
     """Points spread along the outline of a ``length`` x ``width`` rectangle centred on the origin."""
     xs = np.linspace(-length / 2, length / 2, along)

@@ -200,10 +200,6 @@ class Manoeuvre:
     poses: np.ndarray
     moves: np.ndarray
 
-    @property
-    def length(self) -> float:
-        return float(np.hypot(*np.diff(self.poses[:, :2], axis=0).T).sum())
-
 
 class FootprintLattice:
     """The headings the footprint fits at in the cells of a box, for one set of obstacles; found

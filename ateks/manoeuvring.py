@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.ndimage import distance_transform_edt
 
-from ateks.geometry import Pose2D, wrap_angle
+from ateks.geometry import Pose2D, segment_points, wrap_angle
 from ateks.lattice import FootprintLattice, LatticeParams, Manoeuvre
 from ateks.routing import ClearanceGrid
 from ateks.tracking import ManoeuvreTracker, TrackParams
@@ -162,8 +162,7 @@ class Manoeuvring:
 
     def _band(self, grid: ClearanceGrid, route: np.ndarray) -> np.ndarray:
         """Cells within ``band`` of the route: the manoeuvre's search stays near it."""
-        steps = [np.linspace(a, b, max(2, math.ceil(math.dist(a, b) / (grid.cell / 2)) + 1))
-                 for a, b in zip(route[:-1], route[1:], strict=True)]  # fmt: skip
+        steps = [segment_points(a, b, grid.cell / 2) for a, b in zip(route[:-1], route[1:], strict=True)]
         rows, cols = grid.index(np.vstack(steps))
         off_route = np.ones(grid.clearance.shape, dtype=bool)
         off_route[rows, cols] = False

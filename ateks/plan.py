@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ateks.geometry import segment_points
+
 if TYPE_CHECKING:
     from ateks.sim.world import WorldFile
 
@@ -124,8 +126,5 @@ class BuildingPlan:
         """Points every ``spacing`` metres along every wall's outline, (N, 2) world frame."""
         chunks = []
         for wall in self.walls:
-            for (ax, ay), (bx, by) in wall.outline():
-                count = max(2, math.ceil(math.hypot(bx - ax, by - ay) / spacing) + 1)
-                t = np.linspace(0.0, 1.0, count)[:, None]
-                chunks.append(np.hstack((ax + t * (bx - ax), ay + t * (by - ay))))
+            chunks += [segment_points(a, b, spacing) for a, b in wall.outline()]
         return np.vstack(chunks) if chunks else np.zeros((0, 2))

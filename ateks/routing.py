@@ -20,6 +20,8 @@ from scipy.ndimage import distance_transform_edt
 from scipy.spatial import cKDTree
 from skimage.graph import MCP_Geometric
 
+from ateks.geometry import segment_points
+
 Point = tuple[float, float]
 #: Cost per metre of a cell with no clearance to spare, relative to open floor.
 TIGHT_COST = 8.0
@@ -75,10 +77,7 @@ class ClearanceGrid:
 
     def segment_clearance(self, a: Point, b: Point) -> float:
         """Smallest clearance met on the straight way from ``a`` to ``b``."""
-        steps = max(2, math.ceil(math.dist(a, b) / (self.cell / 2)) + 1)
-        t = np.linspace(0.0, 1.0, steps)[:, None]
-        points = np.asarray(a) + t * (np.asarray(b) - np.asarray(a))
-        return float(self.at(points).min())
+        return float(self.at(segment_points(a, b, self.cell / 2)).min())
 
 
 class KnownWalls:

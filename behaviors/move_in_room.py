@@ -160,12 +160,11 @@ class MoveInRoom(Behavior):
     def _way_left(self, pose: Pose2D) -> float:
         """Along the manoeuvre while one is flown (measured on from each new one), else straight
         through the waypoints left."""
+        left = self.manoeuvring.left(pose, self.waypoints[-1])
         if self.manoeuvring.plans != self.measured_plans:
             self.measured_plans = self.manoeuvring.plans
-            left = self.manoeuvring.left(pose, self.waypoints[-1])
             if left is not None:
                 self.progress.rebase(left)
-        left = self.manoeuvring.left(pose, self.waypoints[-1])
         return way_left(pose, self.waypoints) if left is None else left
 
     def _field_command(self, observation: Observation, percept, heading: float | None,

@@ -80,3 +80,20 @@ def test_fits_agrees_with_the_brute_force_gap_at_lattice_states(aisles):
         assert heading_index(theta) == heading
         expected = gaps(aisles, np.array([(x, y, theta)]))[0] >= PARAMS.side_margin
         assert lattice.fits(x, y, theta) == expected
+
+
+def test_a_tight_route_with_no_way_for_the_footprint_leaves_the_chair_boxed_in():
+    """A route through a 0.8 m gap (open for a point, not for the chair and its margins): no
+    manoeuvre, near the route or searched wider, so the behavior stands instead of steering."""
+    from ateks.geometry import Pose2D
+    from ateks.manoeuvring import ManoeuvreSettings, Manoeuvring
+
+    wall = np.array([(x, 0.0) for x in np.linspace(-3.0, 3.0, 121) if abs(x) >= 0.4 - 1e-9])
+    route = np.array([(0.0, -1.5 + 0.1 * i) for i in range(31)])
+    grid = ClearanceGrid.build(wall, (-3.5, -3.5), (3.5, 3.5), 0.1)
+    manoeuvring = Manoeuvring(ManoeuvreSettings(1.1, 0.65, 0.06))
+    manoeuvring.update(Pose2D(0.0, -1.5, math.pi / 2), route, grid, wall)
+    assert manoeuvring.boxed_in and manoeuvring.command(Pose2D(0.0, -1.5, math.pi / 2)) is None
+    wide_route = route + (3.5, 0.0)  # past the wall's end: the way is open
+    manoeuvring.update(Pose2D(3.5, -1.5, math.pi / 2), wide_route, grid, wall)
+    assert not manoeuvring.boxed_in

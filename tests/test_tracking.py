@@ -59,3 +59,11 @@ def test_a_unicycle_driven_by_the_tracker_backs_turns_and_ends_on_the_way():
     assert min(speeds) < 0 < max(speeds)
     assert math.dist((x, y), (-1.0, 1.5)) < 0.06
     assert abs(theta - math.pi / 2) < math.radians(8)
+
+
+def test_a_chair_turned_far_off_its_run_stops_and_stays_stopped_until_planned_again():
+    tracker = ManoeuvreTracker(back_turn_forward())
+    assert tracker.command(Pose2D(0.0, 0.0, 0.0))[0] < 0  # backing along its first run
+    assert tracker.command(Pose2D(-0.3, 0.0, math.radians(50))) == (0.0, 0.0)
+    assert tracker.lost
+    assert tracker.command(Pose2D(-0.3, 0.0, 0.0)) == (0.0, 0.0)  # back on the heading: still stopped

@@ -29,7 +29,7 @@ from skimage.segmentation import watershed
 
 from ateks.building.annotations import Annotations
 from ateks.building.raster import FloorRaster, floor_raster
-from ateks.geometry import segment_distance
+from ateks.geometry import segment_distance, segment_points
 from ateks.lattice import FootprintLattice
 from ateks.manoeuvring import ManoeuvreSettings
 from ateks.plan import BuildingPlan, PlanCorridor, PlanDoor, PlanWall
@@ -121,8 +121,7 @@ class BuildingGraph:
             high = (min(rows.max() + pad + 1, self.raster.shape[0]), min(cols.max() + pad + 1, self.raster.shape[1]))
             lattice = None
             if (high[0] - low[0]) * (high[1] - low[1]) <= FOOTPRINT_MAX_CELLS:
-                shut = [np.linspace(a, b, max(2, math.ceil(math.dist(a, b) / 0.05) + 1))
-                        for a, b in _shut_lines(self.plan, 0.1)]  # fmt: skip
+                shut = [segment_points(a, b, 0.05) for a, b in _shut_lines(self.plan, 0.1)]
                 points = np.concatenate([self.plan.wall_points(), *shut])
                 origin = self.raster.centre(*low)
                 grid = ClearanceGrid((origin[0] - self.raster.cell / 2, origin[1] - self.raster.cell / 2),

@@ -55,8 +55,8 @@ class NoShopMission(RuntimeError):
 
 
 def _floor(rng: np.random.Generator, params: ShopParams, seed: int) -> tuple[dict, list, float, float]:
-    """The world's data, its aisles as (x centre, y bottom, y top, width, dead end) and the
-    lobby's bottom and top."""
+    """The world's data, its aisles as (x centre, y bottom, y top, width) and the lobby's bottom
+    and top."""
     count = int(rng.integers(params.shelves[0], params.shelves[1] + 1))
     depths = [float(d) for d in rng.uniform(*params.shelf_depth, size=count)]
     widths = [float(w) for w in rng.uniform(*params.aisle_width, size=count + 1)]
@@ -81,10 +81,7 @@ def _floor(rng: np.random.Generator, params: ShopParams, seed: int) -> tuple[dic
     total = x + 0.1
     x = 0.1
     for index in range(count + 1):  # the aisle left of shelf ``index`` (the last: right of all)
-        left_dead = index > 0 and dead[index - 1]
-        right_dead = index < count and dead[index]
-        aisles.append((x + widths[index] / 2, bottom, bottom + back + length, float(widths[index]),
-                       bool(left_dead and right_dead)))  # fmt: skip
+        aisles.append((x + widths[index] / 2, bottom, bottom + back + length, widths[index]))
         x += widths[index] + (depths[index] if index < count else 0.0)
     world = {"name": f"shop-{seed}", "description": "",
              "walls": [{"name": "outer", "thickness": 0.2,

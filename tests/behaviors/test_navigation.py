@@ -2,7 +2,7 @@
 
 import pytest
 
-from ateks.behaviors.navigation import sonar_weights
+from ateks.behaviors.navigation import ProgressWatch, sonar_weights
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, leg_goal
 from ateks.plan import BuildingPlan
@@ -25,3 +25,12 @@ def test_where_each_kind_of_leg_ends():
 def test_sonars_not_named_get_no_weight():
     names = ("front", "left", "rear")
     assert sonar_weights(names, {"front": 0.5, "left": 0.3}).tolist() == [0.5, 0.3, 0.0]
+
+
+def test_a_rebased_stall_clock_measures_from_the_new_way_and_keeps_running():
+    watch = ProgressWatch(0.5, 10.0)
+    assert not watch.stalled(0.0, 4.0)
+    watch.rebase(12.0)  # a manoeuvre round the shelves: a longer way than the straight 4 m
+    assert not watch.stalled(5.0, 11.4)  # 0.6 m along it is progress, though 11.4 > 4
+    assert not watch.stalled(14.0, 11.2)
+    assert watch.stalled(15.0, 11.2)  # no 0.5 m since t = 5: the clock ran on
