@@ -39,6 +39,7 @@ from ateks.perception import (
     Percept,
     PerceptionParams,
     grid_counts,
+    grid_key,
     perceive,
     sonar_cone_points,
 )
@@ -81,14 +82,15 @@ class Command:
 
 class PerceptionCache:
     """Computes each (params, reach, reliability) percept of a tick at most once, and the grid
-    pass over the cloud once per params (it does not depend on reach or sonar weights)."""
+    pass over the cloud once per :func:`~ateks.perception.grid.grid_key` (it does not depend on
+    reach, sonar weights, alpha or the force gains)."""
 
     def __init__(self, frame: Readings, kinect_to_robot: np.ndarray, sonar_mounts: np.ndarray):
         self.frame = frame
         self.kinect_to_robot = kinect_to_robot
         self.sonar_mounts = sonar_mounts
         self._cache: dict[tuple, Percept] = {}
-        self._grids: dict[PerceptionParams, GridCounts] = {}
+        self._grids: dict[tuple, GridCounts] = {}
 
     def get(self, params: PerceptionParams, reach: float | None = None,
             sonar_reliability: np.ndarray | None = None) -> Percept:  # fmt: skip
@@ -97,12 +99,13 @@ class PerceptionCache:
         )
         key = (params, reach, reliability_key)
         if key not in self._cache:
-            if params not in self._grids:
-                self._grids[params] = grid_counts(self.frame.cloud, params, self.kinect_to_robot)
+            grid = grid_key(params)
+            if grid not in self._grids:
+                self._grids[grid] = grid_counts(self.frame.cloud, params, self.kinect_to_robot)
             self._cache[key] = perceive(
                 self.frame.cloud, params, to_robot=self.kinect_to_robot,
                 sonar_ranges=self.frame.sonar, sonar_mounts=self.sonar_mounts,
-                sonar_reliability=sonar_reliability, reach=reach, grid=self._grids[params],
+                sonar_reliability=sonar_reliability, reach=reach, grid=self._grids[grid],
             )  # fmt: skip
         return self._cache[key]
 

@@ -20,7 +20,7 @@ from ateks.perception.forces import (
     sector_repulsion,
     velocity_command,
 )
-from ateks.perception.grid import GridCounts, cell_centres, grid_counts, near_points
+from ateks.perception.grid import GridCounts, cell_centres, grid_counts, grid_key, near_points
 from ateks.perception.memory import NearFieldMemory
 from ateks.perception.params import PerceptionParams
 from ateks.perception.pipeline import Percept, perceive
@@ -45,6 +45,7 @@ __all__ = [
     "goal_reached",
     "near_repulsion",
     "grid_counts",
+    "grid_key",
     "perceive",
     "points_after",
     "point_repulsion",

@@ -110,6 +110,14 @@ class GridCounts:
     ahead: float
 
 
+def grid_key(params: PerceptionParams) -> tuple:
+    """The params :func:`grid_counts` reads: two params with the same key give the same counts
+    for a cloud, so a tick grids its cloud once per key, not once per behavior's params."""
+    return (params.grid_rx, params.grid_ry, params.cell_ux, params.cell_uy, params.floor_cut,
+            params.height_cut, params.footprint_length, params.footprint_width, params.near_cell,
+            params.near_extent_x, params.near_extent_y)  # fmt: skip
+
+
 def grid_counts(
     points: np.ndarray, params: PerceptionParams, to_robot: np.ndarray | None = None
 ) -> GridCounts:

@@ -20,7 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.geometry import MountPose, Pose2D
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, Obstacles
-from ateks.sim.raycast import entry_exit, footprint_distance
+from ateks.sim.raycast import entry_exit
 
 #: Below this many pixels a frame renders on one thread: opening a parallel region costs more than
 #: it saves, and on a core another process keeps busy it waits for the slowest thread.
@@ -131,26 +131,94 @@ def _angle_between(a, b):
 
 
 @numba.njit(cache=True, nogil=True)
-def _prepare(col_mid, col_half, cam_x, cam_y, yaw, kind, cx, cy, hx, hy, pc, ps, near, near_angle,
-             ang_mid, ang_half):  # fmt: skip
-    """The camera in each primitive's frame, and each column's candidate primitives."""
-    n_prims = kind.shape[0]
+def _frame_primitives(obs_kind, center, half, cos, sin, visible, cam_x, cam_y, reach):
+    """The visible primitives whose footprint comes within ``reach`` of the camera, nearest first
+    (ties in index order), with their footprint distance, the azimuth of their nearest footprint
+    point, and the azimuth centre and half-width that cover each (every azimuth for a primitive
+    the camera stands in)."""
+    m = visible.shape[0]
+    distance = np.empty(m)
+    for i in range(m):
+        k = visible[i]
+        rx = cam_x - center[k, 0]
+        ry = cam_y - center[k, 1]
+        if obs_kind[k] == RECT:
+            lx = abs(rx * cos[k] + ry * sin[k]) - half[k, 0]
+            ly = abs(-rx * sin[k] + ry * cos[k]) - half[k, 1]
+            distance[i] = math.hypot(max(lx, 0.0), max(ly, 0.0))
+        else:
+            distance[i] = max(math.hypot(rx, ry) - half[k, 0], 0.0)
+    close = np.flatnonzero(distance <= reach)
+    order = close[np.argsort(distance[close], kind="mergesort")]
+    prims = visible[order]
+    near = distance[order]
+    n = prims.shape[0]
+    near_angle = np.empty(n)
+    ang_mid = np.empty(n)
+    ang_half = np.full(n, math.pi)
+    for i in range(n):
+        k = prims[i]
+        rx = cam_x - center[k, 0]
+        ry = cam_y - center[k, 1]
+        c, s = cos[k], sin[k]
+        if obs_kind[k] == RECT:
+            lx = min(max(rx * c + ry * s, -half[k, 0]), half[k, 0])
+            ly = min(max(-rx * s + ry * c, -half[k, 1]), half[k, 1])
+        else:
+            lx = ly = 0.0
+        near_angle[i] = math.atan2(lx * s + ly * c - ry, lx * c - ly * s - rx)
+        off_x = center[k, 0] - cam_x
+        off_y = center[k, 1] - cam_y
+        mid = math.atan2(off_y, off_x)
+        ang_mid[i] = mid
+        if near[i] <= 0.0:
+            continue
+        if obs_kind[k] != RECT:
+            ang_half[i] = math.asin(min(half[k, 0] / math.hypot(off_x, off_y), 1.0))
+            continue
+        widest = 0.0
+        for sx, sy in ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)):
+            lx = half[k, 0] * sx
+            ly = half[k, 1] * sy
+            px = off_x + c * lx - s * ly
+            py = off_y + s * lx + c * ly
+            rel = (math.atan2(py, px) - mid + math.pi) % (2 * math.pi) - math.pi
+            widest = max(widest, abs(rel))
+        ang_half[i] = widest
+    return prims, near, near_angle, ang_mid, ang_half
+
+
+@numba.njit(cache=True, nogil=True)
+def _prepare(col_mid, col_half, cam_x, cam_y, yaw, reach, obs_kind, center, half, cos, sin, z,
+             visible):  # fmt: skip
+    """The frame's primitives (see :func:`_frame_primitives`) as flat arrays, the camera in each
+    one's frame, and each column's candidates."""
+    prims, near, near_angle, ang_mid, ang_half = _frame_primitives(
+        obs_kind, center, half, cos, sin, visible, cam_x, cam_y, reach)  # fmt: skip
+    n_prims = prims.shape[0]
+    kind = np.empty(n_prims, np.int64)
+    hx, hy, pc, ps = np.empty(n_prims), np.empty(n_prims), np.empty(n_prims), np.empty(n_prims)
+    zmin, zmax = np.empty(n_prims), np.empty(n_prims)
     local_x = np.empty(n_prims)
     local_y = np.empty(n_prims)
-    for k in range(n_prims):
-        rx = cam_x - cx[k]
-        ry = cam_y - cy[k]
-        if kind[k] == 0:
-            local_x[k] = rx * pc[k] + ry * ps[k]
-            local_y[k] = -rx * ps[k] + ry * pc[k]
+    for i in range(n_prims):
+        k = prims[i]
+        kind[i] = obs_kind[k]
+        hx[i], hy[i], pc[i], ps[i] = half[k, 0], half[k, 1], cos[k], sin[k]
+        zmin[i], zmax[i] = z[k, 0], z[k, 1]
+        rx = cam_x - center[k, 0]
+        ry = cam_y - center[k, 1]
+        if kind[i] == 0:
+            local_x[i] = rx * pc[i] + ry * ps[i]
+            local_y[i] = -rx * ps[i] + ry * pc[i]
         else:
-            local_x[k] = rx
-            local_y[k] = ry
+            local_x[i] = rx
+            local_y[i] = ry
     candidates, bound2, n_candidates = _column_candidates(
         col_mid, col_half, yaw, kind, local_x, local_y, hx, hy, pc, ps, near, near_angle,
         ang_mid, ang_half,
     )  # fmt: skip
-    return local_x, local_y, candidates, bound2, n_candidates
+    return kind, local_x, local_y, hx, hy, pc, ps, zmin, zmax, candidates, bound2, n_candidates
 
 
 @numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
@@ -337,71 +405,21 @@ class Kinect:
     def render(self, pose: Pose2D) -> np.ndarray:
         """One frame from the chair at ``pose``: (N, 3) float32 points in the camera frame."""
         ox, oy, oz = self.camera_origin(pose)
-        origin = np.array([ox, oy])
         obs = self.obstacles
-        near = footprint_distance(obs, self.visible, origin)
-        close = near <= self.reach
-        order = np.argsort(near[close], kind="stable")
-        prims, near = self.visible[close][order], near[close][order]
-        ang_mid, ang_half = _angular_extent(obs, prims, origin, near)
         c, s = math.cos(pose.theta), math.sin(pose.theta)
         rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ self.to_robot[:3, :3]
-        kind = obs.kind[prims].astype(np.int64)
-        hx, hy, pc, ps = obs.half[prims, 0], obs.half[prims, 1], obs.cos[prims], obs.sin[prims]
-        local_x, local_y, candidates, bound2, n_candidates = _prepare(
-            self.col_mid, self.col_half, ox, oy, pose.theta, kind, obs.center[prims, 0],
-            obs.center[prims, 1], hx, hy, pc, ps, near, _nearest_point_angle(obs, prims, origin),
-            ang_mid, ang_half,
-        )  # fmt: skip
+        (kind, local_x, local_y, hx, hy, pc, ps, zmin, zmax, candidates, bound2,
+         n_candidates) = _prepare(self.col_mid, self.col_half, ox, oy, pose.theta, self.reach,
+                                  obs.kind, obs.center, obs.half, obs.cos, obs.sin, obs.z,
+                                  self.visible)  # fmt: skip
         serial = self.spec.width * self.spec.height < PARALLEL_MIN_PIXELS or numba.get_num_threads() == 1
         render, points = (_render_serial, _points_serial) if serial else (_render_parallel, _points_parallel)
         rows = render(
             self.xn, self.yn, rot, self.floor_depth, oz, kind, local_x, local_y, hx, hy, pc, ps,
-            obs.z[prims, 0], obs.z[prims, 1], candidates, bound2, n_candidates,
+            zmin, zmax, candidates, bound2, n_candidates,
             self.spec.min_range, self.spec.max_range, np.uint64(self.rng.integers(2**63)),
             self.spec.noise, self.spec.disparity_step if self.spec.quantization else 0.0,
             self._depths,
         )  # fmt: skip
         return points(self._depths, self.xn, self.yn, rows, self.spec.min_range, self.spec.max_range)
 
-
-def _angular_extent(
-    obs: Obstacles, prims: np.ndarray, origin: np.ndarray, near: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Azimuth centre and half-width that cover each primitive as seen from ``origin``.
-
-    A primitive the origin stands in (``near`` = 0) covers every azimuth.
-    """
-    offset = obs.center[prims] - origin
-    mid = np.arctan2(offset[:, 1], offset[:, 0])
-    half = np.full(len(prims), math.pi)
-    outside = near > 0
-    is_circle = obs.kind[prims] != RECT
-    circles = outside & is_circle
-    distance = np.hypot(offset[circles, 0], offset[circles, 1])
-    half[circles] = np.arcsin(np.minimum(obs.half[prims[circles], 0] / distance, 1.0))
-    rects = outside & ~is_circle
-    if rects.any():
-        k = prims[rects]
-        signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], float)
-        lx = obs.half[k, 0][:, None] * signs[:, 0]
-        ly = obs.half[k, 1][:, None] * signs[:, 1]
-        c, s = obs.cos[k][:, None], obs.sin[k][:, None]
-        px = offset[rects, 0][:, None] + c * lx - s * ly
-        py = offset[rects, 1][:, None] + s * lx + c * ly
-        rel = (np.arctan2(py, px) - mid[rects][:, None] + math.pi) % (2 * math.pi) - math.pi
-        half[rects] = np.abs(rel).max(axis=1)
-    return mid, half
-
-
-def _nearest_point_angle(obs: Obstacles, prims: np.ndarray, origin: np.ndarray) -> np.ndarray:
-    """Azimuth from ``origin`` to each primitive's nearest footprint point."""
-    rel = origin - obs.center[prims]
-    c, s = obs.cos[prims], obs.sin[prims]
-    is_rect = obs.kind[prims] == RECT
-    half = obs.half[prims]
-    lx = np.where(is_rect, np.clip(rel[:, 0] * c + rel[:, 1] * s, -half[:, 0], half[:, 0]), 0.0)
-    ly = np.where(is_rect, np.clip(-rel[:, 0] * s + rel[:, 1] * c, -half[:, 1], half[:, 1]), 0.0)
-    wx = lx * c - ly * s - rel[:, 0]
-    wy = lx * s + ly * c - rel[:, 1]
-    return np.arctan2(wy, wx)

@@ -133,3 +133,26 @@ def test_a_lateral_sensor_offset_moves_points_across_the_grid():
     to_robot[:3, 3] = (0.0, 0.5, 0.0)  # sensor 0.5 m left of the centre of gravity
     counts = grid_counts(cloud((1.25, 0.25, 0.5)), P, to_robot).counts
     assert counts[2, 5] == 1  # y = 0.75: one cell further left than without the offset
+
+
+def test_a_param_that_changes_the_grid_changes_its_key():
+    """The tick grids its cloud once per grid_key: a param grid_counts reads but the key left out
+    would hand one behavior another's grid."""
+    from ateks.perception import grid_key
+
+    rng = np.random.default_rng(4)
+    points = np.column_stack((rng.uniform(0.7, 4.5, 4000), rng.uniform(-2.5, 2.5, 4000),
+                              rng.uniform(0, 1.6, 4000))).astype(np.float32)  # fmt: skip
+    base = PerceptionParams()
+    reference = grid_counts(points, base)
+    changed = {"grid_rx": 2.5, "grid_ry": 3.5, "cell_ux": 0.25, "cell_uy": 0.25, "floor_cut": 0.3,
+               "height_cut": 1.0, "footprint_length": 3.0, "footprint_width": 3.0,
+               "near_cell": 0.1, "near_extent_x": 2.0, "near_extent_y": 1.0,
+               "alpha": 5, "d_max": 1.0, "near_min_points": 1, "sonar_cone_deg": 40.0}  # fmt: skip
+    for name, value in changed.items():
+        params = base.model_copy(update={name: value})
+        grid = grid_counts(points, params)
+        same = (grid.counts.shape == reference.counts.shape and grid.near.shape == reference.near.shape
+                and np.array_equal(grid.counts, reference.counts) and np.array_equal(grid.near, reference.near)
+                and grid.clearance == reference.clearance and grid.ahead == reference.ahead)  # fmt: skip
+        assert same == (grid_key(params) == grid_key(base)), name
