@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -61,6 +62,28 @@ def footprint_outline(length: float, width: float, along: int = 9, across: int =
     return np.array(sides + ends)
 
 
+@numba.njit(cache=True, nogil=True)
+def _to_parent(p, x, y, c, s):
+    """:meth:`Pose2D.to_parent` of float64 points in one loop (the numpy form's bits, without
+    its temporaries: these run a dozen times a tick on a few hundred points)."""
+    out = np.empty((p.shape[0], 2))
+    for n in range(p.shape[0]):
+        out[n, 0] = c * p[n, 0] - s * p[n, 1] + x
+        out[n, 1] = s * p[n, 0] + c * p[n, 1] + y
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _to_local(p, x, y, c, s):
+    """:meth:`Pose2D.to_local` of float64 points in one loop."""
+    out = np.empty((p.shape[0], 2))
+    for n in range(p.shape[0]):
+        dx, dy = p[n, 0] - x, p[n, 1] - y
+        out[n, 0] = c * dx + s * dy
+        out[n, 1] = -s * dx + c * dy
+    return out
+
+
 @dataclass(frozen=True, slots=True)
 class Pose2D:
     """A planar pose: position (x, y) in metres and heading theta in radians."""
@@ -78,12 +101,16 @@ class Pose2D:
         """Eq. 2 for an (N, 2) array: robot-frame points expressed in the parent (world) frame."""
         c, s = math.cos(self.theta), math.sin(self.theta)
         p = np.asarray(points)
+        if p.dtype == np.float64 and p.ndim == 2:
+            return _to_parent(p, self.x, self.y, c, s)
         return np.stack((c * p[:, 0] - s * p[:, 1] + self.x, s * p[:, 0] + c * p[:, 1] + self.y), 1)
 
     def to_local(self, points: np.ndarray) -> np.ndarray:
         """The inverse of :meth:`to_parent`: parent-frame (N, 2) points in this pose's frame."""
         c, s = math.cos(self.theta), math.sin(self.theta)
         p = np.asarray(points)
+        if p.dtype == np.float64 and p.ndim == 2:
+            return _to_local(p, self.x, self.y, c, s)
         dx, dy = p[:, 0] - self.x, p[:, 1] - self.y
         return np.stack((c * dx + s * dy, -s * dx + c * dy), 1)
 

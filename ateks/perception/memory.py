@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from ateks.geometry import MountPose, Pose2D
@@ -33,31 +34,73 @@ class NearFieldMemory:
 
     def update(self, time: float, pose: Pose2D, near_robot: np.ndarray) -> None:
         """Add this frame's near-field cells (robot frame); forget stale and carved-out ones."""
-        cell = self.params.near_cell
-        keep = self.seen >= time - self.seconds
-        if len(self.points):
-            local = pose.to_local(self.points)
-            dx, dy = local[:, 0] - self.mount.x, local[:, 1] - self.mount.y
-            in_view = (
-                (np.hypot(dx, dy) >= self.visible_from)
-                & (np.abs(np.arctan2(dy, dx)) <= self.half_fov)
-                & (local[:, 0] <= self.params.near_extent_x)
-            )
-            keep &= ~in_view
-        keys, points, seen = self.keys[keep], self.points[keep], self.seen[keep]
-        if len(near_robot):
-            world = pose.to_parent(near_robot)
-            ij = np.floor(world / cell).astype(np.int64)
-            new_keys = ij[:, 0] * 1_000_003 + ij[:, 1]
-            new_keys, first = np.unique(new_keys, return_index=True)
-            # Sorted by np.unique: a binary search finds the cells seen again (np.isin sorts both).
-            at = np.minimum(np.searchsorted(new_keys, keys), len(new_keys) - 1)
-            old = new_keys[at] != keys
-            keys = np.concatenate((keys[old], new_keys))
-            points = np.concatenate((points[old], (ij[first] + 0.5) * cell))
-            seen = np.concatenate((seen[old], np.full(len(new_keys), time)))
-        self.keys, self.points, self.seen = keys, points, seen
+        self.keys, self.points, self.seen = _remember(
+            self.keys, self.points, self.seen, time - self.seconds, pose.x, pose.y,
+            math.cos(pose.theta), math.sin(pose.theta), self.mount.x, self.mount.y,
+            self.visible_from, self.half_fov, self.params.near_extent_x,
+            np.asarray(near_robot, float).reshape(-1, 2), self.params.near_cell, time,
+        )  # fmt: skip
 
     def robot_points(self, pose: Pose2D) -> np.ndarray:
         """Every remembered cell in the robot frame of ``pose``, shape (M, 2)."""
         return pose.to_local(self.points) if len(self.points) else np.zeros((0, 2))
+
+
+@numba.njit(cache=True, nogil=True)
+def _remember(keys, points, seen, oldest, x, y, c, s, mount_x, mount_y, visible_from, half_fov,
+              extent_x, near_robot, cell, time):  # fmt: skip
+    """One update: the cells kept (seen since ``oldest`` and not in view, where the Kinect would
+    see them again), then this frame's cells, each once (key order), with their first point.
+
+    A cell seen again moves to the end with the new time; keys are ``i * 1_000_003 + j`` of the
+    world cell (i, j).
+    """
+    kept = np.zeros(keys.shape[0], np.bool_)
+    for n in range(keys.shape[0]):
+        if seen[n] < oldest:
+            continue
+        dx0, dy0 = points[n, 0] - x, points[n, 1] - y
+        local_x = c * dx0 + s * dy0
+        local_y = -s * dx0 + c * dy0
+        dx, dy = local_x - mount_x, local_y - mount_y
+        in_view = (math.hypot(dx, dy) >= visible_from and abs(math.atan2(dy, dx)) <= half_fov
+                   and local_x <= extent_x)  # fmt: skip
+        kept[n] = not in_view
+    m = near_robot.shape[0]
+    cells = np.empty((m, 2), np.int64)
+    new_keys = np.empty(m, np.int64)
+    for n in range(m):
+        px, py = near_robot[n, 0], near_robot[n, 1]
+        cells[n, 0] = math.floor((c * px - s * py + x) / cell)
+        cells[n, 1] = math.floor((s * px + c * py + y) / cell)
+        new_keys[n] = cells[n, 0] * 1_000_003 + cells[n, 1]
+    order = np.argsort(new_keys, kind="mergesort")
+    unique = np.empty(m, np.int64)
+    first = np.empty(m, np.int64)
+    u = 0
+    for n in range(m):
+        key = new_keys[order[n]]
+        if u == 0 or unique[u - 1] != key:
+            unique[u], first[u] = key, order[n]
+            u += 1
+    unique, first = unique[:u], first[:u]
+    for n in range(keys.shape[0]):
+        if kept[n] and u > 0:
+            at = min(np.searchsorted(unique, keys[n]), u - 1)
+            kept[n] = unique[at] != keys[n]
+    old = np.flatnonzero(kept)
+    total = old.shape[0] + u
+    out_keys = np.empty(total, np.int64)
+    out_points = np.empty((total, 2))
+    out_seen = np.empty(total)
+    for n in range(old.shape[0]):
+        out_keys[n] = keys[old[n]]
+        out_points[n, 0], out_points[n, 1] = points[old[n], 0], points[old[n], 1]
+        out_seen[n] = seen[old[n]]
+    for n in range(u):
+        at = old.shape[0] + n
+        out_keys[at] = unique[n]
+        out_points[at, 0] = (cells[first[n], 0] + 0.5) * cell
+        out_points[at, 1] = (cells[first[n], 1] + 0.5) * cell
+        out_seen[at] = time
+    return out_keys, out_points, out_seen
