@@ -20,7 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.geometry import MountPose, Pose2D
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, Obstacles
-from ateks.sim.raycast import entry_exit
+from ateks.sim.raycast import entry_exit, point_footprint_distances
 
 #: Below this many pixels a frame renders on one thread: opening a parallel region costs more than
 #: it saves, and on a core another process keeps busy it waits for the slowest thread.
@@ -136,18 +136,7 @@ def _frame_primitives(obs_kind, center, half, cos, sin, visible, cam_x, cam_y, r
     (ties in index order), with their footprint distance, the azimuth of their nearest footprint
     point, and the azimuth centre and half-width that cover each (every azimuth for a primitive
     the camera stands in)."""
-    m = visible.shape[0]
-    distance = np.empty(m)
-    for i in range(m):
-        k = visible[i]
-        rx = cam_x - center[k, 0]
-        ry = cam_y - center[k, 1]
-        if obs_kind[k] == RECT:
-            lx = abs(rx * cos[k] + ry * sin[k]) - half[k, 0]
-            ly = abs(-rx * sin[k] + ry * cos[k]) - half[k, 1]
-            distance[i] = math.hypot(max(lx, 0.0), max(ly, 0.0))
-        else:
-            distance[i] = max(math.hypot(rx, ry) - half[k, 0], 0.0)
+    distance = point_footprint_distances(obs_kind, center, half, cos, sin, visible, cam_x, cam_y)
     close = np.flatnonzero(distance <= reach)
     order = close[np.argsort(distance[close], kind="mergesort")]
     prims = visible[order]

@@ -21,6 +21,11 @@ def footprint_distance(obstacles: Obstacles, prims: np.ndarray, points: np.ndarr
     ``points`` is one point (2,) or any stack of them (..., 2); the result has shape (..., P)
     for P = ``len(prims)``.
     """
+    points, prims = np.asarray(points, float), np.asarray(prims)
+    if points.shape == (2,) and prims.dtype.kind in "iu":  # the sensors' culling, every tick
+        return point_footprint_distances(obstacles.kind, obstacles.center, obstacles.half,
+                                         obstacles.cos, obstacles.sin, np.asarray(prims, np.int64),
+                                         points[0], points[1])  # fmt: skip
     rel = np.asarray(points, float)[..., None, :] - obstacles.center[prims]
     rx, ry = rel[..., 0], rel[..., 1]
     half = obstacles.half[prims]
@@ -30,6 +35,23 @@ def footprint_distance(obstacles: Obstacles, prims: np.ndarray, points: np.ndarr
     to_rect = np.hypot(np.maximum(lx, 0.0), np.maximum(ly, 0.0))
     to_circle = np.maximum(np.hypot(rx, ry) - half[:, 0], 0.0)
     return np.where(obstacles.kind[prims] == RECT, to_rect, to_circle)
+
+
+@numba.njit(cache=True, nogil=True)
+def point_footprint_distances(kind, center, half, cos, sin, prims, x, y):
+    """:func:`footprint_distance` from the one point (x, y), the same bits."""
+    out = np.empty(prims.shape[0])
+    for i in range(prims.shape[0]):
+        k = prims[i]
+        rx = x - center[k, 0]
+        ry = y - center[k, 1]
+        if kind[k] == RECT:
+            lx = abs(rx * cos[k] + ry * sin[k]) - half[k, 0]
+            ly = abs(-rx * sin[k] + ry * cos[k]) - half[k, 1]
+            out[i] = math.hypot(max(lx, 0.0), max(ly, 0.0))
+        else:
+            out[i] = max(math.hypot(rx, ry) - half[k, 0], 0.0)
+    return out
 
 
 def nearby(
