@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from ateks.perception.params import PerceptionParams
@@ -42,19 +43,36 @@ def swept_clearances(points: np.ndarray, commands: np.ndarray, horizon: float,
     if len(points) == 0:
         return np.full(len(commands), np.inf)
     t = np.linspace(0.0, horizon, steps + 1)[1:]
-    v, w = commands[:, 0:1], commands[:, 1:2]
-    theta = w * t
-    straight = np.abs(w) < 1e-9
-    safe_w = np.where(straight, 1.0, w)
-    dx = np.where(straight, v * t, v / safe_w * np.sin(theta))
-    dy = np.where(straight, 0.0, v / safe_w * (1 - np.cos(theta)))
-    c, s = np.cos(theta)[..., None], np.sin(theta)[..., None]
-    rx = points[:, 0] - dx[..., None]
-    ry = points[:, 1] - dy[..., None]
-    lx, ly = c * rx + s * ry, -s * rx + c * ry
-    gap = np.hypot(np.maximum(np.abs(lx) - params.footprint_length / 2, 0.0),
-                   np.maximum(np.abs(ly) - params.footprint_width / 2, 0.0))  # fmt: skip
-    return gap.min(axis=(1, 2))
+    return _swept_clearances(np.asarray(points, float), commands, t, params.footprint_length / 2,
+                             params.footprint_width / 2)  # fmt: skip
+
+
+@numba.njit(cache=True, nogil=True)
+def _swept_clearances(points, commands, times, half_length, half_width):
+    """The loops of :func:`swept_clearances`: per command, per instant, the footprint there
+    against every point (arcs of w = 0 are straight)."""
+    out = np.full(commands.shape[0], np.inf)
+    for k in range(commands.shape[0]):
+        v, w = commands[k, 0], commands[k, 1]
+        straight = abs(w) < 1e-9
+        least = math.inf
+        for t in times:
+            theta = w * t
+            if straight:
+                dx, dy = v * t, 0.0
+            else:
+                dx = v / w * math.sin(theta)
+                dy = v / w * (1 - math.cos(theta))
+            c, s = math.cos(theta), math.sin(theta)
+            for n in range(points.shape[0]):
+                rx = points[n, 0] - dx
+                ry = points[n, 1] - dy
+                lx = c * rx + s * ry
+                ly = -s * rx + c * ry
+                least = min(least, math.hypot(max(abs(lx) - half_length, 0.0),
+                                              max(abs(ly) - half_width, 0.0)))  # fmt: skip
+        out[k] = least
+    return out
 
 
 def points_after(points: np.ndarray, v: float, w: float, duration: float) -> np.ndarray:

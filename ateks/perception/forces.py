@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from ateks.geometry import Pose2D
@@ -138,9 +139,20 @@ def footprint_clearance(points: np.ndarray, params: PerceptionParams) -> tuple[f
     direction, and to the nearest point straight ahead of the footprint (inf when none)."""
     if len(points) == 0:
         return math.inf, math.inf
-    gap_x = np.maximum(np.abs(points[:, 0]) - params.footprint_length / 2, 0.0)
-    gap_y = np.maximum(np.abs(points[:, 1]) - params.footprint_width / 2, 0.0)
-    nearest = float(np.sqrt(np.min(gap_x**2 + gap_y**2)))
-    in_front = (gap_y == 0) & (points[:, 0] > 0)
-    ahead = float(gap_x[in_front].min()) if in_front.any() else math.inf
-    return nearest, ahead
+    nearest, ahead = _footprint_clearance(np.asarray(points, float), params.footprint_length / 2,
+                                          params.footprint_width / 2)  # fmt: skip
+    return float(nearest), float(ahead)
+
+
+@numba.njit(cache=True, nogil=True)
+def _footprint_clearance(points, half_length, half_width):
+    """One pass for :func:`footprint_clearance` (every behavior asks it every tick)."""
+    least = math.inf
+    ahead = math.inf
+    for n in range(points.shape[0]):
+        gap_x = max(abs(points[n, 0]) - half_length, 0.0)
+        gap_y = max(abs(points[n, 1]) - half_width, 0.0)
+        least = min(least, gap_x * gap_x + gap_y * gap_y)
+        if gap_y == 0 and points[n, 0] > 0:
+            ahead = min(ahead, gap_x)
+    return math.sqrt(least), ahead
