@@ -80,18 +80,19 @@ class LowLevelController:
         self.v_ref += _clamp(v_cmd - self.v_ref, spec.max_linear_accel * dt)
         self.w_ref += _clamp(w_cmd - self.w_ref, spec.max_angular_accel * dt)
         half_track = spec.track / 2
-        targets = (self.v_ref - self.w_ref * half_track, self.v_ref + self.w_ref * half_track)
-        out = []
-        for side, (target, speed) in enumerate(zip(targets, wheel_speeds, strict=True)):
-            error = target - speed
-            integral = self._integral[side] + error * dt
-            force = spec.kp * error + spec.ki * integral
-            if abs(force) <= spec.max_wheel_force:
-                self._integral[side] = integral
-            else:
-                force = math.copysign(spec.max_wheel_force, force)
-            out.append(force)
-        return out[0], out[1]
+        return (self._wheel(0, self.v_ref - self.w_ref * half_track, wheel_speeds[0], dt),
+                self._wheel(1, self.v_ref + self.w_ref * half_track, wheel_speeds[1], dt))
+
+    def _wheel(self, side: int, target: float, speed: float, dt: float) -> float:
+        """One wheel's PI force; the integral is kept only while the force is within the limit."""
+        spec = self.spec
+        error = target - speed
+        integral = self._integral[side] + error * dt
+        force = spec.kp * error + spec.ki * integral
+        if abs(force) <= spec.max_wheel_force:
+            self._integral[side] = integral
+            return force
+        return math.copysign(spec.max_wheel_force, force)
 
 
 def _clamp(value: float, limit: float) -> float:

@@ -125,22 +125,35 @@ class PhysicsWorld:
         return forward - yaw_rate * half_track, forward + yaw_rate * half_track
 
     def step(self, v_cmd: float, w_cmd: float) -> None:
-        """One physics step: encoders -> AKBL wheel forces -> tyre forces -> pymunk step."""
-        chair, dt = self.chair, self.dt
-        counts = self.encoders.counts()
-        measured = tuple((c - p) / dt for c, p in zip(counts, self._last_counts, strict=True))
-        self._last_counts = counts
+        """One physics step: encoders -> AKBL wheel forces -> tyre forces -> pymunk step.
+
+        It runs ten times a tick, so it reads the body once before and once after the pymunk
+        step and spells out what :meth:`body_velocity` and :meth:`wheel_speeds` compute (the
+        same operations, so the same bits).
+        """
+        chair, dt, body = self.chair, self.dt, self.body
+        left_count, right_count = self.encoders.counts()
+        last_left, last_right = self._last_counts
+        self._last_counts = (left_count, right_count)
+        measured = ((left_count - last_left) / dt, (right_count - last_right) / dt)
         left, right = self.controller.forces(v_cmd, w_cmd, measured, dt)
-        forward, lateral, _ = self.body_velocity()
+        angle = body.angle
+        c, s = math.cos(angle), math.sin(angle)
+        vx, vy = body.velocity
+        forward, lateral = c * vx + s * vy, -s * vx + c * vy
         grip = chair.traction * chair.mass * GRAVITY
         side = max(-grip, min(grip, -chair.mass * lateral / dt))
         rolling = -math.copysign(chair.rolling_resistance * chair.mass * GRAVITY, forward)
         if abs(forward) < 1e-3:
             rolling = 0.0
         half_track = chair.track / 2
-        self.body.apply_force_at_local_point((left + rolling / 2, 0.0), (0.0, half_track))
-        self.body.apply_force_at_local_point((right + rolling / 2, 0.0), (0.0, -half_track))
-        self.body.apply_force_at_local_point((0.0, side), (0.0, 0.0))
+        body.apply_force_at_local_point((left + rolling / 2, 0.0), (0.0, half_track))
+        body.apply_force_at_local_point((right + rolling / 2, 0.0), (0.0, -half_track))
+        body.apply_force_at_local_point((0.0, side), (0.0, 0.0))
         self.space.step(dt)
         self.time += dt
-        self.encoders.advance(*self.wheel_speeds(), dt)
+        angle = body.angle
+        c, s = math.cos(angle), math.sin(angle)
+        vx, vy = body.velocity
+        forward, yaw_rate = c * vx + s * vy, body.angular_velocity
+        self.encoders.advance(forward - yaw_rate * half_track, forward + yaw_rate * half_track, dt)
