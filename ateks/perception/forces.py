@@ -17,20 +17,97 @@ def sector_repulsion(sectors: SectorTable, reach: float) -> np.ndarray:
 
     Returns the summed robot-frame force (2,); each sector's share lies in [0, 1].
     """
-    magnitude = np.clip(1.0 - sectors.mean_range / reach, 0.0, 1.0)
-    fx = -np.sum(magnitude * np.cos(sectors.bisector))
-    fy = -np.sum(magnitude * np.sin(sectors.bisector))
-    return np.array([fx, fy])
+    return _sector_repulsion(np.asarray(sectors.mean_range, float),
+                             np.asarray(sectors.bisector, float), reach)
+
+
+@numba.njit(cache=True, nogil=True)
+def _sector_repulsion(mean_range, bisector, reach):
+    n = mean_range.shape[0]
+    fx, fy = np.empty(n), np.empty(n)
+    for k in range(n):
+        magnitude = min(max(1.0 - mean_range[k] / reach, 0.0), 1.0)
+        fx[k] = magnitude * math.cos(bisector[k])
+        fy[k] = magnitude * math.sin(bisector[k])
+    out = np.empty(2)
+    out[0] = -(0.0 + _pairwise_sum(fx, 0, n))
+    out[1] = -(0.0 + _pairwise_sum(fy, 0, n))
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _pairwise_sum(a, lo, n):
+    """``np.sum`` of a[lo:lo + n] to the bit: numpy's pairwise summation (eight accumulators per
+    block of up to 128, halves above that), so a force summed here is the one numpy gave.
+
+    The halving is walked with a stack: numba cannot cache a function that calls itself.
+    """
+    starts, sizes = np.empty(64, np.int64), np.empty(64, np.int64)
+    phases = np.zeros(64, np.int64)
+    partial = np.empty(64)
+    starts[0], sizes[0], top, done = lo, n, 1, 0
+    while top > 0:
+        t = top - 1
+        if sizes[t] <= 128:
+            partial[done] = _block_sum(a, starts[t], sizes[t])
+            done += 1
+            top -= 1
+            continue
+        half = sizes[t] // 2
+        half -= half % 8
+        if phases[t] == 2:  # both halves summed: add them
+            partial[done - 2] += partial[done - 1]
+            done -= 1
+            top -= 1
+            continue
+        first = phases[t] == 0
+        phases[t] += 1
+        starts[top] = starts[t] if first else starts[t] + half
+        sizes[top] = half if first else sizes[t] - half
+        phases[top] = 0
+        top += 1
+    return partial[0]
+
+
+@numba.njit(cache=True, nogil=True)
+def _block_sum(a, lo, n):
+    """One block of numpy's pairwise sum (n <= 128)."""
+    if n < 8:
+        total = 0.0
+        for i in range(lo, lo + n):
+            total += a[i]
+        return total
+    r = a[lo:lo + 8].copy()
+    i = 8
+    while i < n - n % 8:
+        for j in range(8):
+            r[j] += a[lo + i + j]
+        i += 8
+    total = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    while i < n:
+        total += a[lo + i]
+        i += 1
+    return total
 
 
 def point_repulsion(points: np.ndarray, weights: np.ndarray, reach: float) -> np.ndarray:
     """Eq. 3-4 for individual points (sonar echoes): weight * (1 - r/reach) away from each point."""
     if len(points) == 0:
         return np.zeros(2)
-    ranges = np.hypot(points[:, 0], points[:, 1])
-    magnitude = np.asarray(weights) * np.clip(1.0 - ranges / reach, 0.0, 1.0)
-    unit = points / np.maximum(ranges, 1e-9)[:, None]
-    return -(magnitude[:, None] * unit).sum(axis=0)
+    return _point_repulsion(np.asarray(points, float), np.asarray(weights, float), reach)
+
+
+@numba.njit(cache=True, nogil=True)
+def _point_repulsion(points, weights, reach):
+    out = np.zeros(2)
+    for n in range(points.shape[0]):
+        x, y = points[n, 0], points[n, 1]
+        distance = math.hypot(x, y)
+        magnitude = weights[n] * min(max(1.0 - distance / reach, 0.0), 1.0)
+        length = max(distance, 1e-9)
+        out[0] += magnitude * (x / length)
+        out[1] += magnitude * (y / length)
+    return -out
 
 
 def near_repulsion(points: np.ndarray, params: PerceptionParams, reach: float,

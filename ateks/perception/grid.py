@@ -150,10 +150,17 @@ def grid_counts(
 
 def near_points(near: np.ndarray, params: PerceptionParams) -> np.ndarray:
     """Robot-frame centres (M, 2) of the fine near-field cells with ``near_min_points`` points."""
-    a, b = np.nonzero(near >= params.near_min_points)
-    x = (a + 0.5) * params.near_cell
-    y = (b + 0.5) * params.near_cell - params.near_extent_y
-    return np.column_stack((x, y))
+    return _near_points(near, params.near_min_points, params.near_cell, params.near_extent_y)
+
+
+@numba.njit(cache=True, nogil=True)
+def _near_points(near, min_points, cell, extent_y):
+    rows, cols = np.nonzero(near >= min_points)
+    out = np.empty((rows.shape[0], 2))
+    for n in range(rows.shape[0]):
+        out[n, 0] = (rows[n] + 0.5) * cell
+        out[n, 1] = (cols[n] + 0.5) * cell - extent_y
+    return out
 
 
 def cell_centres(params: PerceptionParams) -> np.ndarray:

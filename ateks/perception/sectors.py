@@ -1,4 +1,4 @@
-"""Occupied cells to polar sectors (paper eq. 7 and Table II), vectorised over the grid."""
+"""Occupied cells to polar sectors (paper eq. 7 and Table II): one pass over the grid."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
+import numba
 import numpy as np
 
 from ateks.perception.grid import cell_centres
@@ -50,8 +51,16 @@ def _cell_geometry(params: PerceptionParams) -> tuple[np.ndarray, np.ndarray]:
 
 
 def bisectors(params: PerceptionParams) -> np.ndarray:
-    """Bisector bearing of every sector, rightmost first [rad]."""
-    return -math.pi / 2 + (np.arange(params.sector_count) + 0.5) * params.sector_angle
+    """Bisector bearing of every sector, rightmost first [rad] (read-only: every tick's table
+    shares it)."""
+    return _bisectors(params.sector_count, params.sector_angle)
+
+
+@lru_cache(maxsize=32)
+def _bisectors(count: int, angle: float) -> np.ndarray:
+    bearings = -math.pi / 2 + (np.arange(count) + 0.5) * angle
+    bearings.setflags(write=False)
+    return bearings
 
 
 def sector_table(counts: np.ndarray, params: PerceptionParams, reach: float) -> SectorTable:
@@ -61,10 +70,24 @@ def sector_table(counts: np.ndarray, params: PerceptionParams, reach: float) -> 
     distance ``reach`` (dmax, or dmax-dp in a doorway) enter the sectors, as in the paper.
     """
     ranges, sector = _cell_geometry(params)
-    used = (counts >= params.alpha) & (ranges <= reach)
-    n = params.sector_count
-    count = np.bincount(sector[used], minlength=n)
-    total = np.bincount(sector[used], weights=ranges[used], minlength=n)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mean = np.where(count > 0, total / np.maximum(count, 1), np.inf)
+    count, mean = _sector_table(np.asarray(counts), ranges, sector, params.alpha, reach,
+                                params.sector_count)  # fmt: skip
     return SectorTable(bisector=bisectors(params), count=count, mean_range=mean)
+
+
+@numba.njit(cache=True, nogil=True)
+def _sector_table(counts, ranges, sector, alpha, reach, n):
+    """Per sector, the occupied cells within ``reach`` and their mean range (inf for none),
+    summed in the grid's row order."""
+    count = np.zeros(n, np.int64)
+    total = np.zeros(n)
+    for i in range(counts.shape[0]):
+        for j in range(counts.shape[1]):
+            if counts[i, j] >= alpha and ranges[i, j] <= reach:
+                count[sector[i, j]] += 1
+                total[sector[i, j]] += ranges[i, j]
+    mean = np.full(n, np.inf)
+    for k in range(n):
+        if count[k] > 0:
+            mean[k] = total[k] / count[k]
+    return count, mean

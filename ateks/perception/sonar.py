@@ -6,6 +6,9 @@ depends on the behavior (doorway passing trusts the side sonars more).
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 
 
@@ -24,7 +27,16 @@ def sonar_points(
     weights = np.ones(len(mounts)) if reliability is None else np.asarray(reliability, dtype=float)
     if weights.shape != ranges.shape:
         raise ValueError(f"expected {len(mounts)} reliability factors, got shape {weights.shape}")
-    echo = np.isfinite(ranges) & (ranges >= 0) & (weights > 0)
-    r, m = ranges[echo], mounts[echo]
-    points = np.stack((m[:, 0] + r * np.cos(m[:, 2]), m[:, 1] + r * np.sin(m[:, 2])), axis=1)
+    return _echo_points(ranges, mounts, weights)
+
+
+@numba.njit(cache=True, nogil=True)
+def _echo_points(ranges, mounts, weights):
+    """The echoes (finite, non-negative ranges of sensors with a weight) as points and weights."""
+    echo = np.flatnonzero(np.isfinite(ranges) & (ranges >= 0) & (weights > 0))
+    points = np.empty((echo.shape[0], 2))
+    for n in range(echo.shape[0]):
+        r, (x, y, yaw) = ranges[echo[n]], mounts[echo[n]]
+        points[n, 0] = x + r * math.cos(yaw)
+        points[n, 1] = y + r * math.sin(yaw)
     return points, weights[echo]
