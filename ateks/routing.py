@@ -15,12 +15,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from scipy.ndimage import distance_transform_edt
 from scipy.spatial import cKDTree
 from skimage.graph import MCP_Geometric
-
-from ateks.geometry import segment_points
 
 Point = tuple[float, float]
 #: Cost per metre of a cell with no clearance to spare, relative to open floor.
@@ -76,8 +75,31 @@ class ClearanceGrid:
         return self.clearance[self.index(points)]
 
     def segment_clearance(self, a: Point, b: Point) -> float:
-        """Smallest clearance met on the straight way from ``a`` to ``b``."""
-        return float(self.at(segment_points(a, b, self.cell / 2)).min())
+        """Smallest clearance met on the straight way from ``a`` to ``b``, looked up at the
+        :func:`~ateks.geometry.segment_points` half a cell apart (one loop: routes ask it for
+        every point they look ahead to, every tick)."""
+        spacing = self.cell / 2
+        count = max(2, math.ceil(math.dist(a, b) / spacing) + 1)
+        return float(_segment_clearance(self.clearance, self.origin[0], self.origin[1], self.cell,
+                                        float(a[0]), float(a[1]), float(b[0]), float(b[1]),
+                                        count))  # fmt: skip
+
+
+@numba.njit(cache=True, nogil=True)
+def _segment_clearance(clearance, origin_x, origin_y, cell, ax, ay, bx, by, count):
+    """The least clearance of the cells under ``count`` evenly spaced points from a to b
+    (np.linspace's fractions, so the same points as :func:`~ateks.geometry.segment_points`)."""
+    rows, cols = clearance.shape
+    step = 1.0 / (count - 1)
+    least = math.inf
+    for i in range(count):
+        t = 1.0 if i == count - 1 else i * step
+        x = ax + t * (bx - ax)
+        y = ay + t * (by - ay)
+        col = min(max(math.floor((x - origin_x) / cell), 0), cols - 1)
+        row = min(max(math.floor((y - origin_y) / cell), 0), rows - 1)
+        least = min(least, clearance[row, col])
+    return least
 
 
 class KnownWalls:

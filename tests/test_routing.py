@@ -105,3 +105,14 @@ def test_sensed_points_on_a_walls_face_are_the_wall_and_others_are_kept():
     merged = walls.with_sensed(sensed)
     assert len(merged) == 101 + 1 and tuple(merged[-1]) == (3.0, 0.5)
     assert walls.distance(2.5, 0.3) == 0.3
+
+
+def test_segment_clearance_looks_at_the_segment_points():
+    """The one-loop segment clearance reads the cells under geometry.segment_points' points."""
+    from ateks.geometry import segment_points
+
+    rng = np.random.default_rng(8)
+    grid = ClearanceGrid.build(rng.uniform(-5, 5, (60, 2)), (-4, -4), (4, 4), 0.1)
+    for _ in range(200):
+        a, b = tuple(rng.uniform(-6, 6, 2)), tuple(rng.uniform(-6, 6, 2))
+        assert grid.segment_clearance(a, b) == float(grid.at(segment_points(a, b, 0.05)).min())
