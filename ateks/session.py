@@ -18,8 +18,6 @@ from ateks.faults import Fault, with_faults
 from ateks.plant import SimulatedPlant
 from ateks.profiles import DEFAULT_PROFILE
 from ateks.record.metrics import Metrics, compute_metrics, mission_leaves
-from ateks.record.plots import save_run_figures
-from ateks.record.rerun_recorder import RerunRecorder
 from ateks.record.tick import TickRecord
 from ateks.runner import Runner, RunResult
 from ateks.scenario import Scenario
@@ -77,6 +75,8 @@ class ReportRecorder:
                                        footprint=(chair.length, chair.width))  # fmt: skip
         self._write_json(self.metrics.as_dict())
         if self.outputs.plots is not None:
+            from ateks.record.plots import save_run_figures  # matplotlib: only for figures
+
             save_run_figures(result, scenario.world, mission_leaves(scenario.chart), self.outputs.plots,
                              self._title(), epsilon=scenario.perception.epsilon,
                              footprint=(chair.length, chair.width))  # fmt: skip
@@ -135,6 +135,8 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
     plan = scenario.plan and replace(scenario.plan, nodes=dict(scenario.plan.nodes))
     recorders: list = []
     if outputs.rerun is not None:
+        from ateks.record.rerun_recorder import RerunRecorder  # rerun: only for a recording
+
         recorders.append(RerunRecorder(outputs.rerun, scenario.world, scenario.chart, spec,
                                        scenario.perception, cloud_stride=cloud_stride,
                                        profile=profile, plan=plan, planner=planner))  # fmt: skip

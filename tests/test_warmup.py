@@ -24,3 +24,14 @@ def test_an_empty_numba_cache_lists_every_kernel_and_a_compiled_one_leaves_the_l
     assert done.returncode == 0, done.stderr
     count, render_listed, compiled_listed = done.stdout.split()
     assert int(count) >= 8 and render_listed == "True" and compiled_listed == "False"
+
+
+def test_a_run_without_recording_or_figures_imports_neither_rerun_nor_matplotlib():
+    """Sweep workers start without the recording and plotting stacks
+    (about a second of imports): they load when a run asks for them."""
+    script = ("import sys, ateks.scenario, ateks.session, ateks.sweep.fly\n"
+              "print(sorted(m for m in ('rerun', 'matplotlib') if m in sys.modules))")  # fmt: skip
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          cwd=REPO_ROOT, check=False)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
