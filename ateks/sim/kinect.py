@@ -20,7 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.geometry import MountPose, Pose2D
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, Obstacles
-from ateks.sim.raycast import entry_exit, point_footprint_distances
+from ateks.sim.raycast import entry_exit, footprint_distances
 
 #: Below this many pixels a frame renders on one thread: opening a parallel region costs more than
 #: it saves, and on a core another process keeps busy it waits for the slowest thread.
@@ -136,7 +136,9 @@ def _frame_primitives(obs_kind, center, half, cos, sin, visible, cam_x, cam_y, r
     (ties in index order), with their footprint distance, the azimuth of their nearest footprint
     point, and the azimuth centre and half-width that cover each (every azimuth for a primitive
     the camera stands in)."""
-    distance = point_footprint_distances(obs_kind, center, half, cos, sin, visible, cam_x, cam_y)
+    camera = np.empty((1, 2))
+    camera[0, 0], camera[0, 1] = cam_x, cam_y
+    distance = footprint_distances(obs_kind, center, half, cos, sin, visible, camera)[0]
     close = np.flatnonzero(distance <= reach)
     order = close[np.argsort(distance[close], kind="mergesort")]
     prims = visible[order]

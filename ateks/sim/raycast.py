@@ -22,35 +22,31 @@ def footprint_distance(obstacles: Obstacles, prims: np.ndarray, points: np.ndarr
     for P = ``len(prims)``.
     """
     points, prims = np.asarray(points, float), np.asarray(prims)
-    if points.shape == (2,) and prims.dtype.kind in "iu":  # the sensors' culling, every tick
-        return point_footprint_distances(obstacles.kind, obstacles.center, obstacles.half,
-                                         obstacles.cos, obstacles.sin, np.asarray(prims, np.int64),
-                                         points[0], points[1])  # fmt: skip
-    rel = np.asarray(points, float)[..., None, :] - obstacles.center[prims]
-    rx, ry = rel[..., 0], rel[..., 1]
-    half = obstacles.half[prims]
-    cs, sn = obstacles.cos[prims], obstacles.sin[prims]
-    lx = np.abs(rx * cs + ry * sn) - half[:, 0]
-    ly = np.abs(-rx * sn + ry * cs) - half[:, 1]
-    to_rect = np.hypot(np.maximum(lx, 0.0), np.maximum(ly, 0.0))
-    to_circle = np.maximum(np.hypot(rx, ry) - half[:, 0], 0.0)
-    return np.where(obstacles.kind[prims] == RECT, to_rect, to_circle)
+    if prims.dtype == bool:
+        prims = np.flatnonzero(prims)
+    flat = np.ascontiguousarray(points.reshape(-1, 2))
+    distances = footprint_distances(obstacles.kind, obstacles.center, obstacles.half,
+                                    obstacles.cos, obstacles.sin, prims.astype(np.int64), flat)  # fmt: skip
+    return distances.reshape(points.shape[:-1] + (len(prims),))
 
 
 @numba.njit(cache=True, nogil=True)
-def point_footprint_distances(kind, center, half, cos, sin, prims, x, y):
-    """:func:`footprint_distance` from the one point (x, y), the same bits."""
-    out = np.empty(prims.shape[0])
-    for i in range(prims.shape[0]):
-        k = prims[i]
-        rx = x - center[k, 0]
-        ry = y - center[k, 1]
-        if kind[k] == RECT:
-            lx = abs(rx * cos[k] + ry * sin[k]) - half[k, 0]
-            ly = abs(-rx * sin[k] + ry * cos[k]) - half[k, 1]
-            out[i] = math.hypot(max(lx, 0.0), max(ly, 0.0))
-        else:
-            out[i] = max(math.hypot(rx, ry) - half[k, 0], 0.0)
+def footprint_distances(kind, center, half, cos, sin, prims, points):
+    """:func:`footprint_distance` of (N, 2) points on flat obstacle arrays, shape (N, P): the
+    sensors' culling every tick, and the metrics' clearance of a whole run."""
+    out = np.empty((points.shape[0], prims.shape[0]))
+    for n in range(points.shape[0]):
+        x, y = points[n, 0], points[n, 1]
+        for i in range(prims.shape[0]):
+            k = prims[i]
+            rx = x - center[k, 0]
+            ry = y - center[k, 1]
+            if kind[k] == RECT:
+                lx = abs(rx * cos[k] + ry * sin[k]) - half[k, 0]
+                ly = abs(-rx * sin[k] + ry * cos[k]) - half[k, 1]
+                out[n, i] = math.hypot(max(lx, 0.0), max(ly, 0.0))
+            else:
+                out[n, i] = max(math.hypot(rx, ry) - half[k, 0], 0.0)
     return out
 
 
