@@ -183,7 +183,7 @@ def cotenant_slowdown(scenario, kinect: tuple[int, int] | None, repeats: int) ->
     return float(np.median(loaded) / np.median(quiet))
 
 
-def bench_sweep(seeds: int = 8, jobs: int | None = None) -> dict[str, float]:
+def bench_sweep(seeds: int = 32, jobs: int | None = None) -> dict[str, float]:
     """Runs per hour of Scenario 1 swept at 160x120 and at 640x480, start-up and worker imports
     included (what a user waits for): on the local pool of ``jobs`` workers (default: the cores),
     and, when Ray is installed, on a Ray started on this machine (``..._ray``, and its share of

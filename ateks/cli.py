@@ -826,7 +826,7 @@ def _pair(text: str | None, option: str) -> tuple[float, float] | None:
 
 @bench_app.command("sweep")
 def bench_sweep(
-    seeds: Annotated[int, typer.Option(min=1, help="runs per resolution")] = 8,
+    seeds: Annotated[int, typer.Option(min=1, help="runs per resolution (pool start-up included)")] = 32,
     jobs: Annotated[int | None, typer.Option(min=1, help="workers (default: the cores)")] = None,
 ):
     """Runs per hour of Scenario 1 swept on the local pool at 160x120 and 640x480 (start-up,
