@@ -21,6 +21,8 @@ from scipy.ndimage import distance_transform_edt
 from scipy.spatial import cKDTree
 from skimage.graph import MCP_Geometric
 
+from ateks.numsum import pairwise_sum
+
 Point = tuple[float, float]
 #: Cost per metre of a cell with no clearance to spare, relative to open floor.
 TIGHT_COST = 8.0
@@ -61,9 +63,8 @@ class ClearanceGrid:
     def index(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(rows, cols) of world-frame points (N, 2), clipped into the grid."""
         rows, cols = self.clearance.shape
-        col = np.floor((points[:, 0] - self.origin[0]) / self.cell).astype(np.int64)
-        row = np.floor((points[:, 1] - self.origin[1]) / self.cell).astype(np.int64)
-        return np.clip(row, 0, rows - 1), np.clip(col, 0, cols - 1)
+        points = np.asarray(points, float).reshape(-1, 2)
+        return _cell_index(points, self.origin[0], self.origin[1], self.cell, rows, cols)
 
     def centres(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
         """World-frame centres of cells, (N, 2)."""
@@ -100,6 +101,38 @@ def _segment_clearance(clearance, origin_x, origin_y, cell, ax, ay, bx, by, coun
         row = min(max(math.floor((y - origin_y) / cell), 0), rows - 1)
         least = min(least, clearance[row, col])
     return least
+
+
+@numba.njit(cache=True, nogil=True)
+def _cell_index(points, origin_x, origin_y, cell, rows, cols):
+    """(rows, cols) of points, clipped into a rows x cols grid (:meth:`ClearanceGrid.index`)."""
+    row = np.empty(points.shape[0], np.int64)
+    col = np.empty(points.shape[0], np.int64)
+    for n in range(points.shape[0]):
+        col[n] = min(max(math.floor((points[n, 0] - origin_x) / cell), 0), cols - 1)
+        row[n] = min(max(math.floor((points[n, 1] - origin_y) / cell), 0), rows - 1)
+    return row, col
+
+
+@numba.njit(cache=True, nogil=True)
+def _route_cost(costs, origin_x, origin_y, cell, route):
+    """:meth:`RouteCosts.of` in one loop: each leg's length times the mean cost of the cells under
+    its points half a cell apart (np.linspace's fractions; the mean summed in np.mean's order)."""
+    rows, cols = costs.shape
+    total = 0.0
+    for k in range(route.shape[0] - 1):
+        ax, ay, bx, by = route[k, 0], route[k, 1], route[k + 1, 0], route[k + 1, 1]
+        length = math.hypot(bx - ax, by - ay)
+        steps = max(2, math.ceil(length / (cell / 2)) + 1)
+        step = 1.0 / (steps - 1)
+        values = np.empty(steps)
+        for i in range(steps):
+            t = 1.0 if i == steps - 1 else i * step
+            col = min(max(math.floor((ax + t * (bx - ax) - origin_x) / cell), 0), cols - 1)
+            row = min(max(math.floor((ay + t * (by - ay) - origin_y) / cell), 0), rows - 1)
+            values[i] = costs[row, col]
+        total += length * (pairwise_sum(values, 0, steps) / steps)
+    return total
 
 
 class KnownWalls:
@@ -156,13 +189,9 @@ class RouteCosts:
         """What driving along ``route`` (M, 2) costs: metres weighted by the cells crossed."""
         if len(route) < 2:
             return 0.0
-        total = 0.0
-        for a, b in zip(route[:-1], route[1:], strict=True):
-            length = float(np.hypot(*(b - a)))
-            steps = max(2, math.ceil(length / (self.grid.cell / 2)) + 1)
-            t = np.linspace(0.0, 1.0, steps)[:, None]
-            total += length * float(self.costs[self.grid.index(a + t * (b - a))].mean())
-        return total
+        grid = self.grid
+        return float(_route_cost(self.costs, grid.origin[0], grid.origin[1], grid.cell,
+                                 np.asarray(route, float)))  # fmt: skip
 
 
 def plan_route(costs: RouteCosts, start: Point, goal: Point) -> np.ndarray | None:

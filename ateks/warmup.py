@@ -9,7 +9,7 @@ import os
 #: The modules whose numba kernels every run calls.
 KERNEL_MODULES = ("ateks.sim.kinect", "ateks.sim.raycast", "ateks.perception.grid",
                   "ateks.perception.memory", "ateks.perception.forces", "ateks.perception.clearance",
-                  "ateks.geometry", "ateks.routing")  # fmt: skip
+                  "ateks.geometry", "ateks.routing", "ateks.numsum")  # fmt: skip
 
 
 def uncached_kernels() -> list[str]:
