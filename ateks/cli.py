@@ -331,8 +331,8 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
         outputs = Outputs(rerun, plots, metrics_file)
     title = f"{loaded.spec.name} seed {used_seed}"
     if uncached_kernels():
-        _say("compiling the sensor kernels with numba: once on this machine, 10-20 s; later runs "
-             "load them from its cache")
+        _say("compiling the sensor and perception kernels with numba: once on this machine, "
+             "20-30 s; later runs load them from its cache")
     with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.fields[leg]}"),
                   TextColumn("{task.fields[sim]}"), TimeElapsedColumn(), console=err,
                   transient=True, disable=not err.is_terminal or VERBOSITY["level"] < 0) as bar:  # fmt: skip

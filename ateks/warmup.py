@@ -1,5 +1,6 @@
-"""Whether numba's cache holds the sensor kernels: a first run on a machine compiles them (10-20 s
-on two cores), and ``ateks run`` says so instead of sitting silent."""
+"""Whether numba's cache holds the sensor and perception kernels: a first run on a machine compiles
+them (20-30 s on two cores: 22 s for scenario 1 at 160x120 on 2026-12-21), and ``ateks run`` says
+so instead of sitting silent."""
 
 from __future__ import annotations
 
