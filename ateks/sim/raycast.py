@@ -2,7 +2,7 @@
 
 Rays are ``origin + t * direction`` with unit directions, so ``t`` is the horizontal distance.
 The Kinect's per-pixel kernel (``ateks.sim.kinect``) and the sonar rays (:func:`first_hits`)
-share :func:`entry_exit`, and both cull by :func:`footprint_distance` first.
+share :func:`entry_exit`, and both cull by :func:`footprint_distances` first.
 """
 
 from __future__ import annotations
@@ -48,15 +48,6 @@ def footprint_distances(kind, center, half, cos, sin, prims, points):
             else:
                 out[n, i] = max(math.hypot(rx, ry) - half[k, 0], 0.0)
     return out
-
-
-def nearby(
-    obstacles: Obstacles, candidates: np.ndarray, origin: np.ndarray, reach: float
-) -> np.ndarray:
-    """Range culling: the candidate primitives whose footprint comes within ``reach`` of ``origin``."""
-    if len(candidates) == 0:
-        return candidates
-    return candidates[footprint_distance(obstacles, candidates, origin) <= reach]
 
 
 @numba.njit(cache=True, nogil=True, inline="always")

@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.geometry import Pose2D
 from ateks.sim.obstacles import SONAR_VISIBLE, Obstacles
-from ateks.sim.raycast import first_hits, nearby
+from ateks.sim.raycast import first_hits, footprint_distances
 
 
 class SonarMount(BaseModel):
@@ -90,25 +91,20 @@ class SonarRing:
         self.ray_yaw = (self.mounts[:, 2][:, None] + spread[None, :]).ravel()
         self.ray_mount = np.repeat(np.arange(len(self.mounts)), spec.sub_rays)
         self.reach = spec.max_range + float(np.hypot(self.mounts[:, 0], self.mounts[:, 1]).max())
+        self.ray_mount_xy = np.ascontiguousarray(self.mounts[self.ray_mount, :2])
 
     def scan(self, pose: Pose2D) -> np.ndarray:
         """One reading per sonar [m], quantised to the resolution, NaN where nothing echoes."""
         spec = self.spec
-        prims = nearby(self.obstacles, self.audible, np.array([pose.x, pose.y]), self.reach)
-        origins = pose.to_parent(self.mounts[self.ray_mount, :2])
-        yaw = self.ray_yaw + pose.theta
-        ranges = np.full(len(self.mounts), np.nan)
-        if len(prims):
-            o = self.obstacles
-            limit = -1.0
-            if spec.specular_limit_deg is not None:
-                limit = math.cos(math.radians(spec.specular_limit_deg))
-            per_ray = first_hits(o.kind[prims].astype(np.int64), o.center[prims, 0], o.center[prims, 1],
-                                 o.half[prims, 0], o.half[prims, 1], o.cos[prims], o.sin[prims],
-                                 origins[:, 0].copy(), origins[:, 1].copy(), np.cos(yaw), np.sin(yaw),
-                                 limit)  # fmt: skip
-            per_sonar = per_ray.reshape(len(self.mounts), spec.sub_rays).min(axis=1)
-            ranges = np.where(np.isfinite(per_sonar), per_sonar, np.nan)
+        o = self.obstacles
+        limit = -1.0
+        if spec.specular_limit_deg is not None:
+            limit = math.cos(math.radians(spec.specular_limit_deg))
+        per_sonar = _nearest_echoes(o.kind, o.center, o.half, o.cos, o.sin, self.audible, self.reach,
+                                    pose.x, pose.y, math.cos(pose.theta), math.sin(pose.theta),
+                                    pose.theta, self.ray_mount_xy, self.ray_yaw, len(self.mounts),
+                                    spec.sub_rays, limit)  # fmt: skip
+        ranges = np.where(np.isfinite(per_sonar), per_sonar, np.nan)
         if spec.noise_sigma > 0:
             ranges = ranges + spec.noise_sigma * self.rng.standard_normal(len(ranges))
         if spec.dropout_probability > 0:
@@ -117,3 +113,29 @@ class SonarRing:
         with np.errstate(invalid="ignore"):
             ranges[(ranges < spec.min_range) | (ranges > spec.max_range)] = np.nan
         return ranges
+
+
+@numba.njit(cache=True, nogil=True)
+def _nearest_echoes(kind, center, half, cos, sin, audible, reach, x, y, c, s, theta, mount_xy,
+                    ray_yaw, n_sonars, sub_rays, cos_limit):  # fmt: skip
+    """Per sonar, the nearest first hit of its sub-rays from the chair at (x, y, theta), among the
+    audible primitives within ``reach`` (inf where none echoes): the culling, the ray origins and
+    directions and :func:`first_hits` in one call."""
+    point = np.empty((1, 2))
+    point[0, 0], point[0, 1] = x, y
+    prims = audible[footprint_distances(kind, center, half, cos, sin, audible, point)[0] <= reach]
+    out = np.full(n_sonars, np.inf)
+    if prims.shape[0] == 0:
+        return out
+    origins = np.empty((ray_yaw.shape[0], 2))
+    for r in range(ray_yaw.shape[0]):
+        origins[r, 0] = c * mount_xy[r, 0] - s * mount_xy[r, 1] + x
+        origins[r, 1] = s * mount_xy[r, 0] + c * mount_xy[r, 1] + y
+    yaw = ray_yaw + theta
+    per_ray = first_hits(kind[prims].astype(np.int64), center[prims, 0], center[prims, 1],
+                         half[prims, 0], half[prims, 1], cos[prims], sin[prims], origins[:, 0].copy(),
+                         origins[:, 1].copy(), np.cos(yaw), np.sin(yaw), cos_limit)  # fmt: skip
+    for k in range(n_sonars):
+        for j in range(sub_rays):
+            out[k] = min(out[k], per_ray[k * sub_rays + j])
+    return out
