@@ -20,7 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.geometry import MountPose, Pose2D
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, Obstacles
-from ateks.sim.raycast import entry_exit, footprint_distances
+from ateks.sim.raycast import entry_exit, footprint_distances_inline
 
 #: Below this many pixels a frame renders on one thread: opening a parallel region costs more than
 #: it saves, and on a core another process keeps busy it waits for the slowest thread.
@@ -138,7 +138,7 @@ def _frame_primitives(obs_kind, center, half, cos, sin, visible, cam_x, cam_y, r
     the camera stands in)."""
     camera = np.empty((1, 2))
     camera[0, 0], camera[0, 1] = cam_x, cam_y
-    distance = footprint_distances(obs_kind, center, half, cos, sin, visible, camera)[0]
+    distance = footprint_distances_inline(obs_kind, center, half, cos, sin, visible, camera)[0]
     close = np.flatnonzero(distance <= reach)
     order = close[np.argsort(distance[close], kind="mergesort")]
     prims = visible[order]

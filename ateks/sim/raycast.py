@@ -32,8 +32,17 @@ def footprint_distance(obstacles: Obstacles, prims: np.ndarray, points: np.ndarr
 
 @numba.njit(cache=True, nogil=True)
 def footprint_distances(kind, center, half, cos, sin, prims, points):
-    """:func:`footprint_distance` of (N, 2) points on flat obstacle arrays, shape (N, P): the
-    sensors' culling every tick, and the metrics' clearance of a whole run."""
+    """:func:`footprint_distance` of (N, 2) points on flat obstacle arrays, shape (N, P), for
+    Python callers (the metrics' clearance of a whole run)."""
+    return footprint_distances_inline(kind, center, half, cos, sin, prims, points)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def footprint_distances_inline(kind, center, half, cos, sin, prims, points):
+    """The same, for kernels (the sensors' culling every tick), which inline it. With numba 0.68,
+    one cached function called both by cached kernels and from Python once failed to hand its
+    array back to Python ("'descr' is NULL", twice in a row, then not again on demand), so no
+    cached function here is both."""
     out = np.empty((points.shape[0], prims.shape[0]))
     for n in range(points.shape[0]):
         x, y = points[n, 0], points[n, 1]

@@ -15,7 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.geometry import Pose2D
 from ateks.sim.obstacles import SONAR_VISIBLE, Obstacles
-from ateks.sim.raycast import first_hits, footprint_distances
+from ateks.sim.raycast import first_hits, footprint_distances_inline
 
 
 class SonarMount(BaseModel):
@@ -123,7 +123,7 @@ def _nearest_echoes(kind, center, half, cos, sin, audible, reach, x, y, c, s, th
     directions and :func:`first_hits` in one call."""
     point = np.empty((1, 2))
     point[0, 0], point[0, 1] = x, y
-    prims = audible[footprint_distances(kind, center, half, cos, sin, audible, point)[0] <= reach]
+    prims = audible[footprint_distances_inline(kind, center, half, cos, sin, audible, point)[0] <= reach]
     out = np.full(n_sonars, np.inf)
     if prims.shape[0] == 0:
         return out
