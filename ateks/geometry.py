@@ -22,6 +22,8 @@ def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
     >>> wrap_angle(-math.pi) == math.pi
     True
     """
+    if isinstance(angle, (float, int)):  # a number: the same operation without numpy's overhead
+        return math.pi - (math.pi - float(angle)) % (2.0 * math.pi)
     wrapped = np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2.0 * np.pi)
     if np.ndim(wrapped) == 0:
         return float(wrapped)
