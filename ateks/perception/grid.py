@@ -2,7 +2,7 @@
 
 One pass over the cloud does the camera-to-robot transform, the height cut, the cell index and the
 nearest-obstacle clearance; a large cloud is split over the cores (about 0.8 ms for 640x480 on
-two), a small one counted on one thread.
+two with spinning threads), a Kinect frame's on one thread (see ``PARALLEL_MIN_POINTS``).
 """
 
 from __future__ import annotations
@@ -15,8 +15,10 @@ import numpy as np
 
 from ateks.perception.params import PerceptionParams
 
-#: Below this many points one thread is faster than splitting the cloud.
-PARALLEL_MIN_POINTS = 20_000
+#: Below this many points one thread is faster than splitting the cloud: a 640 x 480 frame
+#: (307,200 pixels at most) counts in 0.49 ms on one thread and took 0.96 ms on two, waking the
+#: second one with ``OMP_WAIT_POLICY=passive`` on a 2-core virtual machine (docs/simulator.md).
+PARALLEL_MIN_POINTS = 400_000
 #: Points per block handed out round-robin to the threads.
 BLOCK_POINTS = 4096
 

@@ -337,19 +337,10 @@ def _row_points(v, first, depths, xn, yn, min_depth, max_depth, out):
             n += 1
 
 
-@numba.njit(cache=True, nogil=True, parallel=True)
-def _points_parallel(depths, xn, yn, row_count, min_depth, max_depth):
-    """The camera-frame points of every depth in range, rows on the threads, in one new array."""
-    offsets = _row_offsets(row_count)
-    out = np.empty((offsets[-1], 3), np.float32)
-    for v in numba.prange(depths.shape[0]):
-        _row_points(v, offsets[v], depths, xn, yn, min_depth, max_depth, out)
-    return out
-
-
 @numba.njit(cache=True, nogil=True)
-def _points_serial(depths, xn, yn, row_count, min_depth, max_depth):
-    """The same on this thread."""
+def _points(depths, xn, yn, row_count, min_depth, max_depth):
+    """The camera-frame points of every depth in range, in one new array, on this thread: a copy
+    that a second thread would speed up by less than waking it costs (docs/simulator.md)."""
     offsets = _row_offsets(row_count)
     out = np.empty((offsets[-1], 3), np.float32)
     for v in range(depths.shape[0]):
@@ -404,13 +395,12 @@ class Kinect:
                                   obs.kind, obs.center, obs.half, obs.cos, obs.sin, obs.z,
                                   self.visible)  # fmt: skip
         serial = self.spec.width * self.spec.height < PARALLEL_MIN_PIXELS or numba.get_num_threads() == 1
-        render, points = (_render_serial, _points_serial) if serial else (_render_parallel, _points_parallel)
-        rows = render(
+        rows = (_render_serial if serial else _render_parallel)(
             self.xn, self.yn, rot, self.floor_depth, oz, kind, local_x, local_y, hx, hy, pc, ps,
             zmin, zmax, candidates, bound2, n_candidates,
             self.spec.min_range, self.spec.max_range, np.uint64(self.rng.integers(2**63)),
             self.spec.noise, self.spec.disparity_step if self.spec.quantization else 0.0,
             self._depths,
         )  # fmt: skip
-        return points(self._depths, self.xn, self.yn, rows, self.spec.min_range, self.spec.max_range)
+        return _points(self._depths, self.xn, self.yn, rows, self.spec.min_range, self.spec.max_range)
 

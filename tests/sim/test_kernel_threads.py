@@ -2,9 +2,10 @@
 
 The suite runs each xdist worker with one numba thread (tests/conftest.py), so a race in a
 ``prange`` loop would not show anywhere else; here each thread count renders Kinect frames along a
-path through teknopark and grids them, in a process of its own. One thread takes the kernels'
-serial versions (``_render_serial``, ``_count_cells_serial``), so this also holds them to the
-parallel ones bit for bit.
+path through teknopark and grids them (each frame, and the last three together: a cloud big enough
+to be split), in a process of its own. One thread takes the kernels' serial versions
+(``_render_serial``, ``_count_cells_serial``), so this also holds them to the parallel ones bit
+for bit.
 """
 
 import os
@@ -16,20 +17,25 @@ from ateks.resources import REPO_ROOT
 FRAMES = """
 import hashlib, numpy as np
 from ateks.geometry import Pose2D
-from ateks.perception.grid import grid_counts
+from ateks.perception.grid import PARALLEL_MIN_POINTS, grid_counts
 from ateks.perception.params import PerceptionParams
 from ateks.resources import DEFAULT_WORLD
 from ateks.sim import Simulation, load_world
 sim = Simulation(load_world(DEFAULT_WORLD), seed=3)
 frame = sim.reset(Pose2D(1.0, 1.0, 0.3))
 digest = hashlib.sha256()
+recent, split = [], 0
 for tick in range(20):
-    grid = grid_counts(frame.cloud, PerceptionParams(), sim.kinect.to_robot)
+    recent = [*recent[-2:], frame.cloud]
+    # three frames together pass PARALLEL_MIN_POINTS, so two threads split them
+    for cloud in (frame.cloud, np.concatenate(recent)):
+        split += len(cloud) >= PARALLEL_MIN_POINTS
+        grid = grid_counts(cloud, PerceptionParams(), sim.kinect.to_robot)
+        digest.update(np.ascontiguousarray(grid.counts).tobytes())
+        digest.update(np.float64([grid.clearance, grid.ahead]).tobytes())
     digest.update(np.ascontiguousarray(frame.cloud).tobytes())
-    digest.update(np.ascontiguousarray(grid.counts).tobytes())
-    digest.update(np.float64([grid.clearance, grid.ahead]).tobytes())
     frame = sim.step(0.4, 0.2)
-print(len(frame.cloud), digest.hexdigest())
+print(len(frame.cloud), split, digest.hexdigest())
 """
 
 
@@ -50,4 +56,5 @@ def test_the_suite_computes_with_one_numba_thread():
 def test_two_threads_render_and_grid_the_same_bits_as_one():
     one, two = frames_digest(1), frames_digest(2)
     assert int(one.split()[0]) > 1000  # the frames saw something
+    assert int(one.split()[1]) > 0  # some clouds were big enough to be split over two threads
     assert one == two
