@@ -127,9 +127,9 @@ class PhysicsWorld:
     def step(self, v_cmd: float, w_cmd: float) -> None:
         """One physics step: encoders -> AKBL wheel forces -> tyre forces -> pymunk step.
 
-        It runs ten times a tick, so it reads the body once before and once after the pymunk
-        step and spells out what :meth:`body_velocity` and :meth:`wheel_speeds` compute (the
-        same operations, so the same bits).
+        It runs ten times a tick, so it spells out what :meth:`body_velocity` and
+        :meth:`wheel_speeds` compute instead of calling them (the same operations, so the same
+        bits) and skips the yaw rate it does not use before the pymunk step.
         """
         chair, dt, body = self.chair, self.dt, self.body
         left_count, right_count = self.encoders.counts()
