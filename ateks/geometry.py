@@ -64,14 +64,27 @@ def footprint_outline(length: float, width: float, along: int = 9, across: int =
     return np.array(sides + ends)
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def parent_xy(px, py, x, y, c, s):
+    """One robot-frame point (px, py) in the parent frame of the pose (x, y) whose heading has
+    cosine ``c`` and sine ``s``: eq. 2, for kernels (the numpy form's operations and bits)."""
+    return c * px - s * py + x, s * px + c * py + y
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def local_xy(px, py, x, y, c, s):
+    """The inverse of :func:`parent_xy`."""
+    dx, dy = px - x, py - y
+    return c * dx + s * dy, -s * dx + c * dy
+
+
 @numba.njit(cache=True, nogil=True)
 def _to_parent(p, x, y, c, s):
-    """:meth:`Pose2D.to_parent` of float64 points in one loop (the numpy form's bits, without
-    its temporaries: these run a dozen times a tick on a few hundred points)."""
+    """:meth:`Pose2D.to_parent` of float64 points in one loop (these run a dozen times a tick on
+    a few hundred points)."""
     out = np.empty((p.shape[0], 2))
     for n in range(p.shape[0]):
-        out[n, 0] = c * p[n, 0] - s * p[n, 1] + x
-        out[n, 1] = s * p[n, 0] + c * p[n, 1] + y
+        out[n, 0], out[n, 1] = parent_xy(p[n, 0], p[n, 1], x, y, c, s)
     return out
 
 
@@ -80,9 +93,7 @@ def _to_local(p, x, y, c, s):
     """:meth:`Pose2D.to_local` of float64 points in one loop."""
     out = np.empty((p.shape[0], 2))
     for n in range(p.shape[0]):
-        dx, dy = p[n, 0] - x, p[n, 1] - y
-        out[n, 0] = c * dx + s * dy
-        out[n, 1] = -s * dx + c * dy
+        out[n, 0], out[n, 1] = local_xy(p[n, 0], p[n, 1], x, y, c, s)
     return out
 
 

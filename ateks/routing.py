@@ -86,20 +86,30 @@ class ClearanceGrid:
                                         count))  # fmt: skip
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _cell(x, y, origin_x, origin_y, cell, rows, cols):
+    """(row, col) of a point, clipped into a rows x cols grid."""
+    col = min(max(math.floor((x - origin_x) / cell), 0), cols - 1)
+    row = min(max(math.floor((y - origin_y) / cell), 0), rows - 1)
+    return row, col
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _segment_point(ax, ay, bx, by, i, count):
+    """Point ``i`` of ``count`` evenly spaced from a to b, both ends included: np.linspace's
+    fractions, so the points of :func:`~ateks.geometry.segment_points`."""
+    t = 1.0 if i == count - 1 else i * (1.0 / (count - 1))
+    return ax + t * (bx - ax), ay + t * (by - ay)
+
+
 @numba.njit(cache=True, nogil=True)
 def _segment_clearance(clearance, origin_x, origin_y, cell, ax, ay, bx, by, count):
-    """The least clearance of the cells under ``count`` evenly spaced points from a to b
-    (np.linspace's fractions, so the same points as :func:`~ateks.geometry.segment_points`)."""
+    """The least clearance of the cells under ``count`` evenly spaced points from a to b."""
     rows, cols = clearance.shape
-    step = 1.0 / (count - 1)
     least = math.inf
     for i in range(count):
-        t = 1.0 if i == count - 1 else i * step
-        x = ax + t * (bx - ax)
-        y = ay + t * (by - ay)
-        col = min(max(math.floor((x - origin_x) / cell), 0), cols - 1)
-        row = min(max(math.floor((y - origin_y) / cell), 0), rows - 1)
-        least = min(least, clearance[row, col])
+        x, y = _segment_point(ax, ay, bx, by, i, count)
+        least = min(least, clearance[_cell(x, y, origin_x, origin_y, cell, rows, cols)])
     return least
 
 
@@ -109,28 +119,24 @@ def _cell_index(points, origin_x, origin_y, cell, rows, cols):
     row = np.empty(points.shape[0], np.int64)
     col = np.empty(points.shape[0], np.int64)
     for n in range(points.shape[0]):
-        col[n] = min(max(math.floor((points[n, 0] - origin_x) / cell), 0), cols - 1)
-        row[n] = min(max(math.floor((points[n, 1] - origin_y) / cell), 0), rows - 1)
+        row[n], col[n] = _cell(points[n, 0], points[n, 1], origin_x, origin_y, cell, rows, cols)
     return row, col
 
 
 @numba.njit(cache=True, nogil=True)
 def _route_cost(costs, origin_x, origin_y, cell, route):
     """:meth:`RouteCosts.of` in one loop: each leg's length times the mean cost of the cells under
-    its points half a cell apart (np.linspace's fractions; the mean summed in np.mean's order)."""
+    its points half a cell apart (the mean summed in np.mean's order)."""
     rows, cols = costs.shape
     total = 0.0
     for k in range(route.shape[0] - 1):
         ax, ay, bx, by = route[k, 0], route[k, 1], route[k + 1, 0], route[k + 1, 1]
         length = math.hypot(bx - ax, by - ay)
         steps = max(2, math.ceil(length / (cell / 2)) + 1)
-        step = 1.0 / (steps - 1)
         values = np.empty(steps)
         for i in range(steps):
-            t = 1.0 if i == steps - 1 else i * step
-            col = min(max(math.floor((ax + t * (bx - ax) - origin_x) / cell), 0), cols - 1)
-            row = min(max(math.floor((ay + t * (by - ay) - origin_y) / cell), 0), rows - 1)
-            values[i] = costs[row, col]
+            x, y = _segment_point(ax, ay, bx, by, i, steps)
+            values[i] = costs[_cell(x, y, origin_x, origin_y, cell, rows, cols)]
         total += length * (pairwise_sum(values, 0, steps) / steps)
     return total
 

@@ -14,7 +14,7 @@ import math
 import numba
 import numpy as np
 
-from ateks.geometry import MountPose, Pose2D
+from ateks.geometry import MountPose, Pose2D, local_xy, parent_xy
 from ateks.perception.params import PerceptionParams
 
 
@@ -59,9 +59,7 @@ def _remember(keys, points, seen, oldest, x, y, c, s, mount_x, mount_y, visible_
     for n in range(keys.shape[0]):
         if seen[n] < oldest:
             continue
-        dx0, dy0 = points[n, 0] - x, points[n, 1] - y
-        local_x = c * dx0 + s * dy0
-        local_y = -s * dx0 + c * dy0
+        local_x, local_y = local_xy(points[n, 0], points[n, 1], x, y, c, s)
         dx, dy = local_x - mount_x, local_y - mount_y
         in_view = (math.hypot(dx, dy) >= visible_from and abs(math.atan2(dy, dx)) <= half_fov
                    and local_x <= extent_x)  # fmt: skip
@@ -70,9 +68,9 @@ def _remember(keys, points, seen, oldest, x, y, c, s, mount_x, mount_y, visible_
     cells = np.empty((m, 2), np.int64)
     new_keys = np.empty(m, np.int64)
     for n in range(m):
-        px, py = near_robot[n, 0], near_robot[n, 1]
-        cells[n, 0] = math.floor((c * px - s * py + x) / cell)
-        cells[n, 1] = math.floor((s * px + c * py + y) / cell)
+        world_x, world_y = parent_xy(near_robot[n, 0], near_robot[n, 1], x, y, c, s)
+        cells[n, 0] = math.floor(world_x / cell)
+        cells[n, 1] = math.floor(world_y / cell)
         new_keys[n] = cells[n, 0] * 1_000_003 + cells[n, 1]
     order = np.argsort(new_keys, kind="mergesort")
     unique = np.empty(m, np.int64)

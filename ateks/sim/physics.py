@@ -125,22 +125,14 @@ class PhysicsWorld:
         return forward - yaw_rate * half_track, forward + yaw_rate * half_track
 
     def step(self, v_cmd: float, w_cmd: float) -> None:
-        """One physics step: encoders -> AKBL wheel forces -> tyre forces -> pymunk step.
-
-        It runs ten times a tick, so it spells out what :meth:`body_velocity` and
-        :meth:`wheel_speeds` compute instead of calling them (the same operations, so the same
-        bits) and skips the yaw rate it does not use before the pymunk step.
-        """
+        """One physics step: encoders -> AKBL wheel forces -> tyre forces -> pymunk step."""
         chair, dt, body = self.chair, self.dt, self.body
         left_count, right_count = self.encoders.counts()
         last_left, last_right = self._last_counts
         self._last_counts = (left_count, right_count)
         measured = ((left_count - last_left) / dt, (right_count - last_right) / dt)
         left, right = self.controller.forces(v_cmd, w_cmd, measured, dt)
-        angle = body.angle
-        c, s = math.cos(angle), math.sin(angle)
-        vx, vy = body.velocity
-        forward, lateral = c * vx + s * vy, -s * vx + c * vy
+        forward, lateral, _ = self.body_velocity()
         grip = chair.traction * chair.mass * GRAVITY
         side = max(-grip, min(grip, -chair.mass * lateral / dt))
         rolling = -math.copysign(chair.rolling_resistance * chair.mass * GRAVITY, forward)
@@ -152,8 +144,4 @@ class PhysicsWorld:
         body.apply_force_at_local_point((0.0, side), (0.0, 0.0))
         self.space.step(dt)
         self.time += dt
-        angle = body.angle
-        c, s = math.cos(angle), math.sin(angle)
-        vx, vy = body.velocity
-        forward, yaw_rate = c * vx + s * vy, body.angular_velocity
-        self.encoders.advance(forward - yaw_rate * half_track, forward + yaw_rate * half_track, dt)
+        self.encoders.advance(*self.wheel_speeds(), dt)

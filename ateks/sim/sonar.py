@@ -13,7 +13,7 @@ import numba
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ateks.geometry import Pose2D
+from ateks.geometry import Pose2D, parent_xy
 from ateks.sim.obstacles import SONAR_VISIBLE, Obstacles
 from ateks.sim.raycast import first_hits, footprint_distances_inline
 
@@ -129,8 +129,7 @@ def _nearest_echoes(kind, center, half, cos, sin, audible, reach, x, y, c, s, th
         return out
     origins = np.empty((ray_yaw.shape[0], 2))
     for r in range(ray_yaw.shape[0]):
-        origins[r, 0] = c * mount_xy[r, 0] - s * mount_xy[r, 1] + x
-        origins[r, 1] = s * mount_xy[r, 0] + c * mount_xy[r, 1] + y
+        origins[r, 0], origins[r, 1] = parent_xy(mount_xy[r, 0], mount_xy[r, 1], x, y, c, s)
     yaw = ray_yaw + theta
     per_ray = first_hits(kind[prims].astype(np.int64), center[prims, 0], center[prims, 1],
                          half[prims, 0], half[prims, 1], cos[prims], sin[prims], origins[:, 0].copy(),
