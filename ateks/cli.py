@@ -387,10 +387,31 @@ class _RunProgress:
                 err.print(f"{tick.time:8.2f} s  {event.event}  ({where})", markup=False)
 
 
+def _generated_worlds(text: str):
+    """``--generate FAMILY:WORLDS`` as the sweep's world axis value; a bad one exits 2."""
+    from ateks.generate.families import FAMILIES
+    from ateks.sweep.plan import GeneratedWorlds, parse_seeds
+
+    family, _, worlds = text.partition(":")
+    if family not in FAMILIES or not worlds:
+        err.print(f"--generate {text!r}: FAMILY:WORLDS, FAMILY one of {', '.join(FAMILIES)} "
+                  "(e.g. office:0-49)", markup=False)  # fmt: skip
+        raise typer.Exit(EXIT_BAD_INPUT)
+    try:
+        return GeneratedWorlds(family, tuple(parse_seeds(worlds)))
+    except ValueError as exc:
+        err.print(f"--generate {text!r}: {exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
 @app.command()
 def sweep(
-    scenarios: Annotated[list[Path], typer.Argument(help="scenario files, or one sweep file")],
     output: Annotated[Path, typer.Option("--out", help="folder for rows, table, summary, figure")],
+    scenarios: Annotated[list[Path] | None, typer.Argument(
+        help="scenario files, or one sweep file")] = None,  # fmt: skip
+    generate: Annotated[list[str] | None, typer.Option(
+        "--generate", help="generated worlds FAMILY:WORLDS (office, clutter, shop; e.g. office:0-49), "
+        "each flown over the seeds; repeat for more")] = None,  # fmt: skip
     seeds: Annotated[str, typer.Option(help="N, A-B, or a comma list of those")] = "0-9",
     kinect: Annotated[list[str] | None, typer.Option(
         "--kinect", help="Kinect resolution WxH; repeat it for a grid (default: each scenario's)")] = None,
@@ -409,8 +430,8 @@ def sweep(
     address: Annotated[str | None, typer.Option(help="the Ray cluster to join (default: start one "
                                                 "on this machine)")] = None,
 ):
-    """Fly every scenario x resolution over the seeds on a warm process pool (or the grid a sweep
-    file writes down); write OUT/runs.parquet (a row per run), OUT/summary.csv (success with a
+    """Fly every scenario (and generated world) x resolution over the seeds on a warm process pool
+    (or the grid a sweep file writes down); write OUT/runs.parquet (a row per run), OUT/summary.csv (success with a
     95 % interval, contacts) and OUT/success.png. A failed run's row carries the command that
     flies it again."""
     import importlib.util
@@ -436,12 +457,16 @@ def sweep(
     from ateks.sweep.spec import check_sweep_document
 
     _warn_broken_plugins()
-    scenarios = [builtin(path) for path in scenarios]
+    scenarios = [builtin(path) for path in scenarios or ()]
+    if not scenarios and not generate:
+        err.print("name scenario files, a sweep file or --generate FAMILY:WORLDS", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    generated = [_generated_worlds(text) for text in generate or ()]
     docs = [_document(path, ("scenario", "sweep")) for path in scenarios]
     if len(docs) == 1 and kind_of(docs[0]) == "sweep":
         given = [name for name, value in (("--seeds", seeds != "0-9"), ("--kinect", kinect),
                                           ("--fault", fault), ("--profile", profile),
-                                          ("--set", override)) if value]  # fmt: skip
+                                          ("--set", override), ("--generate", generate)) if value]  # fmt: skip
         if given:
             err.print(f"{scenarios[0]} is a sweep file: write {', '.join(given)} in it", markup=False)
             raise typer.Exit(EXIT_BAD_INPUT)
@@ -485,7 +510,7 @@ def sweep(
         if problems:
             _report(InputError(problems))
         runs = grid([str(path) for path in scenarios], chosen_seeds, resolutions, [tuple(fault or ())],
-                    list(profile) if profile else [None], [tuple(override or ())])
+                    list(profile) if profile else [None], [tuple(override or ())], generated)
     if backend not in BACKENDS:
         err.print(f"--backend {backend}: choose {' or '.join(BACKENDS)}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
@@ -510,8 +535,9 @@ def sweep(
             bar.advance(task)
             if not err.is_terminal and VERBOSITY["level"] >= 0:
                 verdict = "ok" if row["success"] else row["reason"]
-                err.print(f"[{bar.tasks[0].completed:.0f}/{todo}] {row['label']} seed {row['seed']}: "
-                          f"{verdict}", markup=False)  # fmt: skip
+                world = "" if row.get("world") is None else f" world {row['world']}"
+                err.print(f"[{bar.tasks[0].completed:.0f}/{todo}] {row['label']}{world} seed "
+                          f"{row['seed']}: {verdict}", markup=False)  # fmt: skip
 
         summary = run_sweep(runs, outputs, workers, done, backend, address)
     for entry in summary:

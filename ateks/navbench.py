@@ -16,13 +16,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Literal
 
-from ateks.generate import (
-    ClutterParams,
-    OfficeParams,
-    generate_clutter,
-    generate_office,
-    generate_shop,
-)
+from ateks.generate.families import generate_world, option_text
 
 NavSet = Literal["office", "clutter", "shop"]
 #: The pose noise of ``--pose-noise``: what a real indoor fix gives (10 cm, 3 degrees).
@@ -57,14 +51,11 @@ class NavCase:
         return " ".join(words)
 
     def generate(self):
-        if self.set == "office":
-            extra = {} if self.door_width is None else {"door_width": self.door_width}
-            return generate_office(self.seed, OfficeParams(**extra))
-        if self.set == "shop":
-            return generate_shop(self.seed)
-        extra = {k: v for k, v in (("density", self.density),
-                                   ("min_side_margin", self.min_side_margin)) if v is not None}  # fmt: skip
-        return generate_clutter(self.seed, ClutterParams(**extra))
+        options = {"office": {"door_width": self.door_width},
+                   "clutter": {"density": self.density, "min_side_margin": self.min_side_margin},
+                   "shop": {}}[self.set]  # fmt: skip
+        return generate_world(self.set, self.seed, [option_text(key, value)
+                                                    for key, value in options.items() if value is not None])  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -161,7 +161,7 @@ def test_a_sweep_file_is_a_grid_or_a_seeded_sample_of_one(tmp_path):
 @pytest.mark.parametrize("change, where", [
     (("kinect: [160x120, 640x480]", "kinect: [160x120, big]"), "4:9: kinect: a resolution is WIDTHxHEIGHT"),
     (("seeds: 0-3", "seeds: 3-0"), "3:8: seeds: seed range '3-0' ends before it starts"),
-    (("probability=0.3", "probabilty=0.3"), "5:14: faults.1: 'sonar_dropout:probabilty=0.3': probability: "
+    (("probability=0.3", "probabilty=0.3"), "5:15: faults.1.0: 'sonar_dropout:probabilty=0.3': probability: "
                                               "Field required; probabilty: Extra inputs are not permitted"),
     (("[SCENARIO]", "[nowhere.yaml]"), "2:13: scenarios.0: no such file"),
 ])  # fmt: skip

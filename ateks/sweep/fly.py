@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import tempfile
 import time
 import traceback
+from pathlib import Path
 from typing import Any
 
 from ateks.sweep.plan import Run
@@ -25,10 +27,11 @@ def base_row(run: Run) -> dict[str, Any]:
     """What every row says of its run: which it is, and the command that flies it again."""
     config = run.config
     return {"key": run.key, "config": config.id, "label": config.label, "scenario": config.scenario,
+            "generator": config.generator or "", "world": run.world,
             "kinect": f"{config.kinect[0]}x{config.kinect[1]}" if config.kinect else "",
             "faults": ";".join(config.faults), "profile": config.profile or "",
             "sets": ";".join(config.sets), "seed": run.seed,
-            "refly": config.refly(run.seed)}
+            "refly": run.refly}
 
 
 def error_row(run: Run, reason: str, wall_time: float = 0.0) -> dict[str, Any]:
@@ -37,19 +40,39 @@ def error_row(run: Run, reason: str, wall_time: float = 0.0) -> dict[str, Any]:
             "wall_time": wall_time}
 
 
-def fly(run: Run) -> dict[str, Any]:
-    """The row of one run; an exception in it is an error row, not a lost sweep."""
+def _scenario(run: Run, folder: Path):
+    """The run's scenario: its file, or its generated world written into ``folder`` (checked
+    against the run's faults, which a sweep could not check before the world existed)."""
+    from ateks.faults import fault_problems
+    from ateks.generate.families import generate_world
     from ateks.overrides import with_overrides
     from ateks.scenario import load_scenario
+
+    config = run.config
+    if config.generator is None:
+        return with_overrides(load_scenario(config.scenario), config.sets)
+    _, path = generate_world(config.generator, run.world, config.generator_options).write(folder)
+    scenario = with_overrides(load_scenario(path), config.sets)
+    sonars = [mount.name for mount in scenario.spec.sim.sonar.mounts]
+    problems = fault_problems(config.fault_models(), scenario.world, sonars)
+    if problems:
+        index, key, message = problems[0]
+        raise ValueError(f"fault {config.faults[index]!r}: {key}: {message}")
+    return scenario
+
+
+def fly(run: Run) -> dict[str, Any]:
+    """The row of one run; an exception in it is an error row, not a lost sweep."""
     from ateks.session import run_scenario
 
     config, row = run.config, base_row(run)
     started = time.perf_counter()
     try:
-        scenario = with_overrides(load_scenario(config.scenario), config.sets)
-        result, metrics = run_scenario(scenario, seed=run.seed,
-                                       kinect=config.kinect, faults=config.fault_models(),
-                                       profile=config.profile)  # fmt: skip
+        with tempfile.TemporaryDirectory(prefix="ateks-sweep-") as folder:
+            scenario = _scenario(run, Path(folder))
+            result, metrics = run_scenario(scenario, seed=run.seed,
+                                           kinect=config.kinect, faults=config.fault_models(),
+                                           profile=config.profile)  # fmt: skip
     except Exception as exc:  # a row that says why, so the sweep goes on
         last = traceback.extract_tb(exc.__traceback__)[-1]
         return error_row(run, f"error: {type(exc).__name__}: {exc} ({last.filename}:{last.lineno})",

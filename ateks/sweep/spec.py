@@ -3,6 +3,8 @@
 ```yaml
 sweep: door-widths
 scenarios: [../worlds/teknopark/scenario1.yaml, ../worlds/teknopark/scenario2.yaml]
+generated:                                         # optional: worlds of a generator family
+  - {family: office, worlds: 0-99, options: {door_width: [0.8, 0.9]}}
 seeds: 0-49
 kinect: [160x120, 640x480]
 faults: [[], ["sonar_dropout:probability=0.3"]]   # fault sets: each is one axis value
@@ -16,11 +18,12 @@ import random
 from dataclasses import dataclass
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ateks.diagnostics import InputError
+from ateks.generate.families import FAMILIES, family_params, option_text
 from ateks.profiles import Profile
-from ateks.sweep.plan import Run, grid, parse_seeds
+from ateks.sweep.plan import GeneratedWorlds, Run, grid, parse_seeds
 from ateks.yamlsource import YamlDocument, load_yaml, referenced_file, validate
 
 
@@ -31,6 +34,48 @@ class Sample(BaseModel):
     seed: int = Field(0, ge=0, description="seed of the draw")
 
 
+def _check_seeds(value: str | list[int]) -> str | list[int]:
+    if isinstance(value, str):
+        parse_seeds(value)
+    elif any(seed < 0 for seed in value) or not value:
+        raise ValueError("seeds are at least one number >= 0")
+    return value
+
+
+def _seed_list(value: str | list[int]) -> list[int]:
+    return parse_seeds(value) if isinstance(value, str) else sorted(set(value))
+
+
+class Generator(BaseModel):
+    """Worlds of one generator family (as ``ateks generate FAMILY --seed W`` draws them)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    family: str = Field(description=f"generator family: {', '.join(FAMILIES)}")
+    worlds: str | list[int] = Field("0-9", description="world seeds: N, A-B, a comma list, or a list")
+    options: dict[str, float | list[float]] = Field(
+        default_factory=dict, description="generator options, as ateks generate takes them "
+        "(office: door_width, corridor_width; clutter: density, min_side_margin)")  # fmt: skip
+
+    @field_validator("family")
+    @classmethod
+    def _known(cls, value: str) -> str:
+        if value not in FAMILIES:
+            raise ValueError(f"unknown world generator {value!r} (known: {', '.join(FAMILIES)})")
+        return value
+
+    _worlds = field_validator("worlds")(_check_seeds)
+
+    @model_validator(mode="after")
+    def _options(self) -> Generator:
+        family_params(self.family, self.option_texts)
+        return self
+
+    @property
+    def option_texts(self) -> tuple[str, ...]:
+        return tuple(option_text(key, value) for key, value in sorted(self.options.items()))
+
+
 class SweepFile(BaseModel):
     """A whole sweep file; scenario paths are relative to it."""
 
@@ -38,7 +83,9 @@ class SweepFile(BaseModel):
 
     sweep: str = Field(description="the sweep's name")
     description: str = ""
-    scenarios: list[str] = Field(min_length=1, max_length=1000, description="scenario files")
+    scenarios: list[str] = Field(default_factory=list, max_length=1000, description="scenario files")
+    generated: list[Generator] = Field(default_factory=list, max_length=100,
+                                       description="generated worlds, each family over its seeds")
     seeds: str | list[int] = Field("0-9", description="N, A-B, a comma list of those, or a list")
     kinect: list[str] | None = Field(None, description="Kinect resolutions WxH (default: each scenario's)")
     profiles: list[Profile] | None = Field(None, description="behavior profiles (default: each scenario's)")
@@ -48,14 +95,13 @@ class SweepFile(BaseModel):
                                     description="fault sets (each KIND[:key=value,...] strings)")
     sample: Sample | None = Field(None, description="draw this many runs of the grid at random")
 
-    @field_validator("seeds")
-    @classmethod
-    def _seeds(cls, value: str | list[int]) -> str | list[int]:
-        if isinstance(value, str):
-            parse_seeds(value)
-        elif any(seed < 0 for seed in value) or not value:
-            raise ValueError("seeds are at least one number >= 0")
-        return value
+    _seeds = field_validator("seeds")(_check_seeds)
+
+    @model_validator(mode="after")
+    def _some_world(self) -> SweepFile:
+        if not self.scenarios and not self.generated:
+            raise ValueError("a sweep names scenarios, generated worlds or both")
+        return self
 
     @field_validator("kinect")
     @classmethod
@@ -80,12 +126,20 @@ def load_sweep(path: str | Path) -> SweepPlan:
 
 
 def check_sweep_document(doc: YamlDocument) -> SweepPlan:
-    from ateks.faults import fault_problems
+    from ateks.faults import fault_problems, parse_fault
     from ateks.scenario import load_scenario
-    from ateks.sweep.plan import Config
 
     spec = validate(doc, SweepFile)
     problems: list = []
+    fault_sets = []
+    for set_index, fault_set in enumerate(spec.faults):
+        fault_sets.append([])
+        for index_in_set, text in enumerate(fault_set):
+            try:
+                fault_sets[-1].append(parse_fault(text))
+            except ValueError as exc:
+                problems.append(doc.diagnostic(("faults", set_index, index_in_set), str(exc)))
+    faults_parse = not problems
     scenarios = []
     for index, name in enumerate(spec.scenarios):
         path, found = referenced_file(doc, ("scenarios", index), name)
@@ -99,12 +153,8 @@ def check_sweep_document(doc: YamlDocument) -> SweepPlan:
             continue
         scenarios.append(str(path))
         sonars = [mount.name for mount in loaded.spec.sim.sonar.mounts]
-        for set_index, fault_set in enumerate(spec.faults):
-            try:
-                models = Config(str(path), None, tuple(fault_set)).fault_models()
-            except ValueError as exc:
-                problems.append(doc.diagnostic(("faults", set_index), str(exc)))
-                continue
+        # A generated world is checked against the faults when it is flown: it does not exist yet.
+        for set_index, models in enumerate(fault_sets if faults_parse else ()):
             for index_in_set, key, message in fault_problems(models, loaded.world, sonars):
                 problems.append(doc.diagnostic(("faults", set_index, index_in_set), f"{key}: {message}"))
     from ateks.overrides import parse_set
@@ -117,11 +167,14 @@ def check_sweep_document(doc: YamlDocument) -> SweepPlan:
                 problems.append(doc.diagnostic(("sets", set_index, index_in_set), str(exc)))
     if problems:
         raise InputError(list(dict.fromkeys(problems)))
-    seeds = parse_seeds(spec.seeds) if isinstance(spec.seeds, str) else sorted(set(spec.seeds))
+    seeds = _seed_list(spec.seeds)
+    generated = [GeneratedWorlds(entry.family, tuple(_seed_list(entry.worlds)), entry.option_texts)
+                 for entry in spec.generated]  # fmt: skip
     resolutions = [tuple(int(p) for p in text.lower().split("x")) for text in spec.kinect] if spec.kinect \
         else [None]  # fmt: skip
     runs = grid(scenarios, seeds, resolutions, [tuple(fault_set) for fault_set in spec.faults],
-                list(spec.profiles) if spec.profiles else [None], [tuple(group) for group in spec.sets])
+                list(spec.profiles) if spec.profiles else [None], [tuple(group) for group in spec.sets],
+                generated)
     if spec.sample is not None and spec.sample.count < len(runs):
         chosen = sorted(random.Random(spec.sample.seed).sample(range(len(runs)), spec.sample.count))
         runs = [runs[index] for index in chosen]

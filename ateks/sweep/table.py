@@ -27,8 +27,8 @@ def wilson(successes: int, runs: int, z: float = Z95) -> tuple[float, float]:
 
 
 def write_parquet(rows: Iterable[dict[str, Any]], path: Path) -> Path:
-    """All rows, sorted by configuration then seed; columns a row lacks are null."""
-    ordered = sorted(rows, key=lambda row: (row["config"], row["seed"]))
+    """All rows, sorted by configuration, generated world and seed; columns a row lacks are null."""
+    ordered = sorted(rows, key=lambda row: (row["config"], row.get("world") or 0, row["seed"]))
     columns = list(dict.fromkeys(key for row in ordered for key in row))
     table = pa.Table.from_pylist([{key: row.get(key) for key in columns} for row in ordered])
     pq.write_table(table, path)
