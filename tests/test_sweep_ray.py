@@ -10,7 +10,7 @@ from ray.cluster_utils import Cluster  # noqa: E402
 from ateks.resources import REPO_ROOT  # noqa: E402
 from ateks.sweep.fly import fly  # noqa: E402
 from ateks.sweep.local import fly_local, load_rows  # noqa: E402
-from ateks.sweep.plan import Config, Run, grid  # noqa: E402
+from ateks.sweep.plan import Config, GeneratedWorlds, Run, grid  # noqa: E402
 from ateks.sweep.ray_backend import fly_ray  # noqa: E402
 
 SCENARIO1 = str(REPO_ROOT / "worlds" / "teknopark" / "scenario1.yaml")
@@ -21,8 +21,7 @@ WALL = ("wall_time", "real_time_factor")
 def cluster():
     nodes = Cluster(initialize_head=True, head_node_args={"num_cpus": 1})
     nodes.add_node(num_cpus=1)
-    ray.init(address=nodes.address, log_to_driver=False,
-             runtime_env={"env_vars": {"NUMBA_NUM_THREADS": "1"}})  # fmt: skip
+    ray.init(address=nodes.address, log_to_driver=False)
     yield nodes
     ray.shutdown()
     nodes.shutdown()
@@ -33,12 +32,13 @@ def without_wall_time(rows):
 
 
 def test_ray_tasks_give_the_local_pools_rows(cluster, tmp_path):
-    runs = grid([SCENARIO1], [0, 1], [(160, 120)], [()])
+    """A generated world among them: each node draws it for itself."""
+    runs = grid([SCENARIO1], [0, 1], [(160, 120)], [()], generated=[GeneratedWorlds("clutter", (4,))])
     fly_local(runs, tmp_path / "local", jobs=2)
     seen = []
     fly_ray(runs, tmp_path / "ray", cluster.address, done=seen.append)
     local, remote = load_rows(tmp_path / "local"), load_rows(tmp_path / "ray")
-    assert sorted(remote) == sorted(run.key for run in runs) and len(seen) == 2
+    assert sorted(remote) == sorted(run.key for run in runs) and len(seen) == 4
     assert all(row["status"] == "flown" and row["success"] for row in remote.values())
     assert without_wall_time(remote) == without_wall_time(local)
 

@@ -18,9 +18,12 @@ from ateks.sweep.plan import Run
 
 
 def _fly_one_thread(run: Run) -> Row:
-    """A task: one numba thread, as a local worker has (Ray starts its workers without the
-    driver's environment)."""
-    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+    """A task: one numba thread, as a local worker has. Set here rather than in a Ray runtime_env,
+    which would make Ray start a second set of workers for it (about a second more per sweep)."""
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")  # a worker that has not imported numba yet
+    import numba
+
+    numba.set_num_threads(1)  # and one that has (the setting is per thread)
     return fly(run)
 
 
@@ -34,8 +37,7 @@ def fly_ray(runs: Iterable[Run], folder: Path, address: str | None = None,
         raise RuntimeError("the ray backend needs Ray: pip install 'ateks[ray]'") from exc
     started_here = not ray.is_initialized()
     if started_here:
-        ray.init(address=address, log_to_driver=False,
-                 runtime_env={"env_vars": {"NUMBA_NUM_THREADS": "1"}})  # fmt: skip
+        ray.init(address=address, log_to_driver=False)
     task = ray.remote(num_cpus=1, max_retries=0)(_fly_one_thread)
     try:
         pending = {task.remote(run): run for run in runs}
