@@ -83,6 +83,16 @@ class Leg(BaseModel):
         return f"start_{self.kind}"
 
 
+def with_params(leg: Leg, params: dict[str, dict[str, Any]]) -> Leg:
+    """``leg`` with ``params`` (per behavior name) over its own: how ``--set`` reaches every leg,
+    the legs a goal's replan writes too."""
+    if not params:
+        return leg
+    merged = {**leg.params, **{owner: {**leg.params.get(owner, {}), **values}
+                               for owner, values in params.items()}}  # fmt: skip
+    return leg.model_copy(update={"params": merged})
+
+
 class MissionPlan(BaseModel):
     """The ordered legs of a mission."""
 

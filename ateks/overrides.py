@@ -2,7 +2,8 @@
 
 ``perception.<field>`` overrides the scenario's perception params; ``<behavior>.<param>`` (any
 installed behavior, a profile's variant too: ``paper_turn.tolerance_deg``) overrides that param for
-every leg of the mission, over what the scenario's legs say. VALUE is read as YAML (``0.3``,
+every leg of the mission, over what the scenario's legs say (and of every plan a goal mission's
+replan writes). VALUE is read as YAML (``0.3``,
 ``true``, ``[1, 2]``, a word). Every override is checked before anything flies.
 """
 
@@ -16,7 +17,7 @@ import yaml
 from pydantic import ValidationError
 
 from ateks.behavior import registry
-from ateks.mission import MissionPlan
+from ateks.mission import MissionPlan, with_params
 from ateks.perception import PerceptionParams
 from ateks.scenario import Scenario
 
@@ -57,11 +58,13 @@ def with_overrides(scenario: Scenario, sets: Iterable[str]) -> Scenario:
     for owner, name, value in parsed:
         if owner != "perception":
             params.setdefault(owner, {})[name] = value
-    legs = [leg.model_copy(update={"params": {**leg.params, **{
-        owner: {**leg.params.get(owner, {}), **values} for owner, values in params.items()}}})
-        for leg in scenario.mission.legs]  # fmt: skip
+    legs = [with_params(leg, params) for leg in scenario.mission.legs]
     try:
         tuned = PerceptionParams.model_validate({**scenario.perception.model_dump(), **perception})
     except ValidationError as exc:  # a pair of values that do not fit together
         raise ValueError(f"--set perception: {exc.errors()[0]['msg']}") from None
-    return dataclasses.replace(scenario, mission=MissionPlan(legs=legs), perception=tuned)
+    planner = scenario.planner
+    if planner is not None:  # a goal's replans write legs of their own: they get the params too
+        merged = {owner: {**planner.leg_params.get(owner, {}), **values} for owner, values in params.items()}
+        planner = dataclasses.replace(planner, leg_params={**planner.leg_params, **merged})
+    return dataclasses.replace(scenario, mission=MissionPlan(legs=legs), perception=tuned, planner=planner)

@@ -59,3 +59,16 @@ def test_a_sweep_takes_overrides_as_an_axis_and_refuses_bad_ones(tmp_path):
     spec.write_text(f"sweep: s\nscenarios: [{SCENARIO2}]\nsets:\n  - []\n  - [turn.gian=2]\n")
     done = CliRunner().invoke(app, ["check", str(spec)])
     assert done.exit_code == 2 and "sweep.yaml:5:" in done.output and "gian" in done.output
+
+
+def test_a_goal_missions_replan_keeps_the_overrides():
+    """The legs a replan writes (after a door failed) fly with the same --set as the first plan's."""
+    scenario = load_scenario(WORLDS / "blocked_door" / "scenario.yaml")
+    tuned = with_overrides(scenario, ["move_in_room.progress_time=50", "turn.gain=2"])
+    assert all(leg.params["move_in_room"]["progress_time"] == 50 for leg in tuned.mission.legs)
+    again = tuned.planner.fresh().replan((4.0, 2.5), "door-ac")
+    assert again.doors == ["door-ab", "door-bc"]
+    assert all(leg.params["move_in_room"]["progress_time"] == 50 and leg.params["turn"] == {"gain": 2}
+               for leg in again.legs)  # fmt: skip
+    plain = scenario.planner.fresh().replan((4.0, 2.5), "door-ac")
+    assert all("move_in_room" not in leg.params for leg in plain.legs)  # the scenario is not changed

@@ -25,7 +25,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.building.graph import BuildingGraph, GraphDoor
 from ateks.manoeuvring import ManoeuvreSettings
-from ateks.mission import Leg, project_on_line
+from ateks.mission import Leg, project_on_line, with_params
 from ateks.sim.world import Coordinate, NodeName
 from ateks.yamlsource import Loc
 
@@ -124,6 +124,8 @@ class GoalPlanner:
     closed: set[str] = field(default_factory=set)
     history: list[dict[str, Any]] = field(default_factory=list)
     last: PlannedMission | None = None
+    #: Behavior params over every leg it plans (``--set``), so a replan's legs keep them.
+    leg_params: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def foothold(self, point: Point, reach: float = 0.5, clearance: float | None = None) -> int:
         """Which component of the floor with ``clearance`` (a room leg's by default) holds
@@ -185,6 +187,7 @@ class GoalPlanner:
                             "corridor of the building graph")  # fmt: skip
         doors = self._route(start, start_region, point, target_region)
         legs, nodes, regions = self._legs(start, start_region, doors, point)
+        legs = [with_params(leg, self.leg_params) for leg in legs]
         planned = PlannedMission(legs, nodes, regions, [door.name for door in doors],
                                  (round(point[0], 3), round(point[1], 3)))  # fmt: skip
         self.history.append({"from": [round(start[0], 3), round(start[1], 3)],
