@@ -8,9 +8,10 @@ import importlib
 import os
 
 #: The modules whose numba kernels every run calls.
-KERNEL_MODULES = ("ateks.sim.kinect", "ateks.sim.raycast", "ateks.perception.grid",
+KERNEL_MODULES = ("ateks.sim.kinect", "ateks.sim.raycast", "ateks.sim.sonar", "ateks.perception.grid",
                   "ateks.perception.memory", "ateks.perception.forces", "ateks.perception.clearance",
-                  "ateks.geometry", "ateks.routing", "ateks.numsum")  # fmt: skip
+                  "ateks.perception.sectors", "ateks.perception.sonar", "ateks.geometry",
+                  "ateks.routing", "ateks.lattice", "ateks.numsum")  # fmt: skip
 
 
 def uncached_kernels() -> list[str]:

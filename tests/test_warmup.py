@@ -35,3 +35,12 @@ def test_a_run_without_recording_or_figures_imports_neither_rerun_nor_matplotlib
                           cwd=REPO_ROOT, check=False)  # fmt: skip
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "[]"
+
+
+def test_the_warm_up_check_looks_at_every_module_with_cached_kernels():
+    """A module whose kernels it skipped would compile silently on a first run."""
+    from ateks.warmup import KERNEL_MODULES
+
+    cached = {".".join(path.relative_to(REPO_ROOT).with_suffix("").parts)
+              for path in (REPO_ROOT / "ateks").rglob("*.py") if "njit(cache=True" in path.read_text()}
+    assert cached == set(KERNEL_MODULES)
