@@ -290,7 +290,7 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
     from ateks.profiles import PROFILES, profile_problems
     from ateks.scenario import check_scenario_document
     from ateks.session import Outputs, run_scenario
-    from ateks.warmup import uncached_kernels
+    from ateks.warmup import run_will_compile
 
     resolution = _resolution(kinect)
     _warn_broken_plugins()
@@ -330,7 +330,7 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
         metrics_file = Path(scratch.name) / "metrics.json" if scratch else json_file
         outputs = Outputs(rerun, plots, metrics_file)
     title = f"{loaded.spec.name} seed {used_seed}"
-    if uncached_kernels():
+    if run_will_compile():
         _say("compiling the sensor and perception kernels with numba: once on this machine, "
              "20-30 s; later runs load them from its cache")
     with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.fields[leg]}"),

@@ -7,7 +7,7 @@ from __future__ import annotations
 import importlib
 import os
 
-#: The modules whose numba kernels every run calls.
+#: The modules with cached numba kernels.
 KERNEL_MODULES = ("ateks.sim.kinect", "ateks.sim.raycast", "ateks.sim.sonar", "ateks.perception.grid",
                   "ateks.perception.memory", "ateks.perception.forces", "ateks.perception.clearance",
                   "ateks.perception.sectors", "ateks.perception.sonar", "ateks.geometry",
@@ -28,3 +28,15 @@ def uncached_kernels() -> list[str]:
             if index is not None and not os.path.exists(index):
                 missing.append(f"{module_name}.{name}")
     return missing
+
+
+#: A kernel every Kinect frame calls: while it has no cache index, this machine has not flown a
+#: run (or kinect.py changed), and the next run compiles. Kernels only some runs call (the threaded
+#: render and grid, the manoeuvre lattice) stay uncompiled after the others, so their absence
+#: says nothing about the next run.
+EVERY_RUN_KERNEL = "ateks.sim.kinect._prepare"
+
+
+def run_will_compile() -> bool:
+    """Whether the next run compiles its kernels first (20-30 s): the first run on a machine."""
+    return EVERY_RUN_KERNEL in uncached_kernels()

@@ -8,12 +8,13 @@ from ateks.resources import REPO_ROOT
 
 SCRIPT = """
 import numpy as np
-from ateks.warmup import uncached_kernels
-before = uncached_kernels()
+from ateks.warmup import run_will_compile, uncached_kernels
+before, first = uncached_kernels(), run_will_compile()
 from ateks.sim import kinect
 kinect._row_offsets(np.zeros(3, np.int64))  # compiles one small kernel into the cache
 after = uncached_kernels()
-print(len(before), "ateks.sim.kinect._render_serial" in before, "ateks.sim.kinect._row_offsets" in after)
+print(len(before), "ateks.sim.kinect._render_serial" in before, "ateks.sim.kinect._row_offsets" in after,
+      first)
 """
 
 
@@ -22,8 +23,32 @@ def test_an_empty_numba_cache_lists_every_kernel_and_a_compiled_one_leaves_the_l
     done = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True,
                           cwd=tmp_path, check=False)  # fmt: skip
     assert done.returncode == 0, done.stderr
-    count, render_listed, compiled_listed = done.stdout.split()
-    assert int(count) >= 8 and render_listed == "True" and compiled_listed == "False"
+    count, render_listed, compiled_listed, first = done.stdout.split()
+    assert int(count) >= 8 and render_listed == "True" and compiled_listed == "False" and first == "True"
+
+
+WARM_SCRIPT = """
+import numpy as np
+from ateks.geometry import Pose2D
+from ateks.resources import WORLDS
+from ateks.sim.kinect import Kinect, KinectSpec
+from ateks.sim.obstacles import compile_obstacles
+from ateks.sim.world import load_world
+from ateks.warmup import run_will_compile, uncached_kernels
+world = compile_obstacles(load_world(WORLDS / "teknopark" / "world.yaml"))
+Kinect(KinectSpec(width=16, height=12), world, np.random.default_rng(0)).render(Pose2D(2.0, 2.0, 0.0))
+print(run_will_compile(), "ateks.sim.kinect._render_parallel" in uncached_kernels())
+"""
+
+
+def test_a_cache_that_served_a_frame_does_not_announce_compiling_though_kernels_are_left(tmp_path):
+    """A one-thread run never calls the threaded kernels, so they stay uncompiled: the compile
+    message is for a first run (it used to show on every run for them)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path), "PYTHONPATH": str(REPO_ROOT)}
+    done = subprocess.run([sys.executable, "-c", WARM_SCRIPT], env=env, capture_output=True,
+                          text=True, cwd=tmp_path, check=False)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["False", "True"]
 
 
 def test_a_run_without_recording_or_figures_imports_neither_rerun_nor_matplotlib():
