@@ -76,10 +76,12 @@ class Manoeuvring:
         self.boxed_in = False
 
     def update(self, pose: Pose2D, route: np.ndarray | None, grid: ClearanceGrid | None,
-               obstacles: np.ndarray) -> None:  # fmt: skip
+               obstacles: np.ndarray, turn_blocked: bool = False) -> None:  # fmt: skip
         """Called when the route was planned again among ``obstacles`` (world frame): keep the
         manoeuvre the chair follows while it is on it and it is open, else plan one through the
-        route's tight stretch ahead, if it has one."""
+        route's tight stretch ahead, if it has one, or through its start when the route leads
+        behind a chair that cannot turn where it stands (``turn_blocked``: a chair facing the
+        dead end of an aisle wider than a tight one but narrower than its turn)."""
         if route is None or grid is None:
             self.drop()
             return
@@ -89,6 +91,9 @@ class Manoeuvring:
             if not self._strayed(pose) and self._still_open(lattice, pose):
                 return
         stretch = self.tight_stretch(grid, route)
+        turning = stretch is None and turn_blocked and self._behind(pose, route)
+        if turning:
+            stretch = self._opening(route)
         if stretch is None:
             self.drop()
             return
@@ -102,6 +107,9 @@ class Manoeuvring:
                                                     (pose.x + reach, pose.y + reach)]))  # fmt: skip
             self.manoeuvre = self._lattice(wide, obstacles, inside=True).plan(
                 start, (float(route[-1, 0]), float(route[-1, 1])), self.settings.goal_radius)
+        if self.manoeuvre is None and turning:  # the route is open: the fields may still get out
+            self.drop()
+            return
         self.tracker = ManoeuvreTracker(self.manoeuvre, self.settings.track()) if self.manoeuvre else None
         self.boxed_in = self.manoeuvre is None
         self.plans += self.manoeuvre is not None
@@ -123,6 +131,21 @@ class Manoeuvring:
                 break
             end = index
         last = min(int(np.searchsorted(along, along[end] + s.run_out)), len(route) - 1)
+        return route[: last + 1]
+
+    def _behind(self, pose: Pose2D, route: np.ndarray) -> bool:
+        """Whether the route, a footprint's length on, lies behind the chair: a way to the side
+        the chair drives onto along an arc, one behind it needs a turn on the spot or reversing."""
+        along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(route, axis=0).T))))
+        ahead = route[min(int(np.searchsorted(along, self.settings.length)), len(route) - 1)]
+        bearing = math.atan2(ahead[1] - pose.y, ahead[0] - pose.x)
+        return abs(float(wrap_angle(bearing - pose.theta))) > math.pi / 2
+
+    def _opening(self, route: np.ndarray) -> np.ndarray:
+        """The route's first ``horizon`` plus ``run_out``: where a manoeuvre turns the chair."""
+        s = self.settings
+        along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(route, axis=0).T))))
+        last = min(int(np.searchsorted(along, s.horizon + s.run_out)), len(route) - 1)
         return route[: last + 1]
 
     def left(self, pose: Pose2D, goal: tuple[float, float]) -> float | None:

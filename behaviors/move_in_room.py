@@ -234,7 +234,8 @@ class MoveInRoom(Behavior):
             self._plan(pose, goal, obstacles)
             self.planned_at = observation.time
             if p.manoeuvre:
-                self.manoeuvring.update(pose, self.route, self.grid, obstacles)
+                self.manoeuvring.update(pose, self.route, self.grid, obstacles,
+                                        turn_blocked=not self._can_turn(pose, sensed))  # fmt: skip
         if self.route is None or self.grid is None:
             return None
         ahead = self._route_ahead(pose)
