@@ -121,7 +121,7 @@ class Manoeuvring:
         s = self.settings
         if len(route) < 2:
             return None
-        along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(route, axis=0).T))))
+        along = _along(route)
         tight = np.flatnonzero(grid.at(route) < s.tight_clearance)
         if len(tight) == 0 or along[tight[0]] > s.horizon:
             return None
@@ -130,23 +130,18 @@ class Manoeuvring:
             if along[index] - along[end] > s.rejoin:
                 break
             end = index
-        last = min(int(np.searchsorted(along, along[end] + s.run_out)), len(route) - 1)
-        return route[: last + 1]
+        return route[: _reached(along, along[end] + s.run_out) + 1]
 
     def _behind(self, pose: Pose2D, route: np.ndarray) -> bool:
         """Whether the route, a footprint's length on, lies behind the chair: a way to the side
         the chair drives onto along an arc, one behind it needs a turn on the spot or reversing."""
-        along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(route, axis=0).T))))
-        ahead = route[min(int(np.searchsorted(along, self.settings.length)), len(route) - 1)]
+        ahead = route[_reached(_along(route), self.settings.length)]
         bearing = math.atan2(ahead[1] - pose.y, ahead[0] - pose.x)
         return abs(float(wrap_angle(bearing - pose.theta))) > math.pi / 2
 
     def _opening(self, route: np.ndarray) -> np.ndarray:
         """The route's first ``horizon`` plus ``run_out``: where a manoeuvre turns the chair."""
-        s = self.settings
-        along = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(route, axis=0).T))))
-        last = min(int(np.searchsorted(along, s.horizon + s.run_out)), len(route) - 1)
-        return route[: last + 1]
+        return route[: _reached(_along(route), self.settings.horizon + self.settings.run_out) + 1]
 
     def left(self, pose: Pose2D, goal: tuple[float, float]) -> float | None:
         """The way left along the manoeuvre from the chair and on from its end to ``goal``; None
@@ -212,3 +207,13 @@ class Manoeuvring:
         poses = self.manoeuvre.poses
         nearest = int(np.argmin(np.hypot(poses[:, 0] - pose.x, poses[:, 1] - pose.y)))
         return all(lattice.fits(x, y, theta) for x, y, theta in poses[nearest + 1:])
+
+
+def _along(route: np.ndarray) -> np.ndarray:
+    """The distance along ``route`` to each of its points."""
+    return np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(route, axis=0).T))))
+
+
+def _reached(along: np.ndarray, distance: float) -> int:
+    """The index of the first point ``distance`` along the route (its last one, if shorter)."""
+    return min(int(np.searchsorted(along, distance)), len(along) - 1)

@@ -83,14 +83,15 @@ class Leg(BaseModel):
         return f"start_{self.kind}"
 
 
+def merged_params(base: dict[str, dict[str, Any]], over: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Params per behavior name: ``over``'s values over ``base``'s, owner by owner."""
+    return {**base, **{owner: {**base.get(owner, {}), **values} for owner, values in over.items()}}
+
+
 def with_params(leg: Leg, params: dict[str, dict[str, Any]]) -> Leg:
     """``leg`` with ``params`` (per behavior name) over its own: how ``--set`` reaches every leg,
     the legs a goal's replan writes too."""
-    if not params:
-        return leg
-    merged = {**leg.params, **{owner: {**leg.params.get(owner, {}), **values}
-                               for owner, values in params.items()}}  # fmt: skip
-    return leg.model_copy(update={"params": merged})
+    return leg.model_copy(update={"params": merged_params(leg.params, params)}) if params else leg
 
 
 class MissionPlan(BaseModel):

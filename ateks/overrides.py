@@ -17,7 +17,7 @@ import yaml
 from pydantic import ValidationError
 
 from ateks.behavior import registry
-from ateks.mission import MissionPlan, with_params
+from ateks.mission import MissionPlan, merged_params, with_params
 from ateks.perception import PerceptionParams
 from ateks.scenario import Scenario
 
@@ -65,6 +65,5 @@ def with_overrides(scenario: Scenario, sets: Iterable[str]) -> Scenario:
         raise ValueError(f"--set perception: {exc.errors()[0]['msg']}") from None
     planner = scenario.planner
     if planner is not None:  # a goal's replans write legs of their own: they get the params too
-        merged = {owner: {**planner.leg_params.get(owner, {}), **values} for owner, values in params.items()}
-        planner = dataclasses.replace(planner, leg_params={**planner.leg_params, **merged})
+        planner = dataclasses.replace(planner, leg_params=merged_params(planner.leg_params, params))
     return dataclasses.replace(scenario, mission=MissionPlan(legs=legs), perception=tuned, planner=planner)

@@ -24,19 +24,24 @@ def uncached_kernels() -> list[str]:
         for name, value in vars(module).items():
             if not isinstance(value, Dispatcher) or value.targetoptions.get("inline") == "always":
                 continue
-            index = getattr(getattr(getattr(value, "_cache", None), "_cache_file", None), "_index_path", None)
-            if index is not None and not os.path.exists(index):
+            if _uncached(value):
                 missing.append(f"{module_name}.{name}")
     return missing
 
 
-#: A kernel every Kinect frame calls: while it has no cache index, this machine has not flown a
-#: run (or kinect.py changed), and the next run compiles. Kernels only some runs call (the threaded
-#: render and grid, the manoeuvre lattice) stay uncompiled after the others, so their absence
-#: says nothing about the next run.
-EVERY_RUN_KERNEL = "ateks.sim.kinect._prepare"
+def _uncached(kernel) -> bool:
+    """Whether a cached kernel has no index in numba's cache yet."""
+    index = getattr(getattr(getattr(kernel, "_cache", None), "_cache_file", None), "_index_path", None)
+    return index is not None and not os.path.exists(index)
 
 
 def run_will_compile() -> bool:
-    """Whether the next run compiles its kernels first (20-30 s): the first run on a machine."""
-    return EVERY_RUN_KERNEL in uncached_kernels()
+    """Whether the next run compiles its kernels first (20-30 s): the first run on a machine.
+
+    It asks of one kernel every Kinect frame calls: while that has no cache index, this machine
+    has not flown a run (or kinect.py changed). Kernels only some runs call (the threaded render
+    and grid, the manoeuvre lattice) stay uncompiled after the others, so their absence says
+    nothing about the next run."""
+    from ateks.sim.kinect import _prepare
+
+    return _uncached(_prepare)
