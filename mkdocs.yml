@@ -18,6 +18,7 @@ nav:
   - Maps: maps.md
   - Goals: goals.md
   - Testing: testing.md
+  - Architecture: architecture.md
   - CLI reference: cli.md
 markdown_extensions:
   - tables

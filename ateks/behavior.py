@@ -120,7 +120,7 @@ class Observation:
     frame, for planning routes; older cells have drifted with the pose estimate, so they are for
     where to go, not for how close the chair is.
     ``odometry``: the encoders' distance along the estimate's heading (see
-    :class:`ateks.localization.Odometry`): smooth where the estimate's position jumps with each
+    :class:`ateks.navigation.localization.Odometry`): smooth where the estimate's position jumps with each
     fix, for holding something sensed a few seconds ago in place relative to the chair. It is
     ``pose`` when not given.
 

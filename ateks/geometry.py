@@ -55,6 +55,25 @@ def segment_points(a: tuple[float, float], b: tuple[float, float], spacing: floa
     return np.asarray(a, float) + t * (np.asarray(b, float) - np.asarray(a, float))
 
 
+def polyline_faces(points, thickness: float) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Both faces of each segment of a thick polyline (a wall), half the thickness off its centre
+    line; zero-length segments have none.
+
+    >>> polyline_faces(((0.0, 0.0), (2.0, 0.0)), 0.2)
+    [((0.0, 0.1), (2.0, 0.1)), ((0.0, -0.1), (2.0, -0.1))]
+    """
+    faces = []
+    for a, b in zip(points, points[1:], strict=False):
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        length = math.hypot(dx, dy)
+        if length < 1e-9:
+            continue
+        nx, ny = -dy / length * thickness / 2, dx / length * thickness / 2
+        faces.append(((a[0] + nx, a[1] + ny), (b[0] + nx, b[1] + ny)))
+        faces.append(((a[0] - nx, a[1] - ny), (b[0] - nx, b[1] - ny)))
+    return faces
+
+
 def footprint_outline(length: float, width: float, along: int = 9, across: int = 5) -> np.ndarray:
     """Points spread along the outline of a ``length`` x ``width`` rectangle centred on the origin."""
     xs = np.linspace(-length / 2, length / 2, along)

@@ -14,17 +14,19 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from ateks.files.yamlsource import Loc
 from ateks.geometry import Pose2D
 from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
-from ateks.profiles import Profile
 from ateks.sim.world import NodeName, Point, WorldFile
-from ateks.yamlsource import Loc
 
 #: The collision check distance of a leg that sets none, by kind (the paper: doorway passing,
 #: moving in a room and following a corridor need different spaces), else ``DEFAULT_MIN_DISTANCE``.
 KIND_MIN_DISTANCE = {"doorway_passing": 0.03, "parking": 0.04, "turn": 0.04, "move_in_room": 0.12}
 DEFAULT_MIN_DISTANCE = 0.25
+
+#: The behavior profiles a scenario or leg may name (``ateks.profiles`` picks their classes).
+Profile = Literal["default", "paper"]
 
 
 class Leg(BaseModel):

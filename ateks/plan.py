@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ateks.geometry import segment_points
+from ateks.geometry import polyline_faces, segment_points
 
 if TYPE_CHECKING:
     from ateks.sim.world import WorldFile
@@ -32,16 +32,7 @@ class PlanWall:
 
     def faces(self) -> list[Segment]:
         """Both faces of each segment, half the thickness off the centre line."""
-        faces: list[Segment] = []
-        for a, b in zip(self.points, self.points[1:], strict=False):
-            dx, dy = b[0] - a[0], b[1] - a[1]
-            length = math.hypot(dx, dy)
-            if length < 1e-9:
-                continue
-            nx, ny = -dy / length * self.thickness / 2, dx / length * self.thickness / 2
-            faces.append(((a[0] + nx, a[1] + ny), (b[0] + nx, b[1] + ny)))
-            faces.append(((a[0] - nx, a[1] - ny), (b[0] - nx, b[1] - ny)))
-        return faces
+        return polyline_faces(self.points, self.thickness)
 
     def outline(self) -> list[Segment]:
         """The wall's whole outline as the simulator builds it: each segment's faces run on half

@@ -10,16 +10,16 @@ profile changes control laws and never the chart.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Literal, get_args
+from typing import TYPE_CHECKING, get_args
 
 from pydantic import BaseModel
 
 from ateks.behavior import Behavior, registry
+from ateks.mission import Profile
 
 if TYPE_CHECKING:
     from ateks.chart.loader import Chart
 
-Profile = Literal["default", "paper"]
 PROFILES: tuple[str, ...] = get_args(Profile)
 DEFAULT_PROFILE = "default"
 

@@ -28,15 +28,14 @@ from ateks.chart.runtime import ChartRuntime
 from ateks.chart.schema import TIMEOUT, TimedEvent
 from ateks.chart.scope import Scope
 from ateks.geometry import Pose2D
-from ateks.localization import Odometry, PoseFilter
 from ateks.mission import Leg, MissionCursor, MissionPlan
+from ateks.navigation.localization import Odometry, PoseFilter
 from ateks.perception import NearFieldMemory, PerceptionParams
 from ateks.plan import BuildingPlan
 from ateks.plant import Plant
 from ateks.profiles import DEFAULT_PROFILE, PROFILES, rebind, variants
 from ateks.readings import PlantFrame
-from ateks.record.tick import ChartEvent, Recorder, TickRecord
-from ateks.sim.physics import Contact
+from ateks.record.tick import ChartEvent, Recorder, RunResult, StateInterval, TickRecord
 from ateks.sim.world import WorldFile
 
 if TYPE_CHECKING:
@@ -44,38 +43,6 @@ if TYPE_CHECKING:
 
 #: Chart steps one tick may take before the runner calls it a livelock.
 MAX_MICROSTEPS = 32
-
-
-@dataclass(frozen=True)
-class StateInterval:
-    """A state was active from ``start`` to ``end`` (simulated seconds)."""
-
-    state: str
-    start: float
-    end: float
-
-
-@dataclass
-class RunResult:
-    """What a run produced, as arrays over ticks plus the chart's history."""
-
-    success: bool
-    reason: str
-    time: np.ndarray
-    pose: np.ndarray
-    estimate: np.ndarray
-    command: np.ndarray
-    measured: np.ndarray
-    drivers: list[str | None]
-    events: list[ChartEvent]
-    intervals: list[StateInterval]
-    contacts: list[Contact]
-    interrupted: bool = False
-    data: dict[str, Any] = field(default_factory=dict)
-    data_changes: list[DataChange] = field(default_factory=list)
-    #: Wall seconds the chart's side of the ticks took (events, transitions, arbitration; the
-    #: behaviors' steps left out), for ``ateks bench scenario``'s ``chart_step_us``.
-    chart_seconds: float = 0.0
 
 
 class Fault(RuntimeError):

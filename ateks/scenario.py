@@ -18,8 +18,15 @@ from ateks.chart.checks import outside_events
 from ateks.chart.data import ChartData
 from ateks.chart.loader import Chart, load_chart
 from ateks.chart.schema import TimedEvent
-from ateks.diagnostics import InputError
 from ateks.faults import Fault, fault_problems
+from ateks.files.diagnostics import InputError
+from ateks.files.yamlsource import (
+    YamlDocument,
+    load_yaml,
+    referenced_file,
+    validate,
+    validation_diagnostics,
+)
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
@@ -27,13 +34,6 @@ from ateks.plan import BuildingPlan
 from ateks.profiles import DEFAULT_PROFILE, PROFILES, Profile, profile_problems, rebind, variants
 from ateks.sim.simulation import SimSpec
 from ateks.sim.world import Coordinate, NodeName, WorldFile, load_world
-from ateks.yamlsource import (
-    YamlDocument,
-    load_yaml,
-    referenced_file,
-    validate,
-    validation_diagnostics,
-)
 
 
 class StartPose(BaseModel):

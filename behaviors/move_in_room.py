@@ -4,7 +4,7 @@ Attraction to the next waypoint (eq. 5), repulsion from the Kinect sectors withi
 front sonars (eq. 3-4), w by the ratio of wmax. Additions to the paper keep it
 out of local minima in clutter: where the straight way to the goal is not free of what was sensed,
 the attraction points at a route searched through the obstacles seen during the leg
-(``ateks.routing``), else along the free heading nearest the goal (a VFH-style profile of the
+(``ateks.navigation.routing``), else along the free heading nearest the goal (a VFH-style profile of the
 near-field obstacle memory, which also covers what the Kinect no longer sees); remembered obstacles
 beside the chair push it away, and the speed is Vmax times the resultant's
 forward share, cut only by what blocks the way straight ahead. Ends inside the eps neighbourhood of
@@ -30,7 +30,8 @@ from ateks.behaviors.navigation import (
     way_left,
 )
 from ateks.geometry import Pose2D, wrap_angle
-from ateks.manoeuvring import ManoeuvreSettings, Manoeuvring
+from ateks.navigation.manoeuvring import ManoeuvreSettings, Manoeuvring
+from ateks.navigation.routing import ClearanceGrid, KnownWalls, RouteCosts, carrot, plan_route
 from ateks.perception import (
     free_distances,
     goal_in_robot_frame,
@@ -40,7 +41,6 @@ from ateks.perception import (
     velocity_command,
 )
 from ateks.plan import BuildingPlan
-from ateks.routing import ClearanceGrid, KnownWalls, RouteCosts, carrot, plan_route
 
 FRONT_SONARS = {"front": 0.5, "front_left": 0.5, "front_right": 0.5, "left": 0.3, "right": 0.3}
 HEADINGS = np.radians(np.arange(-90.0, 90.1, 5.0))

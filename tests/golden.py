@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
 

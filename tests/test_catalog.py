@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from ateks.behavior import registry
 from ateks.cli import app
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from tests.chart.test_plugins import install_plugin
 
 

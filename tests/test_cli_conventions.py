@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from ateks.cli import app
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 
 
 def test_version_prints_the_installed_version():
@@ -108,7 +108,7 @@ def test_shell_completion_can_be_installed():
 
 def test_a_built_in_file_is_named_by_its_short_name(tmp_path, monkeypatch):
     """`ateks run teknopark/scenario1` from any folder, as a wheel install is used."""
-    from ateks.resources import WORLDS, builtin
+    from ateks.files.resources import WORLDS, builtin
 
     assert builtin(Path("teknopark/scenario1")) == WORLDS / "teknopark" / "scenario1.yaml"
     assert builtin(Path("teknopark/world.yaml")) == WORLDS / "teknopark" / "world.yaml"

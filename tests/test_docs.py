@@ -6,8 +6,8 @@ import pytest
 from annotated_types import Ge, Gt, Le, Lt, MaxLen, MinLen
 
 from ateks.behavior import registry
+from ateks.files.resources import REPO_ROOT
 from ateks.perception.params import PerceptionParams
-from ateks.resources import REPO_ROOT
 
 BEHAVIORS = (REPO_ROOT / "docs" / "behaviors.md").read_text()
 PERCEPTION = (REPO_ROOT / "docs" / "perception.md").read_text()

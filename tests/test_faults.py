@@ -8,9 +8,9 @@ import pytest
 from pydantic import TypeAdapter
 
 from ateks.faults import Fault, FaultyPlant
+from ateks.files.resources import DEFAULT_CHART
 from ateks.geometry import Pose2D
 from ateks.plant import KinematicPlant
-from ateks.resources import DEFAULT_CHART
 from ateks.sim.world import WorldFile
 from tests.behaviors.harness import fly
 

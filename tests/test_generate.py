@@ -4,6 +4,7 @@ import math
 
 import pytest
 
+from ateks.bench.nav import NavCase, summarise
 from ateks.generate import (
     ClutterParams,
     NotPassable,
@@ -14,7 +15,6 @@ from ateks.generate import (
     generate_shop,
 )
 from ateks.generate.route import clearance_map, widest_route
-from ateks.navbench import NavCase, summarise
 from ateks.scenario import load_scenario
 from ateks.sim.world import WorldFile
 
@@ -84,7 +84,7 @@ def test_bench_command_refiles_one_case_and_rates_add_up():
     case = NavCase("clutter", 7, pose_noise=True, kinect=(160, 120), density=0.3)
     assert case.command() == ("ateks bench nav --set clutter --count 1 --seed 7 --pose-noise "
                               "--kinect 160x120 --density 0.3")  # fmt: skip
-    from ateks.navbench import NavOutcome
+    from ateks.bench.nav import NavOutcome
 
     outcomes = [NavOutcome(case, True, False, "ok", 10.0, {}),
                 NavOutcome(case, False, True, "collision", 5.0, {}),
@@ -98,9 +98,9 @@ def test_bench_nav_prints_each_failures_reason_as_it_lands(monkeypatch):
     """A bench stopped half way keeps the reasons it has printed: each progress line carries it."""
     from typer.testing import CliRunner
 
-    import ateks.navbench
+    import ateks.bench.nav
+    from ateks.bench.nav import NavOutcome
     from ateks.cli import app
-    from ateks.navbench import NavOutcome
 
     def canned(cases, jobs, report):
         outcomes = [NavOutcome(cases[0], True, False, "mission accomplished", 30.0, {}),
@@ -109,7 +109,7 @@ def test_bench_nav_prints_each_failures_reason_as_it_lands(monkeypatch):
             report(outcome)
         return outcomes
 
-    monkeypatch.setattr(ateks.navbench, "run_bench", canned)
+    monkeypatch.setattr(ateks.bench.nav, "run_bench", canned)
     done = CliRunner().invoke(app, ["bench", "nav", "--set", "clutter", "--count", "2"])
     assert done.exit_code == 0, done.output
     assert "[1/2] seed 0: ok 30.0 s\n" in done.output

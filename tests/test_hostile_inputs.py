@@ -13,10 +13,10 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from ateks.cli import app
-from ateks.diagnostics import InputError
-from ateks.inputs import check_file
-from ateks.resources import REPO_ROOT
-from ateks.yamlsource import MAX_DEPTH, MAX_VALUES
+from ateks.files.diagnostics import InputError
+from ateks.files.inputs import check_file
+from ateks.files.resources import REPO_ROOT
+from ateks.files.yamlsource import MAX_DEPTH, MAX_VALUES
 
 LOCATED = re.compile(r"^.+:\d+:\d+: \S")
 TEKNOPARK = REPO_ROOT / "worlds" / "teknopark"
@@ -96,7 +96,7 @@ def test_a_merge_key_merges_and_what_the_mapping_says_itself_wins(tmp_path):
     with pytest.raises(InputError) as error:  # `base` is no world key: the merge itself parsed
         check_file(path)
     assert [d.path for d in error.value.diagnostics] == ["base"]
-    from ateks.yamlsource import load_yaml
+    from ateks.files.yamlsource import load_yaml
 
     door = load_yaml(path).data["doors"][0]
     assert door == {"center": [4.0, 6.0], "width": 0.9, "name": "door-a"}
@@ -175,7 +175,7 @@ def test_mutated_shipped_files_are_accepted_or_located_errors(tmp_path_factory, 
 def test_the_value_bound_is_exact_and_counts_an_aliased_scalar_once_per_use(tmp_path):
     """MAX_VALUES values load; one more is refused. The root list counts as a value, and each
     alias of an anchored scalar counts one."""
-    from ateks.yamlsource import MAX_VALUES, parse_yaml
+    from ateks.files.yamlsource import MAX_VALUES, parse_yaml
 
     at_bound = "- " + "\n- ".join(["1"] * (MAX_VALUES - 1))
     assert len(parse_yaml(at_bound, "f.yaml").data) == MAX_VALUES - 1
@@ -188,7 +188,7 @@ def test_the_value_bound_is_exact_and_counts_an_aliased_scalar_once_per_use(tmp_
 
 
 def test_an_empty_file_and_a_control_character_after_a_blank_first_line_are_located():
-    from ateks.yamlsource import parse_yaml
+    from ateks.files.yamlsource import parse_yaml
 
     for text, where in (("", (1, 1)), ("\n\x07", (2, 1))):
         with pytest.raises(InputError) as caught:

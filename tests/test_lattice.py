@@ -6,10 +6,17 @@ import math
 import numpy as np
 import pytest
 
-from ateks.lattice import FORWARD, REVERSE, TURN, FootprintLattice, LatticeParams, heading_index
+from ateks.files.resources import REPO_ROOT
+from ateks.navigation.lattice import (
+    FORWARD,
+    REVERSE,
+    TURN,
+    FootprintLattice,
+    LatticeParams,
+    heading_index,
+)
+from ateks.navigation.routing import ClearanceGrid
 from ateks.plan import BuildingPlan
-from ateks.resources import REPO_ROOT
-from ateks.routing import ClearanceGrid
 from ateks.sim.world import load_world
 
 PARAMS = LatticeParams(length=1.1, width=0.65, side_margin=0.09, end_margin=0.16, comfort=0.1,
@@ -86,7 +93,7 @@ def test_a_tight_route_with_no_way_for_the_footprint_leaves_the_chair_boxed_in()
     """A route through a 0.8 m gap (open for a point, not for the chair and its margins): no
     manoeuvre, near the route or searched wider, so the behavior stands instead of steering."""
     from ateks.geometry import Pose2D
-    from ateks.manoeuvring import ManoeuvreSettings, Manoeuvring
+    from ateks.navigation.manoeuvring import ManoeuvreSettings, Manoeuvring
 
     wall = np.array([(x, 0.0) for x in np.linspace(-3.0, 3.0, 121) if abs(x) >= 0.4 - 1e-9])
     route = np.array([(0.0, -1.5 + 0.1 * i) for i in range(31)])

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ateks.geometry import Pose2D
-from ateks.localization import Odometry, PoseFilter
+from ateks.navigation.localization import Odometry, PoseFilter
 
 
 def test_filter_is_smoother_than_the_fixes_and_does_not_drift():

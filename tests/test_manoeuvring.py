@@ -8,9 +8,9 @@ import numpy as np
 
 from ateks.generate import generate_shop
 from ateks.geometry import Pose2D
-from ateks.lattice import REVERSE, FootprintLattice
-from ateks.manoeuvring import ManoeuvreSettings, Manoeuvring
-from ateks.routing import ClearanceGrid
+from ateks.navigation.lattice import REVERSE, FootprintLattice
+from ateks.navigation.manoeuvring import ManoeuvreSettings, Manoeuvring
+from ateks.navigation.routing import ClearanceGrid
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
 

@@ -5,11 +5,11 @@ import pytest
 from typer.testing import CliRunner
 
 from ateks.cli import app
-from ateks.diagnostics import InputError
+from ateks.files.diagnostics import InputError
+from ateks.files.resources import REPO_ROOT
 from ateks.mission import Leg, MissionCursor, MissionPlan, door_control_points
 from ateks.plan import BuildingPlan
 from ateks.plant import KinematicPlant
-from ateks.resources import REPO_ROOT
 from ateks.runner import Runner
 from ateks.scenario import load_scenario
 from ateks.sim.world import load_world

@@ -7,8 +7,8 @@ import pytest
 from typer.testing import CliRunner
 
 from ateks.cli import app
+from ateks.files.resources import WORLDS
 from ateks.overrides import parse_set, with_overrides
-from ateks.resources import WORLDS
 from ateks.scenario import load_scenario
 from ateks.sweep.plan import grid
 

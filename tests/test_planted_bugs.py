@@ -3,7 +3,7 @@ refactor that moves an anchor must move the plant with it, or the check would pl
 
 import pytest
 
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from tests.mutation.planted import PLANTS, planted_source
 
 

@@ -9,11 +9,11 @@ from typer.testing import CliRunner
 from ateks.behavior import registry
 from ateks.chart.loader import load_chart
 from ateks.cli import app
-from ateks.diagnostics import InputError
+from ateks.files.diagnostics import InputError
+from ateks.files.resources import REPO_ROOT
 from ateks.mission import Leg
 from ateks.plant import SimulatedPlant
 from ateks.profiles import PROFILES, profile_problems, variants
-from ateks.resources import REPO_ROOT
 from ateks.runner import Fault, Runner
 from ateks.scenario import load_scenario
 from ateks.sim import SimSpec, Simulation

@@ -8,11 +8,11 @@ from PIL import Image
 from typer.testing import CliRunner
 
 from ateks.cli import app
-from ateks.diagnostics import InputError
+from ateks.files.diagnostics import InputError
+from ateks.files.resources import REPO_ROOT
 from ateks.maps.importer import import_rosmap
 from ateks.maps.rosmap import read_rosmap
 from ateks.maps.trace import trace_walls
-from ateks.resources import REPO_ROOT
 from ateks.sim.world import load_world
 
 FREE, OCCUPIED, UNKNOWN = 254, 0, 205

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from ateks.routing import ClearanceGrid, RouteCosts, carrot, plan_route
+from ateks.navigation.routing import ClearanceGrid, RouteCosts, carrot, plan_route
 
 
 def wall(a: tuple[float, float], b: tuple[float, float], spacing: float = 0.05) -> np.ndarray:
@@ -98,7 +98,7 @@ def test_a_thick_walls_points_run_round_its_ends_as_the_simulator_builds_it():
 def test_sensed_points_on_a_walls_face_are_the_wall_and_others_are_kept():
     import numpy as np
 
-    from ateks.routing import KnownWalls
+    from ateks.navigation.routing import KnownWalls
 
     walls = KnownWalls(np.array([(x, 0.0) for x in np.linspace(0.0, 5.0, 101)]))
     sensed = np.array([(1.0, 0.04), (2.0, -0.08), (3.0, 0.5)])

@@ -7,7 +7,7 @@ import pytest
 from typer.testing import CliRunner
 
 from ateks.cli import app
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from tests.test_mission_and_scenario import TEKNOPARK
 

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from ateks.behavior import registry
-from ateks.resources import REPO_ROOT
-from ateks.schemas import FILES, write_schemas
+from ateks.files.resources import REPO_ROOT
+from ateks.files.schemas import FILES, write_schemas
 
 SCHEMAS = REPO_ROOT / "schemas"
 CHECK = Path(sys.executable).with_name("check-jsonschema")

@@ -5,9 +5,9 @@ import dataclasses
 from pathlib import Path
 
 from ateks.behavior import BehaviorContext, Observation
+from ateks.files.resources import DEFAULT_WORLD, REPO_ROOT
 from ateks.plan import BuildingPlan
 from ateks.readings import Readings
-from ateks.resources import DEFAULT_WORLD, REPO_ROOT
 from ateks.sim.world import load_world
 
 

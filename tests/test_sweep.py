@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from ateks.cli import app
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from ateks.sweep.local import fly_local, load_rows
 from ateks.sweep.plan import Config, Run, grid, parse_seeds
 from ateks.sweep.table import save_success_figure, summarise, wilson

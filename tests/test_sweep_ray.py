@@ -7,7 +7,7 @@ ray = pytest.importorskip("ray")
 
 from ray.cluster_utils import Cluster  # noqa: E402
 
-from ateks.resources import REPO_ROOT  # noqa: E402
+from ateks.files.resources import REPO_ROOT  # noqa: E402
 from ateks.sweep.fly import fly  # noqa: E402
 from ateks.sweep.local import fly_local, load_rows  # noqa: E402
 from ateks.sweep.plan import Config, GeneratedWorlds, Run, grid  # noqa: E402

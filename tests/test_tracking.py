@@ -5,8 +5,8 @@ import math
 import numpy as np
 
 from ateks.geometry import Pose2D
-from ateks.lattice import FORWARD, REVERSE, TURN, Manoeuvre
-from ateks.tracking import ManoeuvreTracker, runs_of
+from ateks.navigation.lattice import FORWARD, REVERSE, TURN, Manoeuvre
+from ateks.navigation.tracking import ManoeuvreTracker, runs_of
 
 
 def straight(points, heading, kind):

@@ -4,11 +4,11 @@ import os
 import subprocess
 import sys
 
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 
 SCRIPT = """
 import numpy as np
-from ateks.warmup import run_will_compile, uncached_kernels
+from ateks.cli.warmup import run_will_compile, uncached_kernels
 before, first = uncached_kernels(), run_will_compile()
 from ateks.sim import kinect
 kinect._row_offsets(np.zeros(3, np.int64))  # compiles one small kernel into the cache
@@ -30,11 +30,11 @@ def test_an_empty_numba_cache_lists_every_kernel_and_a_compiled_one_leaves_the_l
 WARM_SCRIPT = """
 import numpy as np
 from ateks.geometry import Pose2D
-from ateks.resources import WORLDS
+from ateks.files.resources import WORLDS
 from ateks.sim.kinect import Kinect, KinectSpec
 from ateks.sim.obstacles import compile_obstacles
 from ateks.sim.world import load_world
-from ateks.warmup import run_will_compile, uncached_kernels
+from ateks.cli.warmup import run_will_compile, uncached_kernels
 world = compile_obstacles(load_world(WORLDS / "teknopark" / "world.yaml"))
 Kinect(KinectSpec(width=16, height=12), world, np.random.default_rng(0)).render(Pose2D(2.0, 2.0, 0.0))
 print(run_will_compile(), "ateks.sim.kinect._render_parallel" in uncached_kernels())
@@ -64,7 +64,7 @@ def test_a_run_without_recording_or_figures_imports_neither_rerun_nor_matplotlib
 
 def test_the_warm_up_check_looks_at_every_module_with_cached_kernels():
     """A module whose kernels it skipped would compile silently on a first run."""
-    from ateks.warmup import KERNEL_MODULES
+    from ateks.cli.warmup import KERNEL_MODULES
 
     cached = {".".join(path.relative_to(REPO_ROOT).with_suffix("").parts)
               for path in (REPO_ROOT / "ateks").rglob("*.py") if "njit(cache=True" in path.read_text()}

@@ -10,8 +10,8 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from ateks.files.yamlsource import YamlDocument, load_yaml, validate
 from ateks.sim.world import NodeName, Point
-from ateks.yamlsource import YamlDocument, load_yaml, validate
 
 Name = str
 

@@ -24,10 +24,10 @@ import networkx as nx
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ateks.building.graph import BuildingGraph, GraphDoor
-from ateks.manoeuvring import ManoeuvreSettings
+from ateks.files.yamlsource import Loc
 from ateks.mission import Leg, project_on_line, with_params
+from ateks.navigation.manoeuvring import ManoeuvreSettings
 from ateks.sim.world import Coordinate, NodeName
-from ateks.yamlsource import Loc
 
 Point = tuple[float, float]
 #: What the paper profile needs of a mission plan (measured on teknopark, docs/perception.md): door

@@ -29,13 +29,13 @@ from skimage.segmentation import watershed
 
 from ateks.building.annotations import Annotations
 from ateks.building.raster import FloorRaster, floor_raster
+from ateks.files.yamlsource import Loc
 from ateks.geometry import segment_distance, segment_points
-from ateks.lattice import FootprintLattice
-from ateks.manoeuvring import ManoeuvreSettings
+from ateks.navigation.lattice import FootprintLattice
+from ateks.navigation.manoeuvring import ManoeuvreSettings
+from ateks.navigation.routing import ClearanceGrid
 from ateks.plan import BuildingPlan, PlanCorridor, PlanDoor, PlanWall
-from ateks.routing import ClearanceGrid
 from ateks.sim.world import WorldFile
-from ateks.yamlsource import Loc
 
 Point = tuple[float, float]
 #: The most cells a region's footprint lattice may have (50 x 50 m at 5 cm); a larger region's narrow

@@ -29,8 +29,8 @@ from ateks.chart.schema import (
     retry_counter,
 )
 from ateks.chart.scope import guard_names
-from ateks.diagnostics import Diagnostic
-from ateks.yamlsource import Loc, YamlDocument, dotted
+from ateks.files.diagnostics import Diagnostic
+from ateks.files.yamlsource import Loc, YamlDocument, dotted
 
 _IDENTIFIER = re.compile(IDENTIFIER)
 #: Names no state, event or data key may take: python-statemachine's own attributes (an event

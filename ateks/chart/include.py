@@ -20,8 +20,8 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.chart.schema import DataValue, StateSpec
-from ateks.diagnostics import Diagnostic, InputError
-from ateks.yamlsource import Loc, YamlDocument, load_yaml, referenced_file, validate
+from ateks.files.diagnostics import Diagnostic, InputError
+from ateks.files.yamlsource import Loc, YamlDocument, load_yaml, referenced_file, validate
 
 #: Deepest chain of includes, so a long chain of files cannot exhaust the checker.
 MAX_INCLUDE_DEPTH = 16

@@ -24,8 +24,8 @@ from ateks.chart.checks import (
 from ateks.chart.compiler import compile_chart
 from ateks.chart.include import Source, located
 from ateks.chart.schema import ChartFile, DataKey
-from ateks.diagnostics import InputError
-from ateks.yamlsource import YamlDocument, load_yaml, validate, validation_diagnostics
+from ateks.files.diagnostics import InputError
+from ateks.files.yamlsource import YamlDocument, load_yaml, validate, validation_diagnostics
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from typing import Annotated, Any
 import yaml
 from pydantic import Field
 
-from ateks.resources import DEFAULT_CHART
+from ateks.files.resources import DEFAULT_CHART
 
 #: A ``[low, high]`` range of a generator parameter.
 Range = tuple[Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)]]

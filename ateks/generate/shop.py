@@ -1,6 +1,6 @@
 """Random shop floors: rows of shelves with 1 m aisles, some of them dead ends, and display tables.
 
-The footprint's test (``ateks.lattice``): the aisles are wide enough for the chair's 0.65 m but
+The footprint's test (``ateks.navigation.lattice``): the aisles are wide enough for the chair's 0.65 m but
 too narrow to turn its 1.1 m in, so a mission into one must turn before it, and one that starts
 facing an aisle's dead end must back out. The shelves are walls (the plan knows them, as an
 imported map does); the display tables in the lobby are obstacles only the sensors see. The

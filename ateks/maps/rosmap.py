@@ -19,8 +19,8 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ateks.diagnostics import Diagnostic, InputError
-from ateks.yamlsource import load_yaml, validate
+from ateks.files.diagnostics import Diagnostic, InputError
+from ateks.files.yamlsource import load_yaml, validate
 
 #: Largest image read (8000 x 8000 pixels: 400 m x 400 m at 5 cm); the header is checked before
 #: any pixel is decoded, so a huge or lying header costs neither time nor memory.

@@ -8,7 +8,7 @@ import numba
 import numpy as np
 
 from ateks.geometry import Pose2D
-from ateks.numsum import pairwise_sum
+from ateks.perception.numsum import pairwise_sum
 from ateks.perception.params import PerceptionParams
 from ateks.perception.sectors import SectorTable
 

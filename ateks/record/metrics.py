@@ -9,7 +9,7 @@ import numpy as np
 
 from ateks.chart.loader import Chart
 from ateks.geometry import footprint_outline, segment_distance, wrap_angle
-from ateks.runner import RunResult
+from ateks.record.tick import RunResult
 from ateks.sim.obstacles import compile_obstacles
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.world import WorldFile, object_faces

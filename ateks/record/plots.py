@@ -13,8 +13,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ateks.record.metrics import Transition, moving_transitions  # noqa: E402
+from ateks.record.tick import RunResult  # noqa: E402
 from ateks.record.worldmap import draw_world  # noqa: E402
-from ateks.runner import RunResult  # noqa: E402
 from ateks.sim.world import WorldFile  # noqa: E402
 
 #: The paper's states keep their colour in every figure of every run; others take one from their name.

@@ -1,9 +1,12 @@
-"""The immutable record of one control tick, and the recorder contract fed with it."""
+"""The immutable record of one control tick, what a run produced, and the recorder contract fed
+with both."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Protocol
+
+import numpy as np
 
 from ateks.geometry import Pose2D
 
@@ -12,7 +15,7 @@ if TYPE_CHECKING:
     from ateks.chart.data import DataChange
     from ateks.mission import Leg
     from ateks.readings import Readings
-    from ateks.runner import RunResult
+    from ateks.sim.physics import Contact
 
 
 @dataclass(frozen=True, slots=True)
@@ -50,6 +53,38 @@ class TickRecord:
     leg: Leg | None = None
     #: Each active behavior's wish this tick, (state, v, w); ``driver`` names the one that won.
     commands: tuple[tuple[str, float, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class StateInterval:
+    """A state was active from ``start`` to ``end`` (simulated seconds)."""
+
+    state: str
+    start: float
+    end: float
+
+
+@dataclass
+class RunResult:
+    """What a run produced, as arrays over ticks plus the chart's history."""
+
+    success: bool
+    reason: str
+    time: np.ndarray
+    pose: np.ndarray
+    estimate: np.ndarray
+    command: np.ndarray
+    measured: np.ndarray
+    drivers: list[str | None]
+    events: list[ChartEvent]
+    intervals: list[StateInterval]
+    contacts: list[Contact]
+    interrupted: bool = False
+    data: dict[str, Any] = field(default_factory=dict)
+    data_changes: list[DataChange] = field(default_factory=list)
+    #: Wall seconds the chart's side of the ticks took (events, transitions, arbitration; the
+    #: behaviors' steps left out), for ``ateks bench scenario``'s ``chart_step_us``.
+    chart_seconds: float = 0.0
 
 
 class Recorder(Protocol):

@@ -13,9 +13,8 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
-from ateks.diagnostics import InputError
-from ateks.plan import PlanWall
-from ateks.yamlsource import (
+from ateks.files.diagnostics import InputError
+from ateks.files.yamlsource import (
     WORLD_MAX_BYTES,
     WORLD_MAX_VALUES,
     Loc,
@@ -23,6 +22,7 @@ from ateks.yamlsource import (
     load_yaml,
     validate,
 )
+from ateks.geometry import polyline_faces
 
 #: A world is a building: coordinates within 10 km of its origin and sizes up to 1 km, so no value
 #: overflows the simulator's arithmetic or a figure's axes.
@@ -185,7 +185,7 @@ def object_faces(world: WorldFile, name: str) -> list[tuple[Point, Point]]:
     faces: list[tuple[Point, Point]] = []
     for thick in (*world.walls, *world.glass):
         if thick.name == name:
-            faces.extend(PlanWall(thick.name, tuple(thick.points), thick.thickness).faces())
+            faces.extend(polyline_faces(thick.points, thick.thickness))
     for rect in (*world.boxes, *world.tables):
         if rect.name != name:
             continue

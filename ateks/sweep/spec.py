@@ -20,11 +20,11 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from ateks.diagnostics import InputError
+from ateks.files.diagnostics import InputError
+from ateks.files.yamlsource import YamlDocument, load_yaml, referenced_file, validate
 from ateks.generate.families import FAMILIES, family_params, option_text
 from ateks.profiles import Profile
 from ateks.sweep.plan import GeneratedWorlds, Run, grid, parse_seeds
-from ateks.yamlsource import YamlDocument, load_yaml, referenced_file, validate
 
 
 class Sample(BaseModel):

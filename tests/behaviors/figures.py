@@ -15,9 +15,9 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from ateks.files.resources import DEFAULT_CHART  # noqa: E402
 from ateks.geometry import Pose2D  # noqa: E402
 from ateks.record.worldmap import draw_world  # noqa: E402
-from ateks.resources import DEFAULT_CHART  # noqa: E402
 from ateks.sim.world import WorldFile  # noqa: E402
 from tests.behaviors import (  # noqa: E402
     test_collision_avoidance,

@@ -11,12 +11,12 @@ import numpy as np
 from ateks.behavior import Behavior, BehaviorContext, Observation, PerceptionCache, registry
 from ateks.chart.loader import load_chart
 from ateks.faults import with_faults
+from ateks.files.resources import DEFAULT_WORLD
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.plan import BuildingPlan
 from ateks.plant import SimulatedPlant
 from ateks.readings import Readings
-from ateks.resources import DEFAULT_WORLD
 from ateks.runner import Runner, RunResult
 from ateks.sim import SimSpec, Simulation, SonarSpec
 from ateks.sim.world import WorldFile, load_world

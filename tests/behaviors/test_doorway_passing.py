@@ -7,8 +7,8 @@ import pytest
 from pydantic import TypeAdapter
 
 from ateks.faults import Fault
+from ateks.files.resources import DEFAULT_CHART
 from ateks.geometry import Pose2D
-from ateks.resources import DEFAULT_CHART
 from ateks.sim import SimSpec
 from tests.behaviors.conftest import assert_within_limits
 from tests.behaviors.harness import fly, ticks_in

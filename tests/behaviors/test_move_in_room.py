@@ -35,7 +35,7 @@ def test_blocked_goal_direction_goes_round_the_side_with_more_room():
 
 
 def test_a_goal_behind_a_closed_wall_ends_in_a_clean_failure_without_contact():
-    from ateks.resources import DEFAULT_CHART
+    from ateks.files.resources import DEFAULT_CHART
 
     world = {"walls": [{"points": [[-4, -4], [4, -4], [4, 4], [-4, 4], [-4, -4]]},
                        {"points": [[-4, 0.5], [4, 0.5]]}],  # a dead end: nothing gets past it

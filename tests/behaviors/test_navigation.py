@@ -3,10 +3,10 @@
 import pytest
 
 from ateks.behaviors.navigation import ProgressWatch, sonar_weights
+from ateks.files.resources import DEFAULT_WORLD
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, leg_goal
 from ateks.plan import BuildingPlan
-from ateks.resources import DEFAULT_WORLD
 from ateks.sim.world import load_world
 
 PLAN = BuildingPlan.from_world(load_world(DEFAULT_WORLD))

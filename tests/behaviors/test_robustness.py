@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 
 from ateks.behavior import BehaviorContext, Command, Observation, PerceptionCache, registry
+from ateks.files.resources import DEFAULT_WORLD
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
 from ateks.readings import Readings
-from ateks.resources import DEFAULT_WORLD
 from ateks.sim import SonarSpec
 from ateks.sim.world import load_world
 

@@ -3,8 +3,8 @@ import math
 import numpy as np
 import pytest
 
+from ateks.files.resources import REPO_ROOT
 from ateks.geometry import Pose2D
-from ateks.resources import REPO_ROOT
 from tests.behaviors.conftest import assert_within_limits
 from tests.behaviors.harness import fly
 

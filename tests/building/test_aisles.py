@@ -7,7 +7,7 @@ import pytest
 
 from ateks.building.goals import NARROW_LEG, Goal, GoalPlanner, PlanError
 from ateks.building.graph import build_graph
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
 from ateks.sim.world import WorldFile, load_world

@@ -8,10 +8,10 @@ import yaml
 
 from ateks.building.goals import Goal, GoalPlanner, PlanError
 from ateks.building.graph import build_graph
-from ateks.diagnostics import InputError
+from ateks.files.diagnostics import InputError
+from ateks.files.resources import REPO_ROOT
 from ateks.generate.office import generate_office
 from ateks.mission import corridor_end
-from ateks.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.sim.world import WorldFile
 from tests.building.test_graph import two_rooms
@@ -230,7 +230,7 @@ def test_a_point_goal_does_not_take_the_name_of_a_world_node():
 
 
 def test_a_bench_mission_is_drawn_far_apart_with_room_to_turn_and_an_open_route():
-    from ateks.building.goalbench import GOAL_CLEARANCE, START_CLEARANCE, draw_mission
+    from ateks.bench.goals import GOAL_CLEARANCE, START_CLEARANCE, draw_mission
 
     graph, _ = build_graph(WorldFile.model_validate(yaml.safe_load(
         (REPO_ROOT / "worlds" / "blocked_door" / "world.yaml").read_text())))

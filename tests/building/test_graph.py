@@ -6,8 +6,8 @@ import pytest
 
 from ateks.building.annotations import Annotations
 from ateks.building.graph import build_graph
+from ateks.files.resources import REPO_ROOT
 from ateks.generate.office import generate_office
-from ateks.resources import REPO_ROOT
 from ateks.sim.world import WorldFile, load_world
 
 TEKNOPARK = REPO_ROOT / "worlds" / "teknopark"

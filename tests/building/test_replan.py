@@ -5,7 +5,7 @@ import json
 import pytest
 import rerun.chunk as rc
 
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.session import Outputs, run_scenario
 

@@ -7,7 +7,7 @@ from typer.testing import CliRunner
 
 from ateks.chart.loader import load_chart
 from ateks.cli import app
-from ateks.diagnostics import InputError
+from ateks.files.diagnostics import InputError
 from tests.chart.scripted import paper_registry
 
 REGISTRY = paper_registry()

@@ -8,7 +8,7 @@ from typer.testing import CliRunner
 from ateks.chart.diagram import dot, edges, mermaid
 from ateks.chart.loader import load_chart
 from ateks.cli import app
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from tests.chart.test_events_and_data import COUNTING
 from tests.chart.test_runner import chart_of
 

@@ -5,7 +5,7 @@ import textwrap
 import pytest
 
 from ateks.chart.loader import load_chart
-from ateks.diagnostics import InputError
+from ateks.files.diagnostics import InputError
 from ateks.geometry import Pose2D
 from ateks.plant import KinematicPlant
 from ateks.runner import Runner
@@ -159,7 +159,7 @@ def test_ateks_check_accepts_a_sub_chart_file_on_its_own(tmp_path):
 
 def test_a_whole_parameter_keeps_its_type_and_one_inside_a_string_is_written_as_yaml(tmp_path):
     from ateks.chart.include import load_included
-    from ateks.yamlsource import load_yaml
+    from ateks.files.yamlsource import load_yaml
 
     (tmp_path / "sub.yaml").write_text(
         "subchart: sub\nparameters: {seconds: 5, flag: true, name: x}\nstates:\n"

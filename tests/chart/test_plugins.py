@@ -6,7 +6,7 @@ import sys
 import textwrap
 
 from ateks.behavior import ENTRY_POINT_GROUP, registry
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 
 PLUGIN = '''
 from ateks.behavior import Behavior, Command

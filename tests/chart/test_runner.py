@@ -8,10 +8,10 @@ import pytest
 from ateks.behavior import Behavior, Command
 from ateks.chart.loader import load_chart
 from ateks.chart.runtime import ChartRuntime
+from ateks.files.resources import REPO_ROOT
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
 from ateks.plant import KinematicPlant
-from ateks.resources import REPO_ROOT
 from ateks.runner import Runner, RunResult
 from tests.chart.scripted import CollisionAvoidance, DoorwayPassing, paper_registry
 

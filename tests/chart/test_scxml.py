@@ -12,7 +12,7 @@ from ateks.chart.loader import load_chart
 from ateks.chart.runtime import ChartRuntime
 from ateks.chart.scxml import ATEKS_NS, SCXML_NS, ecmascript, export_scxml
 from ateks.cli import app
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 
 ROUNDTRIP = Path(__file__).with_name("roundtrip.yaml")
 S, A = f"{{{SCXML_NS}}}", f"{{{ATEKS_NS}}}"

@@ -170,7 +170,7 @@ def test_footprint_clearance_measures_from_the_rectangle():
 def test_the_force_sums_are_numpys_sums_to_the_bit():
     """Sector forces are summed in numba the way np.sum sums (pairwise), so a speed-up cannot move
     a force by a rounding: the golden runs hold the same bits."""
-    from ateks.numsum import pairwise_sum
+    from ateks.perception.numsum import pairwise_sum
 
     rng = np.random.default_rng(5)
     for n in [*range(0, 140), 255, 256, 257, 511, 1000, 1031]:

@@ -5,8 +5,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import to_rgba
 
+from ateks.files.resources import DEFAULT_WORLD
 from ateks.record.plots import _shade_states, save_run_figures, state_colour
-from ateks.resources import DEFAULT_WORLD
 from ateks.runner import RunResult, StateInterval
 from ateks.sim.world import load_world
 

@@ -66,8 +66,8 @@ def test_the_shipped_charts_mission_leaves_leave_the_safety_and_user_regions_out
     """A region with only a failure final (safety, user) does not end a mission: its states
     are not hand-overs of the mission (the first one used to read 'watching' -> 'door_approach')."""
     from ateks.chart.loader import load_chart
+    from ateks.files.resources import REPO_ROOT
     from ateks.record.metrics import mission_leaves
-    from ateks.resources import REPO_ROOT
 
     paper = mission_leaves(load_chart(REPO_ROOT / "statecharts" / "ateks.yaml"))
     assert {"approach", "door_pass", "follow_corridor", "turn"} <= paper

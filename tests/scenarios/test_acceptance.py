@@ -8,7 +8,7 @@ run exactly is `tests/scenarios/test_run_outputs.py`."""
 import numpy as np
 import pytest
 
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
 

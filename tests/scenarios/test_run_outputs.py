@@ -15,8 +15,8 @@ import rerun.chunk as rc
 from typer.testing import CliRunner
 
 from ateks.cli import app
+from ateks.files.resources import REPO_ROOT
 from ateks.record.rerun_recorder import PER_TICK
-from ateks.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.session import Outputs, run_scenario
 

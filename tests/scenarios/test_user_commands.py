@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from ateks.behaviors.follow_corridor import FollowCorridor
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 from ateks.scenario import load_scenario
 from ateks.session import Outputs, run_scenario
 

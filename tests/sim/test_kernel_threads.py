@@ -12,14 +12,14 @@ import os
 import subprocess
 import sys
 
-from ateks.resources import REPO_ROOT
+from ateks.files.resources import REPO_ROOT
 
 FRAMES = """
 import hashlib, numpy as np
 from ateks.geometry import Pose2D
 from ateks.perception.grid import PARALLEL_MIN_POINTS, grid_counts
 from ateks.perception.params import PerceptionParams
-from ateks.resources import DEFAULT_WORLD
+from ateks.files.resources import DEFAULT_WORLD
 from ateks.sim import Simulation, load_world
 sim = Simulation(load_world(DEFAULT_WORLD), seed=3)
 frame = sim.reset(Pose2D(1.0, 1.0, 0.3))

@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
+from ateks.files.resources import DEFAULT_WORLD
 from ateks.geometry import Pose2D
-from ateks.resources import DEFAULT_WORLD
 from ateks.sim import KinectSpec, compile_obstacles, load_world
 from ateks.sim.kinect import Kinect
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT

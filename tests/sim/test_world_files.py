@@ -4,7 +4,7 @@ import pytest
 from typer.testing import CliRunner
 
 from ateks.cli import app
-from ateks.diagnostics import InputError
+from ateks.files.diagnostics import InputError
 from ateks.sim.obstacles import KINECT_VISIBLE, SONAR_VISIBLE, compile_obstacles
 from ateks.sim.world import load_world
 from tests.conftest import world_of

@@ -21,7 +21,7 @@ from scipy.ndimage import distance_transform_edt
 from scipy.spatial import cKDTree
 from skimage.graph import MCP_Geometric
 
-from ateks.numsum import pairwise_sum
+from ateks.perception.numsum import pairwise_sum
 
 Point = tuple[float, float]
 #: Cost per metre of a cell with no clearance to spare, relative to open floor.

@@ -20,10 +20,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ateks.bench.nav import one_thread
 from ateks.building.goals import Goal, GoalPlanner, PlanError
 from ateks.building.graph import BuildingGraph
-from ateks.navbench import one_thread
-from ateks.resources import DEFAULT_CHART
+from ateks.files.resources import DEFAULT_CHART
 
 #: A start's clearance: the footprint (1.10 x 0.65 m) fits at any heading within 0.64 m.
 START_CLEARANCE = 0.7
@@ -101,7 +101,7 @@ def fly(case: GoalCase) -> GoalOutcome:
     """Draw the case's mission on its world's graph and fly it (no outputs)."""
     from ateks.building.annotations import load_annotations
     from ateks.building.graph import build_graph
-    from ateks.resources import builtin
+    from ateks.files.resources import builtin
     from ateks.scenario import load_scenario
     from ateks.session import run_scenario
     from ateks.sim.chair import ChairSpec

@@ -1,7 +1,7 @@
 """Manoeuvres for the chair's rectangle: a search over position and heading, with turns on the spot
 and reversing.
 
-Not in the paper. The clearance route (``ateks.routing``) plans for the chair's width only, which
+Not in the paper. The clearance route (``ateks.navigation.routing``) plans for the chair's width only, which
 is enough in open rooms; in a 1 m aisle it is not, because the 1.1 m chair cannot swing its front
 into the aisle's mouth while it follows a centre line that bends there. Here a state is a cell and
 one of ``HEADINGS`` headings; the chair drives one step along its heading (forward or back) or
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from ateks.routing import ClearanceGrid
+from ateks.navigation.routing import ClearanceGrid
 
 #: Heading steps in a full turn (22.5 degrees each).
 HEADINGS = 16

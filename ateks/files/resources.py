@@ -8,7 +8,7 @@ from importlib.resources import files
 from pathlib import Path
 
 #: The repository's root (for the tests and the docs, which only a checkout has).
-REPO_ROOT = Path(__file__).resolve().parent.parent
+REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
 def _data_root() -> Path:

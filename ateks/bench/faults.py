@@ -41,7 +41,7 @@ class FaultRun:
 
 
 def _fly(args: tuple[str, int, str]) -> FaultRun:
-    from ateks.resources import WORLDS
+    from ateks.files.resources import WORLDS
     from ateks.scenario import load_scenario
     from ateks.session import run_scenario
 
@@ -54,7 +54,7 @@ def _fly(args: tuple[str, int, str]) -> FaultRun:
 
 def fault_runs(seeds: int, faults: list[str] | None = None, jobs: int | None = None) -> list[FaultRun]:
     """Every scenario x seed 0..seeds-1 x fault, on a local process pool (one numba thread each)."""
-    from ateks.navbench import one_thread
+    from ateks.bench.nav import one_thread
 
     cases = [(name, seed, fault) for fault in (faults or list(BENCH_FAULTS))
              for name in SCENARIOS for seed in range(seeds)]  # fmt: skip

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ateks.diagnostics import Diagnostic, InputError
-from ateks.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml, validate
+from ateks.files.diagnostics import Diagnostic, InputError
+from ateks.files.yamlsource import WORLD_MAX_BYTES, WORLD_MAX_VALUES, load_yaml, validate
 
 #: A top-level key that only this kind of file has.
 MARKERS = (("mission", "scenario"), ("goal", "scenario"), ("sweep", "sweep"), ("subchart", "subchart"),

@@ -1,4 +1,4 @@
-"""Following a manoeuvre (``ateks.lattice``): turns on the spot to each turn's heading, and pure
+"""Following a manoeuvre (``ateks.navigation.lattice``): turns on the spot to each turn's heading, and pure
 pursuit along each straight or curved run, forward or back.
 
 Not in the paper. A manoeuvre is only worth what its follower keeps of its margins: the chair
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ateks.geometry import Pose2D, wrap_angle
-from ateks.lattice import TURN, Manoeuvre
+from ateks.navigation.lattice import TURN, Manoeuvre
 
 
 @dataclass(frozen=True)

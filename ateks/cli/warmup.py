@@ -11,7 +11,7 @@ import os
 KERNEL_MODULES = ("ateks.sim.kinect", "ateks.sim.raycast", "ateks.sim.sonar", "ateks.perception.grid",
                   "ateks.perception.memory", "ateks.perception.forces", "ateks.perception.clearance",
                   "ateks.perception.sectors", "ateks.perception.sonar", "ateks.geometry",
-                  "ateks.routing", "ateks.lattice", "ateks.numsum")  # fmt: skip
+                  "ateks.navigation.routing", "ateks.navigation.lattice", "ateks.perception.numsum")  # fmt: skip
 
 
 def uncached_kernels() -> list[str]:

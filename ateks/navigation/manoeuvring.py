@@ -1,7 +1,7 @@
 """Where a route is too tight to swing the chair round on it, plan a manoeuvre and follow it.
 
-Not in the paper. The glue between a clearance route (``ateks.routing``), the footprint lattice
-(``ateks.lattice``) and its follower (``ateks.tracking``): where the route ahead comes nearer to
+Not in the paper. The glue between a clearance route (``ateks.navigation.routing``), the footprint lattice
+(``ateks.navigation.lattice``) and its follower (``ateks.navigation.tracking``): where the route ahead comes nearer to
 anything than ``tight_clearance`` (a way under 1.2 m), the behavior plans the footprint's way
 through that tight stretch and a metre past it (in a band around the route, which keeps the search
 small), and follows it until it ends, the chair strays off it, or something sensed since lies
@@ -17,9 +17,9 @@ import numpy as np
 from scipy.ndimage import distance_transform_edt
 
 from ateks.geometry import Pose2D, segment_points, wrap_angle
-from ateks.lattice import FootprintLattice, LatticeParams, Manoeuvre
-from ateks.routing import ClearanceGrid
-from ateks.tracking import ManoeuvreTracker, TrackParams
+from ateks.navigation.lattice import FootprintLattice, LatticeParams, Manoeuvre
+from ateks.navigation.routing import ClearanceGrid
+from ateks.navigation.tracking import ManoeuvreTracker, TrackParams
 
 
 @dataclass(frozen=True)

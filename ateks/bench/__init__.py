@@ -1,0 +1,1 @@
+"""Everything behind ``ateks bench``: one module per bench, each returning its figures."""

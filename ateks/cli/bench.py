@@ -1,0 +1,209 @@
+"""``ateks bench ...``: each bench's options and printing; the benches themselves are ``ateks.bench``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ateks.cli.common import (
+    EXIT_BAD_INPUT,
+    VERBOSITY,
+    bench_app,
+    err,
+    out,
+    parse_pair,
+    parse_resolution,
+    print_figures,
+)
+
+
+@bench_app.callback()
+def bench_main(
+    as_json: Annotated[bool, typer.Option("--json", help="the figures as one JSON object")] = False,
+) -> None:
+    """Print benchmark figures as `name: value` lines (or --json)."""
+    VERBOSITY["json"] = as_json
+
+
+@bench_app.command("sensors")
+def bench_sensors(repeats: Annotated[int, typer.Option(min=5)] = 200):
+    """Kinect 640x480 and 160x120, a sonar scan and a physics step, in the teknopark world."""
+    from ateks.bench.sensors import bench_sensors as run
+
+    print_figures(run(repeats=repeats))
+
+
+@bench_app.command("perception")
+def bench_perception(repeats: Annotated[int, typer.Option(min=5)] = 100):
+    """A full 640x480 frame through the pipeline, against the Table II oracle loop."""
+    from ateks.bench.perception import bench_perception as run
+
+    print_figures(run(repeats=repeats))
+
+
+@bench_app.command("scenario")
+def bench_scenario(repeats: Annotated[int, typer.Option(min=1)] = 3):
+    """Real-time factor of Scenario 1 at 640x480, with the Rerun recording, and at 160x120
+    (medians over --repeats runs)."""
+    from ateks.bench.scenario import bench_scenario as run
+
+    print_figures(run(repeats=repeats))
+
+
+@bench_app.command("sweep")
+def bench_sweep(
+    seeds: Annotated[int, typer.Option(min=1, help="runs per resolution (pool start-up included)")] = 32,
+    jobs: Annotated[int | None, typer.Option(min=1, help="workers (default: the cores)")] = None,
+):
+    """Runs per hour of Scenario 1 swept on the local pool at 160x120 and 640x480 (start-up,
+    worker imports and the table included), and on Ray when it is installed."""
+    from ateks.bench.sweep import bench_sweep as run
+
+    print_figures(run(seeds=seeds, jobs=jobs))
+
+
+@bench_app.command("nav")
+def bench_nav(
+    set_name: Annotated[str, typer.Option("--set", help="office, clutter or shop")] = "office",
+    count: Annotated[int, typer.Option(min=1, help="missions to fly")] = 20,
+    seed: Annotated[int, typer.Option(min=0, help="seed of the first mission")] = 0,
+    pose_noise: Annotated[
+        bool, typer.Option("--pose-noise", help="positioning noise of 10 cm and 3 degrees")
+    ] = False,
+    kinect: Annotated[str | None, typer.Option("--kinect", help="Kinect resolution WxH")] = None,
+    door_width: Annotated[
+        str | None, typer.Option("--door-width", help="office door widths LOW,HIGH [m]")
+    ] = None,
+    density: Annotated[
+        float | None, typer.Option("--density", min=0, help="clutter obstacles per m^2")
+    ] = None,
+    min_side_margin: Annotated[
+        float | None, typer.Option("--min-side-margin", help="clutter: least free width per side [m]")
+    ] = None,
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly COUNT generated missions; print success, contact and stuck rates, then each failure
+    with its reason and the command that re-flies it."""
+    from ateks.bench.nav import NavCase, run_bench, summarise
+
+    if set_name not in ("office", "clutter", "shop"):
+        err.print(f"--set takes office, clutter or shop; got {set_name!r}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    cases = [NavCase(set_name, seed + i, pose_noise, parse_resolution(kinect),
+                     parse_pair(door_width, "--door-width"), density, min_side_margin)
+             for i in range(count)]  # fmt: skip
+    done = []
+
+    def report(outcome) -> None:
+        done.append(outcome)
+        verdict = "ok" if outcome.success else ("CONTACT" if outcome.contact else "failed")
+        why = "" if outcome.success else f": {outcome.reason}"  # kept if the bench is stopped
+        err.print(f"[{len(done)}/{count}] seed {outcome.case.seed}: {verdict} "
+                  f"{outcome.sim_time:.1f} s{why}", markup=False)  # fmt: skip
+
+    outcomes = run_bench(cases, jobs, report)
+    print_figures(summarise(outcomes))
+    for outcome in outcomes:
+        if not outcome.success:
+            out.print(f"failure: seed {outcome.case.seed}: {outcome.reason}", markup=False)
+            out.print(f"  re-fly: {outcome.case.command()}", markup=False)
+
+
+@bench_app.command("goals")
+def bench_goals(
+    world: Annotated[Path, typer.Argument(help="world file (built-in short names work)")],
+    annotations: Annotated[Path | None, typer.Option(help="annotations file of the world")] = None,
+    count: Annotated[int, typer.Option(min=1, help="missions to fly")] = 10,
+    seed: Annotated[int, typer.Option(min=0, help="seed of the first mission")] = 0,
+    min_distance: Annotated[float, typer.Option("--min-distance", min=0, help="least start-goal "
+                                                "distance [m]")] = 8.0,
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly COUNT goal missions between random reachable points of a world (planned on its
+    building graph); print success and contact rates, then each failure with its reason and the
+    command that re-flies it."""
+    from ateks.bench.goals import GoalCase, run_goals
+
+    cases = [GoalCase(str(world), seed + i, str(annotations) if annotations else None, min_distance)
+             for i in range(count)]  # fmt: skip
+    done = []
+
+    def report(outcome) -> None:
+        done.append(outcome)
+        verdict = "ok" if outcome.success else ("CONTACT" if outcome.contact else "failed")
+        why = "" if outcome.success else f": {outcome.reason}"
+        err.print(f"[{len(done)}/{count}] seed {outcome.case.seed}: {verdict} {outcome.distance:.1f} m "
+                  f"in {outcome.sim_time:.1f} s{why}", markup=False)  # fmt: skip
+
+    outcomes = run_goals(cases, jobs, report)
+    successes = [o for o in outcomes if o.success]
+    print_figures({"missions": len(outcomes), "success_rate": len(successes) / len(outcomes),
+                    "contact_rate": sum(o.contact for o in outcomes) / len(outcomes),
+                    "mean_distance_m": sum(o.distance for o in outcomes) / len(outcomes),
+                    "mean_time_s": (sum(o.sim_time for o in successes) / len(successes)
+                                    if successes else 0.0)})  # fmt: skip
+    for outcome in outcomes:
+        if not outcome.success:
+            out.print(f"failure: seed {outcome.case.seed}: {outcome.reason}", markup=False)
+            out.print(f"  re-fly: {outcome.case.command()}", markup=False)
+
+
+@bench_app.command("import")
+def bench_import_cmd(
+    cells: Annotated[int, typer.Option(min=100, max=8000, help="side of the synthetic map [cells]")] = 4000,
+):
+    """Import a synthetic CELLSxCELLS map_server map (5 m rooms, 1 m doors, furniture specks) in a
+    fresh process; print its import time, peak memory and the time to load the world it wrote."""
+    from ateks.bench.mapimport import bench_import
+
+    print_figures(bench_import(cells))
+
+
+@bench_app.command("teknopark")
+def bench_teknopark(
+    seeds: Annotated[int, typer.Option(min=1, help="seeds 0..N-1 of each scenario")] = 20,
+    pose_noise: Annotated[
+        bool, typer.Option("--pose-noise", help="positioning noise of 10 cm and 3 degrees")
+    ] = False,
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly Scenarios 1 and 2 over many seeds; print accomplished and contact rates per scenario."""
+    from ateks.bench.teknopark import teknopark_rates
+
+    rows = teknopark_rates(seeds, pose_noise, jobs)
+    for name in ("scenario1", "scenario2"):
+        runs = [row for row in rows if row[0] == name]
+        print_figures({f"{name}_accomplished_rate": sum(r[3] for r in runs) / len(runs),
+                        f"{name}_contact_rate": sum(r[4] for r in runs) / len(runs)})  # fmt: skip
+    for name, seed, _, success, _, reason in rows:
+        if not success:
+            out.print(f"failure: {name} seed {seed}: {reason}", markup=False)
+
+
+@bench_app.command("faults")
+def bench_faults(
+    seeds: Annotated[int, typer.Option(min=1, help="seeds 0..N-1 of each scenario")] = 3,
+    fault: Annotated[list[str] | None, typer.Option("--fault", help="only these faults")] = None,
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly Scenarios 1 and 2 with every built-in fault; print runs, contacts and accomplished
+    missions, then one row per fault."""
+    from ateks.bench.faults import BENCH_FAULTS, fault_runs
+
+    unknown = sorted(set(fault or ()) - set(BENCH_FAULTS))
+    if unknown:
+        err.print(f"unknown fault {unknown[0]!r} (known: {', '.join(BENCH_FAULTS)})", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    runs = fault_runs(seeds, fault, jobs)
+    print_figures({"fault_runs": len(runs), "fault_contacts": sum(r.contact for r in runs),
+                    "fault_accomplished": sum(r.accomplished for r in runs)})  # fmt: skip
+    out.print(f"{'fault':<16} {'runs':>5} {'contacts':>9} {'accomplished':>13}", markup=False)
+    for name in dict.fromkeys(r.fault for r in runs):
+        rows = [r for r in runs if r.fault == name]
+        out.print(f"{name:<16} {len(rows):>5} {sum(r.contact for r in rows):>9} "
+                  f"{sum(r.accomplished for r in rows):>13}", markup=False)  # fmt: skip
+    for r in runs:
+        if not r.accomplished:
+            out.print(f"failure: {r.fault} {r.scenario} seed {r.seed}: {r.reason}", markup=False)
