@@ -222,7 +222,7 @@ class FaultyPlant:
             v, w = v * slip.factor, w * slip.factor
         readings = replace(r, pose_fix=fix, cloud=cloud, cloud_time=cloud_time, sonar=sonar,
                            measured_v=v, measured_w=w)  # fmt: skip
-        return PlantFrame(readings, frame.truth)
+        return replace(frame, readings=readings)
 
 
 def with_faults(plant: Plant, faults: Sequence[_Fault], world: WorldFile | None,

@@ -116,4 +116,4 @@ def plant_frame(frame: SensorFrame) -> PlantFrame:
     """A simulator frame split into what the sensors report and the truth."""
     readings = Readings(frame.time, frame.pose_estimate, frame.cloud, frame.sonar,
                         frame.measured_v, frame.measured_w)  # fmt: skip
-    return PlantFrame(readings, frame.true_pose)
+    return PlantFrame(readings, frame.true_pose, frame.people)

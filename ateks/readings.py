@@ -42,3 +42,5 @@ class PlantFrame:
 
     readings: Readings
     truth: Pose2D | None = None
+    #: Where the simulator's people are (P, 2), the truth, for the record and metrics only.
+    people: np.ndarray | None = None

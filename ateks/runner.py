@@ -76,12 +76,15 @@ class _History:
     events: list[ChartEvent] = field(default_factory=list)
     intervals: list[StateInterval] = field(default_factory=list)
     data_changes: list[DataChange] = field(default_factory=list)
+    people: list[np.ndarray] = field(default_factory=list)
 
     def add(self, tick: TickRecord) -> None:
         t, e = tick.true_pose, tick.pose_estimate
         self.rows.append((tick.time, t.x, t.y, t.theta, e.x, e.y, e.theta, tick.v_cmd, tick.w_cmd,
                           tick.measured_v, tick.measured_w))  # fmt: skip
         self.drivers.append(tick.driver)
+        if tick.people is not None:
+            self.people.append(tick.people)
 
 
 def remembered_states(chart: Chart) -> frozenset[str]:
@@ -279,13 +282,15 @@ class Runner:
                 self._cursor.current,
                 tuple((state, active.command.v, active.command.w) for state, active in self._active.items()
                       if active.command is not None),
+                frame.people,
             )  # fmt: skip
             self._history.add(tick)
             for recorder in self.recorders:
                 recorder.record(tick)
             contacts = self.plant.contacts
-            if self.stop_on_contact and len(contacts) > seen_contacts:
-                first = contacts[seen_contacts]
+            caused = [c for c in contacts[seen_contacts:] if c.by == "chair"]
+            if self.stop_on_contact and caused:
+                first = caused[0]
                 return False, f"collision with {first.obstacle} at ({first.x:.2f}, {first.y:.2f})"
             seen_contacts = len(contacts)
             if self._runtime.finished:
@@ -542,7 +547,10 @@ class Runner:
             drivers=list(self._history.drivers),
             events=list(self._history.events),
             intervals=sorted(intervals, key=lambda i: (i.start, self.chart.leaf_order(i.state))),
-            contacts=list(self.plant.contacts),
+            contacts=[c for c in self.plant.contacts if c.by == "chair"],
+            person_contacts=[c for c in self.plant.contacts if c.by == "person"],
+            people=np.array(self._history.people, float) if self._history.people
+            else np.zeros((len(rows), 0, 2)),
             interrupted=self._interrupted,
             data=dict(self._data),
             data_changes=list(self._history.data_changes),

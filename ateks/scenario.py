@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ateks.behavior import Behavior
@@ -32,6 +33,9 @@ from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
 from ateks.profiles import DEFAULT_PROFILE, PROFILES, Profile, profile_problems, rebind, variants
+from ateks.sim.obstacles import compile_obstacles
+from ateks.sim.people import PersonSpec, Walker, walkers_of
+from ateks.sim.raycast import footprint_distance
 from ateks.sim.simulation import SimSpec
 from ateks.sim.world import Coordinate, NodeName, WorldFile, load_world
 
@@ -80,6 +84,8 @@ class ScenarioFile(BaseModel):
                                 description="sensor and actuator faults to inject (ateks.faults)")
     events: list[TimedEvent] = Field(default_factory=list, max_length=1000,
                                      description="outside events sent at simulated times")
+    people: list[PersonSpec] = Field(default_factory=list, max_length=200,
+                                     description="people who walk through the world (docs/people.md)")
 
     @field_validator("name")
     @classmethod
@@ -115,6 +121,8 @@ class Scenario:
     #: see (detected doors and corridors, planned nodes); else None, and the world's plan is used.
     planner: GoalPlanner | None = None
     plan: BuildingPlan | None = None
+    #: The people, their routes in world coordinates.
+    people: tuple[Walker, ...] = ()
 
 
 def _leg_params_problems(doc: YamlDocument, mission: MissionPlan, chart: Chart) -> list:
@@ -263,10 +271,42 @@ def check_scenario_document(
         problems.append(
             doc.diagnostic(("start", "node"), f"no node {spec.start.node!r} in the world")
         )
+    problems.extend(_people_problems(doc, spec.people, world, nodes))
     if problems:
         raise InputError(problems)
     start = _start_pose(spec, nodes)
-    return Scenario(doc.file, spec, world, chart, mission, perception, start, planner, plan)
+    people = walkers_of(spec.people, nodes)
+    return Scenario(doc.file, spec, world, chart, mission, perception, start, planner, plan, people)
+
+
+def _people_problems(doc: YamlDocument, people: list[PersonSpec], world: WorldFile,
+                     nodes: Mapping[str, tuple[float, float]]) -> list:  # fmt: skip
+    """Every route point names a node, and a person standing there clears every wall and obstacle
+    that reaches as high as the person."""
+    problems = []
+    names = [person.name for person in people if person.name is not None]
+    obstacles = compile_obstacles(world) if people else None
+    for index, person in enumerate(people):
+        if person.name is not None and names.count(person.name) > 1:
+            problems.append(doc.diagnostic(("people", index, "name"), f"two people are called "
+                                           f"{person.name!r}"))  # fmt: skip
+        blocking = np.flatnonzero(obstacles.z[:, 0] < person.height)
+        for step, point in enumerate(person.route):
+            where = ("people", index, "route", step)
+            if isinstance(point, str):
+                if point not in nodes:
+                    problems.append(doc.diagnostic(where, f"no node {point!r} in the world"))
+                    continue
+                point = nodes[point]
+            if not len(blocking):
+                continue
+            gaps = footprint_distance(obstacles, blocking, np.asarray(point, float))
+            nearest = int(np.argmin(gaps))
+            if gaps[nearest] < person.radius:
+                label = obstacles.labels[blocking[nearest]]
+                problems.append(doc.diagnostic(where, f"[{point[0]:g}, {point[1]:g}] is inside {label} "
+                                f"or nearer to it than the person's radius ({person.radius:g} m)"))  # fmt: skip
+    return problems
 
 
 def _start_pose(spec: ScenarioFile, nodes: Mapping[str, tuple[float, float]]) -> Pose2D:

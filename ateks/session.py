@@ -72,14 +72,15 @@ class ReportRecorder:
         chair = scenario.spec.sim.chair
         self.metrics = compute_metrics(result, scenario.world, scenario.chart, wall_time=wall,
                                        epsilon=scenario.perception.epsilon,
-                                       footprint=(chair.length, chair.width))  # fmt: skip
+                                       footprint=(chair.length, chair.width),
+                                       people=scenario.people)  # fmt: skip
         self._write_json(self.metrics.as_dict())
         if self.outputs.plots is not None:
             from ateks.record.plots import save_run_figures  # matplotlib: only for figures
 
             save_run_figures(result, scenario.world, mission_leaves(scenario.chart), self.outputs.plots,
                              self._title(), epsilon=scenario.perception.epsilon,
-                             footprint=(chair.length, chair.width))  # fmt: skip
+                             footprint=(chair.length, chair.width), people=scenario.people)  # fmt: skip
 
 
     def _title(self) -> str:
@@ -127,7 +128,7 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
         spec = spec.model_copy(update={"kinect": KinectSpec.model_validate(
             {**spec.kinect.model_dump(), "width": width, "height": height})})  # fmt: skip
     seed = scenario.spec.seed if seed is None else seed
-    simulation = Simulation(scenario.world, spec, seed=seed)
+    simulation = Simulation(scenario.world, spec, seed=seed, people=scenario.people)
     profile = scenario.spec.profile if profile is None else profile
     report = ReportRecorder(scenario, outputs, profile)
     # A goal mission's planner and plan are the run's own: a replan closes doors and adds nodes.
@@ -139,7 +140,8 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
 
         recorders.append(RerunRecorder(outputs.rerun, scenario.world, scenario.chart, spec,
                                        scenario.perception, cloud_stride=cloud_stride,
-                                       profile=profile, plan=plan, planner=planner))  # fmt: skip
+                                       profile=profile, plan=plan, planner=planner,
+                                       people=scenario.people))  # fmt: skip
     if progress is not None:
         recorders.append(ProgressRecorder(progress))
     recorders.append(report)

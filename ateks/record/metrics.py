@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
 from ateks.chart.loader import Chart
 from ateks.geometry import footprint_outline, segment_distance, wrap_angle
+from ateks.record.social import people_metrics
 from ateks.record.tick import RunResult
 from ateks.sim.obstacles import compile_obstacles
+from ateks.sim.people import Walker
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.world import WorldFile, object_faces
 
@@ -78,6 +81,8 @@ class Metrics:
     #: How many of the hand-overs made on the move led into a stop.
     stopping_hand_overs: int = 0
     interrupted: bool = False
+    #: Distances kept from people and contacts with them (``ateks.record.social``).
+    people: dict = field(default_factory=dict)
     events: list[dict] = field(default_factory=list)
     data: dict = field(default_factory=dict)
     data_changes: list[dict] = field(default_factory=list)
@@ -107,8 +112,10 @@ def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_t
                     epsilon: float = 0.5, footprint: tuple[float, float] = (1.10, 0.65),
                     parking_states: tuple[str, ...] = ("parking",),
                     corridor_states: tuple[str, ...] = ("follow_corridor",),
-                    avoidance_states: tuple[str, ...] = ("avoiding",)) -> Metrics:  # fmt: skip
-    """All metrics of one run; state names select what counts as parking, corridor, avoidance."""
+                    avoidance_states: tuple[str, ...] = ("avoiding",),
+                    people: Sequence[Walker] = ()) -> Metrics:  # fmt: skip
+    """All metrics of one run; state names select what counts as parking, corridor, avoidance;
+    ``people`` are the run's walkers (their names and radii)."""
     t, pose = result.time, result.pose
     sim_time = float(t[-1]) if len(t) else 0.0
     steps = np.diff(pose[:, :2], axis=0)
@@ -155,6 +162,8 @@ def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_t
             for i in result.intervals
             if i.state in avoidance_states
         ],  # fmt: skip
+        people=people_metrics(result, [w.name for w in people], [w.radius for w in people],
+                              footprint),
         events=[{"time": round(e.time, 3), "event": e.event, "origin": e.origin,
                  "source": e.source} for e in result.events],  # fmt: skip
         data=dict(result.data),

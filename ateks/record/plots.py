@@ -4,6 +4,7 @@ measured velocities (Fig. 11/14)."""
 from __future__ import annotations
 
 import zlib
+from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib
@@ -13,8 +14,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ateks.record.metrics import Transition, moving_transitions  # noqa: E402
+from ateks.record.social import person_gaps  # noqa: E402
 from ateks.record.tick import RunResult  # noqa: E402
 from ateks.record.worldmap import draw_world  # noqa: E402
+from ateks.sim.people import Walker  # noqa: E402
 from ateks.sim.world import WorldFile  # noqa: E402
 
 #: The paper's states keep their colour in every figure of every run; others take one from their name.
@@ -58,6 +61,26 @@ def _mark_transitions(ax, transitions: list[Transition]) -> None:
                     xytext=(3, 4), fontsize=7)  # fmt: skip
 
 
+def _draw_people(ax, result: RunResult, people: Sequence[Walker], footprint: tuple[float, float]) -> None:
+    """Each person's path, and a line from the chair to the person where they came nearest."""
+    if not people or result.people.shape[1] == 0:
+        return
+    gaps = person_gaps(result.pose, result.people, np.array([w.radius for w in people]), footprint)
+    for index, walker in enumerate(people):
+        path = result.people[:, index]
+        ax.plot(path[:, 0], path[:, 1], color="tab:purple", lw=1.0, alpha=0.7,
+                label="people" if index == 0 else None)  # fmt: skip
+        tick = int(np.argmin(gaps[:, index]))
+        (px, py), (cx, cy) = path[tick], result.pose[tick, :2]
+        ax.plot([cx, px], [cy, py], ":", color="tab:purple", lw=1.0)
+        ax.add_patch(plt.Circle((px, py), walker.radius, fill=False, color="tab:purple", lw=1.0))
+        ax.annotate(f"{walker.name} {max(gaps[tick, index], 0.0):.2f} m at {result.time[tick]:.0f} s",
+                    (px, py), textcoords="offset points", xytext=(4, 4), fontsize=7,
+                    color="tab:purple")  # fmt: skip
+    for contact in result.person_contacts:
+        ax.plot(contact.x, contact.y, "X", color="tab:purple", ms=9)
+
+
 def _velocity_figure(result: RunResult, states: set[str], columns: tuple[np.ndarray, ...],
                      labels: tuple[str, ...], title: str, path: Path,
                      transitions: list[Transition] | None = None) -> Path:  # fmt: skip
@@ -86,8 +109,10 @@ def _velocity_figure(result: RunResult, states: set[str], columns: tuple[np.ndar
 
 def save_run_figures(result: RunResult, world: WorldFile, mission_states: set[str],
                      directory: str | Path, name: str, epsilon: float = 0.5,
-                     footprint: tuple[float, float] = (1.10, 0.65)) -> list[Path]:  # fmt: skip
-    """Write ``position.png``, ``behavior_outputs.png`` and ``measured_velocities.png``."""
+                     footprint: tuple[float, float] = (1.10, 0.65),
+                     people: Sequence[Walker] = ()) -> list[Path]:  # fmt: skip
+    """Write ``position.png`` (with each person's path and where each came nearest the chair),
+    ``behavior_outputs.png`` and ``measured_velocities.png``."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(12, 7.5))
@@ -108,6 +133,7 @@ def save_run_figures(result: RunResult, world: WorldFile, mission_states: set[st
                 label="collision avoidance")  # fmt: skip
     for contact in result.contacts:
         ax.plot(contact.x, contact.y, "X", color="red", ms=10)
+    _draw_people(ax, result, people, footprint)
     ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.06), ncol=5, fontsize=8)
     ax.set_title(f"{name}: position output ({'accomplished' if result.success else result.reason})")
     fig.tight_layout()

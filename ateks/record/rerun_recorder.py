@@ -9,6 +9,7 @@ file is written as the run goes: whatever happened before a crash or Ctrl-C is i
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -25,8 +26,10 @@ from ateks.perception.grid import cell_centres
 from ateks.plan import BuildingPlan
 from ateks.profiles import DEFAULT_PROFILE
 from ateks.record.graph_log import log_graph, log_route
+from ateks.record.people_log import log_people_paths, log_people_static, send_people
 from ateks.record.tick import TickRecord
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, compile_obstacles
+from ateks.sim.people import Walker
 from ateks.sim.simulation import SimSpec
 from ateks.sim.world import WorldFile
 
@@ -113,7 +116,7 @@ class RerunRecorder:
     def __init__(self, path: str | Path, world: WorldFile, chart: Chart, spec: SimSpec,
                  perception: PerceptionParams, *, cloud_stride: int = 100,
                  profile: str = DEFAULT_PROFILE, plan: BuildingPlan | None = None,
-                 planner: GoalPlanner | None = None):  # fmt: skip
+                 planner: GoalPlanner | None = None, people: Sequence[Walker] = ()):  # fmt: skip
         self.path = Path(path)
         self.profile = profile
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -129,7 +132,10 @@ class RerunRecorder:
         self.plan = plan if plan is not None else BuildingPlan.from_world(world)
         self.planner = planner
         self._plans_logged = 0
+        self.people = tuple(people)
+        self._walked: list[np.ndarray] = []
         self._log_static(world)
+        log_people_static(self.stream, self.people)
         if planner is not None:
             log_graph(self.stream, planner.graph)
 
@@ -203,6 +209,8 @@ class RerunRecorder:
             f"{tick.leg_index + 1}/{tick.leg_count} {tick.leg.kind}" if tick.leg else "-",
             tick.commands, goal, controls, forces,
         ))  # fmt: skip
+        if tick.people is not None:
+            self._walked.append(tick.people.copy())
         if self.planner is not None and len(self.planner.history) > self._plans_logged:
             self.stream.set_time(TIMELINE, duration=tick.time)
             for plan in self.planner.history[self._plans_logged:]:
@@ -247,6 +255,9 @@ class RerunRecorder:
         send("chart/leg", times, rr.StateChange.columns(state=[t.leg for t in ticks]))
         self._send_wishes(ticks)
         self._send_path(ticks)
+        if self.people:
+            send_people(self.stream, TIMELINE, [t.time for t in ticks], np.array(self._walked),
+                        self.people)  # fmt: skip
 
     def _send_wishes(self, ticks: list[_Row]) -> None:
         """Each behavior's commanded v and w as its own series (``plots/v/wish/<state>``), on the
@@ -363,6 +374,8 @@ class RerunRecorder:
         if self._path_xy:
             path = np.column_stack((np.array(self._path_xy), np.full(len(self._path_xy), 0.02)))
             self.stream.log("world/path", rr.LineStrips3D([path]))
+        if self._walked:
+            log_people_paths(self.stream, np.array(self._walked))
         self.stream.log("events", rr.TextLog(f"run ended: {result.reason}",
                                              level="INFO" if result.success else "ERROR"))  # fmt: skip
         self.stream.disconnect()

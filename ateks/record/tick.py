@@ -53,6 +53,8 @@ class TickRecord:
     leg: Leg | None = None
     #: Each active behavior's wish this tick, (state, v, w); ``driver`` names the one that won.
     commands: tuple[tuple[str, float, float], ...] = ()
+    #: Where the simulator's people are (P, 2), the truth (None: a world with nobody in it).
+    people: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -85,6 +87,10 @@ class RunResult:
     #: Wall seconds the chart's side of the ticks took (events, transitions, arbitration; the
     #: behaviors' steps left out), for ``ateks bench scenario``'s ``chart_step_us``.
     chart_seconds: float = 0.0
+    #: Where each person was at each tick (T, P, 2); P is 0 in a world with nobody in it.
+    people: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 2)))
+    #: Contacts of people who walked into the chair (``contacts`` holds the chair's own).
+    person_contacts: list[Contact] = field(default_factory=list)
 
 
 class Recorder(Protocol):

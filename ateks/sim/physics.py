@@ -16,19 +16,28 @@ from ateks.sim.chair import ChairSpec, LowLevelController, WheelEncoders
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, SONAR_VISIBLE, Obstacles
 
 GRAVITY = 9.81
-CHAIR_TYPE, OBSTACLE_TYPE = 1, 2
+CHAIR_TYPE, OBSTACLE_TYPE, PERSON_TYPE = 1, 2, 3
+#: A contact is the chair's when the chair's velocity at the contact point has more than this
+#: component toward the person [m/s]; else the person walked into it (issue #31's definition).
+TOWARD_PERSON = 0.05
+#: A touch of a person within this long of the last time they parted is the same bump (the shapes
+#: part and meet again as the chair's controller holds it against the push) [s].
+SAME_BUMP = 2.0
 #: ShapeFilter categories: what the chair collides with, and what each sensor can see.
 COLLIDABLE, KINECT_CATEGORY, SONAR_CATEGORY, CHAIR_CATEGORY = 1, 2, 4, 8
 
 
 @dataclass(frozen=True, slots=True)
 class Contact:
-    """The chair touched an obstacle: when, where (world contact point) and what."""
+    """The chair touched an obstacle: when, where (world contact point) and what; ``by`` says
+    who moved into whom: ``chair`` (always, for walls and furniture) or ``person`` (someone walked
+    into a chair that was not moving toward them)."""
 
     time: float
     x: float
     y: float
     obstacle: str
+    by: str = "chair"
 
 
 def obstacle_filter(flags: int, collidable: bool) -> pymunk.ShapeFilter:
@@ -64,6 +73,10 @@ class PhysicsWorld:
         self.space.add(self.body, self.shape)
         self.space.on_collision(CHAIR_TYPE, OBSTACLE_TYPE, begin=self._on_begin,
                                 post_solve=self._on_contact)  # fmt: skip
+        self.people: list[pymunk.Body] = []
+        self._person_parted: dict[str, float] = {}
+        self.space.on_collision(CHAIR_TYPE, PERSON_TYPE, begin=self._on_person,
+                                separate=self._parted)  # fmt: skip
         self.controller = LowLevelController(chair)
         self.encoders = WheelEncoders(chair.encoder_resolution)
         self._last_counts = (0.0, 0.0)
@@ -93,6 +106,51 @@ class PhysicsWorld:
             points = arbiter.contact_point_set.points
             where = points[0].point_a if points else self.body.position
             self.contacts.append(Contact(self.time, where.x, where.y, self._labels[obstacle]))
+
+    def add_people(self, radii, positions, labels) -> None:
+        """Kinematic circles the chair bumps into (and is pushed by): people, moved by
+        :meth:`move_people`. They pass through walls, so whoever steers them keeps them out."""
+        for radius, position, label in zip(radii, positions, labels, strict=True):
+            body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            body.position = (float(position[0]), float(position[1]))
+            shape = pymunk.Circle(body, float(radius))
+            shape.collision_type = PERSON_TYPE
+            shape.friction = 0.6
+            shape.elasticity = 0.0
+            shape.filter = pymunk.ShapeFilter(categories=COLLIDABLE, mask=CHAIR_CATEGORY)
+            self._labels[shape] = label
+            self.space.add(body, shape)
+            self.people.append(body)
+
+    def move_people(self, velocities) -> None:
+        """The people's velocities until the next call [m/s], (P, 2)."""
+        for body, (vx, vy) in zip(self.people, velocities, strict=True):
+            body.velocity = (float(vx), float(vy))
+
+    def people_positions(self):
+        """Where the people are, [(x, y), ...]."""
+        return [tuple(body.position) for body in self.people]
+
+    def _on_person(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data) -> None:
+        """A chair-person contact, the chair's when its velocity at the contact point heads into
+        the person faster than :data:`TOWARD_PERSON`."""
+        person = next(s for s in arbiter.shapes if s is not self.shape)
+        label = self._labels[person]
+        parted = self._person_parted.get(label)
+        if not arbiter.is_first_contact or (parted is not None and self.time - parted < SAME_BUMP):
+            return
+        points = arbiter.contact_point_set.points
+        where = points[0].point_a if points else self.body.position
+        toward = person.body.position - where
+        length = toward.length
+        moving = self.body.velocity_at_world_point(where)
+        closing = moving.dot(toward) / length if length > 1e-9 else moving.length
+        by = "chair" if closing > TOWARD_PERSON else "person"
+        self.contacts.append(Contact(self.time, where.x, where.y, label, by))
+
+    def _parted(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data) -> None:
+        person = next(s for s in arbiter.shapes if s is not self.shape)
+        self._person_parted[self._labels[person]] = self.time
 
     def _on_contact(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data) -> None:
         for point in arbiter.contact_point_set.points:

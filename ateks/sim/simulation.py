@@ -7,6 +7,7 @@ returns the next. All randomness comes from one seed, split once into one stream
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +17,7 @@ from ateks.geometry import Pose2D
 from ateks.sim.chair import ChairSpec
 from ateks.sim.kinect import Kinect, KinectSpec
 from ateks.sim.obstacles import Obstacles, compile_obstacles
+from ateks.sim.people import Crowd, Walker, person_primitives
 from ateks.sim.physics import Contact, PhysicsWorld
 from ateks.sim.positioning import Positioning, PositioningSpec
 from ateks.sim.sonar import SonarRing, SonarSpec
@@ -51,15 +53,19 @@ class SensorFrame:
     sonar: np.ndarray
     measured_v: float
     measured_w: float
+    #: Where each walker is (P, 2), the truth: for the record and the metrics, never a behavior.
+    people: np.ndarray | None = None
 
 
 class Simulation:
-    """One chair in one world; deterministic for a given seed."""
+    """One chair (and any walkers) in one world; deterministic for a given seed."""
 
-    def __init__(self, world: WorldFile, spec: SimSpec | None = None, seed: int = 0):
+    def __init__(self, world: WorldFile, spec: SimSpec | None = None, seed: int = 0,
+                 people: Sequence[Walker] = ()):  # fmt: skip
         self.world = world
         self.spec = spec or SimSpec()
         self.obstacles: Obstacles = compile_obstacles(world)
+        self.walkers = tuple(people)
         self.seed = seed
         self._build()
 
@@ -67,10 +73,22 @@ class Simulation:
         spec = self.spec
         kinect_rng, sonar_rng, positioning_rng = np.random.default_rng(self.seed).spawn(3)
         self.physics = PhysicsWorld(self.obstacles, spec.chair, 1.0 / spec.physics_rate_hz)
-        self.kinect = Kinect(spec.kinect, self.obstacles, kinect_rng)
-        self.sonar = SonarRing(spec.sonar, self.obstacles, sonar_rng)
+        self.crowd = Crowd(self.walkers, self.obstacles, spec.chair.length, spec.chair.width) \
+            if self.walkers else None  # fmt: skip
+        if self.crowd is not None:
+            self.physics.add_people([w.radius for w in self.walkers], self.crowd.positions,
+                                    [f"person {w.name!r}" for w in self.walkers])  # fmt: skip
+        self._sensors(self.obstacles, kinect_rng, sonar_rng)
         self.positioning = Positioning(spec.positioning, positioning_rng)
         self._travel = (0.0, 0.0)
+
+    def _sensors(self, static: Obstacles, kinect_rng, sonar_rng) -> None:
+        """Sensors that see ``static`` and, after it, one cylinder per walker (last, so their
+        centres can move in place)."""
+        sensed = static.merged(person_primitives(self.walkers)) if self.walkers else static
+        self.static, self.sensed = static, sensed
+        self.kinect = Kinect(self.spec.kinect, sensed, kinect_rng)
+        self.sonar = SonarRing(self.spec.sonar, sensed, sonar_rng)
 
     @property
     def time(self) -> float:
@@ -89,9 +107,7 @@ class Simulation:
         physics see them from the next step on. A :meth:`reset` removes them again."""
         extra = compile_obstacles(fragment)
         self.physics.add_static(extra)
-        merged = self.kinect.obstacles.merged(extra)
-        self.kinect = Kinect(self.spec.kinect, merged, self.kinect.rng)
-        self.sonar = SonarRing(self.spec.sonar, merged, self.sonar.rng)
+        self._sensors(self.static.merged(extra), self.kinect.rng, self.sonar.rng)
 
     def reset(self, pose: Pose2D) -> SensorFrame:
         """Fresh physics and sensor streams (same seed), the chair at rest at ``pose``."""
@@ -104,9 +120,12 @@ class Simulation:
         if not (np.isfinite(v) and np.isfinite(w)):
             raise ValueError(f"command must be finite, got v={v}, w={w}")
         substeps = self.spec.substeps
+        period = substeps * self.physics.dt
+        if self.crowd is not None:
+            moving = tuple(self.physics.body.velocity)
+            self.physics.move_people(self.crowd.plan(self.time, period, self.pose, moving))
         for _ in range(substeps):
             self.physics.step(v, w)
-        period = substeps * self.physics.dt
         left, right = self.physics.encoders.counts()
         v_left = (left - self._travel[0]) / period
         v_right = (right - self._travel[1]) / period
@@ -115,6 +134,11 @@ class Simulation:
 
     def _sense(self, measured_v: float, measured_w: float) -> SensorFrame:
         truth = self.physics.pose
+        people = None
+        if self.crowd is not None:
+            people = np.array(self.physics.people_positions(), float)
+            self.crowd.positions[:] = people
+            self.sensed.center[-len(people):] = people
         return SensorFrame(
             time=self.time,
             true_pose=truth,
@@ -123,4 +147,5 @@ class Simulation:
             sonar=self.sonar.scan(truth),
             measured_v=measured_v,
             measured_w=measured_w,
+            people=people,
         )

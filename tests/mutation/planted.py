@@ -21,8 +21,8 @@ class Plant:
 
 PLANTS = (
     Plant("the run no longer stops at the first contact", "ateks/runner.py",
-          "if self.stop_on_contact and len(contacts) > seen_contacts:",
-          "if False and len(contacts) > seen_contacts:",
+          "if self.stop_on_contact and caused:",
+          "if False and caused:",
           ("tests/chart/test_runner.py",)),
     Plant("the priority tie-break reversed", "ateks/runner.py",
           "rank = (-priority, self.chart.leaf_order(state))",

@@ -1,0 +1,243 @@
+"""People who walk through a world: scripted walkers and reactive ones (ORCA, from navground).
+
+A scenario's ``people:`` list says who walks where (:class:`PersonSpec`); the simulator turns each
+into a :class:`Walker` with its route in world coordinates, and a :class:`Crowd` chooses every
+walker's velocity once per control period. The physics moves them as kinematic bodies, and the
+Kinect and the sonar see each as a cylinder of its radius and height; the behaviors never see a
+walker, only the points it leaves in the sensors (DESIGN.md, third wave).
+
+Reactive walkers (``reacts: true``) avoid each other, the chair and the walls with navground's
+ORCA (Optimal Reciprocal Collision Avoidance; van den Berg et al. 2011), a pure computation with no
+randomness, so a run stays the same for a seed. A walker that does not react walks its route at
+its speed whatever is in the way, like someone not looking: it stops where its next step would
+enter a wall, an obstacle or another person, and walks up to (and into contact with) the chair.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from ateks.geometry import Pose2D
+from ateks.sim.obstacles import CIRCLE, KINECT_VISIBLE, RECT, SONAR_VISIBLE, Obstacles
+from ateks.sim.raycast import footprint_distance
+from ateks.sim.world import NodeName, Point
+
+#: A route point: coordinates [x, y] or the name of a node of the world.
+Waypoint = Point | NodeName
+#: How near a walker comes to a route point before it walks to the next [m].
+REACHED = 0.15
+#: How far a walker that does not react steps into the chair it walks into: a contact, not a
+#: shove (pymunk lets shapes overlap by its 5 mm collision slop before it pushes them apart) [m].
+TOUCH = 0.003
+#: A walker that bumped into the chair walks on once the chair is this far off [m].
+CLEARED = 0.3
+#: How far ahead a reactive walker looks for walls and people [m] (ORCA's neighbourhood).
+NEIGHBOURHOOD = 4.0
+
+
+class PersonSpec(BaseModel):
+    """One entry of a scenario's ``people:`` list."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    name: str | None = Field(None, min_length=1, max_length=100,
+                             description="default person-1, person-2, ... in list order")
+    route: list[Waypoint] = Field(min_length=2, max_length=1000,
+                                  description="points [x, y] or world node names, walked in order")
+    speed: float = Field(1.2, gt=0, le=2.5, description="preferred walking speed [m/s]")
+    start_time: float = Field(0.0, ge=0, le=86_400,
+                              description="[s] stands at the first point until then")
+    loop: bool = Field(False, description="walk the route back and forth for the whole run")
+    reacts: bool = Field(True, description="avoid the chair, other people and walls (ORCA); "
+                         "false: walk the route regardless (still stopping at walls)")
+    radius: float = Field(0.25, ge=0.1, le=1.0, description="[m]")
+    height: float = Field(1.75, ge=0.3, le=2.5, description="[m]")
+
+
+@dataclass(frozen=True)
+class Walker:
+    """A person as the simulator flies it: its route in world coordinates."""
+
+    name: str
+    route: tuple[tuple[float, float], ...]
+    speed: float = 1.2
+    start_time: float = 0.0
+    loop: bool = False
+    reacts: bool = True
+    radius: float = 0.25
+    height: float = 1.75
+
+
+def walkers_of(people: Sequence[PersonSpec], nodes: dict[str, tuple[float, float]]) -> tuple[Walker, ...]:
+    """The scenario's people with their node names resolved (every name must be in ``nodes``)."""
+    return tuple(
+        Walker(person.name or f"person-{index + 1}",
+               tuple((float(p[0]), float(p[1])) if not isinstance(p, str) else tuple(nodes[p])
+                     for p in person.route),
+               person.speed, person.start_time, person.loop, person.reacts, person.radius,
+               person.height)
+        for index, person in enumerate(people)
+    )  # fmt: skip
+
+
+def person_primitives(walkers: Sequence[Walker]) -> Obstacles:
+    """One upright cylinder per walker at its first route point, seen by the Kinect and the sonar;
+    the simulator moves their centres every period."""
+    count = len(walkers)
+    return Obstacles(
+        kind=np.full(count, CIRCLE, np.int8),
+        center=np.array([w.route[0] for w in walkers], float).reshape(count, 2),
+        half=np.array([(w.radius, w.radius) for w in walkers], float).reshape(count, 2),
+        cos=np.ones(count),
+        sin=np.zeros(count),
+        z=np.array([(0.0, w.height) for w in walkers], float).reshape(count, 2),
+        flags=np.full(count, KINECT_VISIBLE | SONAR_VISIBLE, np.uint8),
+        labels=tuple(f"person {w.name!r}" for w in walkers),
+    )
+
+
+def chair_gap(point: np.ndarray, radius: float, pose: Pose2D, length: float, width: float) -> float:
+    """Gap between a person's circle at ``point`` and the chair's footprint (negative: overlap)."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    dx, dy = point[0] - pose.x, point[1] - pose.y
+    lx, ly = abs(c * dx + s * dy) - length / 2, abs(-s * dx + c * dy) - width / 2
+    inside = min(max(lx, ly), 0.0)
+    return math.hypot(max(lx, 0.0), max(ly, 0.0)) + inside - radius
+
+
+class Crowd:
+    """The walkers of one run: where each is, and the velocity each takes for the next period."""
+
+    def __init__(self, walkers: Sequence[Walker], static: Obstacles, chair_length: float,
+                 chair_width: float):  # fmt: skip
+        from navground import core  # the crowd library: only for a run with people
+
+        self._core = core
+        self.walkers = tuple(walkers)
+        self.chair_length, self.chair_width = chair_length, chair_width
+        self.positions = np.array([w.route[0] for w in self.walkers], float).reshape(-1, 2)
+        self.velocities = np.zeros_like(self.positions)
+        self._next = [1] * len(self.walkers)
+        self._step = [1] * len(self.walkers)
+        self._bumped: set[int] = set()
+        self._static = static
+        self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
+        self._lines, self._discs = self._orca_obstacles(static)
+        self._orca = [self._orca_walker(w) if w.reacts else None for w in self.walkers]
+
+    def __len__(self) -> int:
+        return len(self.walkers)
+
+    def _orca_obstacles(self, static: Obstacles):
+        """The walls and furniture as ORCA sees them: rectangles' edges and circles, with the
+        centre of each piece for culling by distance."""
+        core = self._core
+        lines, discs = [], []
+        for k in range(len(static)):
+            centre = static.center[k]
+            if static.kind[k] == RECT:
+                corners = static.rect_corners(k)
+                reach = float(np.hypot(*static.half[k]))
+                for a, b in zip(corners, np.roll(corners, -1, axis=0), strict=True):
+                    lines.append((centre, reach, core.LineSegment(a, b)))
+            else:
+                discs.append((centre, float(static.half[k, 0]),
+                              core.Disc(centre, float(static.half[k, 0]))))  # fmt: skip
+        return lines, discs
+
+    def _orca_walker(self, walker: Walker):
+        core = self._core
+        behavior = core.Behavior.make_type("ORCA")
+        behavior.kinematics = core.kinematics.OmnidirectionalKinematics(max_speed=walker.speed * 1.2)
+        behavior.radius = walker.radius
+        behavior.optimal_speed = walker.speed
+        behavior.safety_margin = 0.05
+        behavior.horizon = NEIGHBOURHOOD
+        return behavior
+
+    def plan(self, time: float, period: float, chair: Pose2D, chair_velocity: tuple[float, float]) -> np.ndarray:
+        """Each walker's velocity (P, 2) for the period that starts at ``time``."""
+        for index, walker in enumerate(self.walkers):
+            self.velocities[index] = self._velocity(index, walker, time, period, chair, chair_velocity)
+        return self.velocities
+
+    def _target(self, index: int, walker: Walker) -> np.ndarray | None:
+        """The route point the walker heads for, moving on past the ones it reached; None at
+        the end of a route it does not loop."""
+        route = walker.route
+        position = self.positions[index]
+        while math.dist(position, route[self._next[index]]) < REACHED:
+            following = self._next[index] + self._step[index]
+            if not 0 <= following < len(route):
+                if not walker.loop:
+                    return None
+                self._step[index] = -self._step[index]
+                following = self._next[index] + self._step[index]
+            self._next[index] = following
+        return np.asarray(route[self._next[index]], float)
+
+    def _velocity(self, index: int, walker: Walker, time: float, period: float, chair: Pose2D,
+                  chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip
+        if time < walker.start_time - 1e-9:
+            return np.zeros(2)
+        target = self._target(index, walker)
+        if target is None:
+            return np.zeros(2)
+        if walker.reacts:
+            return self._avoiding(index, walker, target, period, chair, chair_velocity)
+        offset = target - self.positions[index]
+        distance = float(np.hypot(*offset))
+        wanted = offset / distance * min(walker.speed, distance / period)
+        return self._regardless(index, walker, wanted, period, chair)
+
+    def _avoiding(self, index: int, walker: Walker, target: np.ndarray, period: float, chair: Pose2D,
+                  chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip
+        """ORCA's velocity toward the target among the other walkers, the chair and the walls."""
+        core = self._core
+        behavior = self._orca[index]
+        position = self.positions[index]
+        behavior.position = position
+        behavior.velocity = self.velocities[index]
+        behavior.target = core.Target.Point(target, REACHED / 2)
+        state = behavior.environment_state
+        neighbours = [core.Neighbor(self.positions[j], other.radius, self.velocities[j], j)
+                      for j, other in enumerate(self.walkers)
+                      if j != index and math.dist(position, self.positions[j]) < NEIGHBOURHOOD]  # fmt: skip
+        chair_radius = math.hypot(self.chair_length, self.chair_width) / 2
+        if math.dist(position, (chair.x, chair.y)) < NEIGHBOURHOOD + chair_radius:
+            neighbours.append(core.Neighbor(np.array([chair.x, chair.y]), chair_radius,
+                                            np.asarray(chair_velocity, float), -1))  # fmt: skip
+        state.neighbors = neighbours
+        state.line_obstacles = [line for centre, reach, line in self._lines
+                                if math.dist(position, centre) < NEIGHBOURHOOD + reach]  # fmt: skip
+        state.static_obstacles = [disc for centre, radius, disc in self._discs
+                                  if math.dist(position, centre) < NEIGHBOURHOOD + radius]  # fmt: skip
+        command = behavior.compute_cmd(period, core.Frame.absolute)
+        return np.asarray(command.velocity, float)
+
+    def _regardless(self, index: int, walker: Walker, wanted: np.ndarray, period: float,
+                    chair: Pose2D) -> np.ndarray:  # fmt: skip
+        """The route's velocity, stopped where the step ends inside a wall, an obstacle or
+        another person, and cut short where it meets the chair (it walks into it, then stands)."""
+        position = self.positions[index]
+        end = position + wanted * period
+        blocking = self._blocking[index]
+        if len(blocking) and footprint_distance(self._static, blocking, end).min() < walker.radius:
+            return np.zeros(2)
+        for j, other in enumerate(self.walkers):
+            if j != index and math.dist(end, self.positions[j]) < walker.radius + other.radius:
+                return np.zeros(2)
+        now = chair_gap(position, walker.radius, chair, self.chair_length, self.chair_width)
+        if index in self._bumped:  # it stands where it bumped into the chair until the chair is off
+            if now < CLEARED:
+                return np.zeros(2)
+            self._bumped.discard(index)
+        if chair_gap(end, walker.radius, chair, self.chair_length, self.chair_width) >= 0:
+            return wanted
+        self._bumped.add(index)
+        return wanted * max(now + TOUCH, 0.0) / (float(np.hypot(*wanted)) * period)  # a touch

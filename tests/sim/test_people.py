@@ -1,0 +1,172 @@
+"""People in the simulator: the scenario keys, walkers that walk their routes and stop at walls,
+reactive ones that avoid the chair, sensors that see them, and contacts judged by who moved."""
+
+import textwrap
+
+import numpy as np
+import pytest
+
+from ateks.files.diagnostics import InputError
+from ateks.files.resources import REPO_ROOT
+from ateks.geometry import Pose2D
+from ateks.record.social import people_metrics, person_gaps
+from ateks.record.tick import RunResult
+from ateks.scenario import load_scenario
+from ateks.sim import SimSpec, Simulation
+from ateks.sim.people import Walker, chair_gap
+from ateks.sim.physics import Contact
+from ateks.sim.world import WorldFile
+
+HALL = WorldFile.model_validate({
+    "name": "hall",
+    "walls": [{"name": "outer", "points": [[0, 0], [20, 0], [20, 6], [0, 6], [0, 0]]},
+              {"name": "screen", "points": [[10, 0], [10, 2.5]]}],
+    "nodes": {"west": [2.0, 3.0], "east": [18.0, 3.0]},
+})  # fmt: skip
+SPEC = SimSpec.model_validate({"kinect": {"width": 160, "height": 120}})
+
+
+WEST = Pose2D(2.0, 3.0, 0.0)
+
+
+def simulate(walkers, chair=WEST, seconds=4.0, command=(0.0, 0.0), seed=0):
+    sim = Simulation(HALL, SPEC, seed=seed, people=walkers)
+    frames = [sim.reset(chair)]
+    frames += [sim.step(*command) for _ in range(round(seconds * SPEC.control_rate_hz))]
+    return sim, frames
+
+
+def test_a_walker_who_does_not_react_walks_its_route_at_its_speed():
+    walker = Walker("w", ((12.0, 4.0), (18.0, 4.0)), speed=1.0, reacts=False)
+    _, frames = simulate([walker], seconds=3.0)
+    assert frames[0].people[0] == pytest.approx((12.0, 4.0))
+    assert frames[-1].people[0] == pytest.approx((15.0, 4.0), abs=0.02)
+
+
+def test_a_walker_stands_at_its_first_point_until_its_start_time_then_loops_back():
+    walker = Walker("w", ((12.0, 4.0), (14.0, 4.0)), speed=1.0, start_time=1.0, loop=True, reacts=False)
+    _, frames = simulate([walker], seconds=4.0)
+    at = {round(f.time, 1): f.people[0] for f in frames}
+    assert at[1.0] == pytest.approx((12.0, 4.0))
+    assert at[3.0][0] == pytest.approx(14.0, abs=0.25)  # turned there after 2 s of walking
+    assert at[4.0][0] < at[3.0][0] - 0.5  # and walking back
+
+
+def test_a_walker_who_does_not_react_stops_at_a_wall_across_its_route():
+    walker = Walker("w", ((8.0, 1.0), (12.0, 1.0)), speed=1.0, reacts=False)
+    _, frames = simulate([walker], seconds=4.0)
+    x = frames[-1].people[0][0]
+    assert 9.6 < x < 9.9  # the screen's face is at 9.95: it stands a radius before it
+
+
+def test_a_reactive_walker_goes_round_a_standing_chair_without_touching_it():
+    walker = Walker("w", ((9.0, 3.0), (2.0, 3.05)), speed=1.2)
+    sim, frames = simulate([walker], chair=Pose2D(5.0, 3.0, 0.0), seconds=12.0)
+    gaps = [chair_gap(f.people[0], 0.25, f.true_pose, 1.1, 0.65) for f in frames]
+    assert min(gaps) > 0.0 and sim.contacts == []
+    assert frames[-1].people[0][0] < 3.0  # it got past
+
+
+def test_the_kinect_and_the_sonar_see_a_person():
+    walker = Walker("w", ((4.5, 3.0), (4.6, 3.0)), speed=0.1, start_time=100, reacts=False)
+    _, (first, *_) = simulate([walker], seconds=0.1)
+    _, (empty, *_) = simulate([], seconds=0.1)
+    assert first.sonar[0] == pytest.approx(4.5 - 0.25 - 2.0 - SPEC.sonar.mounts[0].x, abs=0.02)
+    cam = SPEC.kinect.mount.camera_to_robot_matrix()
+    robot = first.cloud @ cam[:3, :3].T + cam[:3, 3]
+    on_person = np.hypot(robot[:, 0] + 2.0 - 4.5, robot[:, 1]) < 0.3
+    high = robot[on_person, 2]
+    assert on_person.sum() > 50 and high.max() > 1.0  # a body, up to head height
+    assert len(first.cloud) != len(empty.cloud)
+
+
+def test_a_walker_who_walks_into_a_standing_chair_is_the_persons_contact():
+    walker = Walker("w", ((7.0, 3.0), (2.0, 3.0)), speed=1.0, reacts=False)
+    sim, frames = simulate([walker], chair=Pose2D(4.0, 3.0, 0.0), seconds=4.0)
+    assert [c.by for c in sim.contacts] == ["person"] and sim.contacts[0].obstacle == "person 'w'"
+    assert frames[-1].people[0][0] == pytest.approx(4.55 + 0.25, abs=0.005)  # stands touching
+    assert frames[-1].true_pose.x == pytest.approx(4.0, abs=0.02)  # the chair was not shoved
+
+
+def test_a_chair_that_drives_into_a_standing_person_makes_the_chairs_contact():
+    walker = Walker("w", ((5.5, 3.0), (5.6, 3.0)), speed=0.1, start_time=100, reacts=False)
+    sim, _ = simulate([walker], chair=Pose2D(3.0, 3.0, 0.0), seconds=6.0, command=(0.5, 0.0))
+    assert sim.contacts and sim.contacts[0].by == "chair"
+
+
+def test_a_crowd_run_is_the_same_twice_for_a_seed():
+    walkers = [Walker(f"w{i}", ((12.0 + i, 1.0 + i), (3.0, 5.0 - i)), speed=1.0 + 0.1 * i)
+               for i in range(4)]  # fmt: skip
+    runs = [np.array([f.people for f in simulate(walkers, seconds=5.0, command=(0.3, 0.1))[1]])
+            for _ in range(2)]  # fmt: skip
+    assert np.array_equal(*runs)
+
+
+def scenario(tmp_path, people: str):
+    (tmp_path / "world.yaml").write_text((REPO_ROOT / "worlds" / "teknopark" / "world.yaml").read_text())
+    text = textwrap.dedent(f"""\
+        name: people
+        world: world.yaml
+        chart: {REPO_ROOT / "statecharts" / "ateks.yaml"}
+        start: {{node: 3}}
+        mission: [{{kind: follow_corridor, corridor: main, node: 4}}]
+        people:
+        """) + textwrap.indent(textwrap.dedent(people), "  ")  # fmt: skip
+    path = tmp_path / "scenario.yaml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(("person", "where", "message"), [
+    ("- {route: [[2.0, 7.0], 99]}", "people.0.route.1", "no node '99'"),
+    ("- {route: [[2.0, 7.0], [8.0, 6.0]]}", "people.0.route.1", "inside wall 'corridor-south'"),
+    ("- {route: [[2.0, 7.0], [6.5, 1.2]]}", "people.0.route.1", "table 'desk-a' top"),
+    ("- {route: [[2.0, 7.0]]}", "people.0.route", "at least 2"),
+    ("- {route: [[2.0, 7.0], 4], speed: 3.0}", "people.0.speed", "less than or equal to 2.5"),
+    ("- {route: [[2.0, 7.0], 4], pace: 1.0}", "people.0.pace", "unknown key"),
+    ("- {name: a, route: [3, 4]}\n- {name: a, route: [4, 3]}", "people.1.name", "two people"),
+])  # fmt: skip
+def test_a_bad_person_is_a_located_error(tmp_path, person, where, message):
+    path = scenario(tmp_path, person)
+    with pytest.raises(InputError) as caught:
+        load_scenario(path)
+    found = [str(d) for d in caught.value.diagnostics if d.path == where]
+    assert found and message in found[0], [str(d) for d in caught.value.diagnostics]
+    line = next(i for i, text in enumerate(path.read_text().splitlines(), 1) if "route" in text)
+    assert found[0].startswith(f"{path}:")
+    assert int(found[0].split(":")[1]) >= line
+
+
+def test_people_keys_resolve_node_names_and_take_their_defaults(tmp_path):
+    loaded = load_scenario(scenario(tmp_path, "- {route: [3, [8.0, 7.4], 4]}\n- {name: x, route: [4, 3], reacts: false}"))
+    first, second = loaded.people
+    assert first == Walker("person-1", ((4.0, 7.1), (8.0, 7.4), (12.0, 7.1)))
+    assert (second.name, second.reacts, second.speed, second.radius, second.height) == ("x", False, 1.2, 0.25, 1.75)
+
+
+def test_the_social_figures_count_time_near_people_only_while_the_chair_moves():
+    time = np.arange(0, 5.0, 0.5)
+    pose = np.column_stack((time * 0.2, np.zeros_like(time), np.zeros_like(time)))
+    people = np.zeros((len(time), 1, 2))
+    people[:, 0, 0] = 0.55 + 0.25 + np.array([2.0, 1.5, 1.0, 0.8, 0.3, 0.1, 0.1, 0.5, 1.0, 3.0]) + pose[:, 0]
+    measured = np.column_stack((np.where(time < 3.0, 0.2, 0.0), np.zeros_like(time)))
+    result = RunResult(True, "", time, pose, pose, measured, measured, [], [], [], [
+        Contact(1.0, 0, 0, "person 'p'"), Contact(1.5, 0, 0, "wall 'w'")], people=people,
+        person_contacts=[Contact(2.0, 0, 0, "person 'p'", "person")])  # fmt: skip
+    figures = people_metrics(result, ["p"], [0.25], (1.1, 0.65))
+    assert figures["min_distance"] == pytest.approx(0.1)
+    assert figures["intimate_s"] == pytest.approx(1.0)  # 0.3 and 0.1 while moving; not at 3.0 s
+    assert figures["personal_s"] == pytest.approx(2.0)  # 1.0, 0.8, 0.3, 0.1 while moving
+    assert (figures["chair_contacts"], figures["person_contacts"]) == (1, 1)
+    assert figures["nearest"][0]["time"] == 2.5
+    gaps = person_gaps(pose, people, np.array([0.25]), (1.1, 0.65))
+    assert gaps[0, 0] == pytest.approx(2.0)
+
+
+def test_a_world_with_nobody_in_it_says_so_in_the_figures():
+    time = np.arange(3) * 0.1
+    pose = np.zeros((3, 3))
+    result = RunResult(True, "", time, pose, pose, pose[:, :2], pose[:, :2], [], [], [], [])
+    figures = people_metrics(result, [], [], (1.1, 0.65))
+    assert figures == {"count": 0, "min_distance": None, "intimate_s": 0.0, "personal_s": 0.0,
+                       "chair_contacts": 0, "person_contacts": 0, "nearest": []}  # fmt: skip
