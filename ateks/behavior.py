@@ -24,7 +24,7 @@ It is found through the ``ateks.behaviors`` entry-point group, exactly like a th
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cache
 from importlib.metadata import entry_points
@@ -43,6 +43,7 @@ from ateks.perception import (
     perceive,
     sonar_cone_points,
 )
+from ateks.perception.movers import Mover
 from ateks.readings import Readings
 
 if TYPE_CHECKING:
@@ -123,6 +124,8 @@ class Observation:
     :class:`ateks.navigation.localization.Odometry`): smooth where the estimate's position jumps with each
     fix, for holding something sensed a few seconds ago in place relative to the chair. It is
     ``pose`` when not given.
+    ``movers``: blobs of sensed points tracked with a velocity (:mod:`ateks.perception.movers`),
+    world frame: a person is one of these, never a name or a true position.
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """
@@ -135,6 +138,7 @@ class Observation:
     echoes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     mapped: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     odometry: Pose2D | None = None
+    movers: tuple[Mover, ...] = ()
 
     def __post_init__(self):
         if self.odometry is None:
@@ -147,6 +151,18 @@ class Observation:
         mounts = self.percepts.sonar_mounts
         cones = sonar_cone_points(self.readings.sonar, mounts, params.sonar_cone_deg)
         return np.concatenate((self.remembered, near, cones, self.echoes))
+
+    def predicted_movers(self, seconds: Sequence[float], spokes: int = 8) -> np.ndarray:
+        """Robot-frame points on the outline of each moving track at each of ``seconds`` from
+        now, at its present velocity: for the clearance model, where someone walking will be is
+        as solid as where they are."""
+        moving = [m for m in self.movers if m.moving]
+        if not moving:
+            return np.zeros((0, 2))
+        angles = np.linspace(0.0, 2 * np.pi, spokes, endpoint=False)
+        ring = np.column_stack((np.cos(angles), np.sin(angles)))
+        world = [np.asarray(m.at(t)) + m.radius * ring for m in moving for t in seconds]
+        return self.pose.to_local(np.concatenate(world))
 
     @property
     def measured_v(self) -> float:

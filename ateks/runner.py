@@ -31,6 +31,7 @@ from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.navigation.localization import Odometry, PoseFilter
 from ateks.perception import NearFieldMemory, PerceptionParams
+from ateks.perception.movers import MoverTracker
 from ateks.plan import BuildingPlan
 from ateks.plant import Plant
 from ateks.profiles import DEFAULT_PROFILE, PROFILES, rebind, variants
@@ -41,6 +42,8 @@ from ateks.sim.world import WorldFile
 if TYPE_CHECKING:
     from ateks.building.goals import GoalPlanner
 
+#: Remembered cells this much beyond a moving track's radius were that track [m].
+FORGET_MARGIN = 0.1
 #: Chart steps one tick may take before the runner calls it a livelock.
 MAX_MICROSTEPS = 32
 
@@ -85,6 +88,12 @@ class _History:
         self.drivers.append(tick.driver)
         if tick.people is not None:
             self.people.append(tick.people)
+
+
+def _wall_segments(plan: BuildingPlan | None) -> np.ndarray:
+    """The plan's wall outlines as segments (S, 4), for telling walls from things that move."""
+    segments = [(*a, *b) for wall in (plan.walls if plan else ()) for a, b in wall.outline()]
+    return np.array(segments, float).reshape(-1, 4)
 
 
 def remembered_states(chart: Chart) -> frozenset[str]:
@@ -212,6 +221,7 @@ class Runner:
                                        self.plant.kinect_hfov)  # fmt: skip
         self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                     self.plant.kinect_hfov, seconds=self.perception.map_seconds)
+        self._movers = MoverTracker(walls=_wall_segments(self.plan))
         self._time = 0.0
         self._chart_seconds = self._stepping = 0.0
         self._data = ChartData(self.chart.data, self._data_changed)
@@ -264,13 +274,17 @@ class Runner:
                 raise Fault(f"localisation: {exc}") from exc
             percept = percepts.get(self.perception)
             if readings.cloud_age <= 1e-9:  # a Kinect that stopped streaming carves nothing out
-                self._memory.update(readings.time, pose, percept.near_points)
-                self._map.update(readings.time, pose, percept.near_points)
+                moving = self._movers.update(readings.time, pose, percept.near_points)
+                still = percept.near_points[~moving] if moving.any() else percept.near_points
+                self._memory.update(readings.time, pose, still)
+                self._map.update(readings.time, pose, still)
+                self._forget_movers()
             self._echoes.update(readings.time, pose, percept.sonar_points)
             observation = Observation(readings.time, pose, readings, percepts,
                                       self._memory.robot_points(pose),
                                       self._echoes.robot_points(pose),
-                                      self._map.robot_points(pose), odometry)  # fmt: skip
+                                      self._map.robot_points(pose), odometry,
+                                      self._movers.movers)  # fmt: skip
             self._scope.observation = observation
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix
@@ -302,6 +316,15 @@ class Runner:
                 return False, f"timeout: mission time limit of {self.time_limit:g} s reached"
             frame = self.plant.step(command.v, command.w)
             index += 1
+
+    def _forget_movers(self) -> None:
+        """What a moving track covers now was that track, not an obstacle to keep."""
+        moving = [m for m in self._movers.movers if m.moving]
+        if moving:
+            centres = np.array([(m.x, m.y) for m in moving])
+            radii = np.array([m.radius + FORGET_MARGIN for m in moving])
+            self._memory.forget_near(centres, radii)
+            self._map.forget_near(centres, radii)
 
     def _tick(self, observation: Observation) -> tuple[list[ChartEvent], Command, str | None]:
         started, self._stepping = time.perf_counter(), 0.0

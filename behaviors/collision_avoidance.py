@@ -7,6 +7,7 @@ within that distance of the footprint swept along the measured motion until the 
 then it raises ``collision_imminent``. In ``avoid`` mode it overrides every mission command (a
 higher priority): it brakes, then picks the escape motion (turn, creep or back off) whose swept
 footprint keeps the most clearance (``ateks.perception.swept_clearances``, the one clearance model),
+counting where each moving track will be over the next second as sensed too,
 and raises ``path_clear`` once the readings have stayed clear for a few ticks. In ``escape`` mode
 (the chart enters it when avoiding takes too long) it reverses straight, the way the chair came,
 for up to ``escape_distance``; ``escape_failed`` when even that is not safe.
@@ -14,6 +15,7 @@ for up to ``escape_distance``; ``escape_failed`` when even that is not safe.
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 import numpy as np
@@ -23,6 +25,10 @@ from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception, limit
 from ateks.mission import DEFAULT_MIN_DISTANCE
 from ateks.perception import footprint_clearance, swept_clearances
+from ateks.perception.movers import Mover
+
+#: Seconds ahead at which someone walking counts where they will be (``Observation.predicted_movers``).
+PREDICTED = (0.25, 0.5, 0.75, 1.0)
 
 
 class CollisionParams(BaseModel):
@@ -49,6 +55,7 @@ class CollisionParams(BaseModel):
     clear_cap: float = Field(0.6, gt=0, description="clearance beyond which escapes rank equal [m]")
     escape_distance: float = Field(1.0, gt=0, description="how far escape mode backs out [m]")
     kinect_stale: float = Field(0.3, gt=0, description="Kinect frame age that stops the chair [s]")
+    people_reach: float = Field(2.5, gt=0, description="someone walking nearer than this who comes closer is backed away from, never turned at [m]")
 
 
 class CollisionAvoidance(Behavior):
@@ -92,7 +99,8 @@ class CollisionAvoidance(Behavior):
         # Remembered echoes keep a thin obstacle that every sensor has lost sight of; in a doorway
         # leg they would be the jambs, placed on the cones' axes, inside the opening.
         echoes = observation.echoes if not self._in_doorway() else np.zeros((0, 2))
-        seen = np.concatenate((observation.remembered, percept.near_points, echoes))
+        ahead_of_people = observation.predicted_movers(PREDICTED)
+        seen = np.concatenate((observation.remembered, percept.near_points, echoes, ahead_of_people))
         obstacles = np.concatenate((seen, percept.sonar_points))
         clearance = min(footprint_clearance(obstacles, perception)[0], percept.clearance)
         # A sonar echo is placed on its cone's axis, so it says how near, not where: it counts
@@ -113,8 +121,12 @@ class CollisionAvoidance(Behavior):
         clear = (clearance >= minimum + self.params.side_margin
                  and ahead >= minimum + margin + stopping)  # fmt: skip
         self.clear_for = self.clear_for + 1 if clear else 0
+        approaching = self._approaching(observation)
         if self.params.mode == "escape":
-            return self._back_out(observation, obstacles, perception, minimum)
+            return self._back_out(observation, obstacles, perception, minimum, approaching)
+        if approaching:
+            v, w = self._away_from(approaching, observation, obstacles, perception, minimum)
+            return Command(v, w, outcome="path_clear" if self.clear_for >= self.params.clear_ticks else None)
         escape = self._escape(obstacles, perception, observation.measured_v, minimum)
         v, w = limit(*escape, perception)
         outcome = "path_clear" if self.clear_for >= self.params.clear_ticks else None
@@ -162,9 +174,33 @@ class CollisionAvoidance(Behavior):
         leg = self.context.leg
         return leg is not None and leg.kind == "doorway_passing"
 
+    def _approaching(self, observation: Observation) -> list[Mover]:
+        """Moving tracks within ``people_reach`` that come nearer the chair."""
+        pose, found = observation.pose, []
+        for mover in observation.movers:
+            dx, dy = mover.x - pose.x, mover.y - pose.y
+            if mover.moving and math.hypot(dx, dy) < self.params.people_reach and \
+                    dx * mover.vx + dy * mover.vy < 0:  # fmt: skip
+                found.append(mover)
+        return found
+
+    def _away_from(self, movers: list[Mover], observation: Observation, obstacles: np.ndarray,
+                   perception, minimum: float) -> tuple[float, float]:  # fmt: skip
+        """Someone walking comes at the chair: never turn (a corner swings into whoever is beside
+        it) and never move toward them; back straight away from the nearest where that stays
+        clear, else stand."""
+        nearest = min(movers, key=lambda m: observation.pose.distance_to(m.x, m.y))
+        ahead = observation.pose.to_local(np.array([[nearest.x, nearest.y]]))[0, 0] > 0
+        away = np.array([(-self.params.creep_speed if ahead else self.params.creep_speed, 0.0)])
+        clear = swept_clearances(obstacles, away, self.params.horizon, perception)[0] >= minimum / 2
+        if abs(observation.measured_v) > self.params.creep_speed + 0.05 or not clear:
+            return 0.0, 0.0
+        return float(away[0, 0]), 0.0
+
     def _back_out(self, observation: Observation, obstacles: np.ndarray, perception,
-                  minimum: float) -> Command:  # fmt: skip
-        """Escape mode: reverse straight, the way the chair came, while that stays safe."""
+                  minimum: float, approaching: list[Mover]) -> Command:  # fmt: skip
+        """Escape mode: reverse straight, the way the chair came, while that stays safe; with
+        someone walking at the chair where that is not safe, stand (the chart's timeout ends it)."""
         p = self.params
         if self.backed_from is None:
             self.backed_from = observation.pose
@@ -174,5 +210,5 @@ class CollisionAvoidance(Behavior):
         if self.clear_for >= p.clear_ticks or backed >= p.escape_distance:
             return Command(0.0, 0.0, outcome="path_clear")
         if not safe:
-            return Command(0.0, 0.0, outcome="escape_failed")
+            return Command(0.0, 0.0, outcome=None if approaching else "escape_failed")
         return Command(-p.creep_speed, 0.0)

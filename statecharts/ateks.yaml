@@ -134,6 +134,29 @@ states:
         description: Mission Failed (a behavior timed out)
         final: true
         result: failure
+  people:
+    description: People (give way to someone whose path meets the chair's)
+    priority: 50       # above the mission, below the safety layer
+    initial: people_clear
+    states:
+      people_clear:
+        description: No one in the way
+        behavior: yield_to_people
+        params: {mode: watch}
+        outcomes:
+          give_way: giving_way
+      giving_way:
+        description: Giving way (follow someone ahead, or wait while someone passes)
+        behavior: yield_to_people
+        params: {mode: yield}
+        timeout: 30
+        outcomes:
+          way_clear: people_clear
+          timeout: stuck_behind_people
+      stuck_behind_people:
+        description: Gave way for 30 s and the way never cleared
+        final: true
+        result: failure
   safety:
     description: Safety
     priority: 100      # outranks every mission state's behavior (they default to 0)

@@ -92,13 +92,13 @@ def one_thread() -> None:
     numba.set_num_threads(1)
 
 
-def fly_all(cases: list[NavCase], jobs: int) -> Iterator[NavOutcome]:
-    """Fly every case, ``jobs`` at a time, yielding outcomes in case order."""
+def fly_all(cases: list, jobs: int, flyer: Callable = fly) -> Iterator:
+    """``flyer`` of every case, ``jobs`` at a time, yielding outcomes in case order."""
     if jobs <= 1:
-        yield from map(fly, cases)
+        yield from map(flyer, cases)
         return
     with ProcessPoolExecutor(max_workers=jobs, initializer=one_thread) as pool:
-        yield from pool.map(fly, cases)
+        yield from pool.map(flyer, cases)
 
 
 def summarise(outcomes: list[NavOutcome]) -> dict[str, float]:
@@ -116,12 +116,13 @@ def summarise(outcomes: list[NavOutcome]) -> dict[str, float]:
     }
 
 
-def run_bench(cases: list[NavCase], jobs: int | None = None,
-              progress: Callable[[NavOutcome], None] | None = None) -> list[NavOutcome]:  # fmt: skip
-    """Fly ``cases`` on a process pool of ``jobs`` workers (default: one per core)."""
+def run_bench(cases: list, jobs: int | None = None, progress: Callable | None = None,
+              flyer: Callable = fly) -> list:  # fmt: skip
+    """``flyer`` of each case (by default a generated mission, :func:`fly`) on a process pool of
+    ``jobs`` workers (default: one per core), ``progress`` told of each outcome as it lands."""
     jobs = jobs or os.cpu_count() or 1
     outcomes = []
-    for outcome in fly_all(cases, min(jobs, len(cases))):
+    for outcome in fly_all(cases, min(jobs, len(cases)), flyer):
         outcomes.append(outcome)
         if progress is not None:
             progress(outcome)

@@ -111,6 +111,46 @@ def bench_nav(
             out.print(f"  re-fly: {outcome.case.command()}", markup=False)
 
 
+@bench_app.command("people")
+def bench_people(
+    set_name: Annotated[str, typer.Option("--set", help="corridor, crowd or office")] = "corridor",
+    count: Annotated[int, typer.Option(min=1, help="missions to fly")] = 20,
+    seed: Annotated[int, typer.Option(min=0, help="seed of the first mission")] = 0,
+    pose_noise: Annotated[
+        bool, typer.Option("--pose-noise", help="positioning noise of 10 cm and 3 degrees")
+    ] = False,
+    kinect: Annotated[str | None, typer.Option("--kinect", help="Kinect resolution WxH")] = None,
+    people: Annotated[int, typer.Option("--people", min=1, max=100,
+                                        help="office: people walking about each floor")] = 6,  # fmt: skip
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly COUNT generated missions among people; print success and chair-contact rates, the
+    share of the flown time spent inside someone's intimate space, then each failure with its
+    reason and the command that re-flies it."""
+    from ateks.bench.people import PeopleCase, run_bench, summarise
+
+    if set_name not in ("corridor", "crowd", "office"):
+        err.print(f"--set takes corridor, crowd or office; got {set_name!r}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    cases = [PeopleCase(set_name, seed + i, pose_noise, parse_resolution(kinect), people)
+             for i in range(count)]  # fmt: skip
+    done = []
+
+    def report(outcome) -> None:
+        done.append(outcome)
+        verdict = "ok" if outcome.success else ("CONTACT" if outcome.chair_contact else "failed")
+        why = "" if outcome.success else f": {outcome.reason}"
+        err.print(f"[{len(done)}/{count}] seed {outcome.case.seed}: {verdict} "
+                  f"{outcome.sim_time:.1f} s, intimate {outcome.intimate_s:.1f} s{why}", markup=False)  # fmt: skip
+
+    outcomes = run_bench(cases, jobs, report)
+    print_figures(summarise(outcomes))
+    for outcome in outcomes:
+        if not outcome.success:
+            out.print(f"failure: seed {outcome.case.seed}: {outcome.reason}", markup=False)
+            out.print(f"  re-fly: {outcome.case.command()}", markup=False)
+
+
 @bench_app.command("goals")
 def bench_goals(
     world: Annotated[Path, typer.Argument(help="world file (built-in short names work)")],

@@ -26,19 +26,22 @@ def generate_office_cmd(
     corridor_width: Annotated[
         str, typer.Option("--corridor-width", help="corridor widths LOW,HIGH [m]")
     ] = "1.8,2.4",
+    people: Annotated[int, typer.Option("--people", min=0, max=100,
+                                        help="people walking about the floor")] = 0,  # fmt: skip
 ):
     """An office floor (corridor, rooms both sides, furniture) and a two-room mission."""
     from pydantic import ValidationError
 
-    from ateks.generate import OfficeParams, generate_office
+    from ateks.generate.traffic import OfficePeopleParams, generate_office_floor
 
     try:
-        params = OfficeParams(door_width=parse_pair(door_width, "--door-width"),
-                              corridor_width=parse_pair(corridor_width, "--corridor-width"))  # fmt: skip
+        params = OfficePeopleParams(door_width=parse_pair(door_width, "--door-width"),
+                                    corridor_width=parse_pair(corridor_width, "--corridor-width"),
+                                    people=people)  # fmt: skip
     except ValidationError as exc:
         err.print(f"bad generator options: {exc.errors()[0]['msg']}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    _write_generated(generate_office(seed, params), output)
+    _write_generated(generate_office_floor(seed, params), output)
 
 
 @generate_app.command("clutter")
@@ -77,3 +80,39 @@ def generate_shop_cmd(
         err.print(str(exc), markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     _write_generated(generated, output)
+
+
+@generate_app.command("corridor-traffic")
+def generate_corridor_traffic_cmd(
+    seed: Annotated[int, typer.Option(min=0, help="seed of the floor, its mission and its people")] = 0,
+    output: Annotated[Path, typer.Option("-o", "--output", help="folder to write")] = Path("corridor-traffic"),
+    door_width: Annotated[str, typer.Option("--door-width", help="door widths LOW,HIGH [m]")] = "0.80,1.0",
+    corridor_width: Annotated[
+        str, typer.Option("--corridor-width", help="corridor widths LOW,HIGH [m]")
+    ] = "1.8,2.4",
+):
+    """An office floor whose corridor has traffic: people coming toward the chair, people walking
+    its way ahead of it, someone stepping out of a door on its way (docs/people.md)."""
+    from pydantic import ValidationError
+
+    from ateks.generate.traffic import CorridorTrafficParams, generate_corridor_traffic
+
+    try:
+        params = CorridorTrafficParams(door_width=parse_pair(door_width, "--door-width"),
+                                       corridor_width=parse_pair(corridor_width, "--corridor-width"))  # fmt: skip
+    except ValidationError as exc:
+        err.print(f"bad generator options: {exc.errors()[0]['msg']}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    _write_generated(generate_corridor_traffic(seed, params), output)
+
+
+@generate_app.command("crowd")
+def generate_crowd_cmd(
+    seed: Annotated[int, typer.Option(min=0, help="seed of the hall, its mission and its people")] = 0,
+    output: Annotated[Path, typer.Option("-o", "--output", help="folder to write")] = Path("crowd"),
+):
+    """A hall with 6-12 reactive people crossing between the doors of its long walls while the
+    chair crosses it end to end (docs/people.md)."""
+    from ateks.generate.traffic import generate_crowd
+
+    _write_generated(generate_crowd(seed), output)

@@ -10,7 +10,7 @@ import os
 #: The modules with cached numba kernels.
 KERNEL_MODULES = ("ateks.sim.kinect", "ateks.sim.raycast", "ateks.sim.sonar", "ateks.perception.grid",
                   "ateks.perception.memory", "ateks.perception.forces", "ateks.perception.clearance",
-                  "ateks.perception.sectors", "ateks.perception.sonar", "ateks.geometry",
+                  "ateks.perception.sectors", "ateks.perception.sonar", "ateks.perception.movers", "ateks.geometry",
                   "ateks.navigation.routing", "ateks.navigation.lattice", "ateks.perception.numsum")  # fmt: skip
 
 

@@ -15,8 +15,15 @@ from pydantic import BaseModel, ValidationError
 
 from ateks.generate.clutter import ClutterParams, generate_clutter
 from ateks.generate.files import Generated
-from ateks.generate.office import OfficeParams, generate_office
 from ateks.generate.shop import ShopParams, generate_shop
+from ateks.generate.traffic import (
+    CorridorTrafficParams,
+    CrowdParams,
+    OfficePeopleParams,
+    generate_corridor_traffic,
+    generate_crowd,
+    generate_office_floor,
+)
 
 
 @dataclass(frozen=True)
@@ -29,11 +36,15 @@ class Family:
 
 
 FAMILIES: dict[str, Family] = {
-    "office": Family(generate_office, OfficeParams,
-                     {"door_width": "--door-width", "corridor_width": "--corridor-width"}),
+    "office": Family(generate_office_floor, OfficePeopleParams,
+                     {"door_width": "--door-width", "corridor_width": "--corridor-width",
+                      "people": "--people"}),
     "clutter": Family(generate_clutter, ClutterParams,
                       {"density": "--density", "min_side_margin": "--min-side-margin"}),
     "shop": Family(generate_shop, ShopParams, {}),
+    "corridor-traffic": Family(generate_corridor_traffic, CorridorTrafficParams,
+                               {"door_width": "--door-width", "corridor_width": "--corridor-width"}),
+    "crowd": Family(generate_crowd, CrowdParams, {}),
 }  # fmt: skip
 
 

@@ -41,6 +41,15 @@ class NearFieldMemory:
             np.asarray(near_robot, float).reshape(-1, 2), self.params.near_cell, time,
         )  # fmt: skip
 
+    def forget_near(self, centres: np.ndarray, radii: np.ndarray) -> None:
+        """Drop the cells within ``radii`` of world points ``centres`` (K, 2): where something
+        that moves is now, what was remembered there was that thing."""
+        if not len(self.points) or not len(centres):
+            return
+        gaps = np.hypot(*(self.points[:, None, :] - np.asarray(centres)[None, :, :]).transpose(2, 0, 1))
+        keep = (gaps > np.asarray(radii)[None, :]).all(axis=1)
+        self.keys, self.points, self.seen = self.keys[keep], self.points[keep], self.seen[keep]
+
     def robot_points(self, pose: Pose2D) -> np.ndarray:
         """Every remembered cell in the robot frame of ``pose``, shape (M, 2)."""
         return pose.to_local(self.points) if len(self.points) else np.zeros((0, 2))

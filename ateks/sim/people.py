@@ -10,7 +10,8 @@ Reactive walkers (``reacts: true``) avoid each other, the chair and the walls wi
 ORCA (Optimal Reciprocal Collision Avoidance; van den Berg et al. 2011), a pure computation with no
 randomness, so a run stays the same for a seed. A walker that does not react walks its route at
 its speed whatever is in the way, like someone not looking: it stops where its next step would
-enter a wall, an obstacle or another person, and walks up to (and into contact with) the chair.
+enter a wall, an obstacle or another person, and walks up to (and into contact with) the chair;
+having bumped into it, it looks, and walks on round it as a reactive walker does.
 """
 
 from __future__ import annotations
@@ -34,8 +35,8 @@ REACHED = 0.15
 #: How far a walker that does not react steps into the chair it walks into: a contact, not a
 #: shove (pymunk lets shapes overlap by its 5 mm collision slop before it pushes them apart) [m].
 TOUCH = 0.003
-#: A walker that bumped into the chair walks on once the chair is this far off [m].
-CLEARED = 0.3
+#: A reactive walker with the chair in its way this near heads for a point on its right of it [m].
+DETOUR = 3.0
 #: How far ahead a reactive walker looks for walls and people [m] (ORCA's neighbourhood).
 NEIGHBOURHOOD = 4.0
 
@@ -124,7 +125,7 @@ class Crowd:
         self.velocities = np.zeros_like(self.positions)
         self._next = [1] * len(self.walkers)
         self._step = [1] * len(self.walkers)
-        self._bumped: set[int] = set()
+        self._noticed: set[int] = set()
         self._static = static
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
         self._lines, self._discs = self._orca_obstacles(static)
@@ -134,21 +135,31 @@ class Crowd:
         return len(self.walkers)
 
     def _orca_obstacles(self, static: Obstacles):
-        """The walls and furniture as ORCA sees them: rectangles' edges and circles, with the
-        centre of each piece for culling by distance."""
+        """The walls and furniture as ORCA sees them: rectangles' edges and circles, each with
+        the centre and reach of its piece, for culling by distance."""
         core = self._core
-        lines, discs = [], []
+        lines, discs = ([], [], []), ([], [], [])
         for k in range(len(static)):
             centre = static.center[k]
             if static.kind[k] == RECT:
                 corners = static.rect_corners(k)
-                reach = float(np.hypot(*static.half[k]))
                 for a, b in zip(corners, np.roll(corners, -1, axis=0), strict=True):
-                    lines.append((centre, reach, core.LineSegment(a, b)))
+                    for into, value in zip(lines, (centre, float(np.hypot(*static.half[k])),
+                                                   core.LineSegment(a, b)), strict=True):  # fmt: skip
+                        into.append(value)
             else:
-                discs.append((centre, float(static.half[k, 0]),
-                              core.Disc(centre, float(static.half[k, 0]))))  # fmt: skip
-        return lines, discs
+                radius = float(static.half[k, 0])
+                for into, value in zip(discs, (centre, radius, core.Disc(centre, radius)), strict=True):
+                    into.append(value)
+        return tuple((np.array(c, float).reshape(-1, 2), np.array(r, float), items)
+                     for c, r, items in (lines, discs))  # fmt: skip
+
+    @staticmethod
+    def _near(pieces, position: np.ndarray) -> list:
+        """The pieces within ORCA's neighbourhood of ``position``."""
+        centres, reach, items = pieces
+        near = np.hypot(*(centres - position).T) < NEIGHBOURHOOD + reach
+        return [items[k] for k in np.flatnonzero(near)]
 
     def _orca_walker(self, walker: Walker):
         core = self._core
@@ -188,12 +199,13 @@ class Crowd:
         target = self._target(index, walker)
         if target is None:
             return np.zeros(2)
-        if walker.reacts:
-            return self._avoiding(index, walker, target, period, chair, chair_velocity)
-        offset = target - self.positions[index]
-        distance = float(np.hypot(*offset))
-        wanted = offset / distance * min(walker.speed, distance / period)
-        return self._regardless(index, walker, wanted, period, chair)
+        if walker.reacts or index in self._noticed:
+            wanted = self._avoiding(index, walker, target, period, chair, chair_velocity)
+        else:
+            offset = target - self.positions[index]
+            distance = float(np.hypot(*offset))
+            wanted = self._regardless(index, walker, offset / distance * min(walker.speed, distance / period), period)
+        return self._no_push(index, walker, wanted, period, chair)
 
     def _avoiding(self, index: int, walker: Walker, target: np.ndarray, period: float, chair: Pose2D,
                   chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip
@@ -203,7 +215,7 @@ class Crowd:
         position = self.positions[index]
         behavior.position = position
         behavior.velocity = self.velocities[index]
-        behavior.target = core.Target.Point(target, REACHED / 2)
+        behavior.target = core.Target.Point(self._keep_right(position, target, walker, chair), REACHED / 2)
         state = behavior.environment_state
         neighbours = [core.Neighbor(self.positions[j], other.radius, self.velocities[j], j)
                       for j, other in enumerate(self.walkers)
@@ -213,31 +225,69 @@ class Crowd:
             neighbours.append(core.Neighbor(np.array([chair.x, chair.y]), chair_radius,
                                             np.asarray(chair_velocity, float), -1))  # fmt: skip
         state.neighbors = neighbours
-        state.line_obstacles = [line for centre, reach, line in self._lines
-                                if math.dist(position, centre) < NEIGHBOURHOOD + reach]  # fmt: skip
-        state.static_obstacles = [disc for centre, radius, disc in self._discs
-                                  if math.dist(position, centre) < NEIGHBOURHOOD + radius]  # fmt: skip
+        state.line_obstacles = self._near(self._lines, position)
+        state.static_obstacles = self._near(self._discs, position)
         command = behavior.compute_cmd(period, core.Frame.absolute)
         return np.asarray(command.velocity, float)
 
-    def _regardless(self, index: int, walker: Walker, wanted: np.ndarray, period: float,
+    def _keep_right(self, position: np.ndarray, target: np.ndarray, walker: Walker,
                     chair: Pose2D) -> np.ndarray:  # fmt: skip
+        """Where to head: the target, or, with the chair in the way within ``DETOUR`` metres,
+        a point beside the chair on the walker's right (people pass on the right, and ORCA alone
+        can stand head-on before someone for good)."""
+        offset = target - position
+        distance = float(np.hypot(*offset))
+        if distance < 1e-9:
+            return target
+        d = offset / distance
+        c = np.array([chair.x, chair.y]) - position
+        along, across = float(c @ d), float(d[0] * c[1] - d[1] * c[0])
+        clear = math.hypot(self.chair_length, self.chair_width) / 2 + walker.radius
+        if not 0 < along < min(DETOUR, distance) or abs(across) > clear + 0.2:
+            return target
+        return np.array([chair.x, chair.y]) + np.array([d[1], -d[0]]) * (clear + 0.3)
+
+    def _regardless(self, index: int, walker: Walker, wanted: np.ndarray, period: float) -> np.ndarray:
         """The route's velocity, stopped where the step ends inside a wall, an obstacle or
-        another person, and cut short where it meets the chair (it walks into it, then stands)."""
-        position = self.positions[index]
-        end = position + wanted * period
+        another person."""
+        end = self.positions[index] + wanted * period
         blocking = self._blocking[index]
         if len(blocking) and footprint_distance(self._static, blocking, end).min() < walker.radius:
             return np.zeros(2)
         for j, other in enumerate(self.walkers):
             if j != index and math.dist(end, self.positions[j]) < walker.radius + other.radius:
                 return np.zeros(2)
-        now = chair_gap(position, walker.radius, chair, self.chair_length, self.chair_width)
-        if index in self._bumped:  # it stands where it bumped into the chair until the chair is off
-            if now < CLEARED:
-                return np.zeros(2)
-            self._bumped.discard(index)
-        if chair_gap(end, walker.radius, chair, self.chair_length, self.chair_width) >= 0:
+        return wanted
+
+    def _no_push(self, index: int, walker: Walker, wanted: np.ndarray, period: float,
+                 chair: Pose2D) -> np.ndarray:  # fmt: skip
+        """Nobody shoves the chair: a step that would enter its footprint ends touching it (a
+        contact), and from touching a walker only steps off. One who was not looking has bumped
+        into it and looks from then on (it walks round it as a reactive walker does)."""
+        end = self.positions[index] + wanted * period
+        after = chair_gap(end, walker.radius, chair, self.chair_length, self.chair_width)
+        if after >= 0:
             return wanted
-        self._bumped.add(index)
-        return wanted * max(now + TOUCH, 0.0) / (float(np.hypot(*wanted)) * period)  # a touch
+        now = chair_gap(self.positions[index], walker.radius, chair, self.chair_length, self.chair_width)
+        if not walker.reacts and index not in self._noticed:
+            self._noticed.add(index)
+            self._orca[index] = self._orca_walker(walker)
+        if now <= 0:  # touching: slide along the chair, never into it
+            normal = self._away_from_chair(self.positions[index], chair)
+            inward = float(wanted @ normal)
+            return wanted - inward * normal if inward < 0 else wanted
+        return wanted * (now + TOUCH) / (float(np.hypot(*wanted)) * period)
+
+    def _away_from_chair(self, point: np.ndarray, chair: Pose2D) -> np.ndarray:
+        """Unit vector from the nearest point of the chair's footprint to ``point``."""
+        c, s = math.cos(chair.theta), math.sin(chair.theta)
+        dx, dy = point[0] - chair.x, point[1] - chair.y
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        nx = min(max(lx, -self.chair_length / 2), self.chair_length / 2)
+        ny = min(max(ly, -self.chair_width / 2), self.chair_width / 2)
+        ox, oy = lx - nx, ly - ny
+        if math.hypot(ox, oy) < 1e-9:  # the centre is inside: out through the nearer side
+            ox, oy = (math.copysign(1.0, lx), 0.0) if self.chair_length / 2 - abs(lx) < \
+                self.chair_width / 2 - abs(ly) else (0.0, math.copysign(1.0, ly))  # fmt: skip
+        norm = math.hypot(ox, oy)
+        return np.array([c * ox - s * oy, s * ox + c * oy]) / norm

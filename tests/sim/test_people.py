@@ -80,11 +80,11 @@ def test_the_kinect_and_the_sonar_see_a_person():
     assert len(first.cloud) != len(empty.cloud)
 
 
-def test_a_walker_who_walks_into_a_standing_chair_is_the_persons_contact():
+def test_a_walker_who_walks_into_a_standing_chair_is_the_persons_contact_then_walks_round_it():
     walker = Walker("w", ((7.0, 3.0), (2.0, 3.0)), speed=1.0, reacts=False)
-    sim, frames = simulate([walker], chair=Pose2D(4.0, 3.0, 0.0), seconds=4.0)
+    sim, frames = simulate([walker], chair=Pose2D(4.0, 3.0, 0.0), seconds=10.0)
     assert [c.by for c in sim.contacts] == ["person"] and sim.contacts[0].obstacle == "person 'w'"
-    assert frames[-1].people[0][0] == pytest.approx(4.55 + 0.25, abs=0.005)  # stands touching
+    assert frames[-1].people[0][0] < 3.5  # then it looked, and walked round the chair
     assert frames[-1].true_pose.x == pytest.approx(4.0, abs=0.02)  # the chair was not shoved
 
 
