@@ -11,7 +11,8 @@ the line under the chair. Until a pair has measured it, the plan's centreline st
 
 Pure pursuit of a carrot ``lookahead`` ahead on that line gives a smooth, non-oscillating path;
 small turn rates inside a dead band are dropped, so sensor noise does not make w chatter around
-zero. Something in the chair's path slows it down; the safety region handles the rest. Ends with
+zero. While someone sensed ahead walks toward the chair (``Observation.movers``), the carrot moves
+to the right, leaving ``keep_right`` to the wall: people pass on the right. Something in the chair's path slows it down; the safety region handles the rest. Ends with
 ``follow_corridor_accomplished`` within eps of the end.
 """
 
@@ -49,6 +50,9 @@ class CorridorParams(BaseModel):
     )
     angle_gain: float = Field(
         0.05, gt=0, le=1, description="low-pass gain of the measured angle to the walls"
+    )
+    keep_right: float = Field(
+        0.15, ge=0, description="room kept to the right wall while someone comes toward the chair [m]"
     )
 
 
@@ -108,7 +112,18 @@ class FollowCorridor(Behavior):
         direction = np.array([math.cos(angle), math.sin(angle)])
         point = np.array([0.0, offset])
         foot = point - float(point @ direction) * direction  # the line's point nearest the chair
-        return tuple(foot + ahead * direction)
+        right = np.array([direction[1], -direction[0]]) * self._right_shift(observation)
+        return tuple(foot + ahead * direction + right)
+
+    def _right_shift(self, observation: Observation) -> float:
+        """How far right of the middle to drive: as far as leaves ``keep_right`` to the wall
+        while someone ahead walks toward the chair (people pass on the right), else 0."""
+        pose = observation.pose
+        for mover in observation.movers:
+            ahead = (mover.x - pose.x) * self.ux + (mover.y - pose.y) * self.uy
+            if mover.moving and ahead > 0 and mover.vx * self.ux + mover.vy * self.uy < -0.3:
+                return max(0.0, (self.width - self.perception.footprint_width) / 2 - self.params.keep_right)
+        return 0.0
 
     def _held(self, observation: Observation) -> tuple[float, float]:
         """The held centreline in this robot frame: its offset across the chair's centre and its

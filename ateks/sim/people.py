@@ -220,15 +220,23 @@ class Crowd:
         neighbours = [core.Neighbor(self.positions[j], other.radius, self.velocities[j], j)
                       for j, other in enumerate(self.walkers)
                       if j != index and math.dist(position, self.positions[j]) < NEIGHBOURHOOD]  # fmt: skip
-        chair_radius = math.hypot(self.chair_length, self.chair_width) / 2
-        if math.dist(position, (chair.x, chair.y)) < NEIGHBOURHOOD + chair_radius:
-            neighbours.append(core.Neighbor(np.array([chair.x, chair.y]), chair_radius,
-                                            np.asarray(chair_velocity, float), -1))  # fmt: skip
+        if math.dist(position, (chair.x, chair.y)) < NEIGHBOURHOOD + self.chair_length:
+            neighbours += [core.Neighbor(centre, radius, np.asarray(chair_velocity, float), -1)
+                           for centre, radius in self._chair_discs(chair)]  # fmt: skip
         state.neighbors = neighbours
         state.line_obstacles = self._near(self._lines, position)
         state.static_obstacles = self._near(self._discs, position)
         command = behavior.compute_cmd(period, core.Frame.absolute)
         return np.asarray(command.velocity, float)
+
+    def _chair_discs(self, chair: Pose2D) -> list[tuple[np.ndarray, float]]:
+        """The chair as ORCA sees it: three discs of its half width along its length (their
+        corners a few centimetres short, which ORCA's safety margin covers); one disc round it
+        all would be too wide to pass in a corridor."""
+        radius = self.chair_width / 2 + 0.02
+        step = np.array([math.cos(chair.theta), math.sin(chair.theta)]) * (self.chair_length / 2 - radius)
+        centre = np.array([chair.x, chair.y])
+        return [(centre + step, radius), (centre, radius), (centre - step, radius)]
 
     def _keep_right(self, position: np.ndarray, target: np.ndarray, walker: Walker,
                     chair: Pose2D) -> np.ndarray:  # fmt: skip

@@ -13,6 +13,7 @@ GROUPS = {
     "yamlsource": "ateks/files/yamlsource.py",
     "navigation": "ateks/navigation/*.py",
     "cli": "ateks/cli/*.py",
+    "people": "ateks/sim/people.py",
     "behaviors": "behaviors/*.py",
 }
 
@@ -26,6 +27,8 @@ _CHART = ["tests/chart/test_expr.py", "tests/chart/test_language_errors.py",
 #: Tests per source file (a file not listed takes its group's default).
 TESTS = {
     "perception": ["tests/perception", "tests/test_sensing_boundary.py", "tests/test_docs.py"],
+    "ateks/perception/movers.py": ["tests/perception/test_movers.py",
+                                   "tests/behaviors/test_yield_to_people.py"],
     "chart": _CHART,
     "runner": ["tests/chart/test_runner.py", "tests/chart/test_events_and_data.py",
                "tests/test_scenario_events.py", "tests/test_faults.py",
@@ -40,7 +43,9 @@ TESTS = {
             "tests/chart/test_scxml.py", "tests/test_mission_and_scenario.py", "tests/test_sweep.py",
             "tests/test_generate.py", "tests/test_rosmap_import.py", "tests/test_overrides.py",
             "tests/test_profiles.py", "tests/scenarios/test_run_outputs.py"],
+    "people": ["tests/sim/test_people.py", "tests/behaviors/test_yield_to_people.py"],
     "behaviors": ["tests/behaviors", "tests/test_docs.py"],
+    "behaviors/yield_to_people.py": ["tests/behaviors/test_yield_to_people.py", "tests/test_docs.py"],
     "behaviors/turn.py": ["tests/behaviors/test_turn.py", "tests/chart/test_runner.py", "tests/test_docs.py"],
     "behaviors/follow_corridor.py": ["tests/behaviors/test_follow_corridor.py", "tests/test_docs.py"],
     "behaviors/collision_avoidance.py": ["tests/behaviors/test_collision_avoidance.py",

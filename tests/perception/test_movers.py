@@ -1,0 +1,115 @@
+"""Moving tracks from sensed points: a person walking is tracked with its velocity and called
+moving; a box the chair drives past, a wall sliding through the view and a jittering fix are not."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ateks.geometry import Pose2D
+from ateks.perception.movers import MoverParams, MoverTracker, blobs, near_segments
+
+
+def disc(centre, radius=0.25, cell=0.05):
+    """The near-field cells a person of ``radius`` at ``centre`` leaves (its front half)."""
+    angles = np.linspace(math.pi / 2, 3 * math.pi / 2, 12)
+    ring = np.column_stack((np.cos(angles), np.sin(angles))) * radius + np.asarray(centre)
+    return np.unique(np.floor(ring / cell), axis=0) * cell + cell / 2
+
+
+def track(frames, tracker=None, pose_of=lambda t: Pose2D()):
+    tracker = tracker or MoverTracker()
+    masks = []
+    for t, points in frames:
+        pose = pose_of(t)
+        masks.append(tracker.update(t, pose, pose.to_local(points) if len(points) else points))
+    return tracker, masks
+
+
+def test_a_person_walking_toward_the_chair_is_tracked_with_its_velocity():
+    frames = [(t, disc((3.0 - 1.2 * t, 0.2))) for t in np.arange(0, 1.5, 0.1)]
+    tracker, masks = track(frames)
+    (mover,) = tracker.movers
+    assert mover.moving and mover.vx == pytest.approx(-1.2, abs=0.15) and abs(mover.vy) < 0.1
+    assert mover.at(1.0)[0] == pytest.approx(mover.x - 1.2, abs=0.15)
+    assert masks[-1].all() and not masks[0].any()  # its points are left out once it moves
+
+
+def test_one_standing_still_or_barely_moving_is_never_moving():
+    standing = [(t, disc((2.0, 0.5))) for t in np.arange(0, 3, 0.1)]
+    tracker, masks = track(standing)
+    assert len(tracker.movers) == 1 and not tracker.movers[0].moving and not any(m.any() for m in masks)
+    creeping = [(t, disc((2.0 + 0.15 * t, 0.5))) for t in np.arange(0, 3, 0.1)]
+    tracker, _ = track(creeping)
+    assert not tracker.movers[0].moving  # 0.15 m/s is below min_speed
+
+
+def test_a_box_seen_from_a_chair_driving_past_it_does_not_move():
+    box = np.array([(x, y) for x in np.arange(2.0, 2.6, 0.05) for y in np.arange(1.0, 1.6, 0.05)])
+    rng = np.random.default_rng(0)
+    frames, poses = [], {}
+    for step in range(40):
+        t = step * 0.1
+        pose = Pose2D(0.5 * t + rng.normal(0, 0.02), rng.normal(0, 0.02), rng.normal(0, 0.02))
+        poses[t] = pose
+        local = pose.to_local(box)
+        visible = box[(local[:, 0] > 0.5) & (np.abs(np.arctan2(local[:, 1], local[:, 0])) < 0.5)]
+        frames.append((t, visible))
+    tracker, masks = track(frames, pose_of=lambda t: poses[t])
+    assert not any(m.any() for m in masks)
+
+
+def test_points_on_a_plan_wall_are_no_blob_and_a_wall_is_never_a_mover():
+    wall = np.column_stack((np.arange(0.5, 3.0, 0.05), np.full(50, 1.0)))
+    tracker = MoverTracker(walls=np.array([[0.0, 1.0, 10.0, 1.0]]))
+    for t in np.arange(0, 2, 0.1):  # the part in view slides along as if it moved
+        tracker.update(t, Pose2D(), wall[(wall[:, 0] > 0.5 + t) & (wall[:, 0] < 1.2 + t)])
+    assert tracker.movers == ()
+
+
+def test_two_people_crossing_keep_their_own_tracks():
+    frames = [(t, np.vstack((disc((1.5 + 1.0 * t, -1.0)), disc((3.5 - 1.0 * t, 1.0)))))
+              for t in np.arange(0, 1.6, 0.1)]  # fmt: skip
+    tracker, _ = track(frames)
+    velocities = sorted(round(m.vx) for m in tracker.movers)
+    assert velocities == [-1, 1] and all(m.moving for m in tracker.movers)
+
+
+def test_a_track_lost_for_longer_than_lost_after_starts_again():
+    params = MoverParams(lost_after=0.3)
+    frames = [(t, disc((3.0 - t, 0.0))) for t in np.arange(0, 1.0, 0.1)]
+    frames += [(t, np.zeros((0, 2))) for t in np.arange(1.0, 1.5, 0.1)]
+    frames += [(1.5, disc((1.5, 0.0)))]
+    tracker, _ = track(frames, MoverTracker(params))
+    (mover,) = tracker.movers
+    assert not mover.moving and mover.speed == 0.0
+
+
+def test_blobs_join_touching_cells_and_nothing_else():
+    rng = np.random.default_rng(3)
+    for _ in range(100):
+        points = rng.uniform(-2, 2, (int(rng.integers(1, 60)), 2))
+        cells = np.floor(points / 0.3).astype(int)
+        found = blobs(points, 0.3)
+        assert sorted(np.concatenate(found).tolist()) == list(range(len(points)))
+        label = np.empty(len(points), int)
+        for index, members in enumerate(found):
+            label[members] = index
+        touching = np.abs(cells[:, None, :] - cells[None, :, :]).max(axis=2) <= 1
+        assert not (touching & (label[:, None] != label[None, :])).any()  # touching: one blob
+        for members in found:  # and each blob is connected
+            reached, frontier = {members[0]}, [members[0]]
+            while frontier:
+                here = frontier.pop()
+                for other in members[touching[here, members]]:
+                    if other not in reached:
+                        reached.add(other)
+                        frontier.append(other)
+            assert reached == set(members.tolist())
+
+
+def test_near_segments_is_the_distance_to_the_nearest_segment_within_the_band():
+    points = np.array([[0.0, 0.1], [1.0, -0.14], [2.2, 0.0], [3.0, 2.95], [-0.1, 0.0]])
+    segments = np.array([[0.0, 0.0, 2.0, 0.0], [3.0, 3.0, 5.0, 3.0]])
+    assert near_segments(points, segments, 0.15).tolist() == [True, True, False, True, True]
+    assert near_segments(points, segments, 0.05).tolist() == [False, False, False, True, False]
