@@ -14,6 +14,7 @@ nav:
   - Plugins: plugins.md
   - Perception: perception.md
   - Simulator: simulator.md
+  - People: people.md
   - Sweeps: sweeps.md
   - Maps: maps.md
   - Goals: goals.md

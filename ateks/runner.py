@@ -274,7 +274,8 @@ class Runner:
                 raise Fault(f"localisation: {exc}") from exc
             percept = percepts.get(self.perception)
             if readings.cloud_age <= 1e-9:  # a Kinect that stopped streaming carves nothing out
-                moving = self._movers.update(readings.time, pose, percept.near_points)
+                moving = self._movers.update(readings.time, pose, percept.near_points,
+                                             readings.measured_w)  # fmt: skip
                 still = percept.near_points[~moving] if moving.any() else percept.near_points
                 self._memory.update(readings.time, pose, still)
                 self._map.update(readings.time, pose, still)

@@ -5,9 +5,12 @@ Not in the paper, whose collision avoidance treats every reading as standing sti
 only ever sensed (DESIGN.md, third wave): here as a blob of near-field cells, in the world frame of
 the pose estimate, no larger than ``max_extent``. Blobs are matched to tracks by the nearest
 predicted position within ``gate``; a track's velocity is smoothed over about ``smoothing``
-seconds. A track is *moving* once it has been seen ``min_updates`` times, goes faster than
+seconds; a blob smaller than ``min_extent`` (the edge of a box at the border of the view) is no
+track. A track is *moving* once it has been seen ``min_updates`` times, goes faster than
 ``min_speed`` and has travelled ``min_travel`` from where it was first seen: a static box whose
-visible part shifts as the chair drives past moves its centre a little, never that far. Points on
+visible part shifts as the chair drives past moves its centre a little, never that far, and no
+track starts moving while the chair turns faster than ``max_turn`` (its view sweeps across the
+furniture). Points on
 the plan's walls are left out before blobs are formed, so a wall that slides through the view is no
 blob at all.
 
@@ -34,13 +37,15 @@ class MoverParams(BaseModel):
 
     cell: float = Field(0.1, gt=0, le=0.5, description="cell that joins points into blobs [m]")
     max_extent: float = Field(0.9, gt=0, description="largest blob that can be a person [m]")
-    min_points: int = Field(3, ge=1, description="near-field cells a blob needs")
+    min_extent: float = Field(0.3, ge=0, description="smallest blob that can be a person: the edge of a box at the view's border is smaller [m]")
+    min_points: int = Field(6, ge=1, description="near-field cells a blob needs")
     gate: float = Field(0.6, gt=0, description="farthest a blob may be from a track's prediction [m]")
     smoothing: float = Field(0.5, gt=0, description="time constant of the velocity estimate [s]")
     min_speed: float = Field(0.3, ge=0, description="speed above which a track moves [m/s]")
     min_travel: float = Field(0.6, ge=0, description="travel from where it was first seen [m]")
-    min_updates: int = Field(3, ge=1, description="frames a track needs before it moves")
+    min_updates: int = Field(4, ge=1, description="frames a track needs before it moves")
     lost_after: float = Field(1.0, gt=0, description="a track unseen this long is dropped [s]")
+    max_turn: float = Field(0.15, gt=0, description="while the chair turns faster, no track starts moving [rad/s]")
     wall_band: float = Field(0.15, ge=0, description="points this near a plan wall are the wall [m]")
 
 
@@ -76,6 +81,7 @@ class _Track:
     vx: float = 0.0
     vy: float = 0.0
     updates: int = 1
+    moving: bool = False
     #: The blob of this frame that it matched (-1: none).
     blob: int = -1
 
@@ -186,9 +192,10 @@ class MoverTracker:
         self._next_id = 0
         self.movers: tuple[Mover, ...] = ()
 
-    def update(self, time: float, pose: Pose2D, near_robot: np.ndarray) -> np.ndarray:
+    def update(self, time: float, pose: Pose2D, near_robot: np.ndarray, turn_rate: float = 0.0) -> np.ndarray:
         """Match this frame's blobs to the tracks; the mask (N,) of ``near_robot``'s points that
-        belong to a moving track (they are not to be remembered)."""
+        belong to a moving track (they are not to be remembered). ``turn_rate`` is the chair's
+        measured yaw rate (the encoders': the estimate's heading jitters with every fix)."""
         p = self.params
         near_robot = np.asarray(near_robot, float).reshape(-1, 2)
         if len(near_robot) == 0 and not self._tracks:
@@ -196,15 +203,18 @@ class MoverTracker:
             return np.zeros(0, bool)
         points = pose.to_parent(near_robot) if len(near_robot) else np.zeros((0, 2))
         labels, count, mean, extent = _blob_table(points, self.walls, p.wall_band, p.cell)
-        person_sized = np.flatnonzero((count >= p.min_points) & (extent <= p.max_extent))
+        person_sized = np.flatnonzero((count >= p.min_points) & (extent <= p.max_extent)
+                                      & (extent >= p.min_extent))  # fmt: skip
         found = [(mean[k], max(extent[k] / 2, 0.1), k) for k in person_sized]
         self._match(time, found)
+        turning = abs(turn_rate) > p.max_turn
         moving = np.zeros(len(points), bool)
         movers = []
         for track in self._tracks:
             if track.time != time:
                 continue
-            is_moving = self._is_moving(track)
+            track.moving = self._is_moving(track) and (track.moving or not turning)
+            is_moving = track.moving
             if is_moving:
                 moving |= labels == track.blob
             movers.append(Mover(track.id, track.x, track.y, track.vx, track.vy, track.radius,

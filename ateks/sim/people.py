@@ -37,6 +37,9 @@ REACHED = 0.15
 TOUCH = 0.003
 #: A reactive walker with the chair in its way this near heads for a point on its right of it [m].
 DETOUR = 3.0
+#: How far ahead in time ORCA keeps a walker clear of the others [s] (navground: 10): people
+#: adjust their pace a few seconds before they meet someone, not ten.
+TIME_HORIZON = 3.0
 #: How far ahead a reactive walker looks for walls and people [m] (ORCA's neighbourhood).
 NEIGHBOURHOOD = 4.0
 
@@ -169,6 +172,7 @@ class Crowd:
         behavior.optimal_speed = walker.speed
         behavior.safety_margin = 0.05
         behavior.horizon = NEIGHBOURHOOD
+        behavior.set("time_horizon", TIME_HORIZON)
         return behavior
 
     def plan(self, time: float, period: float, chair: Pose2D, chair_velocity: tuple[float, float]) -> np.ndarray:

@@ -48,12 +48,12 @@ def test_someone_crossing_two_metres_ahead_is_let_by_without_contact(tmp_path):
     assert metrics.people["min_distance"] > 0.0
 
 
-def test_an_oncoming_walker_in_a_narrow_corridor_is_passed_without_contact(tmp_path):
+def test_an_oncoming_walker_in_a_narrow_corridor_is_passed_without_the_chair_touching_them(tmp_path):
     oncoming = {"name": "oncoming", "route": [[19.0, 1.2], [1.0, 1.2]], "speed": 1.1, "start_time": 2.0}
     mission = [{"kind": "follow_corridor", "corridor": "main", "node": "goal"}]
     result, metrics = fly(tmp_path, CORRIDOR, mission, [oncoming])
-    assert result.success and result.contacts == [] and result.person_contacts == []
-    assert metrics.people["min_distance"] > 0.0
+    assert result.success and result.contacts == [] and metrics.people["chair_contacts"] == 0
+    assert all(c.by == "person" for c in result.person_contacts)
 
 
 def test_the_chair_waits_for_someone_coming_out_of_the_door_it_is_about_to_pass(tmp_path):

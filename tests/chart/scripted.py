@@ -104,7 +104,8 @@ class CollisionAvoidance(Behavior):
 
 
 def paper_registry(**overrides) -> dict[str, type[Behavior]]:
-    """The built-in Decide, Start Mission and Replan plus scripted mission and safety behaviors."""
+    """The built-in Decide, Start Mission, Replan and Yield to People (which has no opinion where
+    nobody moves) plus scripted mission and safety behaviors."""
     behaviors = {
         "decide": registry()["decide"],
         "start_mission": registry()["start_mission"],
@@ -115,6 +116,7 @@ def paper_registry(**overrides) -> dict[str, type[Behavior]]:
         "doorway_passing": DoorwayPassing,
         "follow_corridor": scripted("follow_corridor", "follow_corridor_accomplished", v=0.5),
         "collision_avoidance": CollisionAvoidance,
+        "yield_to_people": registry()["yield_to_people"],
     }
     behaviors.update(overrides)
     return behaviors
