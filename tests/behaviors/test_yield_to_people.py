@@ -152,3 +152,45 @@ def test_people_are_in_the_recording_as_moving_named_bodies_with_trails_and_in_t
     assert rows[("/world/people/trails", False)] >= len(result.time)
     assert centres[0][0][1] == pytest.approx(5.0) and centres[-1][0][1] < 2.0  # it walked
     assert (tmp_path / "plots" / "position.png").stat().st_size > 0
+
+
+def avoiding(mode: str = "avoid"):
+    from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
+
+    return started(CollisionAvoidance(CollisionParams(mode=mode)), Leg(kind="move_in_room", node="2"))
+
+
+def test_the_safety_layer_backs_straight_away_from_someone_walking_at_the_chair_and_never_turns():
+    behavior = avoiding()
+    walking_at = Mover(1, 2.0, 0.2, -0.5, 0.0, 0.25, True)
+    command = behavior.step(seeing(walking_at, v=0.0))
+    assert command.v < 0 and command.w == 0.0  # backs away from someone ahead
+    from_behind = Mover(2, -2.0, 0.0, 0.5, 0.0, 0.25, True)
+    command = behavior.step(seeing(from_behind, v=0.0))
+    assert command.v > 0 and command.w == 0.0
+    going_away = Mover(3, 1.4, 0.2, 1.0, 0.0, 0.25, True)
+    assert behavior._approaching(seeing(going_away)) == []
+
+
+def test_the_escape_stands_instead_of_giving_up_while_someone_walks_at_the_chair():
+    wall_behind = np.column_stack((np.full(20, -0.7), np.linspace(-0.5, 0.5, 20)))
+    at = dataclasses.replace(observation_at(Pose2D(), remembered=wall_behind),
+                             movers=(Mover(1, 1.5, 0.0, -1.0, 0.0, 0.25, True),))  # fmt: skip
+    assert avoiding("escape").step(at).outcome is None
+    alone = observation_at(Pose2D(), remembered=wall_behind)
+    assert avoiding("escape").step(alone).outcome == "escape_failed"
+
+
+def test_where_someone_walking_will_be_is_sensed_in_the_robot_frame():
+    at = dataclasses.replace(observation_at(Pose2D(1.0, 0.0, np.pi / 2)),
+                             movers=(Mover(1, 1.0, 2.0, 0.0, -1.0, 0.25, True),
+                                     Mover(2, 5.0, 5.0, 0.0, 0.0, 0.25, False)))  # fmt: skip
+    points = at.predicted_movers((0.0, 1.0), spokes=4)
+    assert points.shape == (8, 2)  # the standing track is not predicted
+    centres = points.reshape(2, 4, 2).mean(axis=1)
+    assert centres == pytest.approx(np.array([[2.0, 0.0], [1.0, 0.0]]))
+
+
+def test_the_safety_layer_stands_when_someone_will_be_at_the_chair_before_it_could_back_off():
+    command = avoiding().step(seeing(Mover(1, 1.4, 0.2, -1.0, 0.0, 0.25, True), v=0.0))
+    assert command.v == 0.0 and command.w == 0.0
