@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated
 
@@ -94,21 +95,8 @@ def bench_nav(
     cases = [NavCase(set_name, seed + i, pose_noise, parse_resolution(kinect),
                      parse_pair(door_width, "--door-width"), density, min_side_margin)
              for i in range(count)]  # fmt: skip
-    done = []
-
-    def report(outcome) -> None:
-        done.append(outcome)
-        verdict = "ok" if outcome.success else ("CONTACT" if outcome.contact else "failed")
-        why = "" if outcome.success else f": {outcome.reason}"  # kept if the bench is stopped
-        err.print(f"[{len(done)}/{count}] seed {outcome.case.seed}: {verdict} "
-                  f"{outcome.sim_time:.1f} s{why}", markup=False)  # fmt: skip
-
-    outcomes = run_bench(cases, jobs, report)
-    print_figures(summarise(outcomes))
-    for outcome in outcomes:
-        if not outcome.success:
-            out.print(f"failure: seed {outcome.case.seed}: {outcome.reason}", markup=False)
-            out.print(f"  re-fly: {outcome.case.command()}", markup=False)
+    _fly_missions(cases, jobs, run_bench, summarise,
+                  lambda o: ("CONTACT" if o.contact else "failed", f"{o.sim_time:.1f} s"))
 
 
 @bench_app.command("people")
@@ -134,14 +122,25 @@ def bench_people(
         raise typer.Exit(EXIT_BAD_INPUT)
     cases = [PeopleCase(set_name, seed + i, pose_noise, parse_resolution(kinect), people)
              for i in range(count)]  # fmt: skip
+    _fly_missions(cases, jobs, run_bench, summarise,
+                  lambda o: ("CONTACT" if o.chair_contact else "failed",
+                             f"{o.sim_time:.1f} s, intimate {o.intimate_s:.1f} s"))  # fmt: skip
+
+
+def _fly_missions(cases: list, jobs: int | None, run_bench: Callable, summarise: Callable,
+                  describe: Callable) -> None:  # fmt: skip
+    """Fly a bench's missions with a line per mission as it lands (its reason kept if the
+    bench is stopped), then the figures, then each failure with the command that re-flies it.
+    ``describe(outcome)`` gives the word for a failure and what the line says of the mission."""
     done = []
 
     def report(outcome) -> None:
         done.append(outcome)
-        verdict = "ok" if outcome.success else ("CONTACT" if outcome.chair_contact else "failed")
+        failed, facts = describe(outcome)
+        verdict = "ok" if outcome.success else failed
         why = "" if outcome.success else f": {outcome.reason}"
-        err.print(f"[{len(done)}/{count}] seed {outcome.case.seed}: {verdict} "
-                  f"{outcome.sim_time:.1f} s, intimate {outcome.intimate_s:.1f} s{why}", markup=False)  # fmt: skip
+        err.print(f"[{len(done)}/{len(cases)}] seed {outcome.case.seed}: {verdict} {facts}{why}",
+                  markup=False)  # fmt: skip
 
     outcomes = run_bench(cases, jobs, report)
     print_figures(summarise(outcomes))

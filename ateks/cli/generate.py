@@ -18,6 +18,18 @@ def _write_generated(generated, output: Path) -> None:
         out.print(f"{key}: {value}", markup=False)
 
 
+def _floor_options(params: type, door_width: str, corridor_width: str, **more):
+    """An office floor's parameters from the flags, or exit 2 saying what is wrong."""
+    from pydantic import ValidationError
+
+    try:
+        return params(door_width=parse_pair(door_width, "--door-width"),
+                      corridor_width=parse_pair(corridor_width, "--corridor-width"), **more)  # fmt: skip
+    except ValidationError as exc:
+        err.print(f"bad generator options: {exc.errors()[0]['msg']}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
 @generate_app.command("office")
 def generate_office_cmd(
     seed: Annotated[int, typer.Option(min=0, help="seed of the floor and its mission")] = 0,
@@ -30,17 +42,9 @@ def generate_office_cmd(
                                         help="people walking about the floor")] = 0,  # fmt: skip
 ):
     """An office floor (corridor, rooms both sides, furniture) and a two-room mission."""
-    from pydantic import ValidationError
-
     from ateks.generate.traffic import OfficePeopleParams, generate_office_floor
 
-    try:
-        params = OfficePeopleParams(door_width=parse_pair(door_width, "--door-width"),
-                                    corridor_width=parse_pair(corridor_width, "--corridor-width"),
-                                    people=people)  # fmt: skip
-    except ValidationError as exc:
-        err.print(f"bad generator options: {exc.errors()[0]['msg']}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+    params = _floor_options(OfficePeopleParams, door_width, corridor_width, people=people)
     _write_generated(generate_office_floor(seed, params), output)
 
 
@@ -93,16 +97,9 @@ def generate_corridor_traffic_cmd(
 ):
     """An office floor whose corridor has traffic: people coming toward the chair, people walking
     its way ahead of it, someone stepping out of a door on its way (docs/people.md)."""
-    from pydantic import ValidationError
-
     from ateks.generate.traffic import CorridorTrafficParams, generate_corridor_traffic
 
-    try:
-        params = CorridorTrafficParams(door_width=parse_pair(door_width, "--door-width"),
-                                       corridor_width=parse_pair(corridor_width, "--corridor-width"))  # fmt: skip
-    except ValidationError as exc:
-        err.print(f"bad generator options: {exc.errors()[0]['msg']}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+    params = _floor_options(CorridorTrafficParams, door_width, corridor_width)
     _write_generated(generate_corridor_traffic(seed, params), output)
 
 
