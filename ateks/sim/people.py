@@ -134,9 +134,6 @@ class Crowd:
         self._lines, self._discs = self._orca_obstacles(static)
         self._orca = [self._orca_walker(w) if w.reacts else None for w in self.walkers]
 
-    def __len__(self) -> int:
-        return len(self.walkers)
-
     def _orca_obstacles(self, static: Obstacles):
         """The walls and furniture as ORCA sees them: rectangles' edges and circles, each with
         the centre and reach of its piece, for culling by distance."""
@@ -186,7 +183,9 @@ class Crowd:
         the end of a route it does not loop."""
         route = walker.route
         position = self.positions[index]
-        while math.dist(position, route[self._next[index]]) < REACHED:
+        for _ in range(2 * len(route)):  # a route whose points all lie within REACHED: it stands
+            if math.dist(position, route[self._next[index]]) >= REACHED:
+                return np.asarray(route[self._next[index]], float)
             following = self._next[index] + self._step[index]
             if not 0 <= following < len(route):
                 if not walker.loop:
@@ -194,7 +193,7 @@ class Crowd:
                 self._step[index] = -self._step[index]
                 following = self._next[index] + self._step[index]
             self._next[index] = following
-        return np.asarray(route[self._next[index]], float)
+        return None
 
     def _velocity(self, index: int, walker: Walker, time: float, period: float, chair: Pose2D,
                   chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip

@@ -170,3 +170,9 @@ def test_a_world_with_nobody_in_it_says_so_in_the_figures():
     figures = people_metrics(result, [], [], (1.1, 0.65))
     assert figures == {"count": 0, "min_distance": None, "intimate_s": 0.0, "personal_s": 0.0,
                        "chair_contacts": 0, "person_contacts": 0, "nearest": []}  # fmt: skip
+
+
+def test_a_looping_route_whose_points_all_lie_within_reach_makes_its_walker_stand():
+    walker = Walker("w", ((12.0, 4.0), (12.05, 4.0)), speed=1.0, loop=True, reacts=False)
+    _, frames = simulate([walker], seconds=1.0)
+    assert frames[-1].people[0] == pytest.approx((12.0, 4.0))
