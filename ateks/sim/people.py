@@ -233,13 +233,11 @@ class Crowd:
         return np.asarray(command.velocity, float)
 
     def _chair_discs(self, chair: Pose2D) -> list[tuple[np.ndarray, float]]:
-        """The chair as ORCA sees it: three discs of its half width along its length (their
-        corners a few centimetres short, which ORCA's safety margin covers); one disc round it
-        all would be too wide to pass in a corridor."""
-        radius = self.chair_width / 2 + 0.02
-        step = np.array([math.cos(chair.theta), math.sin(chair.theta)]) * (self.chair_length / 2 - radius)
-        centre = np.array([chair.x, chair.y])
-        return [(centre + step, radius), (centre, radius), (centre - step, radius)]
+        """The chair as ORCA sees it: one disc round its footprint. Three discs of its half width
+        along it let people pass it in a 1.8 m corridor, but brought them so close to its corners
+        in a crowd that the chair touched someone in 11 of 20 halls (`ateks bench people --set
+        crowd --count 20`: chair_contact_rate 0.55 against 0.05 with one disc)."""
+        return [(np.array([chair.x, chair.y]), math.hypot(self.chair_length, self.chair_width) / 2)]
 
     def _keep_right(self, position: np.ndarray, target: np.ndarray, walker: Walker,
                     chair: Pose2D) -> np.ndarray:  # fmt: skip
