@@ -263,8 +263,9 @@ class Crowd:
         blocking = self._blocking[index]
         if len(blocking) and footprint_distance(self._static, blocking, end).min() < walker.radius:
             return np.zeros(2)
-        for j, other in enumerate(self.walkers):
-            if j != index and math.dist(end, self.positions[j]) < walker.radius + other.radius:
+        for j, other in enumerate(self.walkers):  # where those planned before it will be, the rest are
+            there = self.positions[j] + (self.velocities[j] * period if j < index else 0.0)
+            if j != index and math.dist(end, there) < walker.radius + other.radius:
                 return np.zeros(2)
         return wanted
 

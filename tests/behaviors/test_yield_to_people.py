@@ -204,3 +204,8 @@ def test_where_someone_walking_will_be_is_sensed_in_the_robot_frame():
 def test_the_safety_layer_stands_when_someone_will_be_at_the_chair_before_it_could_back_off():
     command = avoiding().step(seeing(Mover(1, 1.4, 0.2, -1.0, 0.0, 0.25, True), v=0.0))
     assert command.v == 0.0 and command.w == 0.0
+
+
+def test_the_safety_layer_brakes_first_when_someone_walks_at_a_chair_still_rolling():
+    command = avoiding().step(seeing(Mover(1, 2.0, 0.2, -0.5, 0.0, 0.25, True), v=0.4))
+    assert command.v == 0.0 and command.w == 0.0

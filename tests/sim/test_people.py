@@ -176,3 +176,19 @@ def test_a_looping_route_whose_points_all_lie_within_reach_makes_its_walker_stan
     walker = Walker("w", ((12.0, 4.0), (12.05, 4.0)), speed=1.0, loop=True, reacts=False)
     _, frames = simulate([walker], seconds=1.0)
     assert frames[-1].people[0] == pytest.approx((12.0, 4.0))
+
+
+def test_a_looping_walker_goes_back_to_its_first_point_and_out_again():
+    walker = Walker("w", ((12.0, 4.0), (14.0, 4.0)), speed=1.0, loop=True, reacts=False)
+    _, frames = simulate([walker], seconds=6.0)
+    xs = np.array([f.people[0][0] for f in frames])
+    back = int(np.argmin(xs[20:])) + 20  # after its first arrival at 14, the turn at 12
+    assert xs[back] == pytest.approx(12.15, abs=0.1) and xs[-1] > xs[back] + 1.0
+
+
+def test_two_walkers_who_do_not_react_stop_before_walking_into_each_other():
+    walkers = [Walker("a", ((12.0, 4.0), (18.0, 4.0)), speed=1.0, reacts=False),
+               Walker("b", ((16.0, 4.0), (11.0, 4.0)), speed=1.0, reacts=False)]  # fmt: skip
+    _, frames = simulate(walkers, seconds=4.0)
+    gaps = [np.hypot(*(f.people[0] - f.people[1])) for f in frames]
+    assert min(gaps) >= 0.5 - 1e-9 and gaps[-1] < 0.7  # they met and stood, a body's width apart
