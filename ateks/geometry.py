@@ -74,6 +74,22 @@ def polyline_faces(points, thickness: float) -> list[tuple[tuple[float, float], 
     return faces
 
 
+def footprint_circle_gap(x, y, theta, px, py, radius, length: float, width: float):
+    """Gap between a ``length`` x ``width`` footprint at pose (x, y, theta) and a circle of
+    ``radius`` at (px, py), negative where they overlap; numbers or arrays, elementwise.
+
+    >>> float(footprint_circle_gap(0.0, 0.0, 0.0, 1.55, 0.0, 0.25, 1.1, 0.65))
+    0.75
+    >>> round(float(footprint_circle_gap(0.0, 0.0, 0.0, 0.0, 0.0, 0.1, 1.1, 0.65)), 6)
+    -0.425
+    """
+    c, s = np.cos(theta), np.sin(theta)
+    dx, dy = px - x, py - y
+    lx = np.abs(c * dx + s * dy) - length / 2
+    ly = np.abs(-s * dx + c * dy) - width / 2
+    return np.hypot(np.maximum(lx, 0.0), np.maximum(ly, 0.0)) + np.minimum(np.maximum(lx, ly), 0.0) - radius
+
+
 def footprint_outline(length: float, width: float, along: int = 9, across: int = 5) -> np.ndarray:
     """Points spread along the outline of a ``length`` x ``width`` rectangle centred on the origin."""
     xs = np.linspace(-length / 2, length / 2, along)

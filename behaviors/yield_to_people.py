@@ -25,6 +25,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception
+from ateks.geometry import footprint_circle_gap
 from ateks.perception.movers import Mover
 
 
@@ -38,16 +39,6 @@ class YieldParams(BaseModel):
     clear_ticks: int = Field(5, ge=1, description="ticks no path may meet the chair's before going on")
     follow_margin: float = Field(0.1, ge=0, description="how much slower than someone ahead it follows [m/s]")
     same_way: float = Field(45.0, ge=0, le=90, description="a person within this angle of the chair's heading walks the same way [deg]")
-
-
-def footprint_gaps(x: np.ndarray, y: np.ndarray, theta: np.ndarray, px: np.ndarray, py: np.ndarray,
-                   radius: float, length: float, width: float) -> np.ndarray:  # fmt: skip
-    """Gap between the footprint at poses (x, y, theta) and a circle at (px, py), elementwise."""
-    c, s = np.cos(theta), np.sin(theta)
-    dx, dy = px - x, py - y
-    lx = np.abs(c * dx + s * dy) - length / 2
-    ly = np.abs(-s * dx + c * dy) - width / 2
-    return np.hypot(np.maximum(lx, 0.0), np.maximum(ly, 0.0)) + np.minimum(np.maximum(lx, ly), 0.0) - radius
 
 
 class YieldToPeople(Behavior):
@@ -81,8 +72,8 @@ class YieldToPeople(Behavior):
         for mover in observation.movers:
             if not mover.moving:
                 continue
-            gaps = footprint_gaps(x, y, heading, mover.x + mover.vx * times, mover.y + mover.vy * times,
-                                  mover.radius, perception.footprint_length, perception.footprint_width)  # fmt: skip
+            gaps = footprint_circle_gap(x, y, heading, mover.x + mover.vx * times, mover.y + mover.vy * times,
+                                        mover.radius, perception.footprint_length, perception.footprint_width)  # fmt: skip
             if gaps.min() < p.gap:
                 found.append((mover, float(gaps.min())))
         return found

@@ -19,6 +19,12 @@ from ateks.cli.common import (
     print_figures,
 )
 
+#: Options several benches share (nav, people, goals, teknopark).
+Missions = Annotated[int, typer.Option(min=1, help="missions to fly")]
+FirstSeed = Annotated[int, typer.Option(min=0, help="seed of the first mission")]
+PoseNoise = Annotated[bool, typer.Option("--pose-noise", help="positioning noise of 10 cm and 3 degrees")]
+Resolution = Annotated[str | None, typer.Option("--kinect", help="Kinect resolution WxH")]
+
 
 @bench_app.callback()
 def bench_main(
@@ -68,12 +74,10 @@ def bench_sweep(
 @bench_app.command("nav")
 def bench_nav(
     set_name: Annotated[str, typer.Option("--set", help="office, clutter or shop")] = "office",
-    count: Annotated[int, typer.Option(min=1, help="missions to fly")] = 20,
-    seed: Annotated[int, typer.Option(min=0, help="seed of the first mission")] = 0,
-    pose_noise: Annotated[
-        bool, typer.Option("--pose-noise", help="positioning noise of 10 cm and 3 degrees")
-    ] = False,
-    kinect: Annotated[str | None, typer.Option("--kinect", help="Kinect resolution WxH")] = None,
+    count: Missions = 20,
+    seed: FirstSeed = 0,
+    pose_noise: PoseNoise = False,
+    kinect: Resolution = None,
     door_width: Annotated[
         str | None, typer.Option("--door-width", help="office door widths LOW,HIGH [m]")
     ] = None,
@@ -102,12 +106,10 @@ def bench_nav(
 @bench_app.command("people")
 def bench_people(
     set_name: Annotated[str, typer.Option("--set", help="corridor, crowd or office")] = "corridor",
-    count: Annotated[int, typer.Option(min=1, help="missions to fly")] = 20,
-    seed: Annotated[int, typer.Option(min=0, help="seed of the first mission")] = 0,
-    pose_noise: Annotated[
-        bool, typer.Option("--pose-noise", help="positioning noise of 10 cm and 3 degrees")
-    ] = False,
-    kinect: Annotated[str | None, typer.Option("--kinect", help="Kinect resolution WxH")] = None,
+    count: Missions = 20,
+    seed: FirstSeed = 0,
+    pose_noise: PoseNoise = False,
+    kinect: Resolution = None,
     people: Annotated[int, typer.Option("--people", min=1, max=100,
                                         help="office: people walking about each floor")] = 6,  # fmt: skip
     jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
@@ -155,7 +157,7 @@ def bench_goals(
     world: Annotated[Path, typer.Argument(help="world file (built-in short names work)")],
     annotations: Annotated[Path | None, typer.Option(help="annotations file of the world")] = None,
     count: Annotated[int, typer.Option(min=1, help="missions to fly")] = 10,
-    seed: Annotated[int, typer.Option(min=0, help="seed of the first mission")] = 0,
+    seed: FirstSeed = 0,
     min_distance: Annotated[float, typer.Option("--min-distance", min=0, help="least start-goal "
                                                 "distance [m]")] = 8.0,
     jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
@@ -203,9 +205,7 @@ def bench_import_cmd(
 @bench_app.command("teknopark")
 def bench_teknopark(
     seeds: Annotated[int, typer.Option(min=1, help="seeds 0..N-1 of each scenario")] = 20,
-    pose_noise: Annotated[
-        bool, typer.Option("--pose-noise", help="positioning noise of 10 cm and 3 degrees")
-    ] = False,
+    pose_noise: PoseNoise = False,
     jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
 ):
     """Fly Scenarios 1 and 2 over many seeds; print accomplished and contact rates per scenario."""

@@ -18,6 +18,11 @@ def _write_generated(generated, output: Path) -> None:
         out.print(f"{key}: {value}", markup=False)
 
 
+#: The office floor's options, for ``generate office`` and ``generate corridor-traffic``.
+DoorWidths = Annotated[str, typer.Option("--door-width", help="door widths LOW,HIGH [m]")]
+CorridorWidths = Annotated[str, typer.Option("--corridor-width", help="corridor widths LOW,HIGH [m]")]
+
+
 def _floor_options(params: type, door_width: str, corridor_width: str, **more):
     """An office floor's parameters from the flags, or exit 2 saying what is wrong."""
     from pydantic import ValidationError
@@ -34,10 +39,8 @@ def _floor_options(params: type, door_width: str, corridor_width: str, **more):
 def generate_office_cmd(
     seed: Annotated[int, typer.Option(min=0, help="seed of the floor and its mission")] = 0,
     output: Annotated[Path, typer.Option("-o", "--output", help="folder to write")] = Path("office"),
-    door_width: Annotated[str, typer.Option("--door-width", help="door widths LOW,HIGH [m]")] = "0.80,1.0",
-    corridor_width: Annotated[
-        str, typer.Option("--corridor-width", help="corridor widths LOW,HIGH [m]")
-    ] = "1.8,2.4",
+    door_width: DoorWidths = "0.80,1.0",
+    corridor_width: CorridorWidths = "1.8,2.4",
     people: Annotated[int, typer.Option("--people", min=0, max=100,
                                         help="people walking about the floor")] = 0,  # fmt: skip
 ):
@@ -90,10 +93,8 @@ def generate_shop_cmd(
 def generate_corridor_traffic_cmd(
     seed: Annotated[int, typer.Option(min=0, help="seed of the floor, its mission and its people")] = 0,
     output: Annotated[Path, typer.Option("-o", "--output", help="folder to write")] = Path("corridor-traffic"),
-    door_width: Annotated[str, typer.Option("--door-width", help="door widths LOW,HIGH [m]")] = "0.80,1.0",
-    corridor_width: Annotated[
-        str, typer.Option("--corridor-width", help="corridor widths LOW,HIGH [m]")
-    ] = "1.8,2.4",
+    door_width: DoorWidths = "0.80,1.0",
+    corridor_width: CorridorWidths = "1.8,2.4",
 ):
     """An office floor whose corridor has traffic: people coming toward the chair, people walking
     its way ahead of it, someone stepping out of a door on its way (docs/people.md)."""

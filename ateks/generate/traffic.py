@@ -37,7 +37,6 @@ class _Floor:
         self.width = corridor["width"]
         self.doors = [(door["name"], tuple(door["center"]), 1 if door["center"][1] > self.mid else -1)
                       for door in world["doors"]]  # fmt: skip
-        self.nodes = world["nodes"]
         parsed = WorldFile.model_validate(world)
         self.obstacles = compile_obstacles(parsed)
 

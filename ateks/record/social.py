@@ -14,6 +14,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ateks.geometry import footprint_circle_gap
 from ateks.record.tick import RunResult
 
 INTIMATE = 0.45
@@ -26,12 +27,8 @@ def person_gaps(pose: np.ndarray, people: np.ndarray, radii: np.ndarray,
                 footprint: tuple[float, float]) -> np.ndarray:  # fmt: skip
     """Gap (T, P) between the chair's footprint at ``pose`` (T, 3) and each person's circle at
     ``people`` (T, P, 2), negative where they overlap."""
-    c, s = np.cos(pose[:, 2])[:, None], np.sin(pose[:, 2])[:, None]
-    dx, dy = people[..., 0] - pose[:, 0:1], people[..., 1] - pose[:, 1:2]
-    lx = np.abs(c * dx + s * dy) - footprint[0] / 2
-    ly = np.abs(-s * dx + c * dy) - footprint[1] / 2
-    outside = np.hypot(np.maximum(lx, 0.0), np.maximum(ly, 0.0))
-    return outside + np.minimum(np.maximum(lx, ly), 0.0) - radii[None, :]
+    return footprint_circle_gap(pose[:, 0:1], pose[:, 1:2], pose[:, 2:3], people[..., 0], people[..., 1],
+                                radii[None, :], *footprint)
 
 
 def people_metrics(result: RunResult, names: Sequence[str], radii: Sequence[float],

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from ateks.geometry import Pose2D
+from ateks.geometry import Pose2D, footprint_circle_gap
 from ateks.sim.obstacles import CIRCLE, KINECT_VISIBLE, RECT, SONAR_VISIBLE, Obstacles
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.world import NodeName, Point
@@ -107,11 +107,7 @@ def person_primitives(walkers: Sequence[Walker]) -> Obstacles:
 
 def chair_gap(point: np.ndarray, radius: float, pose: Pose2D, length: float, width: float) -> float:
     """Gap between a person's circle at ``point`` and the chair's footprint (negative: overlap)."""
-    c, s = math.cos(pose.theta), math.sin(pose.theta)
-    dx, dy = point[0] - pose.x, point[1] - pose.y
-    lx, ly = abs(c * dx + s * dy) - length / 2, abs(-s * dx + c * dy) - width / 2
-    inside = min(max(lx, ly), 0.0)
-    return math.hypot(max(lx, 0.0), max(ly, 0.0)) + inside - radius
+    return float(footprint_circle_gap(pose.x, pose.y, pose.theta, point[0], point[1], radius, length, width))
 
 
 class Crowd:
@@ -236,7 +232,7 @@ class Crowd:
         """The chair as ORCA sees it: one disc round its footprint. Three discs of its half width
         along it let people pass it in a 1.8 m corridor, but brought them so close to its corners
         in a crowd that the chair touched someone in 11 of 20 halls (`ateks bench people --set
-        crowd --count 20`: chair_contact_rate 0.55 against 0.05 with one disc)."""
+        crowd --count 20` with the three discs of 98dacc6: chair_contact_rate 0.55; one disc: 0.05)."""
         return [(np.array([chair.x, chair.y]), math.hypot(self.chair_length, self.chair_width) / 2)]
 
     def _keep_right(self, position: np.ndarray, target: np.ndarray, walker: Walker,
