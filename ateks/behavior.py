@@ -164,6 +164,16 @@ class Observation:
         world = [np.asarray(m.at(t)) + m.radius * ring for m in moving for t in seconds]
         return self.pose.to_local(np.concatenate(world))
 
+    def unseen_people(self, spokes: int = 8) -> np.ndarray:
+        """Robot-frame points on the outline of each person lost to the sensors, where they were
+        last seen: until the tracker forgets them they are as solid as someone in view."""
+        unseen = [m for m in self.movers if not m.seen]
+        if not unseen:
+            return np.zeros((0, 2))
+        angles = np.linspace(0.0, 2 * np.pi, spokes, endpoint=False)
+        ring = np.column_stack((np.cos(angles), np.sin(angles)))
+        return self.pose.to_local(np.concatenate([np.array([m.x, m.y]) + m.radius * ring for m in unseen]))
+
     @property
     def measured_v(self) -> float:
         """Linear velocity from the wheel encoders [m/s]."""

@@ -7,10 +7,12 @@ within that distance of the footprint swept along the measured motion until the 
 then it raises ``collision_imminent``. In ``avoid`` mode it overrides every mission command (a
 higher priority): it brakes, then picks the escape motion (turn, creep or back off) whose swept
 footprint keeps the most clearance (``ateks.perception.swept_clearances``, the one clearance model),
-counting where each moving track will be over the next second as sensed too,
-and raises ``path_clear`` once the readings have stayed clear for a few ticks. In ``escape`` mode
-(the chart enters it when avoiding takes too long) it reverses straight, the way the chair came,
-for up to ``escape_distance``; ``escape_failed`` when even that is not safe.
+counting where each moving track will be over the next second, and where each person lost to
+the sensors was last seen, as sensed too, and raises ``path_clear`` once the readings have stayed
+clear for a few ticks. With someone near who has walked it never turns: it backs away from one
+coming at it, or stands. In ``escape`` mode (the chart enters it when avoiding takes too long) it
+reverses straight, the way the chair came, for up to ``escape_distance``; ``escape_failed`` when
+even that is not safe and nobody who walked is near (then it stands, and the chart's timeout ends it).
 """
 
 from __future__ import annotations
@@ -55,7 +57,7 @@ class CollisionParams(BaseModel):
     clear_cap: float = Field(0.6, gt=0, description="clearance beyond which escapes rank equal [m]")
     escape_distance: float = Field(1.0, gt=0, description="how far escape mode backs out [m]")
     kinect_stale: float = Field(0.3, gt=0, description="Kinect frame age that stops the chair [s]")
-    people_reach: float = Field(2.5, gt=0, description="someone walking nearer than this who comes closer is backed away from, never turned at [m]")
+    people_reach: float = Field(2.5, gt=0, description="someone walking nearer than this who comes closer is backed away from, never turned at; someone standing who walked is waited for [m]")
 
 
 class CollisionAvoidance(Behavior):
@@ -93,14 +95,23 @@ class CollisionAvoidance(Behavior):
         horizon = self._stopping_distance(abs(v)) / abs(v)
         return float(swept_clearances(points, np.array([(v, w)]), horizon, perception)[0])
 
+    def _sweep_at_people(self, observation: Observation, people: np.ndarray, perception) -> float:
+        """Least gap to someone walking or lost from view of the footprint swept along the
+        measured (v, w) for ``horizon`` seconds: a turn in place swings the corners, and beside
+        its front the chair is blind (the Kinect looks ahead, the sonar ring has gaps)."""
+        v, w = observation.measured_v, observation.measured_w
+        if len(people) == 0 or (abs(v) < 1e-3 and abs(w) < 1e-3):
+            return np.inf
+        return float(swept_clearances(people, np.array([(v, w)]), self.params.horizon, perception)[0])
+
     def step(self, observation: Observation) -> Command | None:
         perception = leg_perception(self.context)
         percept = observation.perceive(perception)
         # Remembered echoes keep a thin obstacle that every sensor has lost sight of; in a doorway
         # leg they would be the jambs, placed on the cones' axes, inside the opening.
         echoes = observation.echoes if not self._in_doorway() else np.zeros((0, 2))
-        ahead_of_people = observation.predicted_movers(PREDICTED)
-        seen = np.concatenate((observation.remembered, percept.near_points, echoes, ahead_of_people))
+        people = (observation.predicted_movers(PREDICTED), observation.unseen_people())
+        seen = np.concatenate((observation.remembered, percept.near_points, echoes, *people))
         obstacles = np.concatenate((seen, percept.sonar_points))
         clearance = min(footprint_clearance(obstacles, perception)[0], percept.clearance)
         # A sonar echo is placed on its cone's axis, so it says how near, not where: it counts
@@ -112,7 +123,8 @@ class CollisionAvoidance(Behavior):
             if observation.readings.cloud_age > self.params.kinect_stale:
                 return Command(0.0, 0.0)  # the Kinect is late or gone: brake, never drive blind
             if (clearance < minimum or ahead < minimum + stopping
-                    or self._stopping_sweep(observation, seen, perception) < minimum):  # fmt: skip
+                    or self._stopping_sweep(observation, seen, perception) < minimum
+                    or self._sweep_at_people(observation, np.concatenate(people), perception) < minimum):  # fmt: skip
                 return Command(0.0, 0.0, outcome="collision_imminent")
             return None
         # Ahead it wants room to spare; all round only a little more than the minimum: a wall
@@ -124,13 +136,14 @@ class CollisionAvoidance(Behavior):
         approaching = self._approaching(observation)
         if self.params.mode == "escape":
             return self._back_out(observation, obstacles, perception, minimum, approaching)
+        outcome = "path_clear" if self.clear_for >= self.params.clear_ticks else None
         if approaching:
             v, w = self._away_from(approaching, observation, obstacles, perception, minimum)
-            return Command(v, w, outcome="path_clear" if self.clear_for >= self.params.clear_ticks else None)
+            return Command(v, w, outcome=outcome)
+        if self._people_near(observation):
+            return Command(0.0, 0.0, outcome=outcome)  # someone stands by: a turn swings into them
         escape = self._escape(obstacles, perception, observation.measured_v, minimum)
-        v, w = limit(*escape, perception)
-        outcome = "path_clear" if self.clear_for >= self.params.clear_ticks else None
-        return Command(v, w, outcome=outcome)
+        return Command(*limit(*escape, perception), outcome=outcome)
 
     def _escape(self, obstacles: np.ndarray, perception, speed: float,
                 minimum: float) -> tuple[float, float]:  # fmt: skip
@@ -184,6 +197,12 @@ class CollisionAvoidance(Behavior):
                 found.append(mover)
         return found
 
+    def _people_near(self, observation: Observation) -> bool:
+        """Someone who has walked (moving now or standing) is within ``people_reach``."""
+        pose = observation.pose
+        return any((m.moving or m.walked) and pose.distance_to(m.x, m.y) < self.params.people_reach
+                   for m in observation.movers)  # fmt: skip
+
     def _away_from(self, movers: list[Mover], observation: Observation, obstacles: np.ndarray,
                    perception, minimum: float) -> tuple[float, float]:  # fmt: skip
         """Someone walking comes at the chair: never turn (a corner swings into whoever is beside
@@ -210,5 +229,6 @@ class CollisionAvoidance(Behavior):
         if self.clear_for >= p.clear_ticks or backed >= p.escape_distance:
             return Command(0.0, 0.0, outcome="path_clear")
         if not safe:
-            return Command(0.0, 0.0, outcome=None if approaching else "escape_failed")
+            waiting = approaching or self._people_near(observation)
+            return Command(0.0, 0.0, outcome=None if waiting else "escape_failed")
         return Command(-p.creep_speed, 0.0)

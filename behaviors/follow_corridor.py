@@ -12,7 +12,7 @@ the line under the chair. Until a pair has measured it, the plan's centreline st
 Pure pursuit of a carrot ``lookahead`` ahead on that line gives a smooth, non-oscillating path;
 small turn rates inside a dead band are dropped, so sensor noise does not make w chatter around
 zero. While someone sensed ahead walks toward the chair (``Observation.movers``), the carrot moves
-to the right, leaving ``keep_right`` to the wall: people pass on the right. Something in the chair's path slows it down; the safety region handles the rest. Ends with
+to the right, leaving ``keep_right`` to the wall, for ``keep_right_for`` seconds after it last saw them: people pass on the right. Something in the chair's path slows it down; the safety region handles the rest. Ends with
 ``follow_corridor_accomplished`` within eps of the end.
 """
 
@@ -54,6 +54,9 @@ class CorridorParams(BaseModel):
     keep_right: float = Field(
         0.15, ge=0, description="room kept to the right wall while someone comes toward the chair [m]"
     )
+    keep_right_for: float = Field(
+        5.0, ge=0, description="how long it keeps right after it last saw someone coming [s]"
+    )
 
 
 class FollowCorridor(Behavior):
@@ -79,6 +82,7 @@ class FollowCorridor(Behavior):
         self.pairs = [(names.index(a), names.index(b)) for a, b in SIDE_PAIRS
                       if a in names and b in names]  # fmt: skip
         self.line: np.ndarray | None = None  # two points of the measured centreline, odometry frame
+        self.someone_coming = -math.inf  # when someone ahead last walked toward the chair
 
     def step(self, observation: Observation) -> Command:
         pose, p = observation.pose, self.params
@@ -117,13 +121,16 @@ class FollowCorridor(Behavior):
 
     def _right_shift(self, observation: Observation) -> float:
         """How far right of the middle to drive: as far as leaves ``keep_right`` to the wall
-        while someone ahead walks toward the chair (people pass on the right), else 0."""
+        while someone ahead walks toward the chair and for ``keep_right_for`` after (people pass
+        on the right; one who slows down to pass still has to), else 0."""
         pose = observation.pose
         for mover in observation.movers:
             ahead = (mover.x - pose.x) * self.ux + (mover.y - pose.y) * self.uy
             if mover.moving and ahead > 0 and mover.vx * self.ux + mover.vy * self.uy < -0.3:
-                return max(0.0, (self.width - self.perception.footprint_width) / 2 - self.params.keep_right)
-        return 0.0
+                self.someone_coming = observation.time
+        if observation.time - self.someone_coming > self.params.keep_right_for:
+            return 0.0
+        return max(0.0, (self.width - self.perception.footprint_width) / 2 - self.params.keep_right)
 
     def _held(self, observation: Observation) -> tuple[float, float]:
         """The held centreline in this robot frame: its offset across the chair's centre and its

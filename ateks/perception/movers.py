@@ -47,6 +47,7 @@ class MoverParams(BaseModel):
     lost_after: float = Field(1.0, gt=0, description="a track unseen this long is dropped [s]")
     max_turn: float = Field(0.15, gt=0, description="while the chair turns faster, no track starts moving [rad/s]")
     wall_band: float = Field(0.15, ge=0, description="points this near a plan wall are the wall [m]")
+    remember: float = Field(3.0, ge=0, description="how long someone who walked and then left every view still stands where last seen [s]")
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,6 +61,11 @@ class Mover:
     vy: float
     radius: float
     moving: bool
+    #: It has moved at some time since it was first seen: a person, though standing now.
+    walked: bool = False
+    #: False: someone who walked and is lost to the sensors, kept where they were last seen
+    #: (the Kinect sees ahead only, and the sonar ring has gaps beside the chair).
+    seen: bool = True
 
     @property
     def speed(self) -> float:
@@ -82,6 +88,7 @@ class _Track:
     vy: float = 0.0
     updates: int = 1
     moving: bool = False
+    walked: bool = False
     #: The blob of this frame that it matched (-1: none).
     blob: int = -1
 
@@ -189,6 +196,7 @@ class MoverTracker:
         self.params = params or MoverParams()
         self.walls = np.zeros((0, 4)) if walls is None else np.asarray(walls, float).reshape(-1, 4)
         self._tracks: list[_Track] = []
+        self._unseen: list[_Track] = []
         self._next_id = 0
         self.movers: tuple[Mover, ...] = ()
 
@@ -198,7 +206,7 @@ class MoverTracker:
         measured yaw rate (the encoders': the estimate's heading jitters with every fix)."""
         p = self.params
         near_robot = np.asarray(near_robot, float).reshape(-1, 2)
-        if len(near_robot) == 0 and not self._tracks:
+        if len(near_robot) == 0 and not self._tracks and not self._unseen:
             self.movers = ()
             return np.zeros(0, bool)
         points = pose.to_parent(near_robot) if len(near_robot) else np.zeros((0, 2))
@@ -215,10 +223,14 @@ class MoverTracker:
                 continue
             track.moving = self._is_moving(track) and (track.moving or not turning)
             is_moving = track.moving
+            track.walked = track.walked or is_moving
             if is_moving:
                 moving |= labels == track.blob
             movers.append(Mover(track.id, track.x, track.y, track.vx, track.vy, track.radius,
-                                is_moving))  # fmt: skip
+                                is_moving, track.walked))  # fmt: skip
+        self._unseen = [t for t in self._unseen if time - t.time <= p.lost_after + p.remember
+                        and all(math.dist((t.x, t.y), (m.x, m.y)) > p.gate for m in movers)]  # fmt: skip
+        movers += [Mover(t.id, t.x, t.y, 0.0, 0.0, t.radius, False, True, False) for t in self._unseen]
         self.movers = tuple(movers)
         return moving
 
@@ -231,6 +243,7 @@ class MoverTracker:
     def _match(self, time: float, found: list) -> None:
         """Greedy nearest matching of blobs to the tracks' predicted positions, nearest first."""
         p = self.params
+        self._unseen += [t for t in self._tracks if time - t.time > p.lost_after and t.walked]
         self._tracks = [t for t in self._tracks if time - t.time <= p.lost_after]
         pairs = []
         for b, (centre, _, _) in enumerate(found):

@@ -37,11 +37,19 @@ REACHED = 0.15
 TOUCH = 0.003
 #: A reactive walker with the chair in its way this near heads for a point on its right of it [m].
 DETOUR = 3.0
+#: How much room beyond touching a walker heads for beside the chair it passes [m].
+SIDE_STEP = 0.15
 #: How far ahead in time ORCA keeps a walker clear of the others [s] (navground: 10): people
 #: adjust their pace a few seconds before they meet someone, not ten.
 TIME_HORIZON = 3.0
 #: How far ahead a reactive walker looks for walls and people [m] (ORCA's neighbourhood).
 NEIGHBOURHOOD = 4.0
+#: The room a reactive walker leaves the chair when there is room [m]: ORCA's social margin for
+#: it, which shrinks to half the gap when the gap is smaller (navground's linear modulation), so
+#: a narrow corridor is never walled off. People give a wheelchair a wider berth than each other.
+CHAIR_BERTH = 0.4
+#: The chair's neighbour type in ORCA (the walkers are 0, 1, 2, ...).
+CHAIR = 1_000_000
 
 
 class PersonSpec(BaseModel):
@@ -166,6 +174,8 @@ class Crowd:
         behavior.safety_margin = 0.05
         behavior.horizon = NEIGHBOURHOOD
         behavior.set("time_horizon", TIME_HORIZON)
+        behavior.social_margin.modulation = core.SocialMarginLinearModulation(2 * CHAIR_BERTH)
+        behavior.social_margin.set(CHAIR_BERTH, CHAIR)
         return behavior
 
     def plan(self, time: float, period: float, chair: Pose2D, chair_velocity: tuple[float, float]) -> np.ndarray:
@@ -214,13 +224,13 @@ class Crowd:
         position = self.positions[index]
         behavior.position = position
         behavior.velocity = self.velocities[index]
-        behavior.target = core.Target.Point(self._keep_right(position, target, walker, chair), REACHED / 2)
+        behavior.target = core.Target.Point(self._keep_right(index, position, target, chair), REACHED / 2)
         state = behavior.environment_state
         neighbours = [core.Neighbor(self.positions[j], other.radius, self.velocities[j], j)
                       for j, other in enumerate(self.walkers)
                       if j != index and math.dist(position, self.positions[j]) < NEIGHBOURHOOD]  # fmt: skip
         if math.dist(position, (chair.x, chair.y)) < NEIGHBOURHOOD + self.chair_length:
-            neighbours += [core.Neighbor(centre, radius, np.asarray(chair_velocity, float), -1)
+            neighbours += [core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR)
                            for centre, radius in self._chair_discs(chair)]  # fmt: skip
         state.neighbors = neighbours
         state.line_obstacles = self._near(self._lines, position)
@@ -229,28 +239,40 @@ class Crowd:
         return np.asarray(command.velocity, float)
 
     def _chair_discs(self, chair: Pose2D) -> list[tuple[np.ndarray, float]]:
-        """The chair as ORCA sees it: one disc round its footprint. Three discs of its half width
-        along it let people pass it in a 1.8 m corridor, but brought them so close to its corners
-        in a crowd that the chair touched someone in 11 of 20 halls (`ateks bench people --set
-        crowd --count 20` with the three discs of 98dacc6: chair_contact_rate 0.55; one disc: 0.05)."""
+        """The chair as ORCA sees it: one disc round its footprint. Three discs along it, each
+        round a third of the footprint, let people pass it closer, into the gaps of its sonar
+        ring beside its front, where the chair turned into them (`ateks bench people --set
+        corridor --count 40`: chair_contact_rate 0.15 with three discs, 0.10 with one)."""
         return [(np.array([chair.x, chair.y]), math.hypot(self.chair_length, self.chair_width) / 2)]
 
-    def _keep_right(self, position: np.ndarray, target: np.ndarray, walker: Walker,
+    def _keep_right(self, index: int, position: np.ndarray, target: np.ndarray,
                     chair: Pose2D) -> np.ndarray:  # fmt: skip
-        """Where to head: the target, or, with the chair in the way within ``DETOUR`` metres,
-        a point beside the chair on the walker's right (people pass on the right, and ORCA alone
-        can stand head-on before someone for good)."""
+        """Where to head: the target, or, with the chair in the way within ``DETOUR`` metres, a
+        point beside its far half, on the walker's right where a person fits there, else on its left
+        (people pass on the right, and ORCA alone can stand head-on before someone for good)."""
         offset = target - position
         distance = float(np.hypot(*offset))
         if distance < 1e-9:
             return target
         d = offset / distance
-        c = np.array([chair.x, chair.y]) - position
+        walker = self.walkers[index]
+        centre = np.array([chair.x, chair.y])
+        c = centre - position
         along, across = float(c @ d), float(d[0] * c[1] - d[1] * c[0])
         clear = math.hypot(self.chair_length, self.chair_width) / 2 + walker.radius
         if not 0 < along < min(DETOUR, distance) or abs(across) > clear + 0.2:
             return target
-        return np.array([chair.x, chair.y]) + np.array([d[1], -d[0]]) * (clear + 0.3)
+        beside = self._chair_discs(chair)[0][1] + walker.radius + SIDE_STEP
+        for side in (np.array([d[1], -d[0]]), np.array([-d[1], d[0]])):
+            point = centre + side * beside + d * self.chair_length / 2  # past its middle
+            if self._fits(walker, self._blocking[index], point):
+                return point
+        return target
+
+    def _fits(self, walker: Walker, blocking: np.ndarray, point: np.ndarray) -> bool:
+        """A walker at ``point`` keeps ORCA's margin to every wall and obstacle."""
+        margin = walker.radius + 0.05
+        return not len(blocking) or footprint_distance(self._static, blocking, point).min() >= margin
 
     def _regardless(self, index: int, walker: Walker, wanted: np.ndarray, period: float) -> np.ndarray:
         """The route's velocity, stopped where the step ends inside a wall, an obstacle or

@@ -209,3 +209,25 @@ def test_the_safety_layer_stands_when_someone_will_be_at_the_chair_before_it_cou
 def test_the_safety_layer_brakes_first_when_someone_walks_at_a_chair_still_rolling():
     command = avoiding().step(seeing(Mover(1, 2.0, 0.2, -0.5, 0.0, 0.25, True), v=0.4))
     assert command.v == 0.0 and command.w == 0.0
+
+
+def test_the_safety_layer_stands_rather_than_turn_with_someone_who_walked_standing_near():
+    wall_ahead = np.column_stack((np.full(20, 0.75), np.linspace(-0.5, 0.5, 20)))
+    near = Mover(1, 0.5, 1.0, 0.0, 0.0, 0.25, False, walked=True)
+    at = dataclasses.replace(observation_at(Pose2D(), remembered=wall_ahead), movers=(near,))
+    command = avoiding().step(at)
+    assert command.v == 0.0 and command.w == 0.0
+    alone = avoiding().step(observation_at(Pose2D(), remembered=wall_ahead))
+    assert (alone.v, alone.w) != (0.0, 0.0)  # with nobody near it does try a way out
+
+
+def test_the_safety_layer_stops_a_turn_in_place_that_swings_into_someone_lost_from_view():
+    lost = Mover(1, 0.55, 0.75, 0.0, 0.0, 0.25, False, walked=True, seen=False)
+    turning = dataclasses.replace(observation_at(Pose2D(), measured_w=0.4), movers=(lost,))
+    assert avoiding("watch").step(turning).outcome == "collision_imminent"
+    away = dataclasses.replace(observation_at(Pose2D(), measured_w=-0.4),
+                               movers=(Mover(1, 0.55, 1.6, 0.0, 0.0, 0.25, False, walked=True, seen=False),))  # fmt: skip
+    assert avoiding("watch").step(away) is None
+    assert avoiding("watch").step(observation_at(Pose2D(), measured_w=0.4)) is None
+    points = turning.unseen_people(spokes=4)
+    assert points.shape == (4, 2) and points.mean(axis=0) == pytest.approx([0.55, 0.75])

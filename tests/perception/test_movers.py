@@ -113,3 +113,23 @@ def test_near_segments_is_the_distance_to_the_nearest_segment_within_the_band():
     segments = np.array([[0.0, 0.0, 2.0, 0.0], [3.0, 3.0, 5.0, 3.0]])
     assert near_segments(points, segments, 0.15).tolist() == [True, True, False, True, True]
     assert near_segments(points, segments, 0.05).tolist() == [False, False, False, True, False]
+
+
+def test_someone_who_walked_stays_a_person_standing_and_stays_where_last_seen_when_lost():
+    walking = [(t, disc((3.0 - 1.0 * t, 1.0))) for t in np.arange(0, 1.0, 0.1)]
+    standing = [(t, disc((2.1, 1.0))) for t in np.arange(1.0, 4.0, 0.1)]
+    tracker, _ = track(walking + standing)
+    (mover,) = tracker.movers
+    assert not mover.moving and mover.walked and mover.seen  # stopped, still a person
+    params = MoverParams(lost_after=0.3, remember=2.0)
+    tracker, _ = track(walking + [(t, np.zeros((0, 2))) for t in np.arange(1.0, 2.0, 0.1)],
+                       MoverTracker(params))  # fmt: skip
+    (lost,) = tracker.movers
+    assert not lost.seen and lost.walked and lost.speed == 0.0
+    assert (lost.x, lost.y) == pytest.approx((2.0, 1.0), abs=0.1)  # where it was last seen
+    tracker.update(3.5, Pose2D(), np.zeros((0, 2)))
+    assert tracker.movers == ()  # forgotten after lost_after + remember
+    boxes = [(t, disc((2.0, 0.5))) for t in np.arange(0, 1.0, 0.1)]
+    tracker, _ = track(boxes + [(t, np.zeros((0, 2))) for t in np.arange(1.0, 2.0, 0.1)],
+                       MoverTracker(params))  # fmt: skip
+    assert tracker.movers == ()  # what never walked is not remembered

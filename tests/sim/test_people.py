@@ -64,7 +64,7 @@ def test_a_reactive_walker_goes_round_a_standing_chair_without_touching_it():
     sim, frames = simulate([walker], chair=Pose2D(5.0, 3.0, 0.0), seconds=12.0)
     gaps = [chair_gap(f.people[0], 0.25, f.true_pose, 1.1, 0.65) for f in frames]
     assert min(gaps) > 0.0 and sim.contacts == []
-    assert frames[-1].people[0][0] < 3.0  # it got past
+    assert frames[-1].people[0][0] < 4.0  # it got past the chair (its back is at 4.45)
 
 
 def test_the_kinect_and_the_sonar_see_a_person():
