@@ -157,22 +157,20 @@ class Observation:
         now, at its present velocity: for the clearance model, where someone walking will be is
         as solid as where they are."""
         moving = [m for m in self.movers if m.moving]
-        if not moving:
-            return np.zeros((0, 2))
-        angles = np.linspace(0.0, 2 * np.pi, spokes, endpoint=False)
-        ring = np.column_stack((np.cos(angles), np.sin(angles)))
-        world = [np.asarray(m.at(t)) + m.radius * ring for m in moving for t in seconds]
-        return self.pose.to_local(np.concatenate(world))
+        return self._outlines([(m.at(t), m.radius) for m in moving for t in seconds], spokes)
 
     def unseen_people(self, spokes: int = 8) -> np.ndarray:
         """Robot-frame points on the outline of each person lost to the sensors, where they were
         last seen: until the tracker forgets them they are as solid as someone in view."""
-        unseen = [m for m in self.movers if not m.seen]
-        if not unseen:
+        return self._outlines([((m.x, m.y), m.radius) for m in self.movers if not m.seen], spokes)
+
+    def _outlines(self, circles: list[tuple[tuple[float, float], float]], spokes: int) -> np.ndarray:
+        """Robot-frame points, ``spokes`` on each world-frame circle (centre, radius)."""
+        if not circles:
             return np.zeros((0, 2))
         angles = np.linspace(0.0, 2 * np.pi, spokes, endpoint=False)
         ring = np.column_stack((np.cos(angles), np.sin(angles)))
-        return self.pose.to_local(np.concatenate([np.array([m.x, m.y]) + m.radius * ring for m in unseen]))
+        return self.pose.to_local(np.concatenate([np.asarray(c) + r * ring for c, r in circles]))
 
     @property
     def measured_v(self) -> float:

@@ -169,26 +169,17 @@ def bench_goals(
 
     cases = [GoalCase(str(world), seed + i, str(annotations) if annotations else None, min_distance)
              for i in range(count)]  # fmt: skip
-    done = []
+    _fly_missions(cases, jobs, run_goals, _goal_figures,
+                  lambda o: ("CONTACT" if o.contact else "failed",
+                             f"{o.distance:.1f} m in {o.sim_time:.1f} s"))  # fmt: skip
 
-    def report(outcome) -> None:
-        done.append(outcome)
-        verdict = "ok" if outcome.success else ("CONTACT" if outcome.contact else "failed")
-        why = "" if outcome.success else f": {outcome.reason}"
-        err.print(f"[{len(done)}/{count}] seed {outcome.case.seed}: {verdict} {outcome.distance:.1f} m "
-                  f"in {outcome.sim_time:.1f} s{why}", markup=False)  # fmt: skip
 
-    outcomes = run_goals(cases, jobs, report)
+def _goal_figures(outcomes: list) -> dict[str, float]:
     successes = [o for o in outcomes if o.success]
-    print_figures({"missions": len(outcomes), "success_rate": len(successes) / len(outcomes),
-                    "contact_rate": sum(o.contact for o in outcomes) / len(outcomes),
-                    "mean_distance_m": sum(o.distance for o in outcomes) / len(outcomes),
-                    "mean_time_s": (sum(o.sim_time for o in successes) / len(successes)
-                                    if successes else 0.0)})  # fmt: skip
-    for outcome in outcomes:
-        if not outcome.success:
-            out.print(f"failure: seed {outcome.case.seed}: {outcome.reason}", markup=False)
-            out.print(f"  re-fly: {outcome.case.command()}", markup=False)
+    return {"missions": len(outcomes), "success_rate": len(successes) / len(outcomes),
+            "contact_rate": sum(o.contact for o in outcomes) / len(outcomes),
+            "mean_distance_m": sum(o.distance for o in outcomes) / len(outcomes),
+            "mean_time_s": sum(o.sim_time for o in successes) / len(successes) if successes else 0.0}  # fmt: skip
 
 
 @bench_app.command("import")

@@ -35,7 +35,7 @@ REACHED = 0.15
 #: How far a walker that does not react steps into the chair it walks into: a contact, not a
 #: shove (pymunk lets shapes overlap by its 5 mm collision slop before it pushes them apart) [m].
 TOUCH = 0.003
-#: A reactive walker with the chair in its way this near heads for a point on its right of it [m].
+#: A reactive walker with the chair in its way this near heads for a point beside it [m].
 DETOUR = 3.0
 #: How much room beyond touching a walker heads for beside the chair it passes [m].
 SIDE_STEP = 0.15
@@ -262,9 +262,8 @@ class Crowd:
         clear = math.hypot(self.chair_length, self.chair_width) / 2 + walker.radius
         if not 0 < along < min(DETOUR, distance) or abs(across) > clear + 0.2:
             return target
-        beside = self._chair_discs(chair)[0][1] + walker.radius + SIDE_STEP
         for side in (np.array([d[1], -d[0]]), np.array([-d[1], d[0]])):
-            point = centre + side * beside + d * self.chair_length / 2  # past its middle
+            point = centre + side * (clear + SIDE_STEP) + d * self.chair_length / 2  # past its middle
             if self._fits(walker, self._blocking[index], point):
                 return point
         return target

@@ -1,9 +1,13 @@
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
+from ateks.behaviors.follow_corridor import CorridorParams, FollowCorridor
 from ateks.geometry import Pose2D
+from ateks.mission import Leg
+from ateks.perception.movers import Mover
 from tests.behaviors.conftest import assert_within_limits
 from tests.behaviors.harness import fly, observation_at, started
 
@@ -95,3 +99,19 @@ def test_follows_the_walls_it_senses_not_the_plans_centreline():
     settled = (x >= 3.0) & (x <= 12.0)
     assert np.abs(y[settled]).max() <= 0.08
     assert not sim.contacts
+
+
+def test_keeps_right_while_someone_comes_toward_it_and_for_keep_right_for_seconds_after():
+    behavior = started(FollowCorridor(CorridorParams(keep_right_for=5.0)),
+                       Leg(kind="follow_corridor", corridor="main"))
+    pose = Pose2D(5.0, 7.1, 0.0)
+
+    def at(time, *movers):
+        return dataclasses.replace(observation_at(pose, time=time), movers=movers)
+
+    assert behavior._right_shift(at(0.0)) == 0.0
+    assert behavior._right_shift(at(0.5, Mover(1, 7.0, 7.1, 1.0, 0.0, 0.25, True))) == 0.0  # going away
+    shift = (2.1 - 0.65) / 2 - 0.15  # teknopark's 2.1 m corridor, 0.15 m kept to the wall
+    assert behavior._right_shift(at(1.0, Mover(2, 7.0, 7.1, -1.0, 0.0, 0.25, True))) == pytest.approx(shift)
+    assert behavior._right_shift(at(5.9)) == pytest.approx(shift)  # slowed down or out of view
+    assert behavior._right_shift(at(6.1)) == 0.0
