@@ -118,6 +118,17 @@ def chair_gap(point: np.ndarray, radius: float, pose: Pose2D, length: float, wid
     return float(footprint_circle_gap(pose.x, pose.y, pose.theta, point[0], point[1], radius, length, width))
 
 
+@dataclass(frozen=True)
+class _Near:
+    """What lies near each walker this period: segments (P, L) and discs (P, D) within ORCA's
+    neighbourhood, distances to the other walkers (P, P) and to the chair's centre (P,)."""
+
+    segments: np.ndarray
+    discs: np.ndarray
+    walkers: np.ndarray
+    chair: np.ndarray
+
+
 class Crowd:
     """The walkers of one run: where each is, and the velocity each takes for the next period."""
 
@@ -137,6 +148,7 @@ class Crowd:
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
         self._lines, self._discs = self._orca_obstacles(static)
         self._orca = [self._orca_walker(w) if w.reacts else None for w in self.walkers]
+        self._handed: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(self.walkers)
 
     def _orca_obstacles(self, static: Obstacles):
         """The walls and furniture as ORCA sees them: rectangles' edges and circles, each with
@@ -158,12 +170,12 @@ class Crowd:
         return tuple((np.array(c, float).reshape(-1, 2), np.array(r, float), items)
                      for c, r, items in (lines, discs))  # fmt: skip
 
-    @staticmethod
-    def _near(pieces, position: np.ndarray) -> list:
-        """The pieces within ORCA's neighbourhood of ``position``."""
-        centres, reach, items = pieces
-        near = np.hypot(*(centres - position).T) < NEIGHBOURHOOD + reach
-        return [items[k] for k in np.flatnonzero(near)]
+    def _near_obstacles(self) -> tuple[np.ndarray, np.ndarray]:
+        """Which edges (P, L) and discs (P, D) have their piece's centre within ORCA's
+        neighbourhood plus the piece's reach from each walker, for all walkers at once."""
+        px, py = self.positions[:, :1], self.positions[:, 1:]
+        return tuple(np.hypot(px - centres[:, 0], py - centres[:, 1]) < NEIGHBOURHOOD + reach
+                     for centres, reach, _ in (self._lines, self._discs))  # fmt: skip
 
     def _orca_walker(self, walker: Walker):
         core = self._core
@@ -180,8 +192,11 @@ class Crowd:
 
     def plan(self, time: float, period: float, chair: Pose2D, chair_velocity: tuple[float, float]) -> np.ndarray:
         """Each walker's velocity (P, 2) for the period that starts at ``time``."""
+        near = _Near(*self._near_obstacles(),
+                     np.hypot(*np.moveaxis(self.positions[:, None] - self.positions[None], 2, 0)),
+                     np.hypot(*(self.positions - (chair.x, chair.y)).T))  # fmt: skip
         for index, walker in enumerate(self.walkers):
-            self.velocities[index] = self._velocity(index, walker, time, period, chair, chair_velocity)
+            self.velocities[index] = self._velocity(index, walker, time, period, chair, chair_velocity, near)
         return self.velocities
 
     def _target(self, index: int, walker: Walker) -> np.ndarray | None:
@@ -202,22 +217,22 @@ class Crowd:
         return None
 
     def _velocity(self, index: int, walker: Walker, time: float, period: float, chair: Pose2D,
-                  chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip
+                  chair_velocity: tuple[float, float], near: _Near) -> np.ndarray:  # fmt: skip
         if time < walker.start_time - 1e-9:
             return np.zeros(2)
         target = self._target(index, walker)
         if target is None:
             return np.zeros(2)
         if walker.reacts or index in self._noticed:
-            wanted = self._avoiding(index, walker, target, period, chair, chair_velocity)
+            wanted = self._avoiding(index, walker, target, period, chair, chair_velocity, near)
         else:
             offset = target - self.positions[index]
             distance = float(np.hypot(*offset))
             wanted = self._regardless(index, walker, offset / distance * min(walker.speed, distance / period), period)
-        return self._no_push(index, walker, wanted, period, chair)
+        return self._no_push(index, walker, wanted, period, chair, near.chair[index])
 
     def _avoiding(self, index: int, walker: Walker, target: np.ndarray, period: float, chair: Pose2D,
-                  chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip
+                  chair_velocity: tuple[float, float], near: _Near) -> np.ndarray:  # fmt: skip
         """ORCA's velocity toward the target among the other walkers, the chair and the walls."""
         core = self._core
         behavior = self._orca[index]
@@ -226,36 +241,43 @@ class Crowd:
         behavior.velocity = self.velocities[index]
         behavior.target = core.Target.Point(self._keep_right(index, position, target, chair), REACHED / 2)
         state = behavior.environment_state
-        neighbours = [core.Neighbor(self.positions[j], other.radius, self.velocities[j], j)
-                      for j, other in enumerate(self.walkers)
-                      if j != index and math.dist(position, self.positions[j]) < NEIGHBOURHOOD]  # fmt: skip
-        if math.dist(position, (chair.x, chair.y)) < NEIGHBOURHOOD + self.chair_length:
-            neighbours += [core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR)
-                           for centre, radius in self._chair_discs(chair)]  # fmt: skip
+        neighbours = [core.Neighbor(self.positions[j], self.walkers[j].radius, self.velocities[j], int(j))
+                      for j in np.flatnonzero(near.walkers[index] < NEIGHBOURHOOD) if j != index]  # fmt: skip
+        if near.chair[index] < NEIGHBOURHOOD + self.chair_length:
+            centre, radius = self._chair_disc(chair)
+            neighbours.append(core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR))
         state.neighbors = neighbours
-        state.line_obstacles = self._near(self._lines, position)
-        state.static_obstacles = self._near(self._discs, position)
+        near_lines, near_discs = near.segments[index], near.discs[index]
+        if self._handed[index] is None or not (np.array_equal(near_lines, self._handed[index][0])
+                                               and np.array_equal(near_discs, self._handed[index][1])):
+            lines, discs = self._lines[2], self._discs[2]  # handing them over copies each
+            state.line_obstacles = [lines[k] for k in np.flatnonzero(near_lines)]
+            state.static_obstacles = [discs[k] for k in np.flatnonzero(near_discs)]
+            self._handed[index] = (near_lines, near_discs)
         command = behavior.compute_cmd(period, core.Frame.absolute)
         return np.asarray(command.velocity, float)
 
-    def _chair_discs(self, chair: Pose2D) -> list[tuple[np.ndarray, float]]:
-        """The chair as ORCA sees it: one disc round its footprint. Three discs along it, each
-        round a third of the footprint, let people pass it closer, into the gaps of its sonar
-        ring beside its front, where the chair turned into them (`ateks bench people --set
-        corridor --count 40`: chair_contact_rate 0.15 with three discs, 0.10 with one)."""
-        return [(np.array([chair.x, chair.y]), math.hypot(self.chair_length, self.chair_width) / 2)]
+    def _chair_disc(self, chair: Pose2D) -> tuple[np.ndarray, float]:
+        """The chair as ORCA sees it: one disc round its footprint. Slimmer shapes let people
+        pass it closer, into the gaps of its sonar ring beside its front, where the chair turned
+        into them: three discs along it (`ateks bench people --set corridor --count 40`:
+        chair_contact_rate 0.15, against 0.10 with one disc), and a capsule round its long axis
+        (the disc of half its width round the axis point nearest the walker; in a trial with two
+        other changes, `--set crowd --count 20`: 0.55, against 0 with one disc)."""
+        return np.array([chair.x, chair.y]), math.hypot(self.chair_length, self.chair_width) / 2
 
     def _keep_right(self, index: int, position: np.ndarray, target: np.ndarray,
                     chair: Pose2D) -> np.ndarray:  # fmt: skip
         """Where to head: the target, or, with the chair in the way within ``DETOUR`` metres, a
         point beside its far half, on the walker's right where a person fits there, else on its left
         (people pass on the right, and ORCA alone can stand head-on before someone for good)."""
+        walker = self.walkers[index]
+        reach = DETOUR + math.hypot(self.chair_length, self.chair_width) / 2 + walker.radius + 0.2
         offset = target - position
         distance = float(np.hypot(*offset))
-        if distance < 1e-9:
-            return target
+        if distance < 1e-9 or math.dist(position, (chair.x, chair.y)) > reach:
+            return target  # too far for the chair to be in the way: no arrays to build
         d = offset / distance
-        walker = self.walkers[index]
         centre = np.array([chair.x, chair.y])
         c = centre - position
         along, across = float(c @ d), float(d[0] * c[1] - d[1] * c[0])
@@ -265,7 +287,7 @@ class Crowd:
         for side in (np.array([d[1], -d[0]]), np.array([-d[1], d[0]])):
             point = centre + side * (clear + SIDE_STEP) + d * self.chair_length / 2  # past its middle
             if self._fits(walker, self._blocking[index], point):
-                return point
+                    return point
         return target
 
     def _fits(self, walker: Walker, blocking: np.ndarray, point: np.ndarray) -> bool:
@@ -287,10 +309,13 @@ class Crowd:
         return wanted
 
     def _no_push(self, index: int, walker: Walker, wanted: np.ndarray, period: float,
-                 chair: Pose2D) -> np.ndarray:  # fmt: skip
+                 chair: Pose2D, chair_distance: float) -> np.ndarray:  # fmt: skip
         """Nobody shoves the chair: a step that would enter its footprint ends touching it (a
         contact), and from touching a walker only steps off. One who was not looking has bumped
         into it and looks from then on (it walks round it as a reactive walker does)."""
+        reach = math.hypot(self.chair_length, self.chair_width) / 2 + walker.radius
+        if chair_distance - math.hypot(*wanted) * period > reach:  # no step of it reaches the chair
+            return wanted
         end = self.positions[index] + wanted * period
         after = chair_gap(end, walker.radius, chair, self.chair_length, self.chair_width)
         if after >= 0:
@@ -299,6 +324,7 @@ class Crowd:
         if not walker.reacts and index not in self._noticed:
             self._noticed.add(index)
             self._orca[index] = self._orca_walker(walker)
+            self._handed[index] = None
         if now <= 0:  # touching: slide along the chair, never into it
             normal = self._away_from_chair(self.positions[index], chair)
             inward = float(wanted @ normal)

@@ -67,6 +67,15 @@ def test_a_reactive_walker_goes_round_a_standing_chair_without_touching_it():
     assert frames[-1].people[0][0] < 4.0  # it got past the chair (its back is at 4.45)
 
 
+def test_a_reactive_walker_stops_for_a_wall_that_was_beyond_its_reach_when_it_set_off():
+    """ORCA is handed the walls near each walker, and handed them again as they change: the
+    screen is 8 m off at the start, then straight across the route."""
+    walker = Walker("w", ((2.0, 1.0), (14.0, 1.0)), speed=1.2)
+    _, frames = simulate([walker], chair=Pose2D(2.0, 5.0, 0.0), seconds=14.0)
+    x = np.array([f.people[0][0] for f in frames])
+    assert 7.0 < x.max() < 9.95 - 0.25  # it walked up to the screen's face and stood before it
+
+
 def test_the_kinect_and_the_sonar_see_a_person():
     walker = Walker("w", ((4.5, 3.0), (4.6, 3.0)), speed=0.1, start_time=100, reacts=False)
     _, (first, *_) = simulate([walker], seconds=0.1)
