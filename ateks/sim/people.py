@@ -120,13 +120,21 @@ def chair_gap(point: np.ndarray, radius: float, pose: Pose2D, length: float, wid
 
 @dataclass(frozen=True)
 class _Near:
-    """What lies near each walker this period: segments (P, L) and discs (P, D) within ORCA's
-    neighbourhood, distances to the other walkers (P, P) and to the chair's centre (P,)."""
+    """What lies near each walker this period, one entry per walker: the indices of the edges and
+    the discs within ORCA's reach and of the other walkers in its neighbourhood, and the
+    distance to the chair's centre."""
 
-    segments: np.ndarray
-    discs: np.ndarray
-    walkers: np.ndarray
+    segments: list[tuple[int, ...]]
+    discs: list[tuple[int, ...]]
+    walkers: list[tuple[int, ...]]
     chair: np.ndarray
+
+
+def _rows(mask: np.ndarray) -> list[tuple[int, ...]]:
+    """The column indices of each row's True entries, ascending (one pass for every row)."""
+    columns = np.nonzero(mask)[1].tolist()
+    ends = np.cumsum(mask.sum(axis=1)).tolist()
+    return [tuple(columns[start:end]) for start, end in zip([0, *ends], ends, strict=False)]
 
 
 class Crowd:
@@ -148,7 +156,7 @@ class Crowd:
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
         self._lines, self._discs = self._orca_obstacles(static)
         self._orca = [self._orca_walker(w) if w.reacts else None for w in self.walkers]
-        self._handed: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(self.walkers)
+        self._handed: list[tuple[tuple[int, ...], tuple[int, ...]] | None] = [None] * len(self.walkers)
 
     def _orca_obstacles(self, static: Obstacles):
         """The walls and furniture as ORCA sees them: rectangles' edges and circles, each with
@@ -192,8 +200,10 @@ class Crowd:
 
     def plan(self, time: float, period: float, chair: Pose2D, chair_velocity: tuple[float, float]) -> np.ndarray:
         """Each walker's velocity (P, 2) for the period that starts at ``time``."""
-        near = _Near(*self._near_obstacles(),
-                     np.hypot(*np.moveaxis(self.positions[:, None] - self.positions[None], 2, 0)),
+        apart = np.hypot(*np.moveaxis(self.positions[:, None] - self.positions[None], 2, 0))
+        np.fill_diagonal(apart, np.inf)
+        segments, discs = self._near_obstacles()
+        near = _Near(_rows(segments), _rows(discs), _rows(apart < NEIGHBOURHOOD),
                      np.hypot(*(self.positions - (chair.x, chair.y)).T))  # fmt: skip
         for index, walker in enumerate(self.walkers):
             self.velocities[index] = self._velocity(index, walker, time, period, chair, chair_velocity, near)
@@ -242,18 +252,17 @@ class Crowd:
         behavior.target = core.Target.Point(self._keep_right(index, position, target, chair), REACHED / 2)
         state = behavior.environment_state
         neighbours = [core.Neighbor(self.positions[j], self.walkers[j].radius, self.velocities[j], int(j))
-                      for j in np.flatnonzero(near.walkers[index] < NEIGHBOURHOOD) if j != index]  # fmt: skip
+                      for j in near.walkers[index]]  # fmt: skip
         if near.chair[index] < NEIGHBOURHOOD + self.chair_length:
             centre, radius = self._chair_disc(chair)
             neighbours.append(core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR))
         state.neighbors = neighbours
-        near_lines, near_discs = near.segments[index], near.discs[index]
-        if self._handed[index] is None or not (np.array_equal(near_lines, self._handed[index][0])
-                                               and np.array_equal(near_discs, self._handed[index][1])):
-            lines, discs = self._lines[2], self._discs[2]  # handing them over copies each
-            state.line_obstacles = [lines[k] for k in np.flatnonzero(near_lines)]
-            state.static_obstacles = [discs[k] for k in np.flatnonzero(near_discs)]
-            self._handed[index] = (near_lines, near_discs)
+        handed = (near.segments[index], near.discs[index])
+        if handed != self._handed[index]:  # handing them over copies each: only when they change
+            lines, discs = self._lines[2], self._discs[2]
+            state.line_obstacles = [lines[k] for k in handed[0]]
+            state.static_obstacles = [discs[k] for k in handed[1]]
+            self._handed[index] = handed
         command = behavior.compute_cmd(period, core.Frame.absolute)
         return np.asarray(command.velocity, float)
 

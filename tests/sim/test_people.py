@@ -65,6 +65,9 @@ def test_a_reactive_walker_goes_round_a_standing_chair_without_touching_it():
     gaps = [chair_gap(f.people[0], 0.25, f.true_pose, 1.1, 0.65) for f in frames]
     assert min(gaps) > 0.0 and sim.contacts == []
     assert frames[-1].people[0][0] < 4.0  # it got past the chair (its back is at 4.45)
+    path = np.array([f.people[0] for f in frames])
+    beside = path[np.argmin(abs(path[:, 0] - 5.0)), 1]
+    assert beside > 3.6  # on its own right (it walks west: north), clear of the chair's side
 
 
 def test_a_reactive_walker_stops_for_a_wall_that_was_beyond_its_reach_when_it_set_off():
@@ -74,6 +77,17 @@ def test_a_reactive_walker_stops_for_a_wall_that_was_beyond_its_reach_when_it_se
     _, frames = simulate([walker], chair=Pose2D(2.0, 5.0, 0.0), seconds=14.0)
     x = np.array([f.people[0][0] for f in frames])
     assert 7.0 < x.max() < 9.95 - 0.25  # it walked up to the screen's face and stood before it
+
+
+def test_reactive_walkers_coming_head_on_pass_each_other_without_touching():
+    """Each walker's ORCA is handed the others near it: two head-on, a third across their way."""
+    walkers = [Walker("a", ((11.0, 4.0), (19.0, 4.0))), Walker("b", ((19.0, 4.0), (11.0, 4.0))),
+               Walker("c", ((15.0, 5.5), (15.0, 1.0)), speed=0.6)]  # fmt: skip
+    _, frames = simulate(walkers, seconds=12.0)
+    path = np.array([f.people for f in frames])  # (T, 3, 2)
+    for i, j in ((0, 1), (0, 2), (1, 2)):
+        assert np.hypot(*(path[:, i] - path[:, j]).T).min() > 0.5 + 0.02  # ORCA's safety margin kept
+    assert path[-1, 0, 0] > 16.5 and path[-1, 1, 0] < 12.0  # both got through (ORCA slows near the end)
 
 
 def test_the_kinect_and_the_sonar_see_a_person():
