@@ -325,6 +325,8 @@ class Crowd:
         reach = math.hypot(self.chair_length, self.chair_width) / 2 + walker.radius
         if chair_distance - math.hypot(*wanted) * period > reach:  # no step of it reaches the chair
             return wanted
+        if walker.reacts:
+            wanted = self._no_closer(index, wanted, period, chair, reach)
         end = self.positions[index] + wanted * period
         after = chair_gap(end, walker.radius, chair, self.chair_length, self.chair_width)
         if after >= 0:
@@ -339,6 +341,24 @@ class Crowd:
             inward = float(wanted @ normal)
             return wanted - inward * normal if inward < 0 else wanted
         return wanted * (now + TOUCH) / (float(np.hypot(*wanted)) * period)
+
+    def _no_closer(self, index: int, wanted: np.ndarray, period: float, chair: Pose2D,
+                   reach: float) -> np.ndarray:  # fmt: skip
+        """Within ``reach`` of the chair's centre (inside the disc ORCA keeps it out of, where a
+        wall, a door's jambs or a crowd left it no way round), a reactive walker steps no nearer
+        the centre, only along or away, as ORCA alone does not (`ateks bench people --set
+        corridor --count 40`: chair contacts 4 -> 2, people walking into the chair 22 -> 8)."""
+        centre = np.array([chair.x, chair.y])
+        offset = self.positions[index] + wanted * period - centre
+        if float(np.hypot(*offset)) >= reach:
+            return wanted
+        radial = self.positions[index] - centre
+        norm = float(np.hypot(*radial))
+        if norm < 1e-9:
+            return wanted
+        radial /= norm
+        inward = float(wanted @ radial)
+        return wanted - inward * radial if inward < 0 else wanted
 
     def _away_from_chair(self, point: np.ndarray, chair: Pose2D) -> np.ndarray:
         """Unit vector from the nearest point of the chair's footprint to ``point``."""

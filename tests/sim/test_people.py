@@ -13,7 +13,8 @@ from ateks.record.social import people_metrics, person_gaps
 from ateks.record.tick import RunResult
 from ateks.scenario import load_scenario
 from ateks.sim import SimSpec, Simulation
-from ateks.sim.people import Walker, chair_gap
+from ateks.sim.obstacles import compile_obstacles
+from ateks.sim.people import Crowd, Walker, chair_gap
 from ateks.sim.physics import Contact
 from ateks.sim.world import WorldFile
 
@@ -88,6 +89,20 @@ def test_reactive_walkers_coming_head_on_pass_each_other_without_touching():
     for i, j in ((0, 1), (0, 2), (1, 2)):
         assert np.hypot(*(path[:, i] - path[:, j]).T).min() > 0.5 + 0.02  # ORCA's safety margin kept
     assert path[-1, 0, 0] > 16.5 and path[-1, 1, 0] < 12.0  # both got through (ORCA slows near the end)
+
+
+def test_a_walker_squeezed_between_a_wall_and_the_chair_steps_no_nearer_the_chairs_centre():
+    """Inside the disc ORCA keeps round the chair (a wall left it no way round), ORCA alone sends
+    the walker 0.13 m/s toward the chair's centre; it only slides along or steps away."""
+    corridor = WorldFile.model_validate({
+        "name": "corridor", "walls": [{"name": "outer", "points": [[0, 0], [20, 0], [20, 2.1], [0, 2.1], [0, 0]]}],
+        "nodes": {"a": [2.0, 1.0]}})  # fmt: skip
+    chair = Pose2D(12.55, 1.36, -2.74)  # turning across the corridor
+    crowd = Crowd([Walker("w", ((12.1, 0.6), (14.8, 0.52)))], compile_obstacles(corridor), 1.1, 0.65)
+    crowd.velocities[0] = (0.5, 0.0)
+    velocity = crowd.plan(0.0, 0.1, chair, (0.0, 0.0))[0]
+    inward = -(np.array([12.1, 0.6]) - (chair.x, chair.y)) / np.hypot(12.1 - chair.x, 0.6 - chair.y)
+    assert velocity @ inward < 1e-6 and velocity[0] > 0.1  # on along the wall, none toward the centre
 
 
 def test_the_kinect_and_the_sonar_see_a_person():
