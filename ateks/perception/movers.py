@@ -10,7 +10,8 @@ track. A track is *moving* once it has been seen ``min_updates`` times, goes fas
 ``min_speed`` and has travelled ``min_travel`` from where it was first seen: a static box whose
 visible part shifts as the chair drives past moves its centre a little, never that far, and no
 track starts moving while the chair turns faster than ``max_turn`` (its view sweeps across the
-furniture). Points on
+furniture), unless it comes straight at the chair faster than ``turning_approach``: the sweep
+slides a box's visible part across the line of sight, never along it. Points on
 the plan's walls are left out before blobs are formed, so a wall that slides through the view is no
 blob at all.
 
@@ -46,6 +47,7 @@ class MoverParams(BaseModel):
     min_updates: int = Field(4, ge=1, description="frames a track needs before it moves")
     lost_after: float = Field(1.0, gt=0, description="a track unseen this long is dropped [s]")
     max_turn: float = Field(0.15, gt=0, description="while the chair turns faster, no track starts moving [rad/s]")
+    turning_approach: float = Field(0.6, gt=0, description="...unless it comes straight at the chair faster than this [m/s]")
     wall_band: float = Field(0.15, ge=0, description="points this near a plan wall are the wall [m]")
     remember: float = Field(3.0, ge=0, description="how long someone who walked and then left every view still stands where last seen [s]")
 
@@ -221,7 +223,8 @@ class MoverTracker:
         for track in self._tracks:
             if track.time != time:
                 continue
-            track.moving = self._is_moving(track) and (track.moving or not turning)
+            track.moving = self._is_moving(track) and (track.moving or not turning
+                                                        or self._coming_at(track, pose))  # fmt: skip
             is_moving = track.moving
             track.walked = track.walked or is_moving
             if is_moving:
@@ -233,6 +236,13 @@ class MoverTracker:
         movers += [Mover(t.id, t.x, t.y, 0.0, 0.0, t.radius, False, True, False) for t in self._unseen]
         self.movers = tuple(movers)
         return moving
+
+    def _coming_at(self, track: _Track, pose: Pose2D) -> bool:
+        """It comes straight at the chair faster than ``turning_approach``: a box the turning
+        view sweeps over seems to slide across the line of sight, never along it."""
+        dx, dy = pose.x - track.x, pose.y - track.y
+        distance = math.hypot(dx, dy)
+        return distance > 1e-9 and (track.vx * dx + track.vy * dy) / distance > self.params.turning_approach
 
     def _is_moving(self, track: _Track) -> bool:
         p = self.params

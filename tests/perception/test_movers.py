@@ -133,3 +133,25 @@ def test_someone_who_walked_stays_a_person_standing_and_stays_where_last_seen_wh
     tracker, _ = track(boxes + [(t, np.zeros((0, 2))) for t in np.arange(1.0, 2.0, 0.1)],
                        MoverTracker(params))  # fmt: skip
     assert tracker.movers == ()  # what never walked is not remembered
+
+
+def tracked_while_turning(centre_at, turn_rate):
+    tracker = MoverTracker()
+    for t in np.arange(0, 1.5, 0.1):
+        tracker.update(t, Pose2D(), disc(centre_at(t)), turn_rate)
+    return tracker.movers
+
+
+def test_while_the_chair_turns_a_blob_sliding_across_the_view_never_starts_moving():
+    across = lambda t: (2.5, -0.6 + 0.8 * t)  # noqa: E731 - 0.8 m/s across the line of sight
+    (swept,) = tracked_while_turning(across, turn_rate=0.4)
+    assert not swept.moving  # the view sweeping over a box moves its visible part like this
+    (walking,) = tracked_while_turning(across, turn_rate=0.0)
+    assert walking.moving  # the same with the chair not turning is someone walking
+
+
+def test_while_the_chair_turns_someone_coming_straight_at_it_moves():
+    (coming,) = tracked_while_turning(lambda t: (3.0 - 1.2 * t, 0.2), turn_rate=0.4)
+    assert coming.moving and coming.vx < -0.9
+    (slow,) = tracked_while_turning(lambda t: (3.0 - 0.5 * t, 0.2), turn_rate=0.4)
+    assert not slow.moving  # slower than turning_approach: it may be the sweep
