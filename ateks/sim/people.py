@@ -296,7 +296,7 @@ class Crowd:
         for side in (np.array([d[1], -d[0]]), np.array([-d[1], d[0]])):
             point = centre + side * (clear + SIDE_STEP) + d * self.chair_length / 2  # past its middle
             if self._fits(walker, self._blocking[index], point):
-                    return point
+                return point
         return target
 
     def _fits(self, walker: Walker, blocking: np.ndarray, point: np.ndarray) -> bool:
@@ -347,7 +347,7 @@ class Crowd:
         """Within ``reach`` of the chair's centre (inside the disc ORCA keeps it out of, where a
         wall, a door's jambs or a crowd left it no way round), a reactive walker steps no nearer
         the centre, only along or away, as ORCA alone does not (`ateks bench people --set
-        corridor --count 40`: chair contacts 4 -> 2, people walking into the chair 22 -> 8)."""
+        corridor --count 40`: chair_contact_rate 0.10 -> 0.075)."""
         centre = np.array([chair.x, chair.y])
         offset = self.positions[index] + wanted * period - centre
         if float(np.hypot(*offset)) >= reach:
