@@ -142,8 +142,12 @@ def tracked_while_turning(centre_at, turn_rate):
     return tracker.movers
 
 
+def across(t):
+    """0.8 m/s across the line of sight, 2.5 m ahead."""
+    return 2.5, -0.6 + 0.8 * t
+
+
 def test_while_the_chair_turns_a_blob_sliding_across_the_view_never_starts_moving():
-    across = lambda t: (2.5, -0.6 + 0.8 * t)  # noqa: E731 - 0.8 m/s across the line of sight
     (swept,) = tracked_while_turning(across, turn_rate=0.4)
     assert not swept.moving  # the view sweeping over a box moves its visible part like this
     (walking,) = tracked_while_turning(across, turn_rate=0.0)
