@@ -147,6 +147,7 @@ class Crowd:
         self._core = core
         self.walkers = tuple(walkers)
         self.chair_length, self.chair_width = chair_length, chair_width
+        self.chair_reach = math.hypot(chair_length, chair_width) / 2  # centre to a corner
         self.positions = np.array([w.route[0] for w in self.walkers], float).reshape(-1, 2)
         self.velocities = np.zeros_like(self.positions)
         self._next = [1] * len(self.walkers)
@@ -273,7 +274,7 @@ class Crowd:
         chair_contact_rate 0.15, against 0.10 with one disc), and a capsule round its long axis
         (the disc of half its width round the axis point nearest the walker; in a trial with two
         other changes, `--set crowd --count 20`: 0.55, against 0 with one disc)."""
-        return np.array([chair.x, chair.y]), math.hypot(self.chair_length, self.chair_width) / 2
+        return np.array([chair.x, chair.y]), self.chair_reach
 
     def _keep_right(self, index: int, position: np.ndarray, target: np.ndarray,
                     chair: Pose2D) -> np.ndarray:  # fmt: skip
@@ -281,7 +282,7 @@ class Crowd:
         point beside its far half, on the walker's right where a person fits there, else on its left
         (people pass on the right, and ORCA alone can stand head-on before someone for good)."""
         walker = self.walkers[index]
-        reach = DETOUR + math.hypot(self.chair_length, self.chair_width) / 2 + walker.radius + 0.2
+        reach = DETOUR + self.chair_reach + walker.radius + 0.2
         offset = target - position
         distance = float(np.hypot(*offset))
         if distance < 1e-9 or math.dist(position, (chair.x, chair.y)) > reach:
@@ -290,7 +291,7 @@ class Crowd:
         centre = np.array([chair.x, chair.y])
         c = centre - position
         along, across = float(c @ d), float(d[0] * c[1] - d[1] * c[0])
-        clear = math.hypot(self.chair_length, self.chair_width) / 2 + walker.radius
+        clear = self.chair_reach + walker.radius
         if not 0 < along < min(DETOUR, distance) or abs(across) > clear + 0.2:
             return target
         for side in (np.array([d[1], -d[0]]), np.array([-d[1], d[0]])):
@@ -322,7 +323,7 @@ class Crowd:
         """Nobody shoves the chair: a step that would enter its footprint ends touching it (a
         contact), and from touching a walker only steps off. One who was not looking has bumped
         into it and looks from then on (it walks round it as a reactive walker does)."""
-        reach = math.hypot(self.chair_length, self.chair_width) / 2 + walker.radius
+        reach = self.chair_reach + walker.radius
         if chair_distance - math.hypot(*wanted) * period > reach:  # no step of it reaches the chair
             return wanted
         if walker.reacts:
