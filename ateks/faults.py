@@ -195,9 +195,9 @@ class FaultyPlant:
         r = frame.readings
         for window in self.windows:
             window.is_on = window.active(r.time, frame.truth)
-        cloud, cloud_time = r.cloud, r.time if r.cloud_time is None else r.cloud_time
+        cloud, cloud_time, depth = r.cloud, r.time if r.cloud_time is None else r.cloud_time, r.depth
         if self._active(KinectBlackout):
-            cloud, cloud_time = np.zeros((0, 3), np.float32), self._cloud_time
+            cloud, cloud_time, depth = np.zeros((0, 3), np.float32), self._cloud_time, None
         else:
             self._cloud_time = cloud_time
         fix = r.pose_fix
@@ -217,11 +217,12 @@ class FaultyPlant:
             sonar[self.sonar_names.index(stuck.sonar)] = stuck.range
         for dropout in self._active(SonarDropout):
             sonar[self.rng.random(len(sonar)) < dropout.probability] = np.nan
+        sonar = sonar.astype(np.float32).astype(float)  # a stuck range as a Range message holds it
         v, w = r.measured_v, r.measured_w
         for slip in self._active(WheelSlip):
             v, w = v * slip.factor, w * slip.factor
         readings = replace(r, pose_fix=fix, cloud=cloud, cloud_time=cloud_time, sonar=sonar,
-                           measured_v=v, measured_w=w)  # fmt: skip
+                           measured_v=v, measured_w=w, depth=depth)  # fmt: skip
         return replace(frame, readings=readings)
 
 

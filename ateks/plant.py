@@ -18,6 +18,10 @@ from ateks.sim.simulation import SensorFrame, Simulation
 from ateks.sim.sonar import SonarSpec
 
 
+class EndOfData(Exception):
+    """A plant that plays recorded data has no more: the run ends there, with this reason."""
+
+
 class Plant(Protocol):
     """Something that takes (v, w) for one control period and returns what its sensors report."""
 
@@ -32,7 +36,9 @@ class Plant(Protocol):
 
     def reset(self, pose: Pose2D) -> PlantFrame: ...
 
-    def step(self, v: float, w: float) -> PlantFrame: ...
+    def step(self, v: float, w: float) -> PlantFrame:
+        """The next period's frame; raises :class:`EndOfData` when recorded data runs out."""
+        ...
 
     @property
     def contacts(self) -> list[Contact]: ...
@@ -113,7 +119,8 @@ class KinematicPlant:
 
 
 def plant_frame(frame: SensorFrame) -> PlantFrame:
-    """A simulator frame split into what the sensors report and the truth."""
-    readings = Readings(frame.time, frame.pose_estimate, frame.cloud, frame.sonar,
-                        frame.measured_v, frame.measured_w)  # fmt: skip
+    """A simulator frame split into what the sensors report and the truth. The time is whole
+    nanoseconds, as a ROS stamp carries it, so a recorded bag replays on the same clock."""
+    readings = Readings(round(frame.time * 1e9) / 1e9, frame.pose_estimate, frame.cloud,
+                        frame.sonar, frame.measured_v, frame.measured_w, depth=frame.depth)  # fmt: skip
     return PlantFrame(readings, frame.true_pose, frame.people)

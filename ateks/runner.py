@@ -33,7 +33,7 @@ from ateks.navigation.localization import Odometry, PoseFilter
 from ateks.perception import NearFieldMemory, PerceptionParams
 from ateks.perception.movers import MoverTracker
 from ateks.plan import BuildingPlan
-from ateks.plant import Plant
+from ateks.plant import EndOfData, Plant
 from ateks.profiles import DEFAULT_PROFILE, PROFILES, rebind, variants
 from ateks.readings import PlantFrame
 from ateks.record.tick import ChartEvent, Recorder, RunResult, StateInterval, TickRecord
@@ -244,8 +244,13 @@ class Runner:
             success, reason = self._loop(frame)
         except Fault as fault:
             success, reason = False, f"fault: {fault}"
+        except EndOfData as end:
+            success, reason = False, f"end of data: {end}"
         except KeyboardInterrupt:
             self._interrupted = True
+            raise
+        except Exception as exc:  # a plant's bad data, say: the record says why, then it goes on up
+            reason = f"error: {type(exc).__name__}: {exc}"
             raise
         finally:
             result = self._result(success, reason)

@@ -40,7 +40,7 @@ def test_each_fault_changes_only_what_it_names_and_only_while_active():
     frames = ticks(plant, 6.0)
     front = plant.sonar_names.index("front")
     at = {round(f.readings.time, 1): f for f in frames}
-    assert math.isnan(at[0.9].readings.sonar[front]) and at[1.0].readings.sonar[front] == 0.7
+    assert math.isnan(at[0.9].readings.sonar[front]) and at[1.0].readings.sonar[front] == np.float32(0.7)
     frozen = at[0.9].readings.pose_fix  # the last fix before the freeze, repeated from 1.0 s on
     assert at[1.0].readings.pose_fix == at[1.9].readings.pose_fix == frozen
     assert at[2.0].readings.pose_fix.x == pytest.approx(1.0)  # the freeze lasted 1 s

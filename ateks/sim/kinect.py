@@ -6,8 +6,9 @@ each pixel then intersects its own 3D ray with those prisms (side, top or bottom
 floor, and stops at the first primitive that cannot beat the nearest hit so far. Rays are scaled to
 unit depth, so ray parameters are planar depths. Noise (Nguyen et al. 2012) and disparity
 quantisation run as a separate, vectorised pass over each row; rows render in parallel (on one
-thread below ``PARALLEL_MIN_PIXELS``). Points come
-back in the optical camera frame (x right, y down, z forward), float32, invalid pixels dropped.
+thread below ``PARALLEL_MIN_PIXELS``). Depths are float32,
+as a depth driver's ``32FC1`` image carries them, and points come back in the optical camera frame
+(x right, y down, z forward), float32, invalid pixels dropped.
 """
 
 from __future__ import annotations
@@ -216,8 +217,8 @@ def _prepare(col_mid, col_half, cam_x, cam_y, yaw, reach, obs_kind, center, half
 def _render_row(v, xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx, hy, pc, ps, zmin,
                 zmax, candidates, bound2, n_candidates, min_depth, max_depth, noise_seed, noise,
                 quant_step, depths):  # fmt: skip
-    """Renders image row ``v`` into ``depths[v]`` (inf where nothing is seen); returns how many
-    of its depths are in range.
+    """Renders image row ``v`` into ``depths[v]`` (float32, NaN where nothing is seen in range, as
+    a depth driver reports it); returns how many of its depths are in range.
 
     ``rot`` turns a camera-frame ray (xn, yn, 1) into the world frame, so a ray's parameter is depth.
     """
@@ -262,7 +263,10 @@ def _render_row(v, xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx, 
         _quantize(row, quant_step)
     valid = 0
     for u in range(width):
-        valid += min_depth <= row[u] <= max_depth
+        depth = row[u]
+        inside = min_depth <= depth <= max_depth
+        row[u] = depth if inside else math.nan
+        valid += inside
     return valid
 
 
@@ -338,6 +342,32 @@ def _row_points(v, first, depths, xn, yn, min_depth, max_depth, out):
 
 
 @numba.njit(cache=True, nogil=True)
+def _row_counts(depths, min_depth, max_depth):
+    counts = np.zeros(depths.shape[0], np.int64)
+    for v in range(depths.shape[0]):
+        for u in range(depths.shape[1]):
+            counts[v] += min_depth <= depths[v, u] <= max_depth
+    return counts
+
+
+def depth_points(depth: np.ndarray, rays: tuple[np.ndarray, np.ndarray], min_depth: float,
+                 max_depth: float) -> np.ndarray:  # fmt: skip
+    """The camera-frame points (N, 3) float32 of a depth image [m] (any value outside
+    [min_depth, max_depth], NaN included, is no point), the same computation a simulated frame's
+    cloud comes from: a recorded image gives the cloud the run had, bit for bit."""
+    depth = np.ascontiguousarray(depth, np.float32)
+    xn, yn = rays
+    return _points(depth, xn, yn, _row_counts(depth, min_depth, max_depth), min_depth, max_depth)
+
+
+def pixel_rays(width: int, height: int, fx: float, fy: float, cx: float,
+               cy: float) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Each column's x and each row's y of the ray through a pixel centre at unit depth (the
+    pinhole model of a ROS ``CameraInfo``: pixel centres at integer coordinates)."""
+    return (np.arange(width) - cx) / fx, (np.arange(height) - cy) / fy
+
+
+@numba.njit(cache=True, nogil=True)
 def _points(depths, xn, yn, row_count, min_depth, max_depth):
     """The camera-frame points of every depth in range, in one new array, on this thread: a copy
     that a second thread would speed up by less than waking it costs (docs/simulator.md)."""
@@ -362,10 +392,7 @@ class Kinect:
         self.visible = obstacles.visible_to(KINECT_VISIBLE)
         self.to_robot = spec.mount.camera_to_robot_matrix()
         w, h = spec.width, spec.height
-        fx = (w / 2) / math.tan(math.radians(spec.hfov_deg) / 2)
-        fy = (h / 2) / math.tan(math.radians(spec.vfov_deg) / 2)
-        self.xn = (np.arange(w) + 0.5 - w / 2) / fx
-        self.yn = (np.arange(h) + 0.5 - h / 2) / fy
+        self.xn, self.yn = pixel_rays(w, h, *kinect_intrinsics(spec))
         xn, yn = np.meshgrid(self.xn, self.yn)
         rays = np.stack((xn, yn, np.ones_like(xn)), axis=-1) @ self.to_robot[:3, :3].T
         down = rays[..., 2] < 0
@@ -376,7 +403,6 @@ class Kinect:
         self.col_mid = (lo + hi) / 2
         self.col_half = (hi - lo) / 2
         self.reach = spec.max_range * float(np.hypot(rays[..., 0], rays[..., 1]).max())
-        self._depths = np.empty((h, w))
 
     def camera_origin(self, pose: Pose2D) -> tuple[float, float, float]:
         """World position of the optical centre."""
@@ -386,6 +412,11 @@ class Kinect:
 
     def render(self, pose: Pose2D) -> np.ndarray:
         """One frame from the chair at ``pose``: (N, 3) float32 points in the camera frame."""
+        return self.capture(pose)[1]
+
+    def capture(self, pose: Pose2D) -> tuple[np.ndarray, np.ndarray]:
+        """One frame from the chair at ``pose``: the depth image (H, W) float32 [m], NaN where
+        nothing is seen in range, and its points (N, 3) float32 in the camera frame."""
         ox, oy, oz = self.camera_origin(pose)
         obs = self.obstacles
         c, s = math.cos(pose.theta), math.sin(pose.theta)
@@ -394,13 +425,20 @@ class Kinect:
          n_candidates) = _prepare(self.col_mid, self.col_half, ox, oy, pose.theta, self.reach,
                                   obs.kind, obs.center, obs.half, obs.cos, obs.sin, obs.z,
                                   self.visible)  # fmt: skip
+        depths = np.empty((self.spec.height, self.spec.width), np.float32)
         serial = self.spec.width * self.spec.height < PARALLEL_MIN_PIXELS or numba.get_num_threads() == 1
         rows = (_render_serial if serial else _render_parallel)(
             self.xn, self.yn, rot, self.floor_depth, oz, kind, local_x, local_y, hx, hy, pc, ps,
             zmin, zmax, candidates, bound2, n_candidates,
             self.spec.min_range, self.spec.max_range, np.uint64(self.rng.integers(2**63)),
-            self.spec.noise, self.spec.disparity_step if self.spec.quantization else 0.0,
-            self._depths,
+            self.spec.noise, self.spec.disparity_step if self.spec.quantization else 0.0, depths,
         )  # fmt: skip
-        return _points(self._depths, self.xn, self.yn, rows, self.spec.min_range, self.spec.max_range)
+        return depths, _points(depths, self.xn, self.yn, rows, self.spec.min_range, self.spec.max_range)
+
+
+def kinect_intrinsics(spec: KinectSpec) -> tuple[float, float, float, float]:
+    """The pinhole camera of the spec as ``(fx, fy, cx, cy)`` in pixels, ROS's convention."""
+    fx = (spec.width / 2) / math.tan(math.radians(spec.hfov_deg) / 2)
+    fy = (spec.height / 2) / math.tan(math.radians(spec.vfov_deg) / 2)
+    return fx, fy, spec.width / 2 - 0.5, spec.height / 2 - 0.5
 

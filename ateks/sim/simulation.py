@@ -55,6 +55,8 @@ class SensorFrame:
     measured_w: float
     #: Where each walker is (P, 2), the truth: for the record and the metrics, never a behavior.
     people: np.ndarray | None = None
+    #: The depth image the cloud came from (H, W) float32 [m], NaN where nothing is in range.
+    depth: np.ndarray | None = None
 
 
 class Simulation:
@@ -139,13 +141,15 @@ class Simulation:
             people = np.array(self.physics.people_positions(), float)
             self.crowd.positions[:] = people
             self.sensed.center[-len(people):] = people
+        depth, cloud = self.kinect.capture(truth)
         return SensorFrame(
             time=self.time,
             true_pose=truth,
             pose_estimate=self.positioning.estimate(self.time, truth),
-            cloud=self.kinect.render(truth),
+            cloud=cloud,
             sonar=self.sonar.scan(truth),
             measured_v=measured_v,
             measured_w=measured_w,
             people=people,
+            depth=depth,
         )

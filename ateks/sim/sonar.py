@@ -94,7 +94,8 @@ class SonarRing:
         self.ray_mount_xy = np.ascontiguousarray(self.mounts[self.ray_mount, :2])
 
     def scan(self, pose: Pose2D) -> np.ndarray:
-        """One reading per sonar [m], quantised to the resolution, NaN where nothing echoes."""
+        """One reading per sonar [m], quantised to the resolution and to float32, NaN where nothing
+        echoes."""
         spec = self.spec
         o = self.obstacles
         limit = -1.0
@@ -112,7 +113,7 @@ class SonarRing:
         ranges = np.round(ranges / spec.resolution) * spec.resolution
         with np.errstate(invalid="ignore"):
             ranges[(ranges < spec.min_range) | (ranges > spec.max_range)] = np.nan
-        return ranges
+        return ranges.astype(np.float32).astype(float)  # what a Range message's float32 carries
 
 
 @numba.njit(cache=True, nogil=True)

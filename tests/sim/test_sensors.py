@@ -5,7 +5,7 @@ import pytest
 
 from ateks.geometry import Pose2D
 from ateks.sim import KinectSpec, SimSpec, Simulation, SonarRing, SonarSpec, compile_obstacles
-from ateks.sim.kinect import Kinect, depth_sigma
+from ateks.sim.kinect import Kinect, depth_points, depth_sigma, kinect_intrinsics, pixel_rays
 from ateks.sim.positioning import PositioningSpec
 from tests.conftest import world_of
 
@@ -29,6 +29,29 @@ def test_cloud_is_float32_in_the_camera_frame_without_invalid_pixels():
     assert len(cloud) == 640 * 480  # the wall fills the whole image
     _, open_floor, _ = render(world_of())
     assert 0 < len(open_floor) < 640 * 480 * 0.6  # pixels that see nothing in range are dropped
+
+
+def test_the_depth_image_is_float32_nan_outside_the_range_and_gives_the_cloud_bit_for_bit():
+    """What a 32FC1 image carries is all a frame's cloud is made of: a bag replays it exactly."""
+    spec = KinectSpec(width=160, height=120)
+    world = world_of(walls=[{"points": [[1.5, -6], [1.5, 6]], "thickness": 0.1}],
+                     boxes=[{"center": [1.2, 0.3], "size": [0.3, 0.3], "z": [0.0, 0.5]}])
+    kinect = Kinect(spec, compile_obstacles(world), np.random.default_rng(3))
+    depth, cloud = kinect.capture(Pose2D(0.2, 0.0, 0.1))
+    assert depth.dtype == np.float32 and depth.shape == (120, 160)
+    inside = (depth >= spec.min_range) & (depth <= spec.max_range)
+    assert inside.sum() == len(cloud) and np.isnan(depth[~inside]).all() and (~inside).any()
+    again = depth_points(depth.copy(), pixel_rays(160, 120, *kinect_intrinsics(spec)),
+                         spec.min_range, spec.max_range)  # fmt: skip
+    assert again.tobytes() == cloud.tobytes()
+
+
+def test_sonar_readings_are_float32_values_as_a_range_message_carries_them():
+    ring = SonarRing(SonarSpec(noise_sigma=0.013), compile_obstacles(world_of(walls=[WALL])),
+                     np.random.default_rng(2))  # fmt: skip
+    ranges = np.concatenate([ring.scan(Pose2D(0.0, y, 0.3 * y)) for y in np.linspace(-2, 2, 9)])
+    heard = ranges[np.isfinite(ranges)]
+    assert heard.size > 9 and np.array_equal(heard.astype(np.float32).astype(float), heard)
 
 
 def test_flat_wall_depth_is_exact_without_noise():
