@@ -15,13 +15,13 @@ from typing import TYPE_CHECKING
 
 from ateks.chart.schema import TimedEvent
 from ateks.faults import Fault, with_faults
-from ateks.plant import SimulatedPlant
+from ateks.plant import Plant, SimulatedPlant
 from ateks.profiles import DEFAULT_PROFILE
 from ateks.record.metrics import Metrics, compute_metrics, mission_leaves
 from ateks.record.tick import TickRecord
 from ateks.runner import Runner, RunResult
 from ateks.scenario import Scenario
-from ateks.sim import KinectSpec, Simulation
+from ateks.sim import KinectSpec, SimSpec, Simulation
 
 if TYPE_CHECKING:
     from ateks.building.goals import GoalPlanner
@@ -118,23 +118,42 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
                  faults: Sequence[Fault] = (),
                  events: Sequence[TimedEvent] = (),
                  profile: str | None = None,
+                 recorders: Sequence = (),
                  ) -> tuple[RunResult, Metrics | None]:  # fmt: skip
     """Fly a scenario in the simulator and write the requested outputs; ``faults`` are injected
     on top of the scenario's own, ``events`` sent on top of its timeline; ``profile`` replaces
-    the scenario's."""
-    spec = scenario.spec.sim
-    if kinect is not None:
-        width, height = kinect
-        spec = spec.model_copy(update={"kinect": KinectSpec.model_validate(
-            {**spec.kinect.model_dump(), "width": width, "height": height})})  # fmt: skip
+    the scenario's; ``recorders`` (a bag's, say) get every tick too."""
+    spec = sim_spec(scenario, kinect)
     seed = scenario.spec.seed if seed is None else seed
     simulation = Simulation(scenario.world, spec, seed=seed, people=scenario.people)
+    plant = with_faults(SimulatedPlant(simulation), [*scenario.spec.faults, *faults],
+                        scenario.world, seed)  # fmt: skip
+    return fly(scenario, plant, spec, outputs=outputs, progress=progress, cloud_stride=cloud_stride,
+               stop_request=stop_request, events=events, profile=profile, recorders=recorders)  # fmt: skip
+
+
+def sim_spec(scenario: Scenario, kinect: tuple[int, int] | None = None) -> SimSpec:
+    """The scenario's simulated chair, with the Kinect at ``kinect`` (width, height) if given."""
+    spec = scenario.spec.sim
+    if kinect is None:
+        return spec
+    width, height = kinect
+    return spec.model_copy(update={"kinect": KinectSpec.model_validate(
+        {**spec.kinect.model_dump(), "width": width, "height": height})})  # fmt: skip
+
+
+def fly(scenario: Scenario, plant: Plant, spec: SimSpec, *, outputs: Outputs = Outputs(),
+        progress: Callable[[TickRecord], None] | None = None, cloud_stride: int = 100,
+        stop_request: Callable[[], str | None] | None = None, events: Sequence[TimedEvent] = (),
+        profile: str | None = None, recorders: Sequence = ()) -> tuple[RunResult, Metrics | None]:  # fmt: skip
+    """Fly a scenario's chart and mission on any plant (the simulator, a recorded bag) and write
+    the requested outputs; ``spec`` describes the chair's sensors; ``recorders`` are added."""
     profile = scenario.spec.profile if profile is None else profile
     report = ReportRecorder(scenario, outputs, profile)
     # A goal mission's planner and plan are the run's own: a replan closes doors and adds nodes.
     planner = report.planner = scenario.planner.fresh() if scenario.planner is not None else None
     plan = scenario.plan and replace(scenario.plan, nodes=dict(scenario.plan.nodes))
-    recorders: list = []
+    recorders = list(recorders)
     if outputs.rerun is not None:
         from ateks.record.rerun_recorder import RerunRecorder  # rerun: only for a recording
 
@@ -145,8 +164,6 @@ def run_scenario(scenario: Scenario, *, seed: int | None = None, kinect: tuple[i
     if progress is not None:
         recorders.append(ProgressRecorder(progress))
     recorders.append(report)
-    plant = with_faults(SimulatedPlant(simulation), [*scenario.spec.faults, *faults],
-                        scenario.world, seed)  # fmt: skip
     runner = Runner(scenario.chart, plant, scenario.mission, scenario.start,
                     world=scenario.world, perception=scenario.perception, recorders=tuple(recorders),
                     time_limit=scenario.spec.time_limit, stop_request=stop_request,

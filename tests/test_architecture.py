@@ -76,6 +76,20 @@ def test_the_top_level_holds_only_the_core_contracts_and_the_run_loop():
     assert [name for name in packages if f"`{name}/`" not in architecture] == []
 
 
+def test_only_the_ros_package_imports_rosbags():
+    importers = sorted(str(path.relative_to(REPO_ROOT)) for path in module_files(PACKAGE).values()
+                       for node in ast.walk(ast.parse(path.read_text()))
+                       if isinstance(node, ast.Import | ast.ImportFrom)
+                       and any(name.split(".")[0] == "rosbags" for name in _imported(node)))  # fmt: skip
+    assert importers and all(path.startswith("ateks/ros/") for path in importers), importers
+
+
+def _imported(node: ast.Import | ast.ImportFrom) -> list[str]:
+    if isinstance(node, ast.ImportFrom):
+        return [node.module or ""] if node.level == 0 else []
+    return [alias.name for alias in node.names]
+
+
 @pytest.mark.parametrize("folder", ["ateks", "behaviors"])
 def test_no_source_file_is_longer_than_600_lines(folder):
     long = {str(path.relative_to(REPO_ROOT)): count for path in (REPO_ROOT / folder).rglob("*.py")

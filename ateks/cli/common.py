@@ -149,3 +149,16 @@ def print_figures(figures: dict[str, float]) -> None:
     for name, value in figures.items():
         text = str(value) if isinstance(value, int) and not isinstance(value, bool) else f"{value:.4g}"
         out.print(f"{name}: {text}", markup=False)
+
+
+def check_new_bag(path: Path) -> None:
+    """A bag is written into a new folder, with rosbags installed; else exit 2 saying so."""
+    import importlib.util
+
+    if importlib.util.find_spec("rosbags") is None:
+        err.print("ROS 2 bags need the rosbags package: pip install 'ateks[ros]'", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if path.exists():
+        err.print(f"{path} exists: a bag is written into a new folder (rosbag2 never appends)",
+                  markup=False)  # fmt: skip
+        raise typer.Exit(EXIT_BAD_INPUT)

@@ -11,6 +11,7 @@ from ateks.cli.common import (
     EXIT_BAD_INPUT,
     VERBOSITY,
     app,
+    check_new_bag,
     err,
     out,
     parse_fault_option,
@@ -52,6 +53,11 @@ def run(
     override: Annotated[list[str] | None, typer.Option(
         "--set", help="change a parameter for this run, OWNER.KEY=VALUE: a behavior's param "
         "(turn.gain=1.5, on every leg) or perception.FIELD (perception.d_max=2.0)")] = None,  # fmt: skip
+    bag: Annotated[Path | None, typer.Option(
+        "--bag", help="also write the run as a ROS 2 bag (rosbag2, MCAP) into this new folder "
+        "(docs/ros2.md; needs the ros extra)")] = None,  # fmt: skip
+    bag_points: Annotated[bool, typer.Option(
+        "--bag-points", help="the bag holds /camera/depth/points (PointCloud2) too")] = False,  # fmt: skip
 ):
     """Fly a scenario; exit 0 when the mission is accomplished, 1 when it failed, 2 for bad input,
     130 after Ctrl-C and 143 after SIGTERM (the recording and metrics are written either way).
@@ -60,9 +66,14 @@ def run(
     """
     faults = [parse_fault_option(text) for text in fault or ()]
     events = [_event(text) for text in event or ()]
+    if bag is None and bag_points:
+        err.print("--bag-points adds a topic to the bag of --bag DIR: give --bag too", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if bag is not None:
+        check_new_bag(bag)
     with stop_on_signals() as stop:
         code = _run(scenario, rerun, plots, json_file, seed, kinect, output, stop, faults, events,
-                    rerun_points, profile, override or [])  # fmt: skip
+                    rerun_points, profile, override or [], bag, bag_points)  # fmt: skip
     raise typer.Exit(code)
 
 
@@ -84,7 +95,8 @@ def _event(text: str):
 def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path | None,
          seed: int | None, kinect: str | None, output: Path, stop: StopRequest,
          faults: list, events: list, rerun_points: int = 100,
-         profile: str | None = None, overrides: list[str] = ()) -> int:  # fmt: skip
+         profile: str | None = None, overrides: list[str] = (), bag: Path | None = None,
+         bag_points: bool = False) -> int:  # fmt: skip
     import json
     import tempfile
 
@@ -148,8 +160,9 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
             loaded, seed=used_seed, kinect=resolution, outputs=outputs, progress=progress.update,
             cloud_stride=rerun_points,
             stop_request=stop, faults=faults, events=events, profile=used_profile,
+            recorders=_bag_recorder(loaded, resolution, bag, bag_points),
         )  # fmt: skip
-    for path in (outputs.rerun, outputs.plots, None if to_stdout else outputs.json):
+    for path in (outputs.rerun, outputs.plots, None if to_stdout else outputs.json, bag):
         if path is not None:
             say(f"wrote {path}")
     if to_stdout and outputs.json is not None and outputs.json.exists():
@@ -168,6 +181,17 @@ def _run(scenario: Path, rerun: Path | None, plots: Path | None, json_file: Path
         return 1
     say("mission accomplished")
     return 0
+
+
+def _bag_recorder(scenario, resolution: tuple[int, int] | None, bag: Path | None,
+                  points: bool) -> list:  # fmt: skip
+    """The recorder that writes ``--bag``, if asked for."""
+    if bag is None:
+        return []
+    from ateks.ros.bag_out import BagRecorder
+    from ateks.session import sim_spec
+
+    return [BagRecorder(bag, sim_spec(scenario, resolution), scenario.world, points=points)]
 
 
 class _RunProgress:

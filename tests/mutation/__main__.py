@@ -1,6 +1,6 @@
 """``python -m tests.mutation [--sample N] [--seed S] [--jobs J] [--planted] [GROUP...]``
 
-Mutants of ``GROUP``s (perception, chart, runner, yamlsource, navigation, cli, people, behaviors;
+Mutants of ``GROUP``s (perception, chart, runner, yamlsource, navigation, cli, people, behaviors, ros;
 all by default) run against their modules' tests in private copies of the checkout; prints
 ``mutation_score_<group>:`` and ``mutation_score_total:`` lines, then every surviving mutant.
 ``--planted`` instead plants the named bugs of tests/mutation/planted.py and says which tests

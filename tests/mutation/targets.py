@@ -15,6 +15,7 @@ GROUPS = {
     "cli": "ateks/cli/*.py",
     "people": "ateks/sim/people.py",
     "behaviors": "behaviors/*.py",
+    "ros": "ateks/ros/*.py",
 }
 
 _CHART = ["tests/chart/test_expr.py", "tests/chart/test_language_errors.py",
@@ -44,6 +45,8 @@ TESTS = {
             "tests/test_generate.py", "tests/test_rosmap_import.py", "tests/test_overrides.py",
             "tests/test_profiles.py", "tests/scenarios/test_run_outputs.py"],
     "people": ["tests/sim/test_people.py", "tests/behaviors/test_yield_to_people.py"],
+    "ros": ["tests/ros/test_messages.py", "tests/ros/test_bag_out.py", "tests/ros/test_replay.py"],
+    "ateks/cli/replay.py": ["tests/ros/test_replay.py"],
     "behaviors": ["tests/behaviors", "tests/test_docs.py"],
     "behaviors/yield_to_people.py": ["tests/behaviors/test_yield_to_people.py", "tests/test_docs.py"],
     "behaviors/turn.py": ["tests/behaviors/test_turn.py", "tests/chart/test_runner.py", "tests/test_docs.py"],

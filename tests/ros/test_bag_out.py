@@ -1,0 +1,166 @@
+"""A run's bag holds every topic docs/ros2.md lists, one message per tick where it says so, on
+increasing stamps, with the sensors placed and described as the simulator's spec says."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+import pytest
+from rosbags.highlevel import AnyReader
+
+from ateks.geometry import MountPose
+from ateks.ros.messages import quaternion_yaw, stamp_ns, transform_matrix
+from ateks.scenario import load_scenario
+from ateks.sim.kinect import KinectSpec, kinect_intrinsics
+from ateks.sim.obstacles import compile_obstacles
+from ateks.sim.sonar import SonarSpec
+from tests.ros.bags import SCENARIO1
+
+PER_TICK = {
+    "/tf": "tf2_msgs/msg/TFMessage",
+    "/odom": "nav_msgs/msg/Odometry",
+    "/cmd_vel": "geometry_msgs/msg/Twist",
+    "/ground_truth/pose": "geometry_msgs/msg/PoseStamped",
+    "/ateks/pose_fix": "geometry_msgs/msg/Pose2D",
+    "/camera/depth/image_raw": "sensor_msgs/msg/Image",
+    "/camera/depth/camera_info": "sensor_msgs/msg/CameraInfo",
+    "/camera/depth/points": "sensor_msgs/msg/PointCloud2",
+    "/ateks/state": "std_msgs/msg/String",
+    **{f"/sonar/{m.name}": "sensor_msgs/msg/Range" for m in SonarSpec().mounts},
+}
+ONCE = {"/tf_static": "tf2_msgs/msg/TFMessage", "/map": "nav_msgs/msg/OccupancyGrid"}
+
+
+@pytest.fixture(scope="module")
+def bag(scenario1_run):
+    """Every message of the bag, decoded, by topic: [(log time, message)]."""
+    found, types = defaultdict(list), {}
+    with AnyReader([scenario1_run.bag]) as reader:
+        for connection in reader.connections:
+            types[connection.topic] = connection.msgtype
+        for connection, logged, raw in reader.messages():
+            found[connection.topic].append((logged, reader.deserialize(raw, connection.msgtype)))
+    return types, found
+
+
+def test_every_topic_is_there_with_its_type_and_a_message_per_tick(bag, scenario1_run):
+    types, found = bag
+    ticks = len(scenario1_run.result.time)
+    assert types == {**PER_TICK, **ONCE, "/ateks/events": "std_msgs/msg/String"}
+    assert {topic: len(found[topic]) for topic in PER_TICK} == dict.fromkeys(PER_TICK, ticks)
+    assert {topic: len(found[topic]) for topic in ONCE} == dict.fromkeys(ONCE, 1)
+    events = [json.loads(m.data) for _, m in found["/ateks/events"]]
+    assert [e["event"] for e in events] == [e.event for e in scenario1_run.result.events]
+
+
+def test_stamps_are_the_simulated_ticks_and_never_go_back(bag, scenario1_run):
+    _, found = bag
+    ticks = np.round(scenario1_run.result.time * 1e9).astype(np.int64)
+    for topic, messages in found.items():
+        logged = np.array([t for t, _ in messages])
+        assert np.all(np.diff(logged) >= 0), topic
+        if hasattr(messages[0][1], "header"):
+            assert [stamp_ns(m.header) for _, m in messages] == logged.tolist(), topic
+    assert [t for t, _ in found["/odom"]] == ticks.tolist()
+    assert ticks[0] == 0 and np.all(np.diff(ticks) == 100_000_000)
+
+
+def test_the_commands_and_poses_are_the_runs(bag, scenario1_run):
+    _, found = bag
+    result = scenario1_run.result
+    commands = np.array([(m.linear.x, m.angular.z) for _, m in found["/cmd_vel"]])
+    assert np.array_equal(commands, result.command)
+    truth = np.array([(m.pose.position.x, m.pose.position.y, quaternion_yaw(m.pose.orientation))
+                      for _, m in found["/ground_truth/pose"]])  # fmt: skip
+    assert np.allclose(truth, result.pose, atol=1e-12)
+    measured = np.array([(m.twist.twist.linear.x, m.twist.twist.angular.z) for _, m in found["/odom"]])
+    assert np.array_equal(measured, result.measured)
+
+
+def test_tf_puts_the_chair_at_its_estimate_and_the_camera_where_the_spec_mounts_it(bag, scenario1_run):
+    _, found = bag
+    static = {t.child_frame_id: (t.header.frame_id, transform_matrix(t.transform))
+              for t in found["/tf_static"][0][1].transforms}  # fmt: skip
+    parent, camera = static["camera_depth_optical_frame"]
+    assert parent == "base_link"
+    assert np.allclose(camera, MountPose(x=0.35, y=0.0, z=1.0, tilt=math.radians(15.0))
+                       .camera_to_robot_matrix(), atol=1e-12)  # fmt: skip
+    sonar = SonarSpec()
+    for mount in sonar.mounts:
+        parent, matrix = static[f"sonar_{mount.name}"]
+        assert parent == "base_link"
+        assert np.allclose(matrix[:3, 3], (mount.x, mount.y, sonar.height))
+        assert math.atan2(matrix[1, 0], matrix[0, 0]) == pytest.approx(math.radians(mount.yaw_deg))
+    estimates = scenario1_run.result.estimate
+    for tick in (0, 300, len(estimates) - 1):
+        edges = {t.child_frame_id: (t.header.frame_id, transform_matrix(t.transform))
+                 for t in found["/tf"][tick][1].transforms}  # fmt: skip
+        assert edges["odom"][0] == "map" and edges["base_link"][0] == "odom"
+        chair = edges["odom"][1] @ edges["base_link"][1]
+        x, y, theta = estimates[tick]
+        assert chair[:2, 3] == pytest.approx((x, y), abs=1e-9)
+        assert math.atan2(chair[1, 0], chair[0, 0]) == pytest.approx(theta, abs=1e-9)
+
+
+def test_depth_images_are_32fc1_metres_with_the_specs_camera(bag):
+    _, found = bag
+    spec = KinectSpec(width=160, height=120)
+    _, image = found["/camera/depth/image_raw"][100]
+    _, info = found["/camera/depth/camera_info"][100]
+    assert (image.encoding, image.width, image.height, image.step) == ("32FC1", 160, 120, 640)
+    depth = np.frombuffer(image.data.tobytes(), "<f4").reshape(120, 160)
+    valid = depth[np.isfinite(depth)]
+    assert valid.size > 1000 and valid.min() >= spec.min_range and valid.max() <= spec.max_range
+    fx, fy, cx, cy = kinect_intrinsics(spec)
+    assert info.k.tolist() == [fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0]
+    assert (info.width, info.height, info.header.frame_id) == (160, 120, "camera_depth_optical_frame")
+    _, cloud = found["/camera/depth/points"][100]
+    assert cloud.width == valid.size and [f.name for f in cloud.fields] == ["x", "y", "z"]
+
+
+def test_sonar_ranges_say_ultrasound_their_cone_and_inf_for_no_echo(bag, scenario1_run):
+    _, found = bag
+    sonar = load_scenario(SCENARIO1).spec.sim.sonar
+    ranges = [m for _, m in found["/sonar/front"]]
+    assert {r.radiation_type for r in ranges} == {0}
+    assert ranges[0].field_of_view == pytest.approx(math.radians(sonar.cone_deg))
+    assert (ranges[0].min_range, ranges[0].max_range) == pytest.approx((sonar.min_range, sonar.max_range))
+    values = np.array([r.range for m in SonarSpec().mounts for _, r in found[f"/sonar/{m.name}"]])
+    assert np.isinf(values).any() and np.isfinite(values).any()
+
+
+def test_the_map_has_the_worlds_walls_and_nothing_where_the_chair_drove(bag, scenario1_run):
+    _, found = bag
+    _, grid = found["/map"][0]
+    info = grid.info
+    cells = np.asarray(grid.data).reshape(info.height, info.width)
+    assert set(np.unique(cells)) == {0, 100}
+
+    def cell(x, y):
+        col = int((x - info.origin.position.x) / info.resolution)
+        row = int((y - info.origin.position.y) / info.resolution)
+        return cells[row, col]
+
+    assert all(cell(x, y) == 0 for x, y, _ in scenario1_run.result.pose[::20])
+    obstacles = compile_obstacles(load_scenario(SCENARIO1).world)
+    assert all(cell(x, y) == 100 for x, y in obstacles.center)
+
+
+def test_rerun_reads_the_bag_as_mcap(scenario1_run, tmp_path):
+    """``rerun run.mcap`` opens it: Rerun's own MCAP importer turns it into a valid recording."""
+    rerun = Path(sys.executable).with_name("rerun")
+    (mcap,) = scenario1_run.bag.glob("*.mcap")
+    converted = subprocess.run([rerun, "mcap", "convert", mcap, "-o", tmp_path / "bag.rrd"],
+                               capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert converted.returncode == 0, converted.stderr
+    for entity in ("/camera/depth/image_raw", "/tf", "/odom", "/sonar/front", "/map"):
+        assert f"{entity}," in converted.stderr
+    verified = subprocess.run([rerun, "rrd", "verify", tmp_path / "bag.rrd"], capture_output=True,
+                              text=True, timeout=300)  # fmt: skip
+    assert verified.returncode == 0, verified.stderr
