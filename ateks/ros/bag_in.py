@@ -155,10 +155,11 @@ class TfTree:
                                                      msg.stamp_ns(stamped.header))  # fmt: skip
 
     def lookup(self, target: str, source: str) -> tuple[np.ndarray, int] | None:
-        """The transform from ``source`` to ``target`` (target <- source) and the oldest stamp it
-        is made of; None when the frames are not connected (only up the tree: ``target`` must be
-        an ancestor of ``source``)."""
-        matrix, frame, oldest = np.eye(4), source, None
+        """The transform from ``source`` to ``target`` (target <- source) and the newest stamp it
+        is made of (a chain is as fresh as its newest link: a localiser's map -> odom may come
+        at 1 Hz while odometry moves the chair at 50); None when the frames are not connected
+        (only up the tree: ``target`` must be an ancestor of ``source``)."""
+        matrix, frame, newest = np.eye(4), source, 0
         seen = set()
         while frame != target:
             if frame in seen or frame not in self._parent:
@@ -166,6 +167,6 @@ class TfTree:
             seen.add(frame)
             parent, to_parent, stamp = self._parent[frame]
             matrix = to_parent @ matrix
-            oldest = stamp if oldest is None else min(oldest, stamp)
+            newest = max(newest, stamp)
             frame = parent
-        return matrix, oldest if oldest is not None else 0
+        return matrix, newest

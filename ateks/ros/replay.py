@@ -27,7 +27,7 @@ from ateks.record.tick import RunResult, TickRecord
 from ateks.ros import messages as msg
 from ateks.ros.bag_in import POSE_TYPES, TF_TYPE, BagError, BagStream, Latest, Message, TfTree
 from ateks.ros.topic_map import TopicMap
-from ateks.sim.kinect import KinectSpec, depth_points, kinect_intrinsics, pixel_rays
+from ateks.sim.kinect import depth_points, pixel_rays
 from ateks.sim.physics import Contact
 from ateks.sim.simulation import SimSpec
 
@@ -38,9 +38,9 @@ if TYPE_CHECKING:
 #: Messages are read this far past a tick before it is served: a message is logged a little after
 #: its stamp [ns].
 LOOKAHEAD_NS = 200_000_000
-#: How far a camera's intrinsics may be from the scenario's Kinect: focal lengths (relative),
-#: the principal point (pixels).
-FOCAL_TOLERANCE, CENTRE_TOLERANCE = 0.01, 2.0
+#: How far a camera's field of view may be from the scenario's Kinect's [deg]; the images are
+#: projected with the camera's own intrinsics, principal point and all.
+FOV_TOLERANCE = 0.5
 #: How far the camera's mount in the bag's tf may be from the scenario's [m], [rad].
 MOUNT_TOLERANCE = (0.02, math.radians(1.0))
 DEPTH_TYPES = ("sensor_msgs/msg/Image",)
@@ -117,18 +117,20 @@ class BagPlant:
             raise BagError(self.bag, "no camera info: the depth images cannot be projected",
                            topics.camera_info)  # fmt: skip
         camera = info.data
-        kinect = KinectSpec.model_validate({**spec.kinect.model_dump(), "width": camera.width,
-                                            "height": camera.height})  # fmt: skip
+        # The simulator's limit of 640x480 does not bind a recorded camera: no validation here.
+        kinect = spec.kinect.model_copy(update={"width": camera.width, "height": camera.height})
         fx, fy, cx, cy = camera.k[0], camera.k[4], camera.k[2], camera.k[5]
-        ex, ey, ecx, ecy = kinect_intrinsics(kinect)
-        if not (abs(fx - ex) <= FOCAL_TOLERANCE * ex and abs(fy - ey) <= FOCAL_TOLERANCE * ey
-                and abs(cx - ecx) <= CENTRE_TOLERANCE and abs(cy - ecy) <= CENTRE_TOLERANCE):
-            raise BagError(self.bag, f"the camera (fx {fx:.1f}, fy {fy:.1f}, cx {cx:.1f}, cy "
-                           f"{cy:.1f} px at {camera.width}x{camera.height}) is not the scenario's "
-                           f"Kinect (fx {ex:.1f}, fy {ey:.1f}, cx {ecx:.1f}, cy {ecy:.1f} px: "
-                           f"hfov {kinect.hfov_deg:g}, vfov {kinect.vfov_deg:g} deg); set "
-                           "sim.kinect in the scenario to the camera's", topics.camera_info,
+        if not (fx > 0 and fy > 0 and 0 <= cx < camera.width and 0 <= cy < camera.height):
+            raise BagError(self.bag, f"no pinhole camera: K = {list(camera.k)}", topics.camera_info,
                            info.stamp)  # fmt: skip
+        hfov = math.degrees(2 * math.atan(camera.width / 2 / fx))
+        vfov = math.degrees(2 * math.atan(camera.height / 2 / fy))
+        if abs(hfov - kinect.hfov_deg) > FOV_TOLERANCE or abs(vfov - kinect.vfov_deg) > FOV_TOLERANCE:
+            raise BagError(self.bag, f"the camera sees {hfov:.1f} x {vfov:.1f} deg (fx {fx:.1f}, fy "
+                           f"{fy:.1f} px at {camera.width}x{camera.height}), not the scenario's "
+                           f"Kinect's {kinect.hfov_deg:g} x {kinect.vfov_deg:g} deg; set "
+                           f"sim.kinect.hfov_deg: {hfov:.2f} and vfov_deg: {vfov:.2f} in the "
+                           "scenario", topics.camera_info, info.stamp)  # fmt: skip
         self._camera_info = (camera.width, camera.height, fx, fy, cx, cy)
         self._rays = pixel_rays(camera.width, camera.height, fx, fy, cx, cy)
         return spec.model_copy(update={"kinect": kinect})

@@ -117,6 +117,6 @@ def test_the_tf_tree_chains_the_newest_transforms_up_to_the_target():
     tree.add(tf(transforms=[msg.planar_transform(10, "map", "odom", Pose2D(1.0, 0.0, 0.0)),
                             msg.planar_transform(20, "odom", "base", Pose2D(0.0, 2.0, math.pi / 2))]), "/tf")  # fmt: skip
     tree.add(tf(transforms=[msg.planar_transform(30, "map", "odom", Pose2D(5.0, 0.0, 0.0))]), "/tf")
-    matrix, oldest = tree.lookup("map", "base")
-    assert msg.matrix_planar(matrix).x == pytest.approx(5.0) and oldest == 20
+    matrix, newest = tree.lookup("map", "base")
+    assert msg.matrix_planar(matrix).x == pytest.approx(5.0) and newest == 30
     assert tree.lookup("base", "map") is None and tree.lookup("map", "camera") is None

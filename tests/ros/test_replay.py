@@ -225,6 +225,27 @@ def test_a_bag_that_ends_before_the_mission_ends_says_so(scenario1_run, tmp_path
     assert len(result.time) == 21
 
 
+def test_a_camera_with_its_own_principal_point_is_projected_with_it(scenario1_run, tmp_path):
+    def off_centre(topic, kind, logged, message):
+        if topic == "/camera/depth/camera_info":
+            message.k = message.k + np.array([0, 0, 6.5, 0, 0, -3.0, 0, 0, 0])
+        return [(topic, kind, logged, message)]
+
+    from ateks.ros.replay import BagPlant
+
+    spec = load_scenario(SCENARIO1).spec.sim
+    clouds = []
+    for change in (same, off_centre):
+        plant = BagPlant(_broken(scenario1_run.bag, tmp_path, change, until=SECOND), spec)
+        try:
+            clouds.append(plant.reset(None).readings.cloud)
+        finally:
+            plant.close()
+    shift = clouds[0][:, 0] / clouds[0][:, 2] - clouds[1][:, 0] / clouds[1][:, 2]
+    fx = (160 / 2) / math.tan(math.radians(57.0) / 2)
+    assert len(clouds[0]) == len(clouds[1]) and np.allclose(shift, 6.5 / fx, atol=1e-6)
+
+
 def test_a_sonar_that_stops_hearing_reads_no_echo_after_stale_after(scenario1_run, tmp_path):
     def front_stops(topic, kind, logged, message):
         return [] if topic == "/sonar/front" and logged > SECOND else [(topic, kind, logged, message)]
