@@ -19,12 +19,13 @@ from ateks.behavior import Behavior, registry
 from ateks.building.annotations import Annotations
 from ateks.chart.include import SubChartFile
 from ateks.chart.schema import ChartFile
+from ateks.ros.topic_map import TopicMap
 from ateks.scenario import ScenarioFile
 from ateks.sim.world import WorldFile
 from ateks.sweep.spec import SweepFile
 
 FILES = {"chart": ChartFile, "subchart": SubChartFile, "world": WorldFile, "scenario": ScenarioFile,
-         "sweep": SweepFile, "annotations": Annotations}
+         "sweep": SweepFile, "annotations": Annotations, "topics": TopicMap}
 _RST_LITERAL = re.compile(r"``([^`]*)``")
 
 

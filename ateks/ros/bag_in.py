@@ -66,7 +66,8 @@ class BagStream:
             if connection is None:
                 known = ", ".join(sorted(by_topic)) or "none"
                 raise BagError(self.path, f"the bag has no such topic (it has: {known}); name the "
-                               "right one in a topic map (--topics, docs/ros2.md)", topic)  # fmt: skip
+                               "right one in a topic map (--topics, docs/ros2.md), or null for a "
+                               "sonar the chair does not have", topic)  # fmt: skip
             if connection.msgtype not in types:
                 raise BagError(self.path, f"is {connection.msgtype}, not {' or '.join(types)}", topic)
             self.connections.append(connection)

@@ -13,9 +13,7 @@ import numpy as np
 
 from ateks.geometry import Pose2D
 from ateks.ros.store import TYPES
-
-#: Frame names of the bags ATEKS writes (REP 105 and the usual depth-camera driver names).
-MAP, ODOM, BASE, CAMERA = "map", "odom", "base_link", "camera_depth_optical_frame"
+from ateks.ros.topic_map import BASE, CAMERA, MAP, ODOM
 #: ``sensor_msgs/PointField`` datatype of a float32 field.
 FLOAT32_FIELD = 7
 

@@ -1,7 +1,8 @@
 """Which topics and frames of a recorded bag carry what ``ateks replay`` needs.
 
 The defaults are the names ATEKS writes (:mod:`ateks.ros.bag_out`); a bag from another program
-names its own in a small YAML file, checked like every other input (``file:line:column``).
+names its own in a small YAML file, checked like every other input (``file:line:column``). This
+module needs no rosbags, so ``ateks schema`` knows the file without the ``ros`` extra.
 """
 
 from __future__ import annotations
@@ -11,7 +12,9 @@ from pathlib import Path
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.files.yamlsource import load_yaml, validate
-from ateks.ros.messages import BASE, CAMERA, MAP, ODOM
+
+#: Frame names of the bags ATEKS writes (REP 105 and the usual depth-camera driver names).
+MAP, ODOM, BASE, CAMERA = "map", "odom", "base_link", "camera_depth_optical_frame"
 
 
 class Frames(BaseModel):

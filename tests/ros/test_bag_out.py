@@ -81,6 +81,19 @@ def test_the_commands_and_poses_are_the_runs(bag, scenario1_run):
     assert np.allclose(truth, result.pose, atol=1e-12)
     measured = np.array([(m.twist.twist.linear.x, m.twist.twist.angular.z) for _, m in found["/odom"]])
     assert np.array_equal(measured, result.measured)
+    planar = [(t.linear.y, t.linear.z, t.angular.x, t.angular.y) for t in
+              [m for _, m in found["/cmd_vel"]] + [m.twist.twist for _, m in found["/odom"]]]  # fmt: skip
+    assert set(planar) == {(0.0, 0.0, 0.0, 0.0)}  # a wheelchair moves in the plane
+
+
+def test_the_static_transforms_and_the_map_are_latched(scenario1_run):
+    from rosbags.interfaces import QosDurability
+
+    with AnyReader([scenario1_run.bag]) as reader:
+        durability = {c.topic: {q.durability for q in c.ext.offered_qos_profiles}
+                      for c in reader.connections}  # fmt: skip
+    latched = {topic for topic, kinds in durability.items() if kinds == {QosDurability.TRANSIENT_LOCAL}}
+    assert latched == {"/tf_static", "/map"}
 
 
 def test_tf_puts_the_chair_at_its_estimate_and_the_camera_where_the_spec_mounts_it(bag, scenario1_run):
