@@ -18,8 +18,11 @@ from ateks.geometry import MountPose
 from ateks.ros.messages import quaternion_yaw, stamp_ns, transform_matrix
 from ateks.scenario import load_scenario
 from ateks.sim.kinect import KinectSpec, kinect_intrinsics
-from ateks.sim.obstacles import compile_obstacles
+from ateks.ros.bag_out import occupancy_grid
+from ateks.sim.obstacles import RECT, compile_obstacles
+from ateks.sim.raycast import footprint_distance
 from ateks.sim.sonar import SonarSpec
+from tests.conftest import world_of
 from tests.ros.bags import SCENARIO1
 
 PER_TICK = {
@@ -177,3 +180,24 @@ def test_rerun_reads_the_bag_as_mcap(scenario1_run, tmp_path):
     verified = subprocess.run([rerun, "rrd", "verify", tmp_path / "bag.rrd"], capture_output=True,
                               text=True, timeout=300)  # fmt: skip
     assert verified.returncode == 0, verified.stderr
+
+
+def test_the_map_is_every_cell_an_obstacle_comes_within_half_a_cell_of_and_holds_them_all():
+    world = world_of(walls=[{"points": [[0, 0], [4, 0], [4, 3]], "thickness": 0.04}],
+                     boxes=[{"center": [1.0, 2.0], "size": [1.2, 0.4], "yaw_deg": 30}],
+                     cylinders=[{"center": [-1.5, 0.7], "radius": 0.3}])  # fmt: skip
+    grid = occupancy_grid(world, 0, resolution=0.05)
+    info = grid.info
+    cells = np.asarray(grid.data).reshape(info.height, info.width)
+    xs = info.origin.position.x + (np.arange(info.width) + 0.5) * info.resolution
+    ys = info.origin.position.y + (np.arange(info.height) + 0.5) * info.resolution
+    centres = np.stack(np.meshgrid(xs, ys), axis=-1)
+    obstacles = compile_obstacles(world)
+    near = footprint_distance(obstacles, np.arange(len(obstacles)), centres).min(axis=-1)
+    assert np.array_equal(cells == 100, near <= info.resolution / 2)
+    corners = np.concatenate([obstacles.rect_corners(k) for k in range(len(obstacles))
+                              if obstacles.kind[k] == RECT] + [[[-1.8, 0.7], [-1.2, 1.0]]])  # fmt: skip
+    low = (info.origin.position.x, info.origin.position.y)
+    high = (low[0] + info.width * info.resolution, low[1] + info.height * info.resolution)
+    assert (corners >= low).all() and (corners <= high).all()
+    assert cells[0].max() == cells[-1].max() == cells[:, 0].max() == cells[:, -1].max() == 0
