@@ -340,7 +340,7 @@ def replay_bag(scenario: Scenario, bag: Path, out: Path, *, topics: TopicMap | N
                bag_out: Path | None = None, profile: str | None = None,
                stop_request: Callable[[], str | None] | None = None,
                progress: Callable[[TickRecord], None] | None = None,
-               cloud_stride: int = 100) -> tuple[RunResult, Metrics | None]:  # fmt: skip
+               ) -> tuple[RunResult, Metrics | None]:  # fmt: skip
     """Fly ``scenario``'s chart and mission on ``bag``, open loop; writes ``out/replay.rrd``,
     ``out/metrics.json``, ``out/commands.csv`` and, with ``bag_out``, the commands as a bag."""
     from ateks.ros.bag_out import BagRecorder
@@ -353,7 +353,6 @@ def replay_bag(scenario: Scenario, bag: Path, out: Path, *, topics: TopicMap | N
             recorders.append(BagRecorder(bag_out))
         outputs = Outputs(rerun=out / "replay.rrd", json=out / "metrics.json")
         return fly(scenario, plant, plant.spec, outputs=outputs, progress=progress,
-                   cloud_stride=cloud_stride, stop_request=stop_request, profile=profile,
-                   recorders=recorders)  # fmt: skip
+                   stop_request=stop_request, profile=profile, recorders=recorders)  # fmt: skip
     finally:
         plant.close()

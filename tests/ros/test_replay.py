@@ -34,6 +34,7 @@ def test_the_runs_bag_replays_to_the_runs_commands_on_every_tick(scenario1_run, 
     assert np.array_equal(result.time, run.time)
     assert np.array_equal(result.command, run.command)
     assert np.array_equal(result.estimate, run.estimate)
+    assert np.allclose(result.pose, run.pose, atol=1e-9)  # the truth, from /ground_truth/pose
     assert result.drivers == run.drivers
     assert [(e.time, e.event, e.origin) for e in result.events] == \
         [(e.time, e.event, e.origin) for e in run.events]  # fmt: skip
@@ -171,7 +172,32 @@ def _camera_moved(topic, kind, logged, message):
     return [(topic, kind, logged, message)]
 
 
+def _camera_turned(degrees, lift=0.0):
+    """The camera's static transform pitched ``degrees`` further down and raised ``lift``."""
+    from ateks.ros.messages import matrix_quaternion, quaternion_matrix
+
+    def change(topic, kind, logged, message):
+        if topic == "/tf_static":
+            for stamped in message.transforms:
+                if stamped.child_frame_id == "camera_depth_optical_frame":
+                    rotation = quaternion_matrix(stamped.transform.rotation)
+                    c, s = math.cos(math.radians(degrees)), math.sin(math.radians(degrees))
+                    about_x = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])  # the optical x axis
+                    stamped.transform.rotation = matrix_quaternion(rotation @ about_x)
+                    stamped.transform.translation.z += lift
+        return [(topic, kind, logged, message)]
+    return change
+
+
+def test_a_camera_mount_within_two_centimetres_and_a_degree_is_the_scenarios(scenario1_run, tmp_path):
+    from ateks.ros.replay import BagPlant
+
+    bag = _broken(scenario1_run.bag, tmp_path, _camera_turned(0.8, lift=0.015), until=SECOND)
+    BagPlant(bag, load_scenario(SCENARIO1).spec.sim).close()
+
+
 @pytest.mark.parametrize(("change", "says"), [
+    (_camera_turned(3.0), ["/tf_static", "0.000 m and 3.0 deg from"]),
     (_depth_as("rgb8"), ["/camera/depth/image_raw at 2.000 s", "'rgb8'"]),
     (_without("/tf_static"), ["no transform from base_link to camera_depth_optical_frame"]),
     (_camera_moved, ["/tf_static", "0.100 m", "sim.kinect.mount"]),
@@ -179,7 +205,7 @@ def _camera_moved(topic, kind, logged, message):
     (_wider_camera, ["/camera/depth/camera_info at 0.000 s", "not the scenario's Kinect"]),
     (_odometry_stops, ["/odom at 1.600 s", "stale_after"]),
     (_without("/odom"), ["/odom", "no such topic"]),
-], ids=["encoding", "no-tf", "camera-moved", "out-of-order", "camera-info", "stale-odometry",
+], ids=["camera-turned", "encoding", "no-tf", "camera-moved", "out-of-order", "camera-info", "stale-odometry",
         "missing-topic"])  # fmt: skip
 def test_a_bad_bag_is_a_located_error_with_exit_2(scenario1_run, tmp_path, change, says):
     bag = _broken(scenario1_run.bag, tmp_path, change)
@@ -212,7 +238,7 @@ def test_a_truncated_bag_is_an_error_not_a_traceback(scenario1_run, tmp_path):
 
 def test_a_topic_map_with_a_bad_key_is_a_located_error(scenario1_run, tmp_path):
     topics = tmp_path / "topics.yaml"
-    topics.write_text("odom: /odom\nfames: {base: chassis}\nstale_after: -1\n")
+    topics.write_text("odom: /odom\nfames: {base: chassis}\nstale_after: 0\n")
     done = invoke("replay", scenario1_run.bag, "--scenario", SCENARIO1, "--topics", topics)
     assert done.exit_code == 2
     assert f"{topics}:2:1" in done.output and f"{topics}:3:14" in done.output
