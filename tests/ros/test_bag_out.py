@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from rosbags.highlevel import AnyReader
 
-from ateks.geometry import MountPose
+from ateks.geometry import MountPose, Pose2D
 from ateks.ros.messages import quaternion_yaw, stamp_ns, transform_matrix
 from ateks.scenario import load_scenario
 from ateks.sim.kinect import KinectSpec, kinect_intrinsics
@@ -89,14 +89,19 @@ def test_the_commands_and_poses_are_the_runs(bag, scenario1_run):
     assert set(planar) == {(0.0, 0.0, 0.0, 0.0)}  # a wheelchair moves in the plane
 
 
-def test_the_static_transforms_and_the_map_are_latched(scenario1_run):
-    from rosbags.interfaces import QosDurability
+def test_the_static_transforms_and_the_map_are_latched_the_rest_reliable_streams(scenario1_run):
+    from rosbags.interfaces import QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 
     with AnyReader([scenario1_run.bag]) as reader:
-        durability = {c.topic: {q.durability for q in c.ext.offered_qos_profiles}
-                      for c in reader.connections}  # fmt: skip
-    latched = {topic for topic, kinds in durability.items() if kinds == {QosDurability.TRANSIENT_LOCAL}}
-    assert latched == {"/tf_static", "/map"}
+        offered = {c.topic: c.ext.offered_qos_profiles for c in reader.connections}
+    never = QosTime(sec=0, nsec=0)
+    for topic, (qos,) in offered.items():
+        latched = topic in ("/tf_static", "/map")
+        assert (qos.history, qos.depth, qos.reliability, qos.durability) == (
+            QosHistory.KEEP_LAST, 1 if latched else 10, QosReliability.RELIABLE,
+            QosDurability.TRANSIENT_LOCAL if latched else QosDurability.VOLATILE), topic  # fmt: skip
+        assert (qos.deadline, qos.lifespan, qos.liveliness, qos.liveliness_lease_duration) == \
+            (never, never, QosLiveliness.AUTOMATIC, never), topic  # fmt: skip
 
 
 def test_tf_puts_the_chair_at_its_estimate_and_the_camera_where_the_spec_mounts_it(bag, scenario1_run):
@@ -113,15 +118,30 @@ def test_tf_puts_the_chair_at_its_estimate_and_the_camera_where_the_spec_mounts_
         assert parent == "base_link"
         assert np.allclose(matrix[:3, 3], (mount.x, mount.y, sonar.height))
         assert math.atan2(matrix[1, 0], matrix[0, 0]) == pytest.approx(math.radians(mount.yaw_deg))
-    estimates = scenario1_run.result.estimate
-    for tick in (0, 300, len(estimates) - 1):
-        edges = {t.child_frame_id: (t.header.frame_id, transform_matrix(t.transform))
-                 for t in found["/tf"][tick][1].transforms}  # fmt: skip
-        assert edges["odom"][0] == "map" and edges["base_link"][0] == "odom"
-        chair = edges["odom"][1] @ edges["base_link"][1]
-        x, y, theta = estimates[tick]
-        assert chair[:2, 3] == pytest.approx((x, y), abs=1e-9)
-        assert math.atan2(chair[1, 0], chair[0, 0]) == pytest.approx(theta, abs=1e-9)
+    parents = {(t.child_frame_id, t.header.frame_id) for _, m in found["/tf"] for t in m.transforms}
+    assert parents == {("odom", "map"), ("base_link", "odom")}
+
+
+def test_odom_is_dead_reckoning_from_the_start_and_tf_composes_to_the_estimate(bag, scenario1_run):
+    _, found = bag
+    result = scenario1_run.result
+    start = Pose2D(*result.pose[0])
+    worst = 0.0
+    for tick, ((_, odom), (_, tf)) in enumerate(zip(found["/odom"], found["/tf"], strict=True)):
+        p = odom.pose.pose
+        moved = start.to_local(result.pose[tick : tick + 1, :2])[0]  # the truth since the start
+        worst = max(worst, math.dist((p.position.x, p.position.y), moved))
+        turned = math.remainder(quaternion_yaw(p.orientation) - (result.pose[tick, 2] - start.theta), math.tau)
+        assert abs(turned) < math.radians(1.0), tick
+        edges = {t.child_frame_id: transform_matrix(t.transform) for t in tf.transforms}
+        chair = edges["odom"] @ edges["base_link"]
+        x, y, theta = result.estimate[tick]
+        assert chair[:2, 3] == pytest.approx((x, y), abs=1e-9), tick
+        assert math.remainder(math.atan2(chair[1, 0], chair[0, 0]) - theta, math.tau) == \
+            pytest.approx(0.0, abs=1e-9), tick  # fmt: skip
+    # Midpoint dead reckoning drifts 9 mm over the 21 m run; heading at the start of each period
+    # (first order) drifts 15 mm, at its end 29 mm.
+    assert worst < 0.012
 
 
 def test_depth_images_are_32fc1_metres_with_the_specs_camera(bag):
