@@ -17,8 +17,10 @@ from rosbags.highlevel import AnyReader
 from ateks.geometry import MountPose, Pose2D
 from ateks.ros.messages import quaternion_yaw, stamp_ns, transform_matrix
 from ateks.scenario import load_scenario
-from ateks.sim.kinect import KinectSpec, kinect_intrinsics
+from ateks.sim.kinect import KinectSpec, depth_points, kinect_intrinsics, pixel_rays
+from ateks.ros.bag_in import Message
 from ateks.ros.bag_out import occupancy_grid
+from ateks.ros.replay import point_cloud_points
 from ateks.sim.obstacles import RECT, compile_obstacles
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.sonar import SonarSpec
@@ -157,7 +159,10 @@ def test_depth_images_are_32fc1_metres_with_the_specs_camera(bag):
     assert info.k.tolist() == [fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0]
     assert (info.width, info.height, info.header.frame_id) == (160, 120, "camera_depth_optical_frame")
     _, cloud = found["/camera/depth/points"][100]
-    assert cloud.width == valid.size and [f.name for f in cloud.fields] == ["x", "y", "z"]
+    points = point_cloud_points(Message("/camera/depth/points", "sensor_msgs/msg/PointCloud2", 0, 0,
+                                        cloud), Path("bag"), "camera_depth_optical_frame")  # fmt: skip
+    rays = pixel_rays(160, 120, fx, fy, cx, cy)
+    assert points.tobytes() == depth_points(depth, rays, spec.min_range, spec.max_range).tobytes()
 
 
 def test_sonar_ranges_say_ultrasound_their_cone_and_inf_for_no_echo(bag, scenario1_run):

@@ -198,14 +198,15 @@ def test_a_camera_mount_within_two_centimetres_and_a_degree_is_the_scenarios(sce
 
 @pytest.mark.parametrize(("change", "says"), [
     (_camera_turned(3.0), ["/tf_static", "0.000 m and 3.0 deg from"]),
+    (_camera_turned(1.5), ["/tf_static", "0.000 m and 1.5 deg from"]),
     (_depth_as("rgb8"), ["/camera/depth/image_raw at 2.000 s", "'rgb8'"]),
     (_without("/tf_static"), ["no transform from base_link to camera_depth_optical_frame"]),
     (_camera_moved, ["/tf_static", "0.100 m", "sim.kinect.mount"]),
     (_odom_back_in_time, ["/odom at 0.500 s", "out of order"]),
     (_wider_camera, ["/camera/depth/camera_info at 0.000 s", "not the scenario's Kinect"]),
-    (_odometry_stops, ["/odom at 1.600 s", "stale_after"]),
+    (_odometry_stops, ["/odom at 1.600 s", "stale_after = 0.5 s", "the last at 1.000 s"]),
     (_without("/odom"), ["/odom", "no such topic"]),
-], ids=["camera-turned", "encoding", "no-tf", "camera-moved", "out-of-order", "camera-info", "stale-odometry",
+], ids=["camera-turned", "camera-turned-a-little", "encoding", "no-tf", "camera-moved", "out-of-order", "camera-info", "stale-odometry",
         "missing-topic"])  # fmt: skip
 def test_a_bad_bag_is_a_located_error_with_exit_2(scenario1_run, tmp_path, change, says):
     bag = _broken(scenario1_run.bag, tmp_path, change)
