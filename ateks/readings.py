@@ -25,8 +25,9 @@ class Readings:
     #: When the cloud was captured; None: this tick. A Kinect that stopped streaming leaves an
     #: empty cloud whose time stays at its last frame's.
     cloud_time: float | None = None
-    #: The depth image the cloud was computed from (H, W) float32 [m], NaN where nothing is in
-    #: range; None where the plant has none (no frame this tick, or a plant that gives points).
+    #: The depth image the cloud was computed from (H, W) float32 [m]; a value outside the Kinect's
+    #: range limits (NaN, inf) is no depth. None where the plant has none (no frame this tick, or
+    #: a plant that gives points).
     depth: np.ndarray | None = None
 
     @property

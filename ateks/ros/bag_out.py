@@ -168,7 +168,9 @@ class BagRecorder:
             header=msg.header(ns, msg.MAP), pose=msg.planar_pose(tick.true_pose)))  # fmt: skip
         if readings.depth is not None:
             kinect = spec.kinect
-            self._write(DEPTH, ns, msg.depth_image(ns, readings.depth))
+            depth = readings.depth
+            in_range = (depth >= kinect.min_range) & (depth <= kinect.max_range)
+            self._write(DEPTH, ns, msg.depth_image(ns, np.where(in_range, depth, np.float32(np.nan))))
             self._write(CAMERA_INFO, ns, msg.camera_info(ns, kinect.width, kinect.height,
                                                          kinect_intrinsics(kinect)))  # fmt: skip
             if self.points:

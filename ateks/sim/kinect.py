@@ -6,9 +6,9 @@ each pixel then intersects its own 3D ray with those prisms (side, top or bottom
 floor, and stops at the first primitive that cannot beat the nearest hit so far. Rays are scaled to
 unit depth, so ray parameters are planar depths. Noise (Nguyen et al. 2012) and disparity
 quantisation run as a separate, vectorised pass over each row; rows render in parallel (on one
-thread below ``PARALLEL_MIN_PIXELS``). Depths are float32,
-as a depth driver's ``32FC1`` image carries them, and points come back in the optical camera frame
-(x right, y down, z forward), float32, invalid pixels dropped.
+thread below ``PARALLEL_MIN_PIXELS``). Depths are float32, as a
+depth driver's ``32FC1`` image carries them, and points come back in the optical camera frame (x
+right, y down, z forward), float32, invalid pixels dropped.
 """
 
 from __future__ import annotations
@@ -217,8 +217,8 @@ def _prepare(col_mid, col_half, cam_x, cam_y, yaw, reach, obs_kind, center, half
 def _render_row(v, xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx, hy, pc, ps, zmin,
                 zmax, candidates, bound2, n_candidates, min_depth, max_depth, noise_seed, noise,
                 quant_step, depths):  # fmt: skip
-    """Renders image row ``v`` into ``depths[v]`` (float32, NaN where nothing is seen in range, as
-    a depth driver reports it); returns how many of its depths are in range.
+    """Renders image row ``v`` into ``depths[v]`` (float32, inf where nothing is seen); returns how
+    many of its depths are in range.
 
     ``rot`` turns a camera-frame ray (xn, yn, 1) into the world frame, so a ray's parameter is depth.
     """
@@ -263,10 +263,7 @@ def _render_row(v, xn, yn, rot, floor_depth, cam_z, kind, local_x, local_y, hx, 
         _quantize(row, quant_step)
     valid = 0
     for u in range(width):
-        depth = row[u]
-        inside = min_depth <= depth <= max_depth
-        row[u] = depth if inside else math.nan
-        valid += inside
+        valid += min_depth <= row[u] <= max_depth
     return valid
 
 
@@ -415,8 +412,9 @@ class Kinect:
         return self.capture(pose)[1]
 
     def capture(self, pose: Pose2D) -> tuple[np.ndarray, np.ndarray]:
-        """One frame from the chair at ``pose``: the depth image (H, W) float32 [m], NaN where
-        nothing is seen in range, and its points (N, 3) float32 in the camera frame."""
+        """One frame from the chair at ``pose``: the depth image (H, W) float32 [m] (a depth
+        outside the range limits, inf where nothing is seen, is no depth) and its points (N, 3)
+        float32 in the camera frame."""
         ox, oy, oz = self.camera_origin(pose)
         obs = self.obstacles
         c, s = math.cos(pose.theta), math.sin(pose.theta)

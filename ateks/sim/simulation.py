@@ -55,7 +55,7 @@ class SensorFrame:
     measured_w: float
     #: Where each walker is (P, 2), the truth: for the record and the metrics, never a behavior.
     people: np.ndarray | None = None
-    #: The depth image the cloud came from (H, W) float32 [m], NaN where nothing is in range.
+    #: The depth image the cloud came from (H, W) float32 [m]; out of the range limits: no depth.
     depth: np.ndarray | None = None
 
 

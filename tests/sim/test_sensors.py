@@ -31,7 +31,7 @@ def test_cloud_is_float32_in_the_camera_frame_without_invalid_pixels():
     assert 0 < len(open_floor) < 640 * 480 * 0.6  # pixels that see nothing in range are dropped
 
 
-def test_the_depth_image_is_float32_nan_outside_the_range_and_gives_the_cloud_bit_for_bit():
+def test_the_depth_image_is_float32_and_gives_the_cloud_bit_for_bit():
     """What a 32FC1 image carries is all a frame's cloud is made of: a bag replays it exactly."""
     spec = KinectSpec(width=160, height=120)
     world = world_of(walls=[{"points": [[1.5, -6], [1.5, 6]], "thickness": 0.1}],
@@ -40,7 +40,7 @@ def test_the_depth_image_is_float32_nan_outside_the_range_and_gives_the_cloud_bi
     depth, cloud = kinect.capture(Pose2D(0.2, 0.0, 0.1))
     assert depth.dtype == np.float32 and depth.shape == (120, 160)
     inside = (depth >= spec.min_range) & (depth <= spec.max_range)
-    assert inside.sum() == len(cloud) and np.isnan(depth[~inside]).all() and (~inside).any()
+    assert inside.sum() == len(cloud) and (~inside).any()  # the floor close in: too near
     again = depth_points(depth.copy(), pixel_rays(160, 120, *kinect_intrinsics(spec)),
                          spec.min_range, spec.max_range)  # fmt: skip
     assert again.tobytes() == cloud.tobytes()
