@@ -96,13 +96,16 @@ class BagRecorder:
 
     def __init__(self, path: Path, spec: SimSpec | None = None, world: WorldFile | None = None,
                  *, points: bool = False):  # fmt: skip
-        from rosbags.rosbag2 import StoragePlugin, Writer
+        from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
 
         self.path = Path(path)
         if self.path.exists():
             raise FileExistsError(f"{self.path} exists: a bag is written into a new folder")
         self.spec, self.world, self.points = spec, world, points
         self._writer = Writer(self.path, version=8, storage_plugin=StoragePlugin.MCAP)
+        # zstd inside the MCAP chunks, which Foxglove, Rerun and rosbag2 read as they are: a
+        # scenario 1 bag at 160x120 is 7 MB instead of 56 MB, for no measurable time.
+        self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
         self._writer.open()
         self._connections: dict[str, object] = {}
         self._odometry = _Odometry()
