@@ -3,7 +3,9 @@
 A mutant can only be killed by a test that runs its line, so each mutant runs those tests only,
 fastest first (``-x`` stops at the first failure). Lines run at import time (constants, defaults,
 class bodies) run every test of the module's test set (any of them may read a constant, as the
-docs tests read parameter bounds); lines inside numba kernels (which coverage cannot see) run
+docs tests read parameter bounds), and so do lines run only while a fixture is set up (coverage
+credits a shared fixture to the first test that asked for it, though every test using it checks
+what it built: a recorded run, say); lines inside numba kernels (which coverage cannot see) run
 every test that uses their module. A line no test runs survives without a run.
 """
 
@@ -44,6 +46,8 @@ class Reach:
     root: Path
     lines: dict[str, dict[int, set[str]]] = field(default_factory=dict)  # path -> line -> test ids
     imported: dict[str, set[int]] = field(default_factory=dict)  # path -> lines run outside tests
+    #: path -> lines some test ran outside its fixtures' setup (in the test itself or a teardown)
+    in_tests: dict[str, set[int]] = field(default_factory=dict)
     seconds: dict[str, float] = field(default_factory=dict)
 
     def add(self, data_file: Path, pytest_stdout: str) -> None:
@@ -55,10 +59,14 @@ class Reach:
             relative = _under_root(measured)
             by_line = self.lines.setdefault(relative, defaultdict(set))
             imports = self.imported.setdefault(relative, set())
+            in_tests = self.in_tests.setdefault(relative, set())
             for line, contexts in data.contexts_by_lineno(measured).items():
                 for context in contexts:
                     if context:
-                        by_line[line].add(context.split("|")[0])
+                        test, _, phase = context.partition("|")
+                        by_line[line].add(test)
+                        if phase != "setup":
+                            in_tests.add(line)
                     else:
                         imports.add(line)
         self.seconds.update(durations(pytest_stdout))
@@ -71,7 +79,8 @@ class Reach:
         by_line = self.lines.get(path, {})
         ids = set().union(*(by_line.get(k, set()) for k in span))
         at_import = any(k in self.imported.get(path, set()) for k in span)
-        if at_import:  # run outside any test (at import, or in a subprocess): any test may read it
+        in_setup_only = bool(ids) and not any(k in self.in_tests.get(path, set()) for k in span)
+        if at_import or in_setup_only:  # at import, in a subprocess, in a shared fixture: any test
             ids = set(self.seconds)
         elif not ids and line in _kernel_lines(self.root, path):
             ids = set().union(*by_line.values())

@@ -64,6 +64,15 @@ def test_every_topic_is_there_with_its_type_and_a_message_per_tick(bag, scenario
     assert [e["event"] for e in events] == [e.event for e in scenario1_run.result.events]
 
 
+def test_the_bag_is_rosbag2_version_8_with_zstd_mcap_chunks(scenario1_run):
+    import yaml
+
+    info = yaml.safe_load((scenario1_run.bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert (info["version"], info["storage_identifier"]) == (8, "mcap")
+    (mcap,) = scenario1_run.bag.glob("*.mcap")
+    assert b"zstd" in mcap.read_bytes()[:1_000_000]
+
+
 def test_stamps_are_the_simulated_ticks_and_never_go_back(bag, scenario1_run):
     _, found = bag
     ticks = np.round(scenario1_run.result.time * 1e9).astype(np.int64)

@@ -189,6 +189,21 @@ def _camera_turned(degrees, lift=0.0):
     return change
 
 
+def _static_one_per_message(topic, kind, logged, message):
+    """/tf_static as a robot_state_publisher and a camera driver write it: a message each, the
+    camera's last."""
+    if topic != "/tf_static":
+        return [(topic, kind, logged, message)]
+    return [(topic, kind, logged, type(message)(transforms=[t])) for t in reversed(message.transforms)]
+
+
+def test_the_cameras_mount_is_found_in_any_static_transform_message(scenario1_run, tmp_path):
+    from ateks.ros.replay import BagPlant
+
+    bag = _broken(scenario1_run.bag, tmp_path, _static_one_per_message, until=SECOND)
+    BagPlant(bag, load_scenario(SCENARIO1).spec.sim).close()
+
+
 def test_a_camera_mount_within_two_centimetres_and_a_degree_is_the_scenarios(scenario1_run, tmp_path):
     from ateks.ros.replay import BagPlant
 
