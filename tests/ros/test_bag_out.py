@@ -166,6 +166,8 @@ def test_depth_images_are_32fc1_metres_with_the_specs_camera(bag):
     assert valid.size > 1000 and valid.min() >= spec.min_range and valid.max() <= spec.max_range
     fx, fy, cx, cy = kinect_intrinsics(spec)
     assert info.k.tolist() == [fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0]
+    assert info.p.tolist() == [fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0]
+    assert info.r.tolist() == np.eye(3).reshape(-1).tolist() and not info.d.any()
     assert (info.width, info.height, info.header.frame_id) == (160, 120, "camera_depth_optical_frame")
     _, cloud = found["/camera/depth/points"][100]
     points = point_cloud_points(Message("/camera/depth/points", "sensor_msgs/msg/PointCloud2", 0, 0,
@@ -222,6 +224,8 @@ def test_the_map_is_every_cell_an_obstacle_comes_within_half_a_cell_of_and_holds
                      cylinders=[{"center": [-1.5, 0.7], "radius": 0.3}])  # fmt: skip
     grid = occupancy_grid(world, 0, resolution=0.05)
     info = grid.info
+    q = info.origin.orientation
+    assert (q.x, q.y, q.z, q.w) == (0.0, 0.0, 0.0, 1.0)  # cells along the map's x and y
     cells = np.asarray(grid.data).reshape(info.height, info.width)
     xs = info.origin.position.x + (np.arange(info.width) + 0.5) * info.resolution
     ys = info.origin.position.y + (np.arange(info.height) + 0.5) * info.resolution

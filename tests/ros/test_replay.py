@@ -213,7 +213,7 @@ def test_a_camera_mount_within_two_centimetres_and_a_degree_is_the_scenarios(sce
 
 @pytest.mark.parametrize(("change", "says"), [
     (_camera_turned(3.0), ["/tf_static", "0.000 m and 3.0 deg from"]),
-    (_camera_turned(1.5), ["/tf_static", "0.000 m and 1.5 deg from"]),
+    (_camera_turned(1.1), ["/tf_static", "0.000 m and 1.1 deg from"]),
     (_depth_as("rgb8"), ["/camera/depth/image_raw at 2.000 s", "'rgb8'"]),
     (_without("/tf_static"), ["no transform from base_link to camera_depth_optical_frame"]),
     (_camera_moved, ["/tf_static", "0.100 m", "sim.kinect.mount"]),
@@ -286,6 +286,34 @@ def test_a_camera_with_its_own_principal_point_is_projected_with_it(scenario1_ru
     shift = clouds[0][:, 0] / clouds[0][:, 2] - clouds[1][:, 0] / clouds[1][:, 2]
     fx = (160 / 2) / math.tan(math.radians(57.0) / 2)
     assert len(clouds[0]) == len(clouds[1]) and np.allclose(shift, 6.5 / fx, atol=1e-6)
+
+
+def test_a_missing_frame_leaves_an_empty_cloud_stamped_with_the_last_frame_on_the_bags_clock(
+        scenario1_run, tmp_path):  # fmt: skip
+    later = 1_700_000_000 * SECOND  # a wall-clock bag
+
+    def odd_frames_lost(topic, kind, logged, message):
+        if topic == "/camera/depth/image_raw" and (logged // 100_000_000) % 2:
+            return []
+        for stamped in [message] + list(getattr(message, "transforms", [])):
+            if hasattr(stamped, "header"):
+                stamped.header.stamp.sec += later // SECOND
+        return [(topic, kind, logged + later, message)]
+
+    from ateks.ros.replay import BagPlant
+
+    bag = _broken(scenario1_run.bag, tmp_path, odd_frames_lost, until=SECOND)
+    plant = BagPlant(bag, load_scenario(SCENARIO1).spec.sim)
+    try:
+        frames = [plant.reset(None)] + [plant.step(0.0, 0.0) for _ in range(4)]
+    finally:
+        plant.close()
+    readings = [f.readings for f in frames]
+    assert [r.time for r in readings] == [0.0, 0.1, 0.2, 0.3, 0.4]
+    assert [r.cloud_time for r in readings] == [None, 0.0, None, 0.2, None]
+    assert [len(r.cloud) > 0 for r in readings] == [True, False, True, False, True]
+    assert [r.depth is None for r in readings] == [False, True, False, True, False]
+    assert readings[1].cloud_age == pytest.approx(0.1)
 
 
 def test_a_sonar_that_stops_hearing_reads_no_echo_after_stale_after(scenario1_run, tmp_path):
