@@ -104,7 +104,7 @@ class BagRecorder:
         self.spec, self.world, self.points = spec, world, points
         self._writer = Writer(self.path, version=8, storage_plugin=StoragePlugin.MCAP)
         # zstd inside the MCAP chunks, which Foxglove, Rerun and rosbag2 read as they are: a
-        # scenario 1 bag at 160x120 is 7 MB instead of 56 MB, for no measurable time.
+        # scenario 1 bag at 160x120 is 7 MB instead of 56 MB, for about 5 % more writing time.
         self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
         self._writer.open()
         self._connections: dict[str, object] = {}
