@@ -376,10 +376,9 @@ def _points(depths, xn, yn, row_count, min_depth, max_depth):
 
 
 class Kinect:
-    """Renders point clouds from a pose in a world; deterministic for a given generator.
-
-    It keeps a depth-image buffer between frames, so one instance must not render from two threads
-    at once.
+    """Renders depth images and their point clouds from a pose in a world; deterministic for a
+    given generator. Each frame is a new image (it goes on in ``Readings.depth``), so a frame
+    never changes under whoever kept the last one.
     """
 
     def __init__(self, spec: KinectSpec, obstacles: Obstacles, rng: np.random.Generator):
