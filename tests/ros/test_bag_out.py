@@ -111,8 +111,9 @@ def test_the_static_transforms_and_the_map_are_latched_the_rest_reliable_streams
         assert (qos.history, qos.depth, qos.reliability, qos.durability) == (
             QosHistory.KEEP_LAST, 1 if latched else 10, QosReliability.RELIABLE,
             QosDurability.TRANSIENT_LOCAL if latched else QosDurability.VOLATILE), topic  # fmt: skip
-        assert (qos.deadline, qos.lifespan, qos.liveliness, qos.liveliness_lease_duration) == \
-            (never, never, QosLiveliness.AUTOMATIC, never), topic  # fmt: skip
+        assert (qos.deadline, qos.lifespan, qos.liveliness, qos.liveliness_lease_duration,
+                qos.avoid_ros_namespace_conventions) == \
+            (never, never, QosLiveliness.AUTOMATIC, never, False), topic  # fmt: skip
 
 
 def test_tf_puts_the_chair_at_its_estimate_and_the_camera_where_the_spec_mounts_it(bag, scenario1_run):
