@@ -3,10 +3,11 @@
 A mutant can only be killed by a test that runs its line, so each mutant runs those tests only,
 fastest first (``-x`` stops at the first failure). Lines run at import time (constants, defaults,
 class bodies) run every test of the module's test set (any of them may read a constant, as the
-docs tests read parameter bounds), and so do lines run only while a fixture is set up (coverage
-credits a shared fixture to the first test that asked for it, though every test using it checks
-what it built: a recorded run, say); lines inside numba kernels (which coverage cannot see) run
-every test that uses their module. A line no test runs survives without a run.
+docs tests read parameter bounds); a line run while a fixture is set up also runs every test of
+that test's file (coverage credits a shared fixture to the first test that asked for it, though
+the file's other tests check what it built: a recorded run, say); lines inside numba kernels
+(which coverage cannot see) run every test that uses their module. A line no test runs survives
+without a run.
 """
 
 from __future__ import annotations
@@ -46,8 +47,8 @@ class Reach:
     root: Path
     lines: dict[str, dict[int, set[str]]] = field(default_factory=dict)  # path -> line -> test ids
     imported: dict[str, set[int]] = field(default_factory=dict)  # path -> lines run outside tests
-    #: path -> lines some test ran outside its fixtures' setup (in the test itself or a teardown)
-    in_tests: dict[str, set[int]] = field(default_factory=dict)
+    #: path -> line -> test files one of whose tests ran the line while its fixtures were set up
+    in_setup: dict[str, dict[int, set[str]]] = field(default_factory=dict)
     seconds: dict[str, float] = field(default_factory=dict)
 
     def add(self, data_file: Path, pytest_stdout: str) -> None:
@@ -59,14 +60,14 @@ class Reach:
             relative = _under_root(measured)
             by_line = self.lines.setdefault(relative, defaultdict(set))
             imports = self.imported.setdefault(relative, set())
-            in_tests = self.in_tests.setdefault(relative, set())
+            in_setup = self.in_setup.setdefault(relative, defaultdict(set))
             for line, contexts in data.contexts_by_lineno(measured).items():
                 for context in contexts:
                     if context:
                         test, _, phase = context.partition("|")
                         by_line[line].add(test)
-                        if phase != "setup":
-                            in_tests.add(line)
+                        if phase == "setup":
+                            in_setup[line].add(test.split("::")[0])
                     else:
                         imports.add(line)
         self.seconds.update(durations(pytest_stdout))
@@ -79,8 +80,9 @@ class Reach:
         by_line = self.lines.get(path, {})
         ids = set().union(*(by_line.get(k, set()) for k in span))
         at_import = any(k in self.imported.get(path, set()) for k in span)
-        in_setup_only = bool(ids) and not any(k in self.in_tests.get(path, set()) for k in span)
-        if at_import or in_setup_only:  # at import, in a subprocess, in a shared fixture: any test
+        fixture_files = set().union(*(self.in_setup.get(path, {}).get(k, set()) for k in span))
+        ids |= {i for i in self.seconds if i.split("::")[0] in fixture_files}
+        if at_import:  # run outside any test (at import, or in a subprocess): any test may read it
             ids = set(self.seconds)
         elif not ids and line in _kernel_lines(self.root, path):
             ids = set().union(*by_line.values())
