@@ -48,9 +48,11 @@ class Message:
 class BagStream:
     """The decoded messages of some topics of one bag, in log-time order."""
 
-    def __init__(self, path: Path, wanted: dict[str, tuple[str, ...]]):
-        """``wanted``: topic -> the message types accepted on it. A topic the bag lacks, or of
-        another type, is a :class:`BagError`."""
+    def __init__(self, path: Path, wanted: dict[str, tuple[str, ...]],
+                 optional: dict[str, tuple[str, ...]] | None = None):  # fmt: skip
+        """``wanted``: topic -> the message types accepted on it; a topic the bag lacks, or of
+        another type, is a :class:`BagError`. ``optional`` topics are read where the bag has
+        them with an accepted type."""
         from rosbags.highlevel import AnyReader
 
         self.path = Path(path)
@@ -71,6 +73,8 @@ class BagStream:
             if connection.msgtype not in types:
                 raise BagError(self.path, f"is {connection.msgtype}, not {' or '.join(types)}", topic)
             self.connections.append(connection)
+        self.connections += [by_topic[topic] for topic, types in (optional or {}).items()
+                             if topic in by_topic and by_topic[topic].msgtype in types]  # fmt: skip
         self.start = self._reader.start_time
         self.end = self._reader.end_time
 

@@ -65,7 +65,10 @@ class BagPlant:
             raise BagError(self.bag, "the topic map names neither depth nor points: no camera")
         self.sonar_topics = [topics.sonar_topic(m.name) for m in spec.sonar.mounts]
         wanted.update({topic: ("sensor_msgs/msg/Range",) for topic in self.sonar_topics if topic})
-        self.stream = BagStream(self.bag, {**wanted, **self._optional()})
+        optional = dict.fromkeys((topics.tf, topics.tf_static), (TF_TYPE,))
+        if topics.truth is not None:
+            optional[topics.truth] = (POSE_TYPES[1],)
+        self.stream = BagStream(self.bag, wanted, optional)
         try:
             self.spec = self._camera(spec)
             self._check_mount()
@@ -81,23 +84,6 @@ class BagPlant:
         self.sonar_names = tuple(m.name for m in spec.sonar.mounts)
         fix = spec.positioning
         self.fix_sigma = (fix.sigma_xy, math.radians(fix.sigma_theta_deg))
-
-    def _optional(self) -> dict[str, tuple[str, ...]]:
-        """tf and the truth, where the bag has them (a missing tf is an error only where needed)."""
-        from rosbags.highlevel import AnyReader
-
-        try:
-            with AnyReader([self.bag]) as reader:
-                present = {c.topic: c.msgtype for c in reader.connections}
-        except Exception as exc:
-            raise BagError(self.bag, f"cannot open the bag: {type(exc).__name__}: {exc}") from exc
-        optional = {}
-        for topic in (self.topics.tf, self.topics.tf_static):
-            if topic in present:
-                optional[topic] = (TF_TYPE,)
-        if self.topics.truth is not None and present.get(self.topics.truth) == POSE_TYPES[1]:
-            optional[self.topics.truth] = (POSE_TYPES[1],)
-        return optional
 
     @property
     def contacts(self) -> list[Contact]:

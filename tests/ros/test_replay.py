@@ -160,6 +160,14 @@ def _wider_camera(topic, kind, logged, message):
     return [(topic, kind, logged, message)]
 
 
+def _camera_info_k(k):
+    def change(topic, kind, logged, message):
+        if topic == "/camera/depth/camera_info":
+            message.k = np.array(k, float)
+        return [(topic, kind, logged, message)]
+    return change
+
+
 def _odometry_stops(topic, kind, logged, message):
     return [] if topic == "/odom" and logged > SECOND else [(topic, kind, logged, message)]
 
@@ -219,9 +227,12 @@ def test_a_camera_mount_within_two_centimetres_and_a_degree_is_the_scenarios(sce
     (_camera_moved, ["/tf_static", "0.100 m", "sim.kinect.mount"]),
     (_odom_back_in_time, ["/odom at 0.500 s", "out of order"]),
     (_wider_camera, ["/camera/depth/camera_info at 0.000 s", "not the scenario's Kinect"]),
+    (_camera_info_k([0.0] * 9), ["/camera/depth/camera_info at 0.000 s", "no pinhole camera"]),
+    (_camera_info_k([146.0, 0, 160.0, 0, 145.0, 59.5, 0, 0, 1]), ["no pinhole camera"]),
     (_odometry_stops, ["/odom at 1.600 s", "stale_after = 0.5 s", "the last at 1.000 s"]),
     (_without("/odom"), ["/odom", "no such topic"]),
-], ids=["camera-turned", "camera-turned-a-little", "encoding", "no-tf", "camera-moved", "out-of-order", "camera-info", "stale-odometry",
+], ids=["camera-turned", "camera-turned-a-little", "encoding", "no-tf", "camera-moved",
+        "out-of-order", "camera-info", "uncalibrated", "principal-point-outside", "stale-odometry",
         "missing-topic"])  # fmt: skip
 def test_a_bad_bag_is_a_located_error_with_exit_2(scenario1_run, tmp_path, change, says):
     bag = _broken(scenario1_run.bag, tmp_path, change)
