@@ -171,6 +171,7 @@ def test_depth_images_are_32fc1_metres_with_the_specs_camera(bag):
     assert info.r.tolist() == np.eye(3).reshape(-1).tolist() and not info.d.any()
     assert (info.width, info.height, info.header.frame_id) == (160, 120, "camera_depth_optical_frame")
     _, cloud = found["/camera/depth/points"][100]
+    assert (cloud.height, cloud.point_step, cloud.row_step, cloud.is_dense) == (1, 12, 12 * cloud.width, True)
     points = point_cloud_points(Message("/camera/depth/points", "sensor_msgs/msg/PointCloud2", 0, 0,
                                         cloud), Path("bag"), "camera_depth_optical_frame")  # fmt: skip
     rays = pixel_rays(160, 120, fx, fy, cx, cy)
