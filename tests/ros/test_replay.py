@@ -344,6 +344,25 @@ def test_a_sonar_that_stops_hearing_reads_no_echo_after_stale_after(scenario1_ru
     assert np.isnan(front[13:]).all()
 
 
+def test_a_range_outside_its_own_limits_or_infinite_is_no_echo(scenario1_run, tmp_path):
+    def front_out_of_limits(topic, kind, logged, message):
+        if topic == "/sonar/front":
+            message.range = {0: message.max_range + 1.0, 1: -math.inf}.get(logged // 100_000_000,
+                                                                           message.range)  # fmt: skip
+        return [(topic, kind, logged, message)]
+
+    from ateks.ros.replay import BagPlant
+
+    bag = _broken(scenario1_run.bag, tmp_path, front_out_of_limits, until=SECOND)
+    plant = BagPlant(bag, load_scenario(SCENARIO1).spec.sim)
+    try:
+        frames = [plant.reset(None)] + [plant.step(0.0, 0.0) for _ in range(2)]
+    finally:
+        plant.close()
+    front = [f.readings.sonar[plant.sonar_names.index("front")] for f in frames]
+    assert math.isnan(front[0]) and math.isnan(front[1]) and not math.isnan(front[2])
+
+
 def test_store_has_every_type_the_bags_use():
     from ateks.ros import bag_out
 
