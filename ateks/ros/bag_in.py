@@ -120,8 +120,6 @@ class Latest:
     bag: Path
     pending: dict[str, deque[Message]] = field(default_factory=dict)
     latest: dict[str, Message] = field(default_factory=dict)
-    #: Topics with a message that came since the last :meth:`advance`.
-    fresh: set[str] = field(default_factory=set)
     _last_stamp: dict[str, int] = field(default_factory=dict)
 
     def add(self, message: Message) -> None:
@@ -134,14 +132,12 @@ class Latest:
 
     def advance(self, now: int) -> list[Message]:
         """Every pending message stamped at or before ``now``, in order; the latest per topic."""
-        self.fresh = set()
         came = []
         for topic, queue in self.pending.items():
             while queue and queue[0].stamp <= now:
                 message = queue.popleft()
                 came.append(message)
                 self.latest[topic] = message
-                self.fresh.add(topic)
         return came
 
 
@@ -149,11 +145,10 @@ class TfTree:
     """The newest transform of every frame to its parent (no interpolation: a replay ticks at the
     control rate, and the newest transform is what a chair's driver would act on)."""
 
-    def __init__(self, bag: Path):
-        self.bag = bag
+    def __init__(self):
         self._parent: dict[str, tuple[str, np.ndarray, int]] = {}
 
-    def add(self, tf_message, topic: str) -> None:
+    def add(self, tf_message) -> None:
         for stamped in tf_message.transforms:
             self._parent[stamped.child_frame_id] = (stamped.header.frame_id,
                                                      msg.transform_matrix(stamped.transform),

@@ -20,6 +20,9 @@ from ateks.geometry import Pose2D
 from ateks.record.tick import RunResult, TickRecord
 from ateks.ros import messages as msg
 from ateks.ros.store import STORE, TYPES
+from ateks.ros.topic_map import BASE, CAMERA
+from ateks.ros.topic_map import MAP as MAP_FRAME
+from ateks.ros.topic_map import ODOM as ODOM_FRAME
 from ateks.sim.kinect import kinect_intrinsics
 from ateks.sim.obstacles import compile_obstacles
 from ateks.sim.raycast import footprint_distance
@@ -133,14 +136,14 @@ class BagRecorder:
     def _once(self, ns: int) -> None:
         if self.spec is None:
             return
-        mounts = [msg.transform(ns, msg.BASE, msg.CAMERA, self.spec.kinect.mount.camera_to_robot_matrix())]
+        mounts = [msg.transform(ns, BASE, CAMERA, self.spec.kinect.mount.camera_to_robot_matrix())]
         sonar = self.spec.sonar
         for mount in sonar.mounts:
             matrix = np.eye(4)
             yaw = math.radians(mount.yaw_deg)
             matrix[:2, :2] = [[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]]
             matrix[:3, 3] = mount.x, mount.y, sonar.height
-            mounts.append(msg.transform(ns, msg.BASE, msg.sonar_frame(mount.name), matrix))
+            mounts.append(msg.transform(ns, BASE, msg.sonar_frame(mount.name), matrix))
         self._write(TF_STATIC, ns, TYPES["tf2_msgs/msg/TFMessage"](transforms=mounts))
         if self.world is not None:
             self._write(MAP, ns, occupancy_grid(self.world, ns))
@@ -162,13 +165,13 @@ class BagRecorder:
         estimate = tick.pose_estimate
         map_to_odom = estimate.compose(_inverse(odom))
         self._write(TF, ns, TYPES["tf2_msgs/msg/TFMessage"](transforms=[
-            msg.planar_transform(ns, msg.MAP, msg.ODOM, map_to_odom),
-            msg.planar_transform(ns, msg.ODOM, msg.BASE, odom)]))  # fmt: skip
+            msg.planar_transform(ns, MAP_FRAME, ODOM_FRAME, map_to_odom),
+            msg.planar_transform(ns, ODOM_FRAME, BASE, odom)]))  # fmt: skip
         self._write(ODOM, ns, _odometry_message(ns, odom, readings.measured_v, readings.measured_w))
         fix = readings.pose_fix
         self._write(POSE_FIX, ns, TYPES["geometry_msgs/msg/Pose2D"](x=fix.x, y=fix.y, theta=fix.theta))
         self._write(GROUND_TRUTH, ns, TYPES["geometry_msgs/msg/PoseStamped"](
-            header=msg.header(ns, msg.MAP), pose=msg.planar_pose(tick.true_pose)))  # fmt: skip
+            header=msg.header(ns, MAP_FRAME), pose=msg.planar_pose(tick.true_pose)))  # fmt: skip
         if readings.depth is not None:
             kinect = spec.kinect
             depth = readings.depth
@@ -194,7 +197,7 @@ def _odometry_message(ns: int, pose: Pose2D, v: float, w: float):
     covariance = np.zeros(36)
     vector = msg.Vector3
     return TYPES["nav_msgs/msg/Odometry"](
-        header=msg.header(ns, msg.ODOM), child_frame_id=msg.BASE,
+        header=msg.header(ns, ODOM_FRAME), child_frame_id=BASE,
         pose=TYPES["geometry_msgs/msg/PoseWithCovariance"](pose=msg.planar_pose(pose),
                                                            covariance=covariance),
         twist=TYPES["geometry_msgs/msg/TwistWithCovariance"](
@@ -227,5 +230,5 @@ def occupancy_grid(world: WorldFile, ns: int, resolution: float = MAP_RESOLUTION
     info = TYPES["nav_msgs/msg/MapMetaData"](map_load_time=msg.stamp(ns), resolution=resolution,
                                              width=width, height=height,
                                              origin=msg.planar_pose(origin))  # fmt: skip
-    return TYPES["nav_msgs/msg/OccupancyGrid"](header=msg.header(ns, msg.MAP), info=info,
+    return TYPES["nav_msgs/msg/OccupancyGrid"](header=msg.header(ns, MAP_FRAME), info=info,
                                                data=cells.reshape(-1))  # fmt: skip

@@ -13,7 +13,8 @@ import numpy as np
 
 from ateks.geometry import Pose2D
 from ateks.ros.store import TYPES
-from ateks.ros.topic_map import BASE, CAMERA, MAP, ODOM
+from ateks.ros.topic_map import CAMERA
+
 #: ``sensor_msgs/PointField`` datatype of a float32 field.
 FLOAT32_FIELD = 7
 

@@ -117,18 +117,18 @@ class BagPlant:
                            f"Kinect's {kinect.hfov_deg:g} x {kinect.vfov_deg:g} deg; set "
                            f"sim.kinect.hfov_deg: {hfov:.2f} and vfov_deg: {vfov:.2f} in the "
                            "scenario", topics.camera_info, info.stamp)  # fmt: skip
-        self._camera_info = (camera.width, camera.height, fx, fy, cx, cy)
+        self._image_size = (camera.width, camera.height)
         self._rays = pixel_rays(camera.width, camera.height, fx, fy, cx, cy)
         return spec.model_copy(update={"kinect": kinect})
 
     def _check_mount(self) -> None:
         """The camera's place in the bag's tf must be the scenario's Kinect mount."""
-        tree = TfTree(self.bag)
+        tree = TfTree()
         for topic in (self.topics.tf_static, self.topics.tf):
             if any(c.topic == topic for c in self.stream.connections):
                 for message in self.stream.all(topic) if topic == self.topics.tf_static else \
                         [m for m in [self.stream.first(topic)] if m is not None]:  # fmt: skip
-                    tree.add(message.data, topic)
+                    tree.add(message.data)
         frames = self.topics.frames
         found = tree.lookup(frames.base, frames.camera)
         if found is None:
@@ -174,7 +174,7 @@ class BagPlant:
         self._messages = iter(self.stream)
         self._next: Message | None = next(self._messages, None)
         self._latest = Latest(self.bag)
-        self._tf = TfTree(self.bag)
+        self._tf = TfTree()
         self._cloud_time = 0.0
 
     def _start(self, until: int) -> int | None:
@@ -190,7 +190,7 @@ class BagPlant:
 
     def _replay_tf(self, messages) -> None:
         for message in messages:
-            self._tf.add(message.data, message.topic)
+            self._tf.add(message.data)
 
     def _pull(self, until: int) -> None:
         while self._next is not None and self._next.logged <= until:
@@ -246,7 +246,7 @@ class BagPlant:
         self._cloud_time = (frame.stamp - self.t0) / 1e9
         if frame.topic == topics.points:
             return None, point_cloud_points(frame, self.bag, topics.frames.camera), None
-        depth = depth_image(frame, self.bag, self._camera_info[:2])
+        depth = depth_image(frame, self.bag, self._image_size)
         return depth, depth_points(depth, self._rays, kinect.min_range, kinect.max_range), None
 
     def _sonar(self) -> np.ndarray:

@@ -15,12 +15,12 @@ import pytest
 from rosbags.highlevel import AnyReader
 
 from ateks.geometry import MountPose, Pose2D
-from ateks.ros.messages import quaternion_yaw, stamp_ns, transform_matrix
-from ateks.scenario import load_scenario
-from ateks.sim.kinect import KinectSpec, depth_points, kinect_intrinsics, pixel_rays
 from ateks.ros.bag_in import Message
 from ateks.ros.bag_out import occupancy_grid
+from ateks.ros.messages import quaternion_yaw, stamp_ns, transform_matrix
 from ateks.ros.replay import point_cloud_points
+from ateks.scenario import load_scenario
+from ateks.sim.kinect import KinectSpec, depth_points, kinect_intrinsics, pixel_rays
 from ateks.sim.obstacles import RECT, compile_obstacles
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.sonar import SonarSpec

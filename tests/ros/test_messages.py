@@ -112,11 +112,11 @@ def test_a_point_cloud_reads_its_xyz_fields_wherever_they_sit_and_drops_nan(extr
 
 
 def test_the_tf_tree_chains_the_newest_transforms_up_to_the_target():
-    tree = TfTree(BAG)
+    tree = TfTree()
     tf = TYPES["tf2_msgs/msg/TFMessage"]
     tree.add(tf(transforms=[msg.planar_transform(10, "map", "odom", Pose2D(1.0, 0.0, 0.0)),
-                            msg.planar_transform(20, "odom", "base", Pose2D(0.0, 2.0, math.pi / 2))]), "/tf")  # fmt: skip
-    tree.add(tf(transforms=[msg.planar_transform(30, "map", "odom", Pose2D(5.0, 0.0, 0.0))]), "/tf")
+                            msg.planar_transform(20, "odom", "base", Pose2D(0.0, 2.0, math.pi / 2))]))  # fmt: skip
+    tree.add(tf(transforms=[msg.planar_transform(30, "map", "odom", Pose2D(5.0, 0.0, 0.0))]))
     matrix, newest = tree.lookup("map", "base")
     assert msg.matrix_planar(matrix).x == pytest.approx(5.0) and newest == 30
     assert tree.lookup("base", "map") is None and tree.lookup("map", "camera") is None

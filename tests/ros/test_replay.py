@@ -15,7 +15,7 @@ from rosbags.rosbag2 import StoragePlugin
 from typer.testing import CliRunner
 
 from ateks.cli import app
-from ateks.ros.replay import replay_bag
+from ateks.ros.replay import BagPlant, replay_bag
 from ateks.ros.topic_map import TopicMap
 from ateks.scenario import load_scenario
 from tests.ros.bags import SCENARIO1, STORE, rewrite, same
@@ -25,6 +25,15 @@ SECOND = 1_000_000_000
 
 def invoke(*args):
     return CliRunner().invoke(app, [str(a) for a in args])
+
+
+def played(bag, ticks: int, topics: TopicMap | None = None):
+    """The first ``ticks`` + 1 frames a bag plays (the commands go nowhere), and its plant."""
+    plant = BagPlant(bag, load_scenario(SCENARIO1).spec.sim, topics)
+    try:
+        return [plant.reset(None)] + [plant.step(0.0, 0.0) for _ in range(ticks)], plant
+    finally:
+        plant.close()
 
 
 def test_the_runs_bag_replays_to_the_runs_commands_on_every_tick(scenario1_run, tmp_path):
@@ -206,15 +215,11 @@ def _static_one_per_message(topic, kind, logged, message):
 
 
 def test_the_cameras_mount_is_found_in_any_static_transform_message(scenario1_run, tmp_path):
-    from ateks.ros.replay import BagPlant
-
     bag = _broken(scenario1_run.bag, tmp_path, _static_one_per_message, until=SECOND)
     BagPlant(bag, load_scenario(SCENARIO1).spec.sim).close()
 
 
 def test_a_camera_mount_within_two_centimetres_and_a_degree_is_the_scenarios(scenario1_run, tmp_path):
-    from ateks.ros.replay import BagPlant
-
     bag = _broken(scenario1_run.bag, tmp_path, _camera_turned(0.8, lift=0.015), until=SECOND)
     BagPlant(bag, load_scenario(SCENARIO1).spec.sim).close()
 
@@ -284,16 +289,8 @@ def test_a_camera_with_its_own_principal_point_is_projected_with_it(scenario1_ru
             message.k = message.k + np.array([0, 0, 6.5, 0, 0, -3.0, 0, 0, 0])
         return [(topic, kind, logged, message)]
 
-    from ateks.ros.replay import BagPlant
-
-    spec = load_scenario(SCENARIO1).spec.sim
-    clouds = []
-    for change in (same, off_centre):
-        plant = BagPlant(_broken(scenario1_run.bag, tmp_path, change, until=SECOND), spec)
-        try:
-            clouds.append(plant.reset(None).readings.cloud)
-        finally:
-            plant.close()
+    clouds = [played(_broken(scenario1_run.bag, tmp_path, change, until=SECOND), 0)[0][0].readings.cloud
+              for change in (same, off_centre)]  # fmt: skip
     shift = clouds[0][:, 0] / clouds[0][:, 2] - clouds[1][:, 0] / clouds[1][:, 2]
     fx = (160 / 2) / math.tan(math.radians(57.0) / 2)
     assert len(clouds[0]) == len(clouds[1]) and np.allclose(shift, 6.5 / fx, atol=1e-6)
@@ -311,14 +308,8 @@ def test_a_missing_frame_leaves_an_empty_cloud_stamped_with_the_last_frame_on_th
                 stamped.header.stamp.sec += later // SECOND
         return [(topic, kind, logged + later, message)]
 
-    from ateks.ros.replay import BagPlant
-
     bag = _broken(scenario1_run.bag, tmp_path, odd_frames_lost, until=SECOND)
-    plant = BagPlant(bag, load_scenario(SCENARIO1).spec.sim)
-    try:
-        frames = [plant.reset(None)] + [plant.step(0.0, 0.0) for _ in range(4)]
-    finally:
-        plant.close()
+    frames, _ = played(bag, 4)
     readings = [f.readings for f in frames]
     assert [r.time for r in readings] == [0.0, 0.1, 0.2, 0.3, 0.4]
     assert [r.cloud_time for r in readings] == [None, 0.0, None, 0.2, None]
@@ -332,13 +323,7 @@ def test_a_sonar_that_stops_hearing_reads_no_echo_after_stale_after(scenario1_ru
         return [] if topic == "/sonar/front" and logged > SECOND else [(topic, kind, logged, message)]
 
     bag = _broken(scenario1_run.bag, tmp_path, front_stops)
-    from ateks.ros.replay import BagPlant
-
-    plant = BagPlant(bag, load_scenario(SCENARIO1).spec.sim, TopicMap(stale_after=0.25))
-    try:
-        frames = [plant.reset(None)] + [plant.step(0.0, 0.0) for _ in range(20)]
-    finally:
-        plant.close()
+    frames, plant = played(bag, 20, TopicMap(stale_after=0.25))
     front = [f.readings.sonar[plant.sonar_names.index("front")] for f in frames]
     assert not math.isnan(front[10]) and front[10] == front[11] == front[12]  # held, not yet stale
     assert np.isnan(front[13:]).all()
@@ -351,14 +336,8 @@ def test_a_range_outside_its_own_limits_or_infinite_is_no_echo(scenario1_run, tm
                                                                            message.range)  # fmt: skip
         return [(topic, kind, logged, message)]
 
-    from ateks.ros.replay import BagPlant
-
     bag = _broken(scenario1_run.bag, tmp_path, front_out_of_limits, until=SECOND)
-    plant = BagPlant(bag, load_scenario(SCENARIO1).spec.sim)
-    try:
-        frames = [plant.reset(None)] + [plant.step(0.0, 0.0) for _ in range(2)]
-    finally:
-        plant.close()
+    frames, plant = played(bag, 2)
     front = [f.readings.sonar[plant.sonar_names.index("front")] for f in frames]
     assert math.isnan(front[0]) and math.isnan(front[1]) and not math.isnan(front[2])
 
