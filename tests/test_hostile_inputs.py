@@ -42,6 +42,8 @@ HOSTILE = {
     "python_tag": b"name: !!python/name:os.system x\n",
     "python_object": b"walls: !!python/object:os.X {a: 1}\n",
     "bad_int": b'walls: !!int "abc"\n',
+    "bad_bool": b'walls: [{thickness: !!bool "maybe"}]\n',
+    "bad_timestamp": b'walls: !!timestamp "x"\n',
     "undefined_alias": b"walls: *nope\n",
     "empty": b"",
     "only_a_comment": b"# nothing\n",
@@ -140,7 +142,8 @@ def _mutations():
     """Edits a careless or hostile user makes to a good file: cut, paste, type junk."""
     junk = st.sampled_from(["", "*", "&a", "*a", "!!python/name:os.system", ".nan", "-.inf",
                             "1e400", "99999999999999999999", "[", "{", "}", ":", "- ", "\x00",
-                            "\t", "é", "🚀", "~", "null", "<<: *a", "? ", "'", '"', "\\"])  # fmt: skip
+                            "\t", "é", "🚀", "~", "null", "<<: *a", "? ", "'", '"', "\\",
+                            '!!bool "maybe" ', "!!timestamp ", "!!int "])  # fmt: skip
     return st.lists(st.tuples(st.integers(0, 10_000), st.integers(0, 40), junk), min_size=1,
                     max_size=4)  # fmt: skip
 

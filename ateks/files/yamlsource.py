@@ -134,7 +134,9 @@ def _scalar(node: yaml.ScalarNode, loc: Loc, doc: YamlDocument, errors: list[Dia
         problem = f"{node.value!r}: only finite numbers are allowed"
     except yaml.constructor.ConstructorError as exc:
         problem = exc.problem or "cannot be read"
-    except (ValueError, TypeError, OverflowError):
+    except (ValueError, TypeError, OverflowError, KeyError, AttributeError, IndexError):
+        # PyYAML's constructors raise these for a tagged scalar they cannot read
+        # (``!!bool "maybe"`` is a KeyError, ``!!timestamp "x"`` an AttributeError)
         problem = f"{node.value!r} is not a valid {node.tag.rsplit(':', 1)[-1]}"
     line, column = _mark(node)
     errors.append(Diagnostic(doc.file, line, column, dotted(loc), problem))
