@@ -12,9 +12,9 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from ateks.files.yamlsource import Loc
+from ateks.files.yamlsource import Loc, validation_message
 from ateks.geometry import Pose2D
 from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
@@ -103,8 +103,9 @@ class MissionPlan(BaseModel):
 
     legs: list[Leg] = Field(min_length=1)
 
-    def problems(self, world: WorldFile) -> list[tuple[Loc, str]]:
-        """Targets that the world does not have, and perception overrides that do not validate."""
+    def problems(self, world: WorldFile, perception: PerceptionParams | None = None) -> list[tuple[Loc, str]]:
+        """Targets that the world does not have, and perception overrides that do not validate on
+        ``perception`` (the scenario's; the defaults when that is itself invalid or not given)."""
         objects = {
             item.name
             for group in (world.walls, world.boxes, world.cylinders, world.tables, world.glass)
@@ -128,9 +129,9 @@ class MissionPlan(BaseModel):
                     found.append(((i, key), f"no {key} {value!r} in world {world.name!r} "
                                             f"(known: {listing}){did_you_mean}"))  # fmt: skip
             try:
-                leg.perception_params(PerceptionParams())
-            except ValueError as exc:
-                found.append(((i, "perception"), str(exc).splitlines()[0]))
+                leg.perception_params(perception or PerceptionParams())
+            except ValidationError as exc:
+                found.append(((i, "perception"), validation_message(exc)))
         return found
 
 

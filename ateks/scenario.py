@@ -27,6 +27,7 @@ from ateks.files.yamlsource import (
     referenced_file,
     validate,
     validation_diagnostics,
+    validation_message,
 )
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionPlan
@@ -235,13 +236,20 @@ def check_scenario_document(
         raise InputError(problems)
     planner = plan = None
     nodes = world.nodes
+    perception = None
+    try:
+        perception = PerceptionParams.model_validate(
+            {**PerceptionParams().model_dump(), **spec.perception}
+        )
+    except ValidationError as exc:
+        problems.append(doc.diagnostic(("perception",), validation_message(exc)))
     if spec.goal is not None:
         planner, plan = _planned(doc, spec, world)
         mission = MissionPlan(legs=planner.last.legs)
         nodes = plan.nodes
     else:
         mission = MissionPlan(legs=spec.mission)
-        for (index, key), message in mission.problems(world):
+        for (index, key), message in mission.problems(world, perception):
             problems.append(doc.diagnostic(("mission", index, key), message))
     problems.extend(_leg_params_problems(doc, mission, chart))
     problems.extend(_leg_target_problems(doc, mission, chart))
@@ -257,12 +265,6 @@ def check_scenario_document(
             problems.append(doc.diagnostic(("mission", index, "kind"),
                             f"chart {chart.name!r} routes no {leg.event()!r}: no state can fly a "
                             f"{leg.kind!r} leg"))  # fmt: skip
-    try:
-        perception = PerceptionParams.model_validate(
-            {**PerceptionParams().model_dump(), **spec.perception}
-        )
-    except ValueError as exc:
-        problems.append(doc.diagnostic(("perception",), str(exc).splitlines()[0]))
     problems.extend(timeline_problems(doc, spec.events, chart))
     sonar_names = [mount.name for mount in spec.sim.sonar.mounts]
     for index, key, message in fault_problems(spec.faults, world, sonar_names):
@@ -272,6 +274,8 @@ def check_scenario_document(
             doc.diagnostic(("start", "node"), f"no node {spec.start.node!r} in the world")
         )
     problems.extend(_people_problems(doc, spec.people, world, nodes))
+    if spec.start.node is None or spec.start.node in nodes:
+        problems.extend(_start_problems(doc, spec, world, nodes))
     if problems:
         raise InputError(problems)
     start = _start_pose(spec, nodes)
@@ -307,6 +311,28 @@ def _people_problems(doc: YamlDocument, people: list[PersonSpec], world: WorldFi
                 problems.append(doc.diagnostic(where, f"[{point[0]:g}, {point[1]:g}] is inside {label} "
                                 f"or nearer to it than the person's radius ({person.radius:g} m)"))  # fmt: skip
     return problems
+
+
+def _start_problems(doc: YamlDocument, spec: ScenarioFile, world: WorldFile,
+                    nodes: Mapping[str, tuple[float, float]]) -> list:  # fmt: skip
+    """The chair starts inside the walls' outline, its footprint clear of every wall and obstacle
+    it would collide with: otherwise the run is a collision at 0 s."""
+    start, chair = _start_pose(spec, nodes), spec.sim.chair
+    where = ("start", "node") if spec.start.node is not None else ("start",)
+    corners = np.array([point for wall in world.walls for point in wall.points], float).reshape(-1, 2)
+    if len(corners):
+        (x0, y0), (x1, y1) = corners.min(axis=0), corners.max(axis=0)
+        if not (x0 <= start.x <= x1 and y0 <= start.y <= y1):
+            return [doc.diagnostic(where, f"the start ({start.x:g}, {start.y:g}) is outside the "
+                                   f"building (its walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})")]  # fmt: skip
+    obstacles = compile_obstacles(world)
+    hit = obstacles.overlapped_by(start.x, start.y, start.theta, chair.length, chair.width, chair.height)
+    if not len(hit):
+        return []
+    names = ", ".join(dict.fromkeys(obstacles.labels[k] for k in hit))
+    return [doc.diagnostic(where, f"the chair's {chair.length:g} x {chair.width:g} m footprint at "
+                           f"({start.x:g}, {start.y:g}, {spec.start.theta_deg:g} deg) overlaps {names}: "
+                           "the run would start in a collision")]  # fmt: skip
 
 
 def _start_pose(spec: ScenarioFile, nodes: Mapping[str, tuple[float, float]]) -> Pose2D:

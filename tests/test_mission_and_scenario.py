@@ -191,3 +191,78 @@ def test_replacing_the_rest_of_a_mission_keeps_the_legs_flown():
     cursor.replace_rest([Leg(kind="move_in_room", node=1)])
     assert [leg.node for leg in cursor.plan.legs] == [None, "2", "1"]
     assert cursor.current.node == "2" and cursor.advance().node == "1" and cursor.advance() is None
+
+
+@pytest.mark.parametrize(("start", "expected"), [
+    ({"x": 4.0, "y": 6.0, "theta_deg": 0}, "overlaps wall 'corridor-south': the run would start in a collision"),
+    ({"x": 0.6, "y": 4.5}, "overlaps wall 'outer', box 'cabinet-a'"),
+    ({"x": 40.0, "y": 6.0}, "is outside the building (its walls span x 0..24, y 0..14)"),
+])  # fmt: skip
+def test_a_start_in_a_wall_a_box_or_outside_the_building_is_refused_where_it_is_written(tmp_path, start, expected):
+    path = write_scenario(tmp_path, [{"kind": "turn", "heading_deg": 90}], start=start)
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    [diagnostic] = caught.value.diagnostics
+    assert diagnostic.path == "start" and expected in diagnostic.message
+    assert '"start"' in path.read_text().splitlines()[diagnostic.line - 1]
+
+
+def test_a_start_node_inside_a_box_is_refused_at_the_node_and_a_clear_one_is_not(tmp_path):
+    world = tmp_path / "world.yaml"
+    world.write_text(TEKNOPARK.read_text().replace("nodes:\n", "nodes:\n  in-cabinet: [0.45, 4.5]\n  beside: [1.2, 4.5]\n"))
+    lines = {"name": "s", "world": str(world), "chart": str(CHART), "start": {"node": "in-cabinet"},
+             "mission": [{"kind": "turn", "heading_deg": 90}]}  # fmt: skip
+    path = tmp_path / "scenario.yaml"
+    path.write_text(json.dumps(lines, indent=2))
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    [diagnostic] = caught.value.diagnostics
+    assert diagnostic.path == "start.node" and "box 'cabinet-a'" in diagnostic.message
+    path.write_text(json.dumps({**lines, "start": {"node": "beside", "theta_deg": 90}}, indent=2))
+    assert load_scenario(path, paper_registry()).start.x == 1.2
+
+
+@pytest.mark.parametrize(("perception", "expected"), [
+    ({"cell_ux": 0.0001, "cell_uy": 0.0001}, "the grid (grid_rx, grid_ry, cell_ux, cell_uy) has 40000 x 40000 cells"),
+    ({"near_cell": 0.0001}, "the near field (near_extent_x, near_extent_y, near_cell) has 25000 x 30000 cells"),
+    ({"sector_angle_deg": 0.01}, "sector_angle_deg 0.01 makes 18000 sectors, more than 3600"),
+    ({"near_cell": -1, "alpha": 0}, "alpha: Input should be greater than or equal to 1; near_cell: Input should be greater than 0"),
+])  # fmt: skip
+def test_perception_that_would_allocate_without_end_is_refused_at_check_time(tmp_path, perception, expected):
+    path = write_scenario(tmp_path, [{"kind": "turn", "heading_deg": 90}], perception=perception)
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    [diagnostic] = caught.value.diagnostics
+    assert diagnostic.path == "perception" and expected in diagnostic.message
+
+
+def test_a_legs_perception_is_bounded_on_top_of_the_scenarios_own(tmp_path):
+    """A leg's near field of 200 m is 4,000 x 60 cells on the defaults, but 10,000 x 150 on a
+    scenario whose near cell is 2 cm: what the leg flies with is what is bounded."""
+    mission = [{"kind": "turn", "heading_deg": 90, "perception": {"near_extent_x": 200}}]
+    assert load_scenario(write_scenario(tmp_path, mission), paper_registry())
+    path = write_scenario(tmp_path, mission, perception={"near_cell": 0.02})
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    [diagnostic] = caught.value.diagnostics
+    assert diagnostic.path == "mission.0.perception" and "10000 x 150 cells" in diagnostic.message
+
+
+@pytest.mark.parametrize(("sim", "where"), [
+    ({"sonar": {"mounts": []}}, "sim.sonar.mounts"),
+    ({"sonar": {"mounts": [{"name": "front", "x": 1e300, "y": 0, "yaw_deg": 0}]}}, "sim.sonar.mounts.0.x"),
+    ({"positioning": {"sigma_xy": 1e300}}, "sim.positioning.sigma_xy"),
+    ({"positioning": {"sigma_theta_deg": 720}}, "sim.positioning.sigma_theta_deg"),
+])  # fmt: skip
+def test_a_sensor_spec_that_would_fail_mid_run_is_refused_at_check_time(tmp_path, sim, where):
+    path = write_scenario(tmp_path, [{"kind": "turn", "heading_deg": 90}], sim=sim)
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    assert [d.path for d in caught.value.diagnostics] == [where]
+
+
+def test_a_ring_of_one_sonar_is_a_chair_that_flies(tmp_path):
+    ring = {"sonar": {"mounts": [{"name": "front", "x": 0.55, "y": 0, "yaw_deg": 0}]}}
+    scenario = load_scenario(write_scenario(tmp_path, [{"kind": "turn", "heading_deg": 90}], sim=ring),
+                             paper_registry())  # fmt: skip
+    assert [m.name for m in scenario.spec.sim.sonar.mounts] == ["front"]

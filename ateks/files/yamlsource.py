@@ -304,6 +304,17 @@ def validation_diagnostics(
     return sorted(diagnostics, key=lambda d: (d.line, d.column))
 
 
+def validation_message(exc: ValidationError) -> str:
+    """Every error of a pydantic validation on one line, each with the key it is about: for a
+    value checked after its file was read (a leg's perception overrides on the defaults)."""
+    problems = []
+    for error in exc.errors(include_url=False):
+        where = ".".join(str(part) for part in error["loc"])
+        message = error["msg"].removeprefix("Value error, ")
+        problems.append(f"{where}: {message}" if where else message)
+    return "; ".join(problems)
+
+
 def _written(doc: YamlDocument, loc: Loc, *, missing: bool) -> Loc:
     """An error's path as the file writes it: pydantic's union tags (``str``, a discriminator's
     tag) left out, a missing key kept."""

@@ -6,6 +6,12 @@ import math
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+#: The most cells a perception grid (the paper's occupancy grid, the near field) may have, and
+#: the most sectors: each is rebuilt every tick, so a typo in a cell size must not become an
+#: allocation that never ends.
+MAX_GRID_CELLS = 1_000_000
+MAX_SECTORS = 3600
+
 
 class PerceptionParams(BaseModel):
     """Frozen, overridable per behavior from a mission file; defaults are the paper's Table III."""
@@ -60,6 +66,13 @@ class PerceptionParams(BaseModel):
                 raise ValueError(f"{name} must span a whole number of cells")
         if abs(180.0 / self.sector_angle_deg - round(180.0 / self.sector_angle_deg)) > 1e-9:
             raise ValueError("sector_angle_deg must divide 180 degrees")
+        if self.sector_count > MAX_SECTORS:
+            raise ValueError(f"sector_angle_deg {self.sector_angle_deg:g} makes {self.sector_count} "
+                             f"sectors, more than {MAX_SECTORS}")  # fmt: skip
+        for name, (a, b) in (("grid (grid_rx, grid_ry, cell_ux, cell_uy)", self.grid_shape),
+                             ("near field (near_extent_x, near_extent_y, near_cell)", self.near_shape)):
+            if a * b > MAX_GRID_CELLS:
+                raise ValueError(f"the {name} has {a} x {b} cells, more than {MAX_GRID_CELLS:,}")
         if self.height_cut <= self.floor_cut:
             raise ValueError("height_cut must be above floor_cut")
         return self

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ateks.geometry import footprint_circle_gap
 from ateks.sim.world import WorldFile, door_wall_cuts
 
 RECT, CIRCLE = 0, 1
@@ -57,6 +58,32 @@ class Obstacles:
         local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
         c, s = self.cos[k], self.sin[k]
         return local @ np.array([[c, s], [-s, c]]) + self.center[k]
+
+    def overlapped_by(self, x: float, y: float, theta: float, length: float, width: float,
+                      below: float) -> np.ndarray:  # fmt: skip
+        """Indices of the primitives reaching lower than ``below`` that a ``length`` x ``width``
+        footprint at (x, y, theta) overlaps (the separating-axis test; touching is no overlap):
+        where a chair placed there would start in a collision."""
+        c, s = math.cos(theta), math.sin(theta)
+        hx, hy = length / 2, width / 2
+        chair = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]]) @ np.array([[c, s], [-s, c]]) + (x, y)
+        low = self.z[:, 0] < below
+        rects = np.flatnonzero(low & (self.kind == RECT))
+        circles = np.flatnonzero(low & (self.kind == CIRCLE))
+        rx, ry = self.cos[rects], self.sin[rects]
+        local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], float)
+        corners = (self.center[rects, None, :]
+                   + local[None, :, :1] * self.half[rects, None, :1] * np.stack((rx, ry), -1)[:, None, :]
+                   + local[None, :, 1:] * self.half[rects, None, 1:] * np.stack((-ry, rx), -1)[:, None, :])  # fmt: skip
+        axes = np.stack((np.broadcast_to((c, s), (len(rects), 2)), np.broadcast_to((-s, c), (len(rects), 2)),
+                         np.stack((rx, ry), -1), np.stack((-ry, rx), -1)), axis=1)  # (K, 4, 2)  # fmt: skip
+        theirs = np.einsum("kcd,kad->kac", corners, axes)
+        ours = np.einsum("cd,kad->kac", chair, axes)
+        apart = (ours.max(-1) <= theirs.min(-1)) | (theirs.max(-1) <= ours.min(-1))
+        hit = rects[~apart.any(axis=1)]
+        gaps = footprint_circle_gap(x, y, theta, self.center[circles, 0], self.center[circles, 1],
+                                    self.half[circles, 0], length, width)  # fmt: skip
+        return np.sort(np.concatenate((hit, circles[np.asarray(gaps) < 0])))
 
 
 class _Builder:

@@ -14,8 +14,8 @@ class PositioningSpec(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     rate_hz: float = Field(10.0, gt=0, description="fixes per second")
-    sigma_xy: float = Field(0.02, ge=0, description="position noise per axis [m]")
-    sigma_theta_deg: float = Field(0.5, ge=0, description="heading noise [deg]")
+    sigma_xy: float = Field(0.02, ge=0, le=10, description="position noise per axis [m]")
+    sigma_theta_deg: float = Field(0.5, ge=0, le=180, description="heading noise [deg]")
 
 
 class Positioning:

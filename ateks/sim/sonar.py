@@ -11,7 +11,7 @@ import math
 
 import numba
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from ateks.geometry import Pose2D, parent_xy
 from ateks.sim.obstacles import SONAR_VISIBLE, Obstacles
@@ -23,9 +23,9 @@ class SonarMount(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    name: str
-    x: float
-    y: float
+    name: str = Field(min_length=1, max_length=100)
+    x: float = Field(ge=-5, le=5, description="[m], robot frame")
+    y: float = Field(ge=-5, le=5, description="[m], robot frame")
     yaw_deg: float = Field(ge=-180, le=180)
 
 
@@ -49,7 +49,7 @@ class SonarSpec(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    mounts: tuple[SonarMount, ...] = DEFAULT_RING
+    mounts: tuple[SonarMount, ...] = Field(DEFAULT_RING, max_length=64, description="the ring: at least one sonar")
     height: float = Field(0.4, gt=0, description="height the sonars listen at [m]")
     cone_deg: float = Field(20.0, gt=0, lt=90)
     sub_rays: int = Field(5, ge=5, le=64)
@@ -61,6 +61,13 @@ class SonarSpec(BaseModel):
     specular_limit_deg: float | None = Field(
         None, gt=0, le=90, description="incidence beyond which a sub-ray's echo is lost"
     )
+
+    @field_validator("mounts")
+    @classmethod
+    def _not_empty(cls, mounts: tuple[SonarMount, ...]) -> tuple[SonarMount, ...]:
+        if not mounts:
+            raise ValueError("a sonar ring needs at least one sonar")
+        return mounts
 
     @model_validator(mode="after")
     def _names_unique(self) -> SonarSpec:

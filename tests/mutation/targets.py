@@ -16,6 +16,8 @@ GROUPS = {
     "people": "ateks/sim/people.py",
     "behaviors": "behaviors/*.py",
     "ros": "ateks/ros/*.py",
+    "scenario": "ateks/scenario.py",
+    "obstacles": "ateks/sim/obstacles.py",
 }
 
 _CHART = ["tests/chart/test_expr.py", "tests/chart/test_language_errors.py",
@@ -47,6 +49,10 @@ TESTS = {
     "people": ["tests/sim/test_people.py", "tests/behaviors/test_yield_to_people.py"],
     "ros": ["tests/ros/test_messages.py", "tests/ros/test_bag_out.py", "tests/ros/test_cli_bag.py",
             "tests/ros/test_replay.py"],
+    "scenario": ["tests/test_mission_and_scenario.py", "tests/test_hostile_inputs.py",
+                 "tests/test_scenario_events.py", "tests/test_faults.py", "tests/sim/test_people.py"],
+    "obstacles": ["tests/sim/test_obstacles.py", "tests/sim/test_world_files.py",
+                  "tests/test_mission_and_scenario.py", "tests/sim/test_sensors.py"],
     "ateks/cli/replay.py": ["tests/ros/test_cli_bag.py", "tests/ros/test_replay.py"],
     "behaviors": ["tests/behaviors", "tests/test_docs.py"],
     "behaviors/yield_to_people.py": ["tests/behaviors/test_yield_to_people.py", "tests/test_docs.py"],
