@@ -59,6 +59,9 @@ class Leg(BaseModel):
     profile: Profile | None = Field(
         None, description="profile of this leg's behaviors: default or paper (default: the run's)"
     )
+    stop: bool = Field(
+        False, description="the plan stops the chair at this leg's end: metrics judge the hand-over out of it by no speed ratio"
+    )
 
     @model_validator(mode="after")
     def _one_turn_spec(self) -> Leg:

@@ -80,12 +80,14 @@ class _History:
     intervals: list[StateInterval] = field(default_factory=list)
     data_changes: list[DataChange] = field(default_factory=list)
     people: list[np.ndarray] = field(default_factory=list)
+    legs: list = field(default_factory=list)
 
     def add(self, tick: TickRecord) -> None:
         t, e = tick.true_pose, tick.pose_estimate
         self.rows.append((tick.time, t.x, t.y, t.theta, e.x, e.y, e.theta, tick.v_cmd, tick.w_cmd,
                           tick.measured_v, tick.measured_w))  # fmt: skip
         self.drivers.append(tick.driver)
+        self.legs.append(tick.leg)
         if tick.people is not None:
             self.people.append(tick.people)
 
@@ -584,4 +586,5 @@ class Runner:
             data=dict(self._data),
             data_changes=list(self._history.data_changes),
             chart_seconds=self._chart_seconds,
+            legs=list(self._history.legs),
         )

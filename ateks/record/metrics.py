@@ -21,11 +21,6 @@ from ateks.sim.world import WorldFile, object_faces
 MOVING = 0.1
 #: The window after a hand-over in which the lowest commanded speed is read [s].
 RATIO_WINDOW = 0.5
-#: Below this commanded speed the chair is stood still [m/s].
-STANDSTILL = 0.02
-#: A hand-over is into a stop when the chair is stood still before it has been commanded this far
-#: after it: the next state stops it on purpose (a turn in place, a control point to align at) [m].
-STOP_DISTANCE = 1.0
 #: Corridor figures are read after this much of the corridor leg, once the chair has settled [m].
 SETTLING = 2.0
 #: The stretch of travel over which "at most one swing of w" is read [m].
@@ -39,8 +34,9 @@ SWING = 0.01
 class Transition:
     """A hand-over between mission states while the chair moves: ``speed_ratio`` is the lowest
     commanded v within ``RATIO_WINDOW`` after it over v just before (1: no speed lost, as the
-    paper's Fig. 10 and 13 claim); ``stop`` when the chair stands still within ``STOP_DISTANCE``
-    after it (the next state stops it: a turn in place, a control point to align at)."""
+    paper's Fig. 10 and 13 claim); ``stop`` when the mission plan stops the chair there (into a
+    parking, or out of a leg whose plan says ``stop: true``), decided from the plan and never
+    from what the chair did: every other hand-over is judged by its ``speed_ratio``."""
 
     time: float
     source: str
@@ -125,7 +121,7 @@ def compute_metrics(result: RunResult, world: WorldFile, chart: Chart, *, wall_t
         if len(inside):
             reached[name] = round(float(t[inside[0]]), 2)
     path = float(np.hypot(steps[:, 0], steps[:, 1]).sum()) if len(steps) else 0.0
-    transitions = moving_transitions(result, mission_leaves(chart))
+    transitions = moving_transitions(result, mission_leaves(chart), parking_states)
     contacts = {"count": len(result.contacts)}
     if result.contacts:
         first = result.contacts[0]
@@ -198,9 +194,11 @@ def min_clearance(pose: np.ndarray, world: WorldFile, footprint: tuple[float, fl
     return best
 
 
-def moving_transitions(result: RunResult, leaves: set[str]) -> list[Transition]:
+def moving_transitions(result: RunResult, leaves: set[str],
+                       parking_states: tuple[str, ...] = ("parking",)) -> list[Transition]:  # fmt: skip
     """Every hand-over between mission states while the chair moves (a Turn that stops the chair
-    included), with the speed kept through the half second after it."""
+    included), with the speed kept through the half second after it, and whether the plan stops
+    the chair there (``Transition.stop``)."""
     intervals = sorted((i for i in result.intervals if i.state in leaves and i.end > i.start),
                        key=lambda i: i.start)  # fmt: skip
     found = []
@@ -214,17 +212,21 @@ def moving_transitions(result: RunResult, leaves: set[str]) -> list[Transition]:
             continue
         window = (result.time >= after.start - 1e-9) & (result.time <= after.start + RATIO_WINDOW + 1e-9)
         lowest = float(v[window].min())
-        stops = _stands_still_within(result.time[k:], v[k:], STOP_DISTANCE)
         found.append(Transition(round(after.start, 2), before.state, after.state, v_before,
-                                max(lowest, 0.0) / v_before, stops))  # fmt: skip
+                                max(lowest, 0.0) / v_before, _planned_stop(result, k, after.state,
+                                                                           parking_states)))  # fmt: skip
     return found
 
 
-def _stands_still_within(time: np.ndarray, v: np.ndarray, distance: float) -> bool:
-    """The commanded speed drops under STANDSTILL before the chair is commanded ``distance``."""
-    travelled = np.concatenate(([0.0], np.cumsum(np.abs(v[:-1]) * np.diff(time))))
-    still = np.flatnonzero(np.abs(v) < STANDSTILL)
-    return bool(len(still)) and bool(travelled[still[0]] <= distance)
+def _planned_stop(result: RunResult, k: int, target: str, parking_states: tuple[str, ...]) -> bool:
+    """The plan stops the chair at the hand-over of tick ``k``: into a parking, or out of a leg
+    whose plan says ``stop``."""
+    if target in parking_states:
+        return True
+    if len(result.legs) <= k:
+        return False
+    ending = result.legs[k - 1]
+    return ending is not None and ending is not result.legs[k] and ending.stop
 
 
 def corridor_quality(result: RunResult, world: WorldFile, states: tuple[str, ...]) -> dict:

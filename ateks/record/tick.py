@@ -91,6 +91,8 @@ class RunResult:
     people: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 2)))
     #: Contacts of people who walked into the chair (``contacts`` holds the chair's own).
     person_contacts: list[Contact] = field(default_factory=list)
+    #: The mission leg in effect at each tick (None before Decide picked the first).
+    legs: list[Leg | None] = field(default_factory=list)
 
 
 class Recorder(Protocol):
