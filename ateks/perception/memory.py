@@ -3,8 +3,11 @@
 Not in the paper. The Kinect sees 57 degrees ahead and nothing nearer than about 0.8 m, and sonar
 cones are narrow at short range, so an obstacle the chair is turning past vanishes from every
 sensor just when its corner is closest. The memory keeps the fine near-field cells of recent frames
-in the world frame for ``memory_seconds`` (or the ``seconds`` it is made with); cells that fall inside the part of the view where the
-Kinect would see them again, and do not show up, are forgotten at once (free-space carving).
+in the world frame for ``memory_seconds`` (or the ``seconds`` it is made with), and those within
+``reach`` of the chair's centre whatever their age: a chair beside a table top it saw on the way
+in cannot see it again that close, however long it stands or turns there. Cells that fall inside
+the part of the view where the Kinect would see them again, and do not show up, are forgotten at
+once (free-space carving).
 """
 
 from __future__ import annotations
@@ -32,13 +35,14 @@ class NearFieldMemory:
         self.points = np.zeros((0, 2))
         self.seen = np.zeros(0)
 
-    def update(self, time: float, pose: Pose2D, near_robot: np.ndarray) -> None:
-        """Add this frame's near-field cells (robot frame); forget stale and carved-out ones."""
+    def update(self, time: float, pose: Pose2D, near_robot: np.ndarray, reach: float = 0.0) -> None:
+        """Add this frame's near-field cells (robot frame); forget stale and carved-out ones,
+        keeping the stale ones within ``reach`` of the chair's centre."""
         self.keys, self.points, self.seen = _remember(
             self.keys, self.points, self.seen, time - self.seconds, pose.x, pose.y,
             math.cos(pose.theta), math.sin(pose.theta), self.mount.x, self.mount.y,
             self.visible_from, self.half_fov, self.params.near_extent_x,
-            np.asarray(near_robot, float).reshape(-1, 2), self.params.near_cell, time,
+            np.asarray(near_robot, float).reshape(-1, 2), self.params.near_cell, time, reach,
         )  # fmt: skip
 
     def forget_near(self, centres: np.ndarray, radii: np.ndarray) -> None:
@@ -57,16 +61,17 @@ class NearFieldMemory:
 
 @numba.njit(cache=True, nogil=True)
 def _remember(keys, points, seen, oldest, x, y, c, s, mount_x, mount_y, visible_from, half_fov,
-              extent_x, near_robot, cell, time):  # fmt: skip
-    """One update: the cells kept (seen since ``oldest`` and not in view, where the Kinect would
-    see them again), then this frame's cells, each once (key order), with their first point.
+              extent_x, near_robot, cell, time, reach):  # fmt: skip
+    """One update: the cells kept (seen since ``oldest`` or within ``reach`` of the chair at
+    (x, y), and not in view, where the Kinect would see them again), then this frame's cells,
+    each once (key order), with their first point.
 
     A cell seen again moves to the end with the new time; keys are ``i * 1_000_003 + j`` of the
     world cell (i, j).
     """
     kept = np.zeros(keys.shape[0], np.bool_)
     for n in range(keys.shape[0]):
-        if seen[n] < oldest:
+        if seen[n] < oldest and math.hypot(points[n, 0] - x, points[n, 1] - y) > reach:
             continue
         local_x, local_y = local_xy(points[n, 0], points[n, 1], x, y, c, s)
         dx, dy = local_x - mount_x, local_y - mount_y

@@ -47,6 +47,9 @@ class PerceptionParams(BaseModel):
     memory_seconds: float = Field(
         4.0, ge=0, description="how long unseen obstacles are remembered [s]"
     )
+    memory_reach: float = Field(
+        1.2, ge=0, description="remembered cells this near the chair's centre are kept however old, until seen free (not in doorway legs) [m]"
+    )
     map_seconds: float = Field(
         60.0, ge=0, description="how long unseen obstacles stay in the route map [s]"
     )

@@ -30,6 +30,8 @@ _CHART = ["tests/chart/test_expr.py", "tests/chart/test_language_errors.py",
 #: Tests per source file (a file not listed takes its group's default).
 TESTS = {
     "perception": ["tests/perception", "tests/test_sensing_boundary.py", "tests/test_docs.py"],
+    "ateks/perception/memory.py": ["tests/perception", "tests/behaviors/test_hazards.py",
+                                   "tests/test_sensing_boundary.py", "tests/test_docs.py"],
     "ateks/perception/movers.py": ["tests/perception/test_movers.py",
                                    "tests/behaviors/test_yield_to_people.py"],
     "chart": _CHART,

@@ -54,6 +54,24 @@ def test_memory_keeps_what_left_the_view_and_forgets_what_is_gone():
     assert len(memory.robot_points(Pose2D())) == 0
 
 
+def test_memory_forgets_after_its_retention_time_only_what_the_chair_is_not_beside():
+    """A table top 0.3 m ahead (too close to be seen again, so never carved) stays while the chair
+    is beside it, however long; something 1.5 m to the side (beyond the reach) goes after
+    ``memory_seconds``, and the table top goes once the chair has backed away from it."""
+    memory = NearFieldMemory(P, MountPose(), math.radians(57))
+    empty, reach = np.zeros((0, 2)), P.memory_reach
+    memory.update(0.0, Pose2D(), np.array([[0.3, 0.0], [0.0, 1.5]]), reach)
+    memory.update(P.memory_seconds - 0.1, Pose2D(), empty, reach)
+    assert len(memory.points) == 2
+    memory.update(P.memory_seconds + 0.1, Pose2D(), empty, reach)
+    np.testing.assert_allclose(memory.robot_points(Pose2D()), [[0.3, 0.0]], atol=0.03)
+    memory.update(60.0, Pose2D(), empty, reach)
+    assert len(memory.points) == 1
+    backed = Pose2D(0.3 - reach - 0.05, 0.0, math.pi)  # facing away: nothing is in view
+    memory.update(60.1, backed, empty, reach)
+    assert len(memory.points) == 0
+
+
 def test_memory_forgets_after_its_retention_time():
     memory = NearFieldMemory(P, MountPose(), math.radians(57))
     memory.update(0.0, Pose2D(), np.array([[0.3, 0.0]]))  # too close to be re-seen: no carving
