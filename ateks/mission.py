@@ -75,6 +75,16 @@ class Leg(BaseModel):
             return base
         return PerceptionParams.model_validate({**base.model_dump(), **self.perception})
 
+    def memory_reach(self, base: PerceptionParams) -> float:
+        """How near the chair the Kinect's memory keeps what it saw however long ago on this leg:
+        its ``memory_reach``, but none in a doorway leg, whose jambs, seen from every distance on
+        the way in, would pile up a few centimetres into the opening. (Echoes keep their
+        retention time: each sits on its cone's axis, nearer than a slanted wall, and a turn on
+        the spot would leave a ring of them round the chair for good.)"""
+        if self.kind == "doorway_passing":
+            return 0.0
+        return float(self.perception.get("memory_reach", base.memory_reach))  # checked with the file
+
     @property
     def safety_distance(self) -> float:
         """The gap the footprint keeps on this leg: the collision check's distance, which routes

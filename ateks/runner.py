@@ -280,7 +280,8 @@ class Runner:
             except ValueError as exc:
                 raise Fault(f"localisation: {exc}") from exc
             percept = percepts.get(self.perception)
-            reach = self._memory_reach()
+            leg = self._cursor.current
+            reach = leg.memory_reach(self.perception) if leg is not None else self.perception.memory_reach
             if readings.cloud_age <= 1e-9:  # a Kinect that stopped streaming carves nothing out
                 moving = self._movers.update(readings.time, pose, percept.near_points,
                                              readings.measured_w)  # fmt: skip
@@ -325,17 +326,6 @@ class Runner:
                 return False, f"timeout: mission time limit of {self.time_limit:g} s reached"
             frame = self.plant.step(command.v, command.w)
             index += 1
-
-    def _memory_reach(self) -> float:
-        """How near the chair the Kinect's memory keeps what it saw however long ago: the leg's
-        ``memory_reach``, but none in a doorway leg, whose jambs, seen from every distance on
-        the way in, would pile up a few centimetres into the opening. Echoes keep their
-        retention time: each sits on its cone's axis, nearer than a slanted wall, and a turn on
-        the spot would leave a ring of them round the chair for good."""
-        leg = self._cursor.current
-        if leg is not None and leg.kind == "doorway_passing":
-            return 0.0
-        return (leg.perception_params(self.perception) if leg is not None else self.perception).memory_reach
 
     def _forget_movers(self) -> None:
         """What a moving track covers now was that track, not an obstacle to keep."""
