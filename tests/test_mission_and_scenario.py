@@ -266,3 +266,12 @@ def test_a_ring_of_one_sonar_is_a_chair_that_flies(tmp_path):
     scenario = load_scenario(write_scenario(tmp_path, [{"kind": "turn", "heading_deg": 90}], sim=ring),
                              paper_registry())  # fmt: skip
     assert [m.name for m in scenario.spec.sim.sonar.mounts] == ["front"]
+
+
+def test_a_legs_memory_reach_is_its_own_override_and_none_in_a_doorway():
+    from ateks.perception import PerceptionParams
+
+    base = PerceptionParams(memory_reach=0.9)
+    assert Leg(kind="turn").memory_reach(base) == 0.9
+    assert Leg(kind="move_in_room", node="2", perception={"memory_reach": 0.4}).memory_reach(base) == 0.4
+    assert Leg(kind="doorway_passing", door="door-a", perception={"memory_reach": 0.4}).memory_reach(base) == 0.0
