@@ -60,7 +60,7 @@ class Leg(BaseModel):
         None, description="profile of this leg's behaviors: default or paper (default: the run's)"
     )
     stop: bool = Field(
-        False, description="the plan stops the chair at this leg's end: metrics judge the hand-over out of it by no speed ratio"
+        False, description="the plan means the chair to stop at this leg's end: the metrics judge the hand-over out of it by no speed ratio (the behaviors do not read it)"
     )
 
     @model_validator(mode="after")

@@ -306,7 +306,7 @@ def validation_diagnostics(
 
 def validation_message(exc: ValidationError) -> str:
     """Every error of a pydantic validation on one line, each with the key it is about: for a
-    value checked after its file was read (a leg's perception overrides on the defaults)."""
+    value checked after its file was read (a leg's perception overrides on the scenario's)."""
     problems = []
     for error in exc.errors(include_url=False):
         where = ".".join(str(part) for part in error["loc"])
