@@ -42,3 +42,39 @@ def test_a_circle_counts_by_the_footprints_shape_and_only_what_reaches_below_the
     assert len(beside_corner.overlapped_by(0, 0, 0, 1.1, 0.65, 1.2)) == 0
     assert on_corner.overlapped_by(0, 0, 0, 1.1, 0.65, 1.2).tolist() == [0]
     assert table_top.overlapped_by(0, 0, 0, 1.1, 0.65, 1.2).tolist() == [1]
+
+
+def test_the_overlap_agrees_with_a_dense_sampling_of_the_footprint_for_boxes_and_circles_at_any_angle():
+    """Against an oracle that knows nothing of separating axes: points every centimetre over the
+    footprint, and the distance of each to the obstacle (``footprint_distance``, 0 inside).
+    Cases closer than 2 cm either way are left out: the sampling cannot tell them apart."""
+    from ateks.sim.raycast import footprint_distance
+
+    rng = np.random.default_rng(31)
+    u, v = np.meshgrid(np.linspace(-0.55, 0.55, 111), np.linspace(-0.325, 0.325, 66))
+    local = np.column_stack((u.ravel(), v.ravel()))
+    compared = overlapping = 0
+    for _ in range(300):
+        kind = RECT if rng.random() < 0.7 else CIRCLE
+        hx, hy = rng.uniform(0.05, 0.6, 2)
+        obstacle = primitives((kind, *rng.uniform(-1.2, 1.2, 2), hx, hx if kind == CIRCLE else hy,
+                               rng.uniform(-180, 180), 0.0))  # fmt: skip
+        x, y, theta = *rng.uniform(-0.3, 0.3, 2), rng.uniform(-math.pi, math.pi)
+        c, s = math.cos(theta), math.sin(theta)
+        points = local @ np.array([[c, s], [-s, c]]) + (x, y)
+        inside = footprint_distance(obstacle, np.array([0]), points)[:, 0]
+        gap = float(inside.min())
+        if kind == RECT:  # the box's own corners inside the footprint count too
+            corners = obstacle.rect_corners(0) - (x, y)
+            along = corners @ np.array([c, s])
+            across = corners @ np.array([-s, c])
+            depth = np.minimum(0.55 - np.abs(along), 0.325 - np.abs(across)).max()
+        else:
+            depth = -np.inf
+        if 0 < gap < 0.02 or -0.02 < depth < 0:
+            continue
+        expected = bool(gap == 0 or depth >= 0)
+        assert (len(obstacle.overlapped_by(x, y, theta, 1.1, 0.65, 1.2)) == 1) is expected, (obstacle, x, y, theta)
+        compared += 1
+        overlapping += expected
+    assert compared > 200 and 50 < overlapping < compared - 50
