@@ -34,7 +34,7 @@ from ateks.mission import Leg, MissionPlan
 from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
 from ateks.profiles import DEFAULT_PROFILE, PROFILES, Profile, profile_problems, rebind, variants
-from ateks.sim.obstacles import compile_obstacles
+from ateks.sim.obstacles import Obstacles, compile_obstacles
 from ateks.sim.people import PersonSpec, Walker, walkers_of
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.simulation import SimSpec
@@ -273,9 +273,10 @@ def check_scenario_document(
         problems.append(
             doc.diagnostic(("start", "node"), f"no node {spec.start.node!r} in the world")
         )
-    problems.extend(_people_problems(doc, spec.people, world, nodes))
+    obstacles = compile_obstacles(world)
+    problems.extend(_people_problems(doc, spec.people, obstacles, nodes))
     if spec.start.node is None or spec.start.node in nodes:
-        problems.extend(_start_problems(doc, spec, world, nodes))
+        problems.extend(_start_problems(doc, spec, world, obstacles, nodes))
     if problems:
         raise InputError(problems)
     start = _start_pose(spec, nodes)
@@ -283,13 +284,12 @@ def check_scenario_document(
     return Scenario(doc.file, spec, world, chart, mission, perception, start, planner, plan, people)
 
 
-def _people_problems(doc: YamlDocument, people: list[PersonSpec], world: WorldFile,
+def _people_problems(doc: YamlDocument, people: list[PersonSpec], obstacles: Obstacles,
                      nodes: Mapping[str, tuple[float, float]]) -> list:  # fmt: skip
     """Every route point names a node, and a person standing there clears every wall and obstacle
     that reaches as high as the person."""
     problems = []
     names = [person.name for person in people if person.name is not None]
-    obstacles = compile_obstacles(world) if people else None
     for index, person in enumerate(people):
         if person.name is not None and names.count(person.name) > 1:
             problems.append(doc.diagnostic(("people", index, "name"), f"two people are called "
@@ -313,7 +313,7 @@ def _people_problems(doc: YamlDocument, people: list[PersonSpec], world: WorldFi
     return problems
 
 
-def _start_problems(doc: YamlDocument, spec: ScenarioFile, world: WorldFile,
+def _start_problems(doc: YamlDocument, spec: ScenarioFile, world: WorldFile, obstacles: Obstacles,
                     nodes: Mapping[str, tuple[float, float]]) -> list:  # fmt: skip
     """The chair starts inside the walls' outline, its footprint clear of every wall and obstacle
     it would collide with: otherwise the run is a collision at 0 s."""
@@ -325,7 +325,6 @@ def _start_problems(doc: YamlDocument, spec: ScenarioFile, world: WorldFile,
         if not (x0 <= start.x <= x1 and y0 <= start.y <= y1):
             return [doc.diagnostic(where, f"the start ({start.x:g}, {start.y:g}) is outside the "
                                    f"building (its walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})")]  # fmt: skip
-    obstacles = compile_obstacles(world)
     hit = obstacles.overlapped_by(start.x, start.y, start.theta, chair.length, chair.width, chair.height)
     if not len(hit):
         return []

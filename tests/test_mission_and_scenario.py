@@ -193,6 +193,14 @@ def test_replacing_the_rest_of_a_mission_keeps_the_legs_flown():
     assert cursor.current.node == "2" and cursor.advance().node == "1" and cursor.advance() is None
 
 
+def refusal(path):
+    """The one diagnostic ``ateks check`` gives the scenario at ``path``."""
+    with pytest.raises(InputError) as caught:
+        load_scenario(path, paper_registry())
+    [diagnostic] = caught.value.diagnostics
+    return diagnostic
+
+
 @pytest.mark.parametrize(("start", "expected"), [
     ({"x": 4.0, "y": 6.0, "theta_deg": 0}, "overlaps wall 'corridor-south': the run would start in a collision"),
     ({"x": 0.6, "y": 4.5}, "overlaps wall 'outer', box 'cabinet-a'"),
@@ -200,9 +208,7 @@ def test_replacing_the_rest_of_a_mission_keeps_the_legs_flown():
 ])  # fmt: skip
 def test_a_start_in_a_wall_a_box_or_outside_the_building_is_refused_where_it_is_written(tmp_path, start, expected):
     path = write_scenario(tmp_path, [{"kind": "turn", "heading_deg": 90}], start=start)
-    with pytest.raises(InputError) as caught:
-        load_scenario(path, paper_registry())
-    [diagnostic] = caught.value.diagnostics
+    diagnostic = refusal(path)
     assert diagnostic.path == "start" and expected in diagnostic.message
     assert '"start"' in path.read_text().splitlines()[diagnostic.line - 1]
 
@@ -214,9 +220,7 @@ def test_a_start_node_inside_a_box_is_refused_at_the_node_and_a_clear_one_is_not
              "mission": [{"kind": "turn", "heading_deg": 90}]}  # fmt: skip
     path = tmp_path / "scenario.yaml"
     path.write_text(json.dumps(lines, indent=2))
-    with pytest.raises(InputError) as caught:
-        load_scenario(path, paper_registry())
-    [diagnostic] = caught.value.diagnostics
+    diagnostic = refusal(path)
     assert diagnostic.path == "start.node" and "box 'cabinet-a'" in diagnostic.message
     path.write_text(json.dumps({**lines, "start": {"node": "beside", "theta_deg": 90}}, indent=2))
     assert load_scenario(path, paper_registry()).start.x == 1.2
@@ -230,9 +234,7 @@ def test_a_start_node_inside_a_box_is_refused_at_the_node_and_a_clear_one_is_not
 ])  # fmt: skip
 def test_perception_that_would_allocate_without_end_is_refused_at_check_time(tmp_path, perception, expected):
     path = write_scenario(tmp_path, [{"kind": "turn", "heading_deg": 90}], perception=perception)
-    with pytest.raises(InputError) as caught:
-        load_scenario(path, paper_registry())
-    [diagnostic] = caught.value.diagnostics
+    diagnostic = refusal(path)
     assert diagnostic.path == "perception" and expected in diagnostic.message
 
 
@@ -242,9 +244,7 @@ def test_a_legs_perception_is_bounded_on_top_of_the_scenarios_own(tmp_path):
     mission = [{"kind": "turn", "heading_deg": 90, "perception": {"near_extent_x": 200}}]
     assert load_scenario(write_scenario(tmp_path, mission), paper_registry())
     path = write_scenario(tmp_path, mission, perception={"near_cell": 0.02})
-    with pytest.raises(InputError) as caught:
-        load_scenario(path, paper_registry())
-    [diagnostic] = caught.value.diagnostics
+    diagnostic = refusal(path)
     assert diagnostic.path == "mission.0.perception" and "10000 x 150 cells" in diagnostic.message
 
 

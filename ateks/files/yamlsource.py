@@ -299,8 +299,7 @@ def validation_diagnostics(
         elif error["type"] == "missing":
             diagnostics.append(doc.diagnostic(loc, "required key is missing"))
         else:
-            message = error["msg"].removeprefix("Value error, ")
-            diagnostics.append(doc.diagnostic(loc, message))
+            diagnostics.append(doc.diagnostic(loc, _message(error)))
     return sorted(diagnostics, key=lambda d: (d.line, d.column))
 
 
@@ -310,9 +309,13 @@ def validation_message(exc: ValidationError) -> str:
     problems = []
     for error in exc.errors(include_url=False):
         where = ".".join(str(part) for part in error["loc"])
-        message = error["msg"].removeprefix("Value error, ")
-        problems.append(f"{where}: {message}" if where else message)
+        problems.append(f"{where}: {_message(error)}" if where else _message(error))
     return "; ".join(problems)
+
+
+def _message(error: dict) -> str:
+    """A pydantic error's message as a diagnostic says it (a validator's own words as written)."""
+    return error["msg"].removeprefix("Value error, ")
 
 
 def _written(doc: YamlDocument, loc: Loc, *, missing: bool) -> Loc:

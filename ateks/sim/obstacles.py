@@ -16,6 +16,8 @@ from ateks.sim.world import WorldFile, door_wall_cuts
 
 RECT, CIRCLE = 0, 1
 KINECT_VISIBLE, SONAR_VISIBLE = 1, 2
+#: A rectangle's corners in units of its half extents, counter-clockwise from (+x, +y).
+_CORNERS = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
 
 
 @dataclass(frozen=True)
@@ -54,10 +56,14 @@ class Obstacles:
 
     def rect_corners(self, k: int) -> np.ndarray:
         """The four corners (4, 2) of rectangle ``k``, counter-clockwise."""
-        hx, hy = self.half[k]
-        local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
-        c, s = self.cos[k], self.sin[k]
-        return local @ np.array([[c, s], [-s, c]]) + self.center[k]
+        return self._corners(np.array([k]))[0]
+
+    def _corners(self, rects: np.ndarray) -> np.ndarray:
+        """The four corners (K, 4, 2) of each rectangle of ``rects``, counter-clockwise."""
+        local = _CORNERS[None] * self.half[rects, None, :]
+        c, s = self.cos[rects, None], self.sin[rects, None]
+        return np.stack((c * local[..., 0] - s * local[..., 1], s * local[..., 0] + c * local[..., 1]),
+                        axis=-1) + self.center[rects, None, :]  # fmt: skip
 
     def overlapped_by(self, x: float, y: float, theta: float, length: float, width: float,
                       below: float) -> np.ndarray:  # fmt: skip
@@ -65,19 +71,14 @@ class Obstacles:
         footprint at (x, y, theta) overlaps (the separating-axis test; touching is no overlap):
         where a chair placed there would start in a collision."""
         c, s = math.cos(theta), math.sin(theta)
-        hx, hy = length / 2, width / 2
-        chair = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]]) @ np.array([[c, s], [-s, c]]) + (x, y)
+        chair = _CORNERS * (length / 2, width / 2) @ np.array([[c, s], [-s, c]]) + (x, y)
         low = self.z[:, 0] < below
         rects = np.flatnonzero(low & (self.kind == RECT))
         circles = np.flatnonzero(low & (self.kind == CIRCLE))
         rx, ry = self.cos[rects], self.sin[rects]
-        local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], float)
-        corners = (self.center[rects, None, :]
-                   + local[None, :, :1] * self.half[rects, None, :1] * np.stack((rx, ry), -1)[:, None, :]
-                   + local[None, :, 1:] * self.half[rects, None, 1:] * np.stack((-ry, rx), -1)[:, None, :])  # fmt: skip
         axes = np.stack((np.broadcast_to((c, s), (len(rects), 2)), np.broadcast_to((-s, c), (len(rects), 2)),
                          np.stack((rx, ry), -1), np.stack((-ry, rx), -1)), axis=1)  # (K, 4, 2)  # fmt: skip
-        theirs = np.einsum("kcd,kad->kac", corners, axes)
+        theirs = np.einsum("kcd,kad->kac", self._corners(rects), axes)
         ours = np.einsum("cd,kad->kac", chair, axes)
         apart = (ours.max(-1) <= theirs.min(-1)) | (theirs.max(-1) <= ours.min(-1))
         hit = rects[~apart.any(axis=1)]
