@@ -12,7 +12,7 @@ the line under the chair. Until a pair has measured it, the plan's centreline st
 Pure pursuit of a carrot ``lookahead`` ahead on that line gives a smooth, non-oscillating path;
 small turn rates inside a dead band are dropped, so sensor noise does not make w chatter around
 zero. While someone sensed ahead walks toward the chair (``Observation.movers``), the carrot moves
-to the right, leaving ``keep_right`` to the wall, for ``keep_right_for`` seconds after it last saw them: people pass on the right. Something in the chair's path slows it down; the safety region handles the rest. Ends with
+to the right, leaving the leg's safety distance and ``keep_right`` more to the wall, for ``keep_right_for`` seconds after it last saw them: people pass on the right. Something in the chair's path slows it down; the safety region handles the rest. Ends with
 ``follow_corridor_accomplished`` within eps of the end.
 """
 
@@ -52,7 +52,7 @@ class CorridorParams(BaseModel):
         0.05, gt=0, le=1, description="low-pass gain of the measured angle to the walls"
     )
     keep_right: float = Field(
-        0.15, ge=0, description="room kept to the right wall while someone comes toward the chair [m]"
+        0.2, ge=0, description="room kept to the right wall beyond the leg's safety distance while someone comes toward the chair [m]"
     )
     keep_right_for: float = Field(
         5.0, ge=0, description="how long it keeps right after it last saw someone coming [s]"
@@ -120,7 +120,8 @@ class FollowCorridor(Behavior):
         return tuple(foot + ahead * direction + right)
 
     def _right_shift(self, observation: Observation) -> float:
-        """How far right of the middle to drive: as far as leaves ``keep_right`` to the wall
+        """How far right of the middle to drive: as far as leaves the leg's safety distance (the
+        safety layer stops the chair nearer the wall) and ``keep_right`` to the wall
         while someone ahead walks toward the chair and for ``keep_right_for`` after (people pass
         on the right; one who slows down to pass still has to), else 0."""
         pose = observation.pose
@@ -130,7 +131,8 @@ class FollowCorridor(Behavior):
                 self.someone_coming = observation.time
         if observation.time - self.someone_coming > self.params.keep_right_for:
             return 0.0
-        return max(0.0, (self.width - self.perception.footprint_width) / 2 - self.params.keep_right)
+        return max(0.0, (self.width - self.perception.footprint_width) / 2 - self.params.keep_right
+                             - self.context.leg.safety_distance)
 
     def _held(self, observation: Observation) -> tuple[float, float]:
         """The held centreline in this robot frame: its offset across the chair's centre and its

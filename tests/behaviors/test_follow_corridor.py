@@ -111,7 +111,20 @@ def test_keeps_right_while_someone_comes_toward_it_and_for_keep_right_for_second
 
     assert behavior._right_shift(at(0.0)) == 0.0
     assert behavior._right_shift(at(0.5, Mover(1, 7.0, 7.1, 1.0, 0.0, 0.25, True))) == 0.0  # going away
-    shift = (2.1 - 0.65) / 2 - 0.15  # teknopark's 2.1 m corridor, 0.15 m kept to the wall
+    shift = (2.1 - 0.65) / 2 - 0.25 - 0.2  # teknopark's 2.1 m corridor: the leg's 0.25 m, then 0.2 m
     assert behavior._right_shift(at(1.0, Mover(2, 7.0, 7.1, -1.0, 0.0, 0.25, True))) == pytest.approx(shift)
     assert behavior._right_shift(at(5.9)) == pytest.approx(shift)  # slowed down or out of view
     assert behavior._right_shift(at(6.1)) == 0.0
+
+
+def test_keeping_right_never_brings_the_chair_inside_the_legs_safety_distance_of_the_wall():
+    """Nearer the wall than the leg's min_distance the safety layer stops the chair: the shift
+    leaves that distance and ``keep_right`` more, whatever the leg sets."""
+    for min_distance in (0.1, 0.25, 0.5):
+        behavior = started(FollowCorridor(CorridorParams()),
+                           Leg(kind="follow_corridor", corridor="main", min_distance=min_distance))
+        coming = Mover(2, 7.0, 7.1, -1.0, 0.0, 0.25, True)
+        shift = behavior._right_shift(dataclasses.replace(observation_at(Pose2D(5.0, 7.1, 0.0)),
+                                                          movers=(coming,)))  # fmt: skip
+        gap_to_wall = 2.1 / 2 - shift - 0.65 / 2
+        assert gap_to_wall == pytest.approx(min_distance + 0.2), min_distance
