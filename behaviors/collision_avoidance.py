@@ -3,7 +3,8 @@
 In ``watch`` mode it has no opinion until a reading (Kinect, sonar, or the memories of Kinect cells
 and sonar echoes that just left every sensor) violates the active leg's minimum distance, comes
 closer ahead than that distance plus the chair's stopping distance at its measured speed, or comes
-within that distance of the footprint swept along the measured motion until the chair could stop;
+within that distance of the footprint swept along the measured motion until the chair could stop
+(a turn on the spot against the sonar echoes too);
 then it raises ``collision_imminent``. In ``avoid`` mode it overrides every mission command (a
 higher priority): it brakes, then picks the escape motion (turn, creep or back off) whose swept
 footprint keeps the most clearance (``ateks.perception.swept_clearances``, the one clearance model),
@@ -43,6 +44,9 @@ class CollisionParams(BaseModel):
         DEFAULT_MIN_DISTANCE, ge=0, description="minimum distance before the first leg [m]"
     )
     deceleration: float = Field(0.8, gt=0, description="braking the chair can count on [m/s^2]")
+    angular_deceleration: float = Field(1.6, gt=0, description="turn-rate braking the chair can count on [rad/s^2]")
+    turn_sweep_rate: float = Field(0.15, ge=0, description="turn rate above which a turn on the spot is swept against the sonar echoes too [rad/s]")
+    spot_speed: float = Field(0.05, ge=0, description="speed below which a turn is on the spot [m/s]")
     reaction_time: float = Field(0.2, ge=0, description="sensing and control latency [s]")
     clear_margin: float = Field(
         0.1, ge=0, description="extra distance ahead before handing back [m]"
@@ -86,14 +90,22 @@ class CollisionAvoidance(Behavior):
         speed = max(speed, 0.0)
         return speed * self.params.reaction_time + speed * speed / (2 * self.params.deceleration)
 
-    def _stopping_sweep(self, observation: Observation, points: np.ndarray, perception) -> float:
+    def _stopping_sweep(self, observation: Observation, seen: np.ndarray, obstacles: np.ndarray,
+                        perception) -> float:  # fmt: skip
         """Least gap of the footprint swept along the measured (v, w) until the chair could stop:
-        a corner that runs at an obstacle beside the path is caught as early as the front."""
+        a corner that runs at an obstacle beside the path is caught as early as the front. A turn
+        on the spot (slower than ``spot_speed``, faster than ``turn_sweep_rate``) is swept until
+        it could stop turning, against the sonar echoes too: beside the chair, where its corners
+        swing, only the sonar ring hears."""
+        p = self.params
         v, w = observation.measured_v, observation.measured_w
+        if abs(v) <= p.spot_speed and abs(w) > p.turn_sweep_rate:
+            horizon = p.reaction_time + abs(w) / p.angular_deceleration
+            return float(swept_clearances(obstacles, np.array([(v, w)]), horizon, perception)[0])
         if abs(v) < 1e-3:
             return np.inf
         horizon = self._stopping_distance(abs(v)) / abs(v)
-        return float(swept_clearances(points, np.array([(v, w)]), horizon, perception)[0])
+        return float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0])
 
     def _sweep_at_people(self, observation: Observation, people: np.ndarray, perception) -> float:
         """Least gap to someone walking or lost from view of the footprint swept along the
@@ -123,7 +135,7 @@ class CollisionAvoidance(Behavior):
             if observation.readings.cloud_age > self.params.kinect_stale:
                 return Command(0.0, 0.0)  # the Kinect is late or gone: brake, never drive blind
             if (clearance < minimum or ahead < minimum + stopping
-                    or self._stopping_sweep(observation, seen, perception) < minimum
+                    or self._stopping_sweep(observation, seen, obstacles, perception) < minimum
                     or self._sweep_at_people(observation, np.concatenate(people), perception) < minimum):  # fmt: skip
                 return Command(0.0, 0.0, outcome="collision_imminent")
             return None

@@ -182,3 +182,23 @@ def test_escape_mode_backs_out_straight_and_gives_up_where_reversing_comes_too_c
     assert (blocked.v, blocked.w, blocked.outcome) == (0.0, 0.0, "escape_failed")
     roomier = observe(moded("escape"), wall(-0.55 - 0.3, -0.5, -0.55 - 0.3, 0.5))  # 0.2 m left after
     assert (roomier.v, roomier.w, roomier.outcome) == (-0.1, 0.0, None)
+
+
+def test_watch_sweeps_a_turn_on_the_spot_against_what_only_the_sonar_hears():
+    """An echo 0.17 m off the left side (the leg keeps 0.12 m): standing, or turning away from
+    it, is safe; turning toward it at 0.4 rad/s swings the front-left corner to 0.11 m of it
+    before the turn could stop (0.2 s reaction, then 0.4 / 1.6 s braking): imminent."""
+    def watch(turn_rate, speed=0.0, sonar="left"):
+        observation = harness.observation_at(Pose2D(), sonar={sonar: 0.17}, measured_w=turn_rate,
+                                             measured_v=speed)  # fmt: skip
+        return moded("watch").step(observation)
+
+    assert watch(0.0) is None
+    assert watch(-0.4) is None
+    command = watch(0.4)
+    assert command is not None and command.outcome == "collision_imminent"
+    assert (command.v, command.w) == (0.0, 0.0)
+    # An arc at speed is judged as before, by what the Kinect and the memories hold ahead: an
+    # echo on a cone's axis says how near, not where, and sweeping arcs against it stalls the
+    # chair in clutter.
+    assert watch(0.4, speed=0.3, sonar="front_left") is None
