@@ -2,7 +2,8 @@
 
 In ``watch`` mode it has no opinion until a reading (Kinect, sonar, or the memories of Kinect cells
 and sonar echoes that just left every sensor) violates the active leg's minimum distance, comes
-closer ahead than that distance plus the chair's stopping distance at its measured speed, or comes
+closer ahead than that distance plus the chair's stopping distance at its measured speed (ahead:
+what the Kinect and its memory hold, and a sonar looking ahead whose echo is in the path), or comes
 within that distance of the footprint swept along the measured motion until the chair could stop
 (a turn on the spot against the sonar echoes too);
 then it raises ``collision_imminent``. In ``avoid`` mode it overrides every mission command (a
@@ -47,6 +48,7 @@ class CollisionParams(BaseModel):
     angular_deceleration: float = Field(1.6, gt=0, description="turn-rate braking the chair can count on [rad/s^2]")
     turn_sweep_rate: float = Field(0.15, ge=0, description="turn rate above which a turn on the spot is swept against the sonar echoes too [rad/s]")
     spot_speed: float = Field(0.05, ge=0, description="speed below which a turn is on the spot [m/s]")
+    ahead_sonar_deg: float = Field(40.0, ge=0, le=90, description="a sonar looking within this of straight ahead says what lies ahead where its echo is in the path [deg]")
     reaction_time: float = Field(0.2, ge=0, description="sensing and control latency [s]")
     clear_margin: float = Field(
         0.1, ge=0, description="extra distance ahead before handing back [m]"
@@ -107,6 +109,23 @@ class CollisionAvoidance(Behavior):
         horizon = self._stopping_distance(abs(v)) / abs(v)
         return float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0])
 
+    def _sonar_ahead(self, observation: Observation, perception) -> float:
+        """Gap ahead of the front to the nearest echo of a sonar that looks within
+        ``ahead_sonar_deg`` of straight ahead, where the echo's axis point lies in the chair's
+        path: such a cone (the SMO15's is 20 degrees) stays inside the footprint's width for
+        metres, so its echo is something in the way."""
+        ranges = observation.readings.sonar
+        mounts = observation.percepts.sonar_mounts
+        forward = (np.abs(mounts[:, 2]) <= math.radians(self.params.ahead_sonar_deg)) & np.isfinite(ranges)
+        if not forward.any():
+            return math.inf
+        m, r = mounts[forward], ranges[forward]
+        x = m[:, 0] + r * np.cos(m[:, 2])
+        y = m[:, 1] + r * np.sin(m[:, 2])
+        front = perception.footprint_length / 2
+        inside = (np.abs(y) <= perception.footprint_width / 2) & (x >= front)
+        return float((x[inside] - front).min()) if inside.any() else math.inf
+
     def _sweep_at_people(self, observation: Observation, people: np.ndarray, perception) -> float:
         """Least gap to someone walking or lost from view of the footprint swept along the
         measured (v, w) for ``horizon`` seconds: a turn in place swings the corners, and beside
@@ -127,8 +146,10 @@ class CollisionAvoidance(Behavior):
         obstacles = np.concatenate((seen, percept.sonar_points))
         clearance = min(footprint_clearance(obstacles, perception)[0], percept.clearance)
         # A sonar echo is placed on its cone's axis, so it says how near, not where: it counts
-        # for the clearance all round, but only the Kinect and its memory say what lies ahead.
-        ahead = min(footprint_clearance(seen, perception)[1], percept.kinect_ahead)
+        # for the clearance all round, but what lies ahead only the Kinect, its memory and a
+        # sonar looking straight ahead say (nearer than 0.8 m the Kinect sees nothing).
+        ahead = min(footprint_clearance(seen, perception)[1], percept.kinect_ahead,
+                    self._sonar_ahead(observation, perception))  # fmt: skip
         minimum = self._min_distance()
         stopping = self._stopping_distance(observation.measured_v)
         if self.params.mode == "watch":

@@ -202,3 +202,19 @@ def test_watch_sweeps_a_turn_on_the_spot_against_what_only_the_sonar_hears():
     # echo on a cone's axis says how near, not where, and sweeping arcs against it stalls the
     # chair in clutter.
     assert watch(0.4, speed=0.3, sonar="front_left") is None
+
+
+def test_a_sonar_looking_ahead_says_what_lies_in_the_path_where_the_kinect_is_blind():
+    """Nearer than 0.8 m the Kinect sees nothing. An echo 0.18 m ahead of the front, on the front
+    sonar's axis, is in the path: at 0.25 m/s the chair needs the leg's 0.12 m and 0.09 m to stop,
+    so it is imminent; standing, 0.18 m is enough. The front-left sonar's echo 0.16 m out lies
+    just beside the path (0.34 m left of the axis, 0.13 m ahead of the front), and counts only
+    all round, where 0.13 m is enough."""
+    def watch(sonar, echo, speed):
+        observation = harness.observation_at(Pose2D(), sonar={sonar: echo}, measured_v=speed)
+        return moded("watch").step(observation)
+
+    command = watch("front", 0.18, 0.25)
+    assert command is not None and command.outcome == "collision_imminent"
+    assert watch("front", 0.18, 0.0) is None
+    assert watch("front_left", 0.16, 0.25) is None
