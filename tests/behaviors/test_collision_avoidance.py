@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import numpy as np
@@ -7,6 +8,7 @@ from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionPar
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.perception import PerceptionParams, swept_clearances
+from ateks.perception.movers import Mover
 from ateks.sim.world import WorldFile
 from tests.behaviors import harness
 from tests.behaviors.conftest import assert_within_limits
@@ -218,3 +220,23 @@ def test_a_sonar_looking_ahead_says_what_lies_in_the_path_where_the_kinect_is_bl
     assert command is not None and command.outcome == "collision_imminent"
     assert watch("front", 0.18, 0.0) is None
     assert watch("front_left", 0.16, 0.25) is None
+
+
+def test_avoid_backs_straight_away_from_someone_walking_at_the_chair_or_stands_where_it_cannot():
+    """Someone walking at the chair: it never turns and never moves toward them. It reverses
+    from one coming at its front and creeps forward from one coming up behind, while a second
+    of that keeps half the leg's 0.12 m; with a wall 0.12 m behind it stands, 0.2 m behind it
+    still backs off. Someone walking away is only someone near: it stands."""
+    def avoid(mover, behind=None):
+        remembered = None if behind is None else wall(-0.55 - behind, -0.5, -0.55 - behind, 0.5)
+        observation = dataclasses.replace(harness.observation_at(Pose2D(), remembered=remembered),
+                                          movers=(mover,))  # fmt: skip
+        command = moded("avoid").step(observation)
+        return command.v, command.w
+
+    coming = Mover(1, 2.0, 0.0, -1.0, 0.0, 0.25, True, True)
+    assert avoid(coming) == (-0.1, 0.0)
+    assert avoid(Mover(2, -2.0, 0.0, 1.0, 0.0, 0.25, True, True)) == (0.1, 0.0)
+    assert avoid(coming, behind=0.2) == (-0.1, 0.0)
+    assert avoid(coming, behind=0.12) == (0.0, 0.0)
+    assert avoid(Mover(3, 2.0, 0.0, 1.0, 0.0, 0.25, True, True)) == (0.0, 0.0)
