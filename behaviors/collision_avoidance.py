@@ -28,7 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception, limit
 from ateks.mission import DEFAULT_MIN_DISTANCE
-from ateks.perception import footprint_clearance, swept_clearances
+from ateks.perception import footprint_clearance, sonar_points, swept_clearances
 from ateks.perception.movers import Mover
 
 #: Seconds ahead at which someone walking counts where they will be (``Observation.predicted_movers``).
@@ -114,17 +114,10 @@ class CollisionAvoidance(Behavior):
         ``ahead_sonar_deg`` of straight ahead, where the echo's axis point lies in the chair's
         path: such a cone (the SMO15's is 20 degrees) stays inside the footprint's width for
         metres, so its echo is something in the way."""
-        ranges = observation.readings.sonar
         mounts = observation.percepts.sonar_mounts
-        forward = (np.abs(mounts[:, 2]) <= math.radians(self.params.ahead_sonar_deg)) & np.isfinite(ranges)
-        if not forward.any():
-            return math.inf
-        m, r = mounts[forward], ranges[forward]
-        x = m[:, 0] + r * np.cos(m[:, 2])
-        y = m[:, 1] + r * np.sin(m[:, 2])
-        front = perception.footprint_length / 2
-        inside = (np.abs(y) <= perception.footprint_width / 2) & (x >= front)
-        return float((x[inside] - front).min()) if inside.any() else math.inf
+        forward = np.abs(mounts[:, 2]) <= math.radians(self.params.ahead_sonar_deg)
+        points, _ = sonar_points(observation.readings.sonar[forward], mounts[forward])
+        return footprint_clearance(points, perception)[1]
 
     def _sweep_at_people(self, observation: Observation, people: np.ndarray, perception) -> float:
         """Least gap to someone walking or lost from view of the footprint swept along the

@@ -78,6 +78,9 @@ class FollowCorridor(Behavior):
         self.ux, self.uy = dx / self.length, dy / self.length
         self.width = plan.corridors[leg.corridor].width
         self.perception = leg_perception(context)
+        # Nearer the wall than the leg's safety distance the safety layer stops the chair.
+        self.right_lane = max(0.0, (self.width - self.perception.footprint_width) / 2
+                              - self.params.keep_right - leg.safety_distance)  # fmt: skip
         names = context.sonar_names
         self.pairs = [(names.index(a), names.index(b)) for a, b in SIDE_PAIRS
                       if a in names and b in names]  # fmt: skip
@@ -131,8 +134,7 @@ class FollowCorridor(Behavior):
                 self.someone_coming = observation.time
         if observation.time - self.someone_coming > self.params.keep_right_for:
             return 0.0
-        return max(0.0, (self.width - self.perception.footprint_width) / 2 - self.params.keep_right
-                             - self.context.leg.safety_distance)
+        return self.right_lane
 
     def _held(self, observation: Observation) -> tuple[float, float]:
         """The held centreline in this robot frame: its offset across the chair's centre and its
