@@ -50,6 +50,14 @@ NEIGHBOURHOOD = 4.0
 CHAIR_BERTH = 0.4
 #: The chair's neighbour type in ORCA (the walkers are 0, 1, 2, ...).
 CHAIR = 1_000_000
+#: How long a reactive walker stands held up beside the chair before it turns back [s]: ORCA
+#: alone stands for good before a chair that fills a corridor, and so does the chair, which
+#: waits for it to pass; someone held up by a wheelchair steps back out of its way.
+PATIENCE = 4.0
+#: Slower than this share of its pace, with the chair within ``HELD_UP_REACH`` metres of
+#: touching it, a walker is held up by the chair.
+HELD_UP_PACE = 0.2
+HELD_UP_REACH = 1.0
 
 
 class PersonSpec(BaseModel):
@@ -152,6 +160,8 @@ class Crowd:
         self.velocities = np.zeros_like(self.positions)
         self._next = [1] * len(self.walkers)
         self._step = [1] * len(self.walkers)
+        self._held_since: list[float | None] = [None] * len(self.walkers)
+        self._turned_back = [False] * len(self.walkers)
         self._noticed: set[int] = set()
         self._static = static
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
@@ -212,12 +222,16 @@ class Crowd:
 
     def _target(self, index: int, walker: Walker) -> np.ndarray | None:
         """The route point the walker heads for, moving on past the ones it reached; None at
-        the end of a route it does not loop."""
+        the end of a route it does not loop. One who turned back takes its route on again from
+        the point it went back to."""
         route = walker.route
         position = self.positions[index]
         for _ in range(2 * len(route)):  # a route whose points all lie within REACHED: it stands
             if math.dist(position, route[self._next[index]]) >= REACHED:
                 return np.asarray(route[self._next[index]], float)
+            if self._turned_back[index]:
+                self._turned_back[index] = False
+                self._step[index] = -self._step[index]
             following = self._next[index] + self._step[index]
             if not 0 <= following < len(route):
                 if not walker.loop:
@@ -227,6 +241,25 @@ class Crowd:
             self._next[index] = following
         return None
 
+    def _turn_back_if_held_up(self, index: int, walker: Walker, time: float, chair_distance: float) -> bool:
+        """A walker kept standing beside the chair for ``PATIENCE`` seconds heads back to the
+        route point it last passed (and from there takes its route on again)."""
+        gap = chair_distance - self.chair_reach - walker.radius
+        slow = float(np.hypot(*self.velocities[index])) < HELD_UP_PACE * walker.speed
+        if not (slow and gap < HELD_UP_REACH) or self._turned_back[index]:
+            self._held_since[index] = None
+            return False
+        if self._held_since[index] is None:
+            self._held_since[index] = time
+        previous = self._next[index] - self._step[index]
+        if time - self._held_since[index] < PATIENCE or not 0 <= previous < len(walker.route):
+            return False
+        self._held_since[index] = None
+        self._turned_back[index] = True
+        self._step[index] = -self._step[index]
+        self._next[index] = previous
+        return True
+
     def _velocity(self, index: int, walker: Walker, time: float, period: float, chair: Pose2D,
                   chair_velocity: tuple[float, float], near: _Near) -> np.ndarray:  # fmt: skip
         if time < walker.start_time - 1e-9:
@@ -235,6 +268,8 @@ class Crowd:
         if target is None:
             return np.zeros(2)
         if walker.reacts or index in self._noticed:
+            if self._turn_back_if_held_up(index, walker, time, float(near.chair[index])):
+                target = self._target(index, walker)
             wanted = self._avoiding(index, walker, target, period, chair, chair_velocity, near)
         else:
             offset = target - self.positions[index]

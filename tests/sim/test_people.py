@@ -14,7 +14,7 @@ from ateks.record.tick import RunResult
 from ateks.scenario import load_scenario
 from ateks.sim import SimSpec, Simulation
 from ateks.sim.obstacles import compile_obstacles
-from ateks.sim.people import Crowd, Walker, chair_gap
+from ateks.sim.people import HELD_UP_PACE, PATIENCE, Crowd, Walker, chair_gap
 from ateks.sim.physics import Contact
 from ateks.sim.world import WorldFile
 
@@ -230,3 +230,24 @@ def test_two_walkers_who_do_not_react_stop_before_walking_into_each_other():
     _, frames = simulate(walkers, seconds=4.0)
     gaps = [np.hypot(*(f.people[0] - f.people[1])) for f in frames]
     assert min(gaps) >= 0.5 - 1e-9 and gaps[-1] < 0.7  # they met and stood, a body's width apart
+
+
+def test_a_walker_the_standing_chair_holds_up_in_a_corridor_turns_back_then_walks_its_route_again():
+    """A 1.4 m corridor leaves no way past a chair standing in it. The walker waits before it
+    for PATIENCE seconds (ORCA alone would wait for good), turns back to the point it set out
+    from, and from there takes its route on again, toward the chair."""
+    corridor = WorldFile.model_validate({
+        "name": "narrow", "walls": [{"name": "outer", "points": [[0, 0], [14, 0], [14, 1.4], [0, 1.4], [0, 0]]}],
+        "nodes": {"a": [2.0, 0.7]}})  # fmt: skip
+    sim = Simulation(corridor, SPEC, seed=0, people=[Walker("w", ((9.0, 0.7), (1.0, 0.7)), speed=1.0)])
+    frames = [sim.reset(Pose2D(4.0, 0.7, 0.0))]
+    frames += [sim.step(0.0, 0.0) for _ in range(round(22.0 * SPEC.control_rate_hz))]
+    x = np.array([f.people[0][0] for f in frames])
+    time = np.array([f.time for f in frames])
+    assert sim.contacts == [] and x.min() > 4.55 + 0.25  # never past (nor into) the chair's front
+    turned = int(np.argmin(x))
+    slow = np.flatnonzero(np.diff(x) / np.diff(time) > -HELD_UP_PACE)[0]  # slower than 0.2 m/s
+    assert time[turned] - time[slow] >= PATIENCE - 0.2  # it waited
+    back = turned + int(np.argmax(x[turned:]))
+    assert x[back] > 8.8 and x[turned + 1] > x[turned]  # then went back to its start
+    assert x[-1] < x[back] - 2.0  # and set off along its route again
