@@ -162,7 +162,7 @@ class FaultyPlant:
         self.windows = [_Window(fault, world) for fault in faults]
         self.rng = np.random.default_rng([seed, 0xFA017])
         for name in ("control_period", "kinect_to_robot", "kinect_mount", "kinect_hfov",
-                     "sonar_mounts", "sonar_names", "fix_sigma"):  # fmt: skip
+                     "kinect_vfov", "sonar_mounts", "sonar_height", "sonar_names", "fix_sigma"):  # fmt: skip
             setattr(self, name, getattr(plant, name))
         self._commands: deque[tuple[float, float]] = deque()
         self._cloud_time = 0.0

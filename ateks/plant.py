@@ -29,7 +29,10 @@ class Plant(Protocol):
     kinect_to_robot: np.ndarray
     kinect_mount: MountPose
     kinect_hfov: float
+    kinect_vfov: float
     sonar_mounts: np.ndarray
+    #: Height the sonar ring listens at [m].
+    sonar_height: float
     sonar_names: tuple[str, ...]
     #: Noise of the pose fixes (per axis [m], heading [rad]), as the positioning system states it.
     fix_sigma: tuple[float, float]
@@ -54,7 +57,9 @@ class SimulatedPlant:
         self.kinect_to_robot = spec.kinect.mount.camera_to_robot_matrix()
         self.kinect_mount = spec.kinect.mount
         self.kinect_hfov = math.radians(spec.kinect.hfov_deg)
+        self.kinect_vfov = math.radians(spec.kinect.vfov_deg)
         self.sonar_mounts = spec.sonar.mount_array()
+        self.sonar_height = spec.sonar.height
         self.sonar_names = tuple(m.name for m in spec.sonar.mounts)
         fix = spec.positioning
         self.fix_sigma = (fix.sigma_xy, math.radians(fix.sigma_theta_deg))
@@ -78,7 +83,9 @@ class KinematicPlant:
         self.kinect_to_robot = np.eye(4)
         self.kinect_mount = MountPose()
         self.kinect_hfov = math.radians(57.0)
+        self.kinect_vfov = math.radians(43.0)
         self.sonar_mounts = SonarSpec().mount_array()
+        self.sonar_height = SonarSpec().height
         self.sonar_names = tuple(m.name for m in SonarSpec().mounts)
         self.fix_sigma = (0.0, 0.0)
         self.time = 0.0

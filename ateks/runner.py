@@ -31,6 +31,7 @@ from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.navigation.localization import Odometry, PoseFilter
 from ateks.perception import NearFieldMemory, PerceptionParams
+from ateks.perception.memory import sonar_audible
 from ateks.perception.movers import MoverTracker
 from ateks.plan import BuildingPlan
 from ateks.plant import EndOfData, Plant
@@ -286,9 +287,13 @@ class Runner:
                 moving = self._movers.update(readings.time, pose, percept.near_points,
                                              readings.measured_w)  # fmt: skip
                 still = percept.near_points[~moving] if moving.any() else percept.near_points
-                self._memory.update(readings.time, pose, still, reach)
+                heard = sonar_audible(still, percept.near_heights[~moving], self.plant.kinect_mount,
+                                      self.plant.kinect_vfov, self.plant.sonar_height,
+                                      self.perception.sonar_slack)  # fmt: skip
+                self._memory.update(readings.time, pose, still, reach, heard)
                 self._map.update(readings.time, pose, still)
                 self._forget_movers()
+            self._memory.carve_sonar(pose, self.plant.sonar_mounts, readings.sonar)
             self._echoes.update(readings.time, pose, percept.sonar_points)
             observation = Observation(readings.time, pose, readings, percepts,
                                       self._memory.robot_points(pose),

@@ -25,8 +25,9 @@ BLOCK_POINTS = 4096
 
 @numba.njit(cache=True, nogil=True)
 def _count_range(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l, half_w,
-                 near_cell, near_y, start, stop, counts, near):  # fmt: skip
-    """Counts points[start:stop] into ``counts``; returns the squared nearest gap and the gap ahead."""
+                 near_cell, near_y, start, stop, counts, near, low, high):  # fmt: skip
+    """Counts points[start:stop] into ``counts``; returns the squared nearest gap and the gap ahead.
+    ``low`` and ``high`` keep each near-field cell's lowest and highest point."""
     nx, ny = counts.shape
     nfx, nfy = near.shape
     best = math.inf
@@ -54,6 +55,8 @@ def _count_range(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, h
         fj = math.floor((y + near_y) / near_cell)
         if 0 <= fi < nfx and 0 <= fj < nfy:
             near[fi, fj] += 1
+            low[fi, fj] = min(low[fi, fj], z)
+            high[fi, fj] = max(high[fi, fj], z)
         i = math.floor((rx - y) / ux)
         j = math.floor((ry - x) / uy)
         if 0 <= i < nx and 0 <= j < ny:
@@ -73,6 +76,8 @@ def _count_cells(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, h
     n = points.shape[0]
     partial = np.zeros((chunks, nx, ny), np.int32)
     near = np.zeros((chunks, nfx, nfy), np.int32)
+    low = np.full((chunks, nfx, nfy), np.inf, np.float32)
+    high = np.full((chunks, nfx, nfy), -np.inf, np.float32)
     gaps = np.full(chunks, math.inf)
     aheads = np.full(chunks, math.inf)
     near_y = nfy * near_cell / 2
@@ -82,11 +87,14 @@ def _count_cells(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, h
             gap, ahead = _count_range(
                 points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l, half_w,
                 near_cell, near_y, b * BLOCK_POINTS, min(n, (b + 1) * BLOCK_POINTS),
-                partial[c], near[c],
+                partial[c], near[c], low[c], high[c],
             )  # fmt: skip
             gaps[c] = min(gaps[c], gap)
             aheads[c] = min(aheads[c], ahead)
-    return (partial.sum(axis=0).astype(np.int32), near.sum(axis=0).astype(np.int32),
+    lowest, highest = low[0].copy(), high[0].copy()
+    for c in range(1, chunks):
+        lowest, highest = np.minimum(lowest, low[c]), np.maximum(highest, high[c])
+    return (partial.sum(axis=0).astype(np.int32), near.sum(axis=0).astype(np.int32), lowest, highest,
             math.sqrt(gaps.min()), aheads.min())  # fmt: skip
 
 
@@ -96,10 +104,12 @@ def _count_cells_serial(points, transform, use_transform, rx, ry, ux, uy, z_lo, 
     """The same counts in one pass on this thread: no parallel region to open or wait on."""
     counts = np.zeros((nx, ny), np.int32)
     near = np.zeros((nfx, nfy), np.int32)
+    low = np.full((nfx, nfy), np.inf, np.float32)
+    high = np.full((nfx, nfy), -np.inf, np.float32)
     gap, ahead = _count_range(points, transform, use_transform, rx, ry, ux, uy, z_lo, z_hi, half_l,
                               half_w, near_cell, nfy * near_cell / 2, 0, points.shape[0], counts,
-                              near)  # fmt: skip
-    return counts, near, math.sqrt(gap), ahead
+                              near, low, high)  # fmt: skip
+    return counts, near, low, high, math.sqrt(gap), ahead
 
 
 @dataclass(frozen=True, slots=True)
@@ -108,6 +118,9 @@ class GridCounts:
 
     counts: np.ndarray
     near: np.ndarray
+    #: Each near-field cell's lowest and highest point (robot frame z; inf and -inf if empty).
+    near_low: np.ndarray
+    near_high: np.ndarray
     clearance: float
     ahead: float
 
@@ -133,7 +146,8 @@ def grid_counts(
     rectangle to the nearest point in the height band, and the gap ahead, the distance from the
     front of the footprint to the nearest such point straight ahead of it (both inf if none); and
     ``near``, counts on a fine grid (``near_cell``) in front of the chair, for the near-field memory:
-    cell (a, b) spans x in [a, a + 1) * near_cell and y in [b * near_cell - near_extent_y, ...).
+    cell (a, b) spans x in [a, a + 1) * near_cell and y in [b * near_cell - near_extent_y, ...),
+    with the height of its lowest and highest point (``near_low``, ``near_high``).
     """
     cloud = np.ascontiguousarray(points, dtype=np.float32).reshape(-1, 3)
     transform = np.eye(4) if to_robot is None else np.ascontiguousarray(to_robot, dtype=np.float64)
@@ -144,15 +158,23 @@ def grid_counts(
              params.near_cell, nfx, nfy)  # fmt: skip
     threads = numba.get_num_threads()
     if len(cloud) < PARALLEL_MIN_POINTS or threads == 1:
-        counts, near, clearance, ahead = _count_cells_serial(cloud, transform, to_robot is not None, *geometry)
+        counts, near, low, high, clearance, ahead = _count_cells_serial(
+            cloud, transform, to_robot is not None, *geometry)  # fmt: skip
     else:
-        counts, near, clearance, ahead = _count_cells(cloud, transform, to_robot is not None, *geometry, threads)
-    return GridCounts(counts, near, float(clearance), float(ahead))
+        counts, near, low, high, clearance, ahead = _count_cells(
+            cloud, transform, to_robot is not None, *geometry, threads)  # fmt: skip
+    return GridCounts(counts, near, low, high, float(clearance), float(ahead))
 
 
 def near_points(near: np.ndarray, params: PerceptionParams) -> np.ndarray:
     """Robot-frame centres (M, 2) of the fine near-field cells with ``near_min_points`` points."""
     return _near_points(near, params.near_min_points, params.near_cell, params.near_extent_y)
+
+
+def near_heights(grid: GridCounts, params: PerceptionParams) -> np.ndarray:
+    """The lowest and highest point (M, 2) of each of :func:`near_points`' cells, same order."""
+    occupied = grid.near >= params.near_min_points
+    return np.column_stack((grid.near_low[occupied], grid.near_high[occupied])).astype(float)
 
 
 @numba.njit(cache=True, nogil=True)

@@ -7,7 +7,10 @@ in the world frame for ``memory_seconds`` (or the ``seconds`` it is made with), 
 ``reach`` of the chair's centre whatever their age: a chair beside a table top it saw on the way
 in cannot see it again that close, however long it stands or turns there. Cells that fall inside
 the part of the view where the Kinect would see them again, and do not show up, are forgotten at
-once (free-space carving).
+once (free-space carving). So are cells a sonar looks straight through: on its axis and nearer
+than its echo, where what the Kinect saw there reaches the height the ring listens at from above
+and goes down to it, or on below the bottom of the Kinect's view (a person who stood beside the
+chair and walked off; never a table top above the ring or a box below it, which no sonar hears).
 """
 
 from __future__ import annotations
@@ -19,6 +22,17 @@ import numpy as np
 
 from ateks.geometry import MountPose, Pose2D, local_xy, parent_xy
 from ateks.perception.params import PerceptionParams
+
+
+def sonar_audible(points: np.ndarray, heights: np.ndarray, mount: MountPose, vfov: float,
+                  sonar_height: float, slack: float) -> np.ndarray:  # fmt: skip
+    """Which near-field cells (robot-frame ``points`` (M, 2), each cell's lowest and highest
+    point ``heights`` (M, 2)) a sonar listening at ``sonar_height`` would hear: the highest at or
+    above it, the lowest within ``slack`` of it or of the bottom of the Kinect's view there
+    (seen from 1 m up, a person's legs show only from about 0.8 m on)."""
+    reach = np.hypot(points[:, 0] - mount.x, points[:, 1] - mount.y)
+    bottom = mount.z - reach * math.tan(mount.tilt + vfov / 2)
+    return (heights[:, 1] >= sonar_height) & (heights[:, 0] <= np.maximum(bottom, sonar_height) + slack)
 
 
 class NearFieldMemory:
@@ -34,15 +48,20 @@ class NearFieldMemory:
         self.keys = np.zeros(0, np.int64)
         self.points = np.zeros((0, 2))
         self.seen = np.zeros(0)
+        self.audible = np.zeros(0, np.bool_)
 
-    def update(self, time: float, pose: Pose2D, near_robot: np.ndarray, reach: float = 0.0) -> None:
-        """Add this frame's near-field cells (robot frame); forget stale and carved-out ones,
-        keeping the stale ones within ``reach`` of the chair's centre."""
-        self.keys, self.points, self.seen = _remember(
-            self.keys, self.points, self.seen, time - self.seconds, pose.x, pose.y,
+    def update(self, time: float, pose: Pose2D, near_robot: np.ndarray, reach: float = 0.0,
+               audible: np.ndarray | None = None) -> None:  # fmt: skip
+        """Add this frame's near-field cells (robot frame), ``audible`` where a sonar would hear
+        them (none when omitted); forget stale and carved-out ones, keeping the stale ones within
+        ``reach`` of the chair's centre."""
+        near_robot = np.asarray(near_robot, float).reshape(-1, 2)
+        heard = np.zeros(len(near_robot), np.bool_) if audible is None else np.asarray(audible, np.bool_)
+        self.keys, self.points, self.seen, self.audible = _remember(
+            self.keys, self.points, self.seen, self.audible, time - self.seconds, pose.x, pose.y,
             math.cos(pose.theta), math.sin(pose.theta), self.mount.x, self.mount.y,
-            self.visible_from, self.half_fov, self.params.near_extent_x,
-            np.asarray(near_robot, float).reshape(-1, 2), self.params.near_cell, time, reach,
+            self.visible_from, self.half_fov, self.params.near_extent_x, near_robot, heard,
+            self.params.near_cell, time, reach,
         )  # fmt: skip
 
     def forget_near(self, centres: np.ndarray, radii: np.ndarray) -> None:
@@ -51,8 +70,29 @@ class NearFieldMemory:
         if not len(self.points) or not len(centres):
             return
         gaps = np.hypot(*(self.points[:, None, :] - np.asarray(centres)[None, :, :]).transpose(2, 0, 1))
-        keep = (gaps > np.asarray(radii)[None, :]).all(axis=1)
-        self.keys, self.points, self.seen = self.keys[keep], self.points[keep], self.seen[keep]
+        self._keep((gaps > np.asarray(radii)[None, :]).all(axis=1))
+
+    def carve_sonar(self, pose: Pose2D, mounts: np.ndarray, ranges: np.ndarray) -> None:
+        """Drop the audible cells a sonar looks straight through: within ``carve_cone_deg`` of its
+        axis and ``carve_margin`` nearer than its echo (no echo: nearer than ``carve_reach``)."""
+        p = self.params
+        heard = np.flatnonzero(self.audible)
+        if not len(heard):
+            return
+        local = pose.to_local(self.points[heard])
+        dx = local[:, None, 0] - mounts[None, :, 0]
+        dy = local[:, None, 1] - mounts[None, :, 1]
+        off_axis = np.abs((np.arctan2(dy, dx) - mounts[None, :, 2] + math.pi) % (2 * math.pi) - math.pi)
+        free = np.where(np.isfinite(ranges), np.minimum(ranges, p.carve_reach), p.carve_reach) - p.carve_margin
+        through = ((off_axis <= math.radians(p.carve_cone_deg) / 2) & (np.hypot(dx, dy) < free[None, :])).any(axis=1)
+        if through.any():
+            keep = np.ones(len(self.points), np.bool_)
+            keep[heard[through]] = False
+            self._keep(keep)
+
+    def _keep(self, keep: np.ndarray) -> None:
+        self.keys, self.points = self.keys[keep], self.points[keep]
+        self.seen, self.audible = self.seen[keep], self.audible[keep]
 
     def robot_points(self, pose: Pose2D) -> np.ndarray:
         """Every remembered cell in the robot frame of ``pose``, shape (M, 2)."""
@@ -60,11 +100,11 @@ class NearFieldMemory:
 
 
 @numba.njit(cache=True, nogil=True)
-def _remember(keys, points, seen, oldest, x, y, c, s, mount_x, mount_y, visible_from, half_fov,
-              extent_x, near_robot, cell, time, reach):  # fmt: skip
+def _remember(keys, points, seen, audible, oldest, x, y, c, s, mount_x, mount_y, visible_from,
+              half_fov, extent_x, near_robot, heard, cell, time, reach):  # fmt: skip
     """One update: the cells kept (seen since ``oldest`` or within ``reach`` of the chair at
     (x, y), and not in view, where the Kinect would see them again), then this frame's cells,
-    each once (key order), with their first point.
+    each once (key order), with their first point and whether a sonar would hear it.
 
     A cell seen again moves to the end with the new time; keys are ``i * 1_000_003 + j`` of the
     world cell (i, j).
@@ -105,14 +145,17 @@ def _remember(keys, points, seen, oldest, x, y, c, s, mount_x, mount_y, visible_
     out_keys = np.empty(total, np.int64)
     out_points = np.empty((total, 2))
     out_seen = np.empty(total)
+    out_audible = np.empty(total, np.bool_)
     for n in range(old.shape[0]):
         out_keys[n] = keys[old[n]]
         out_points[n, 0], out_points[n, 1] = points[old[n], 0], points[old[n], 1]
         out_seen[n] = seen[old[n]]
+        out_audible[n] = audible[old[n]]
     for n in range(u):
         at = old.shape[0] + n
         out_keys[at] = unique[n]
         out_points[at, 0] = (cells[first[n], 0] + 0.5) * cell
         out_points[at, 1] = (cells[first[n], 1] + 0.5) * cell
         out_seen[at] = time
-    return out_keys, out_points, out_seen
+        out_audible[at] = heard[first[n]]
+    return out_keys, out_points, out_seen, out_audible

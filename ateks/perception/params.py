@@ -56,6 +56,18 @@ class PerceptionParams(BaseModel):
     sonar_cone_deg: float = Field(
         20.0, gt=0, lt=180, description="sonar cone the clearance model spreads an echo across [deg]"
     )
+    sonar_slack: float = Field(
+        0.1, ge=0, description="a near-field cell whose lowest point is this near the ring's height, or the bottom of the Kinect's view, reaches down to the sonar ring [m]"
+    )
+    carve_cone_deg: float = Field(
+        10.0, ge=0, lt=180, description="band round a sonar's axis that clears remembered cells it hears nothing at [deg]"
+    )
+    carve_margin: float = Field(
+        0.15, ge=0, description="a remembered cell is cleared only this much nearer than the echo [m]"
+    )
+    carve_reach: float = Field(
+        2.0, ge=0, description="how far along a sonar's axis with no echo remembered cells are cleared [m]"
+    )
     footprint_length: float = Field(1.10, gt=0, description="chair footprint along x [m]")
     footprint_width: float = Field(0.65, gt=0, description="chair footprint along y [m]")
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ateks.perception.forces import footprint_clearance, point_repulsion, sector_repulsion
-from ateks.perception.grid import GridCounts, grid_counts, near_points
+from ateks.perception.grid import GridCounts, grid_counts, near_heights, near_points
 from ateks.perception.params import PerceptionParams
 from ateks.perception.sectors import SectorTable, sector_table
 from ateks.perception.sonar import sonar_points
@@ -28,6 +28,8 @@ class Percept:
     kinect_ahead: float
     sonar_ahead: float
     near_points: np.ndarray
+    #: For each near point, its cell's lowest and highest point [m] (``near_heights``).
+    near_heights: np.ndarray
     reach: float
 
     @property
@@ -89,5 +91,6 @@ def perceive(
         kinect_ahead=kinect_ahead,
         sonar_ahead=sonar_ahead,
         near_points=near_points(grid.near, params),
+        near_heights=near_heights(grid, params),
         reach=reach,
     )

@@ -80,7 +80,9 @@ class BagPlant:
         self.kinect_to_robot = kinect.mount.camera_to_robot_matrix()
         self.kinect_mount = kinect.mount
         self.kinect_hfov = math.radians(kinect.hfov_deg)
+        self.kinect_vfov = math.radians(kinect.vfov_deg)
         self.sonar_mounts = spec.sonar.mount_array()
+        self.sonar_height = spec.sonar.height
         self.sonar_names = tuple(m.name for m in spec.sonar.mounts)
         fix = spec.positioning
         self.fix_sigma = (fix.sigma_xy, math.radians(fix.sigma_theta_deg))

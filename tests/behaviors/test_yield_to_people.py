@@ -58,8 +58,6 @@ def test_the_chair_never_touches_an_oncoming_walker_in_a_narrow_corridor(tmp_pat
     assert all(c.by == "person" for c in result.person_contacts)
 
 
-@pytest.mark.xfail(strict=True, reason="#31 open: in a 1.8 m corridor the walker (ORCA, the chair "
-                   "one disc round its footprint) and the chair stand before each other until the time limit")
 def test_an_oncoming_walker_in_a_narrow_corridor_is_passed(tmp_path):
     mission = [{"kind": "follow_corridor", "corridor": "main", "node": "goal"}]
     result, _ = fly(tmp_path, CORRIDOR, mission, [ONCOMING])

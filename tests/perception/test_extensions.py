@@ -14,6 +14,9 @@ from ateks.perception import (
     near_points,
     near_repulsion,
 )
+from ateks.perception.grid import near_heights
+from ateks.perception.memory import sonar_audible
+from ateks.sim.sonar import SonarSpec
 
 P = PerceptionParams()
 
@@ -118,3 +121,51 @@ def test_a_point_just_behind_the_centre_is_not_in_the_near_field_and_new_memory_
     cloud = np.repeat(np.array([[-0.02, 0.0, 0.5]], np.float32), 2 * P.near_min_points, axis=0)
     assert not grid_counts(cloud, P).near.any()
     assert len(NearFieldMemory(P, MountPose(), math.radians(57)).robot_points(Pose2D())) == 0
+
+
+KINECT = MountPose(x=0.35, z=1.0, tilt=math.radians(15.0))
+VFOV = math.radians(43.0)
+
+
+def test_a_near_cell_keeps_the_height_of_its_lowest_and_highest_point():
+    cloud = np.array([[1.02, -0.49, z] for z in (0.3, 0.9, 0.5, 0.45, 0.7)], np.float32)
+    np.testing.assert_allclose(near_heights(grid_counts(cloud, P), P), [[0.3, 0.9]], atol=1e-6)
+
+
+def test_a_sonar_hears_what_reaches_its_height_from_above_and_down_to_it_or_out_of_view():
+    """The ring listens at 0.4 m. A person 1.6 m ahead, seen from 0.15 m to 1.3 m, is heard; so
+    is a person 1.2 m ahead, seen from 0.45 m up: the bottom of the Kinect's view lies 0.37 m
+    above the floor there, 0.85 m from the camera (0.47 m with the 0.1 m slack). A table top
+    at 0.7-0.75 m, a box 0.35 m high, and a top at 0.55-0.6 m 1.6 m out (where the view reaches
+    the floor, so only 0.1 m above the ring counts), no sonar hears."""
+    points = np.array([[1.6, 0.0], [1.2, 0.0], [1.6, 0.5], [1.6, -0.5], [1.6, 0.8]])
+    heights = np.array([[0.15, 1.3], [0.45, 1.3], [0.7, 0.75], [0.12, 0.35], [0.55, 0.6]])
+    heard = sonar_audible(points, heights, KINECT, VFOV, 0.4, P.sonar_slack)
+    assert heard.tolist() == [True, True, False, False, False]
+
+
+def test_a_sonar_that_hears_nothing_where_a_person_stood_clears_them_but_never_what_it_cannot_hear():
+    """Beside the chair (where the Kinect never looks again) the memory keeps a person who stood
+    there and a table top, however long the chair stands. The left sonar, looking through both
+    and hearing nothing within its reach, clears the person's cell, never the table top's; an
+    echo nearer than the cell (something between) clears nothing."""
+    ring = SonarSpec()
+    mounts = ring.mount_array()
+    left = [m.name for m in ring.mounts].index("left")
+    along = mounts[left, :2] + 0.6 * np.array([math.cos(mounts[left, 2]), math.sin(mounts[left, 2])])
+    cells = np.array([along, along + [0.3, 0.0]])
+
+    def remembered(ranges):
+        memory = NearFieldMemory(P, KINECT, math.radians(57))
+        memory.update(0.0, Pose2D(), cells, P.memory_reach, np.array([True, False]))
+        memory.update(30.0, Pose2D(), np.zeros((0, 2)), P.memory_reach)
+        memory.carve_sonar(Pose2D(), mounts, ranges)
+        return memory.robot_points(Pose2D())
+
+    silent = np.full(len(mounts), np.nan)
+    np.testing.assert_allclose(remembered(silent), cells[1:], atol=0.03)
+    echo = silent.copy()
+    echo[left] = 0.5
+    assert len(remembered(echo)) == 2
+    echo[left] = 0.6 + P.carve_margin + 0.06
+    np.testing.assert_allclose(remembered(echo), cells[1:], atol=0.03)
