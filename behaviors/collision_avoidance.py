@@ -11,8 +11,9 @@ higher priority): it brakes, then picks the escape motion (turn, creep or back o
 footprint keeps the most clearance (``ateks.perception.swept_clearances``, the one clearance model),
 counting where each moving track will be over the next second, and where each person lost to
 the sensors was last seen, as sensed too, and raises ``path_clear`` once the readings have stayed
-clear for a few ticks. With someone near who has walked it never turns: it backs away from one
-coming at it, or stands. In ``escape`` mode (the chart enters it when avoiding takes too long) it
+clear for a few ticks. (Watching a standing chair, it answers only for where people are, not
+where they will be: walking into a standing chair is the person's contact.) With someone near
+who has walked it never turns: it backs away from one whose way meets the footprint, or stands. In ``escape`` mode (the chart enters it when avoiding takes too long) it
 reverses straight, the way the chair came, for up to ``escape_distance``; ``escape_failed`` when
 even that is not safe and nobody who walked is near (then it stands, and the chart's timeout ends it).
 """
@@ -27,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception, limit
+from ateks.geometry import footprint_circle_gap
 from ateks.mission import DEFAULT_MIN_DISTANCE
 from ateks.perception import footprint_clearance, sonar_points, swept_clearances
 from ateks.perception.movers import Mover
@@ -63,6 +65,7 @@ class CollisionParams(BaseModel):
     clear_cap: float = Field(0.6, gt=0, description="clearance beyond which escapes rank equal [m]")
     escape_distance: float = Field(1.0, gt=0, description="how far escape mode backs out [m]")
     kinect_stale: float = Field(0.3, gt=0, description="Kinect frame age that stops the chair [s]")
+    approach_horizon: float = Field(3.0, gt=0, description="someone walking whose way meets the footprint within this is backed away from; one who walks past is stood for [s]")
     people_reach: float = Field(2.5, gt=0, description="someone walking nearer than this who comes closer is backed away from, never turned at; someone standing who walked is waited for [m]")
 
 
@@ -134,7 +137,10 @@ class CollisionAvoidance(Behavior):
         # Remembered echoes keep a thin obstacle that every sensor has lost sight of; in a doorway
         # leg they would be the jambs, placed on the cones' axes, inside the opening.
         echoes = observation.echoes if not self._in_doorway() else np.zeros((0, 2))
-        people = (observation.predicted_movers(PREDICTED), observation.unseen_people())
+        # Where someone walking will be stops a chair that moves in time; one that stands only
+        # answers for where they are (walking into it is their contact, not the chair's).
+        standing = self.params.mode == "watch" and self._standing(observation)
+        people = (observation.predicted_movers(() if standing else PREDICTED), observation.unseen_people())
         seen = np.concatenate((observation.remembered, percept.near_points, echoes, *people))
         obstacles = np.concatenate((seen, percept.sonar_points))
         clearance = min(footprint_clearance(obstacles, perception)[0], percept.clearance)
@@ -159,7 +165,7 @@ class CollisionAvoidance(Behavior):
         clear = (clearance >= minimum + self.params.side_margin
                  and ahead >= minimum + margin + stopping)  # fmt: skip
         self.clear_for = self.clear_for + 1 if clear else 0
-        approaching = self._approaching(observation)
+        approaching = self._approaching(observation, minimum)
         if self.params.mode == "escape":
             return self._back_out(observation, obstacles, perception, minimum, approaching)
         outcome = "path_clear" if self.clear_for >= self.params.clear_ticks else None
@@ -213,14 +219,26 @@ class CollisionAvoidance(Behavior):
         leg = self.context.leg
         return leg is not None and leg.kind == "doorway_passing"
 
-    def _approaching(self, observation: Observation) -> list[Mover]:
-        """Moving tracks within ``people_reach`` that come nearer the chair."""
-        pose, found = observation.pose, []
+    def _standing(self, observation: Observation) -> bool:
+        """The chair neither rolls nor turns faster than a turn on the spot is swept at."""
+        return abs(observation.measured_v) <= self.params.spot_speed and \
+            abs(observation.measured_w) <= self.params.turn_sweep_rate  # fmt: skip
+
+    def _approaching(self, observation: Observation, minimum: float) -> list[Mover]:
+        """Moving tracks within ``people_reach`` that come nearer the chair and whose way, over
+        ``approach_horizon`` seconds at their velocity, comes within ``minimum`` of its
+        footprint: one who walks past it at a distance is stood for, not backed away from."""
+        pose, found, perception = observation.pose, [], leg_perception(self.context)
+        times = np.linspace(0.0, self.params.approach_horizon, 13)
         for mover in observation.movers:
             dx, dy = mover.x - pose.x, mover.y - pose.y
             if mover.moving and math.hypot(dx, dy) < self.params.people_reach and \
                     dx * mover.vx + dy * mover.vy < 0:  # fmt: skip
-                found.append(mover)
+                gaps = footprint_circle_gap(pose.x, pose.y, pose.theta, mover.x + mover.vx * times,
+                                            mover.y + mover.vy * times, mover.radius,
+                                            perception.footprint_length, perception.footprint_width)  # fmt: skip
+                if gaps.min() < minimum:
+                    found.append(mover)
         return found
 
     def _people_near(self, observation: Observation) -> bool:

@@ -240,3 +240,30 @@ def test_avoid_backs_straight_away_from_someone_walking_at_the_chair_or_stands_w
     assert avoid(coming, behind=0.2) == (-0.1, 0.0)
     assert avoid(coming, behind=0.12) == (0.0, 0.0)
     assert avoid(Mover(3, 2.0, 0.0, 1.0, 0.0, 0.25, True, True)) == (0.0, 0.0)
+
+
+def test_avoid_stands_for_someone_walking_past_and_backs_away_only_from_one_whose_way_meets_it():
+    """Someone 2 m ahead walking at 1 m/s along a line 0.7 m beside the chair's axis passes its
+    side 0.13 m off (more than the leg's 0.12 m): it stands for them. On a line 0.6 m off they
+    would come 0.03 m from its side within 3 s: it backs away."""
+    def avoid(mover):
+        observation = dataclasses.replace(harness.observation_at(Pose2D()), movers=(mover,))
+        command = moded("avoid").step(observation)
+        return command.v, command.w
+
+    assert avoid(Mover(1, 2.0, 0.7, -1.0, 0.0, 0.25, True, True)) == (0.0, 0.0)
+    assert avoid(Mover(1, 2.0, 0.6, -1.0, 0.0, 0.25, True, True)) == (-0.1, 0.0)
+
+
+def test_a_standing_chair_answers_only_for_where_someone_walking_is_a_rolling_one_for_where_they_will_be():
+    """Someone 0.65 m ahead of the front coming at 1 m/s will reach it within the next second:
+    a chair rolling at 0.2 m/s stops for that; a standing chair waits until the person is too
+    near (walking into a standing chair is the person's contact)."""
+    def watch(speed):
+        observation = dataclasses.replace(harness.observation_at(Pose2D(), measured_v=speed),
+                                          movers=(Mover(1, 1.45, 0.0, -1.0, 0.0, 0.25, True, True),))  # fmt: skip
+        return moded("watch").step(observation)
+
+    command = watch(0.2)
+    assert command is not None and command.outcome == "collision_imminent"
+    assert watch(0.0) is None
