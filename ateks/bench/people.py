@@ -3,9 +3,10 @@ the share of moving time spent inside someone's intimate space.
 
 Sets: ``corridor`` (office floors with corridor traffic: people coming toward the chair, people
 walking ahead of it, someone stepping out of a door on its way), ``crowd`` (a hall of 6-12 reactive
-people crossing the chair's way) and ``office`` (office floors with ``--people`` walkers about).
-Mission ``i`` of a bench with ``--seed S`` is world ``S + i`` flown with that seed, re-flown alone
-by the command each failure prints.
+people crossing the chair's way), ``office`` (office floors with ``--people`` walkers about) and
+``scenario5`` (``worlds/teknopark/scenario5.yaml``, Scenario 1 with three people, flown with each
+seed). Mission ``i`` of a bench with ``--seed S`` is world ``S + i`` flown with that seed (the one
+Teknopark world, for ``scenario5``), re-flown alone by the command each failure prints.
 """
 
 from __future__ import annotations
@@ -18,9 +19,11 @@ from typing import Literal
 
 from ateks.bench import nav
 from ateks.bench.nav import POSE_NOISE
+from ateks.bench.teknopark import with_pose_noise
 from ateks.generate.families import generate_world
 
-PeopleSet = Literal["corridor", "crowd", "office"]
+PeopleSet = Literal["corridor", "crowd", "office", "scenario5"]
+PEOPLE_SETS: tuple[str, ...] = PeopleSet.__args__
 FAMILY = {"corridor": "corridor-traffic", "crowd": "crowd", "office": "office"}
 #: Walkers on an office floor of the ``office`` set.
 OFFICE_PEOPLE = 6
@@ -69,6 +72,9 @@ def fly(case: PeopleCase) -> PeopleOutcome:
     from ateks.scenario import load_scenario
     from ateks.session import run_scenario
 
+    if case.set == "scenario5":
+        result, metrics = run_scenario(_scenario5(case.pose_noise), seed=case.seed, kinect=case.kinect)
+        return _outcome(case, result, metrics)
     generated = case.generate()
     if case.pose_noise:
         generated = replace(generated, scenario={**generated.scenario,
@@ -76,6 +82,19 @@ def fly(case: PeopleCase) -> PeopleOutcome:
     with tempfile.TemporaryDirectory(prefix="ateks-people-") as folder:
         _, scenario_path = generated.write(Path(folder))
         result, metrics = run_scenario(load_scenario(scenario_path), kinect=case.kinect)
+    return _outcome(case, result, metrics)
+
+
+def _scenario5(pose_noise: bool):
+    """Teknopark's Scenario 5, with the 10 cm / 3 degree fix when ``pose_noise``."""
+    from ateks.files.resources import WORLDS
+    from ateks.scenario import load_scenario
+
+    scenario = load_scenario(WORLDS / "teknopark" / "scenario5.yaml")
+    return with_pose_noise(scenario) if pose_noise else scenario
+
+
+def _outcome(case: PeopleCase, result, metrics) -> PeopleOutcome:
     people = metrics.people if metrics is not None else {}
     return PeopleOutcome(case, result.success, bool(result.contacts), len(result.person_contacts),
                          result.reason, float(result.time[-1]) if len(result.time) else 0.0,

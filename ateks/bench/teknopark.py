@@ -9,6 +9,13 @@ from dataclasses import replace
 from ateks.bench.nav import POSE_NOISE, one_thread
 
 
+def with_pose_noise(scenario):
+    """``scenario`` with the 10 cm / 3 degree fix of ``--pose-noise``."""
+    sim = scenario.spec.sim
+    noisy = sim.model_copy(update={"positioning": sim.positioning.model_copy(update=POSE_NOISE)})
+    return replace(scenario, spec=scenario.spec.model_copy(update={"sim": noisy}))
+
+
 def _fly_teknopark(args: tuple[str, int, bool]) -> tuple[str, int, bool, bool, bool, str]:
     from ateks.files.resources import WORLDS
     from ateks.scenario import load_scenario
@@ -16,11 +23,7 @@ def _fly_teknopark(args: tuple[str, int, bool]) -> tuple[str, int, bool, bool, b
 
     name, seed, pose_noise = args
     scenario = load_scenario(WORLDS / "teknopark" / f"{name}.yaml")
-    if pose_noise:
-        sim = scenario.spec.sim
-        noisy = sim.model_copy(update={"positioning": sim.positioning.model_copy(update=POSE_NOISE)})
-        scenario = replace(scenario, spec=scenario.spec.model_copy(update={"sim": noisy}))
-    result, _ = run_scenario(scenario, seed=seed)
+    result, _ = run_scenario(with_pose_noise(scenario) if pose_noise else scenario, seed=seed)
     return name, seed, pose_noise, result.success, bool(result.contacts), result.reason
 
 

@@ -105,7 +105,7 @@ def bench_nav(
 
 @bench_app.command("people")
 def bench_people(
-    set_name: Annotated[str, typer.Option("--set", help="corridor, crowd or office")] = "corridor",
+    set_name: Annotated[str, typer.Option("--set", help="corridor, crowd, office or scenario5")] = "corridor",
     count: Missions = 20,
     seed: FirstSeed = 0,
     pose_noise: PoseNoise = False,
@@ -117,10 +117,10 @@ def bench_people(
     """Fly COUNT generated missions among people; print success and chair-contact rates, the
     share of the flown time spent inside someone's intimate space, then each failure with its
     reason and the command that re-flies it."""
-    from ateks.bench.people import PeopleCase, run_bench, summarise
+    from ateks.bench.people import PEOPLE_SETS, PeopleCase, run_bench, summarise
 
-    if set_name not in ("corridor", "crowd", "office"):
-        err.print(f"--set takes corridor, crowd or office; got {set_name!r}", markup=False)
+    if set_name not in PEOPLE_SETS:
+        err.print(f"--set takes {', '.join(PEOPLE_SETS)}; got {set_name!r}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
     cases = [PeopleCase(set_name, seed + i, pose_noise, parse_resolution(kinect), people)
              for i in range(count)]  # fmt: skip
