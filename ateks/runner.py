@@ -333,13 +333,11 @@ class Runner:
             index += 1
 
     def _forget_movers(self) -> None:
-        """What a moving track covers now, and where one that walked has been and left, was
-        that track, not an obstacle to keep."""
+        """What a moving track covers now was that track, not an obstacle to keep."""
         moving = [m for m in self._movers.movers if m.moving]
-        left, left_radii = self._movers.vacated
-        centres = np.concatenate((np.array([(m.x, m.y) for m in moving]).reshape(-1, 2), left))
-        radii = np.concatenate((np.array([m.radius for m in moving]), left_radii)) + FORGET_MARGIN
-        if len(centres):
+        if moving:
+            centres = np.array([(m.x, m.y) for m in moving])
+            radii = np.array([m.radius + FORGET_MARGIN for m in moving])
             self._memory.forget_near(centres, radii)
             self._map.forget_near(centres, radii)
 

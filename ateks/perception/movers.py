@@ -17,14 +17,12 @@ blob at all.
 
 Moving tracks serve two things: what the near-field memory and the route map must not keep (a
 walked-through corridor is not blocked), and the velocities a yielding behavior predicts with.
-A track that has walked also hands over the places it has left (:attr:`MoverTracker.vacated`):
-where someone stood, slow, before walking off was that person too, not something to keep.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -52,10 +50,6 @@ class MoverParams(BaseModel):
     turning_approach: float = Field(0.6, gt=0, description="...unless it comes straight at the chair faster than this [m/s]")
     wall_band: float = Field(0.15, ge=0, description="points this near a plan wall are the wall [m]")
     remember: float = Field(3.0, ge=0, description="how long someone who walked and then left every view still stands where last seen [s]")
-
-
-#: Places a track remembers it has been and not left (about 10 s of Kinect frames).
-TRAIL = 100
 
 
 @dataclass(frozen=True, slots=True)
@@ -99,8 +93,6 @@ class _Track:
     walked: bool = False
     #: The blob of this frame that it matched (-1: none).
     blob: int = -1
-    #: Where it has been and not yet left (world frame), oldest first.
-    trail: list[tuple[float, float]] = field(default_factory=list)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -209,8 +201,6 @@ class MoverTracker:
         self._unseen: list[_Track] = []
         self._next_id = 0
         self.movers: tuple[Mover, ...] = ()
-        #: Places (K, 2) and radii (K,) that tracks which walked left this frame.
-        self.vacated: tuple[np.ndarray, np.ndarray] = (np.zeros((0, 2)), np.zeros(0))
 
     def update(self, time: float, pose: Pose2D, near_robot: np.ndarray, turn_rate: float = 0.0) -> np.ndarray:
         """Match this frame's blobs to the tracks; the mask (N,) of ``near_robot``'s points that
@@ -218,7 +208,6 @@ class MoverTracker:
         measured yaw rate (the encoders': the estimate's heading jitters with every fix)."""
         p = self.params
         near_robot = np.asarray(near_robot, float).reshape(-1, 2)
-        self.vacated = (np.zeros((0, 2)), np.zeros(0))
         if len(near_robot) == 0 and not self._tracks and not self._unseen:
             self.movers = ()
             return np.zeros(0, bool)
@@ -246,22 +235,7 @@ class MoverTracker:
                         and all(math.dist((t.x, t.y), (m.x, m.y)) > p.gate for m in movers)]  # fmt: skip
         movers += [Mover(t.id, t.x, t.y, 0.0, 0.0, t.radius, False, True, False) for t in self._unseen]
         self.movers = tuple(movers)
-        self.vacated = self._vacate()
         return moving
-
-    def _vacate(self) -> tuple[np.ndarray, np.ndarray]:
-        """The places on the trails of tracks that walked which they have left by more than
-        their radius, dropped from the trails; a track that never walked keeps its trail."""
-        places, radii = [], []
-        for track in self._tracks:
-            if not track.walked:
-                continue
-            left = [q for q in track.trail if math.dist(q, (track.x, track.y)) > 2 * track.radius]
-            if left:
-                track.trail = [q for q in track.trail if math.dist(q, (track.x, track.y)) <= 2 * track.radius]
-                places += left
-                radii += [track.radius] * len(left)
-        return np.array(places, float).reshape(-1, 2), np.array(radii, float)
 
     def _coming_at(self, track: _Track, pose: Pose2D) -> bool:
         """It comes straight at the chair faster than ``turning_approach``: a box the turning
@@ -312,5 +286,3 @@ class MoverTracker:
         track.x, track.y = float(centre[0]), float(centre[1])
         track.time, track.radius, track.blob = time, radius, int(blob)
         track.updates += 1
-        track.trail.append((track.x, track.y))
-        del track.trail[:-TRAIL]

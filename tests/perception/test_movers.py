@@ -159,31 +159,3 @@ def test_while_the_chair_turns_someone_coming_straight_at_it_moves():
     assert coming.moving and coming.vx < -0.9
     (slow,) = tracked_while_turning(lambda t: (3.0 - 0.5 * t, 0.2), turn_rate=0.4)
     assert not slow.moving  # slower than turning_approach: it may be the sweep
-
-
-def test_where_someone_stood_before_walking_off_is_handed_over_as_left_and_a_box_never_is():
-    """Someone stands 1.5 m ahead for 2 s, then walks off to the left at 1 m/s: once they have
-    walked, the places they have left by more than their size are handed over (each once), the
-    one they stand at never. A box that stands for good leaves nothing, nor does a blob that
-    creeps slower than a walk (a box whose visible part shifts as the chair drives by)."""
-    stood = [(t, disc((1.5, 0.0))) for t in np.arange(0, 2, 0.1)]
-    off = [(t, disc((1.5, 1.0 * (t - 2.0)))) for t in np.arange(2.0, 3.5, 0.1)]
-    tracker = MoverTracker()
-    left = []
-    for t, points in stood + off:
-        tracker.update(t, Pose2D(), points)
-        left.append(tracker.vacated[0])
-    places = np.concatenate(left)
-    (mover,) = tracker.movers
-    assert mover.walked and len(np.concatenate(left[:20])) == 0  # nothing while it only stood
-    centre = disc((1.5, 0.0)).mean(axis=0)  # of the half the Kinect sees
-    assert np.hypot(*(places - centre).T).min() < 0.01  # where it stood, handed over
-    assert len(places) <= len(stood + off)  # each frame's place once
-    assert (np.hypot(places[:, 0] - mover.x, places[:, 1] - mover.y) > 2 * mover.radius - 0.05).all()
-    box, _ = track([(t, disc((2.0, 0.5))) for t in np.arange(0, 5, 0.1)])
-    assert len(box.vacated[0]) == 0
-    creeping = MoverTracker()
-    for t in np.arange(0, 4, 0.1):
-        creeping.update(t, Pose2D(), disc((2.0, 0.2 * t)))
-        assert len(creeping.vacated[0]) == 0
-    assert not creeping.movers[0].walked and creeping.movers[0].y > 0.7
