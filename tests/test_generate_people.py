@@ -96,4 +96,16 @@ def test_a_failed_people_mission_names_the_command_that_flies_it_again(monkeypat
     assert PeopleCase("office", 7, True, (160, 120), 9).command() == (
         "ateks bench people --set office --count 1 --seed 7 --pose-noise --kinect 160x120 --people 9")
     bad = CliRunner().invoke(app, ["bench", "people", "--set", "mall"])
-    assert bad.exit_code == 2 and "corridor, crowd or office" in bad.output
+    assert bad.exit_code == 2 and "corridor, crowd, office, scenario5" in bad.output
+
+
+def test_the_scenario5_set_flies_teknoparks_scenario5_with_its_people_and_the_fix_asked_for():
+    """``--set scenario5`` flies worlds/teknopark/scenario5.yaml (Scenario 1 with three people),
+    seed by seed, with the 10 cm / 3 degree fix under ``--pose-noise``."""
+    from ateks.bench.people import _scenario5
+
+    plain, noisy = _scenario5(False), _scenario5(True)
+    assert plain.file.endswith("teknopark/scenario5.yaml") and len(plain.people) == 3
+    assert (noisy.spec.sim.positioning.sigma_xy, noisy.spec.sim.positioning.sigma_theta_deg) == (0.1, 3.0)
+    assert noisy.people == plain.people and noisy.spec.mission == plain.spec.mission
+    assert PeopleCase("scenario5", 3, True).command() == "ateks bench people --set scenario5 --count 1 --seed 3 --pose-noise"
