@@ -169,3 +169,25 @@ def test_a_sonar_that_hears_nothing_where_a_person_stood_clears_them_but_never_w
     assert len(remembered(echo)) == 2
     echo[left] = 0.6 + P.carve_margin + 0.06
     np.testing.assert_allclose(remembered(echo), cells[1:], atol=0.03)
+
+
+def test_a_cloud_counted_in_two_partial_grids_merges_to_the_one_pass_counts():
+    """Above PARALLEL_MIN_POINTS the cloud is counted in a partial grid per thread and the
+    partials merged: the counts, the near field with its cells' heights and both gaps are the
+    one-pass ones (two chunks, whatever number of threads runs them)."""
+    from ateks.perception.grid import _count_cells, _count_cells_serial
+
+    rng = np.random.default_rng(3)
+    n = 20_000
+    cloud = np.column_stack((rng.uniform(-1, 4, n), rng.uniform(-2, 2, n), rng.uniform(0, 1.6, n))).astype(np.float32)
+    nx, ny = P.grid_shape
+    nfx, nfy = P.near_shape
+    geometry = (P.grid_rx, P.grid_ry, P.cell_ux, P.cell_uy, P.floor_cut, P.height_cut,
+                P.footprint_length / 2, P.footprint_width / 2, nx, ny, P.near_cell, nfx, nfy)  # fmt: skip
+    one = _count_cells_serial(cloud, np.eye(4), False, *geometry)
+    two = _count_cells(cloud, np.eye(4), False, *geometry, 2)
+    for a, b in zip(one[:4], two[:4], strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert one[4:] == pytest.approx(two[4:])
+    seen = one[1] > 0
+    assert seen.any() and (one[2][seen] <= one[3][seen]).all() and np.isinf(one[2][~seen]).all()
