@@ -2,9 +2,11 @@
 purpose-built world: here, a chair that stands beside a table top for longer than the memory's
 retention time and then turns into it."""
 
+import pytest
 import yaml
 
 from ateks.files.resources import REPO_ROOT
+from ateks.perception.movers import MoverTracker
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
 
@@ -33,3 +35,27 @@ def test_a_chair_that_stood_ten_seconds_beside_a_table_top_turns_without_touchin
     assert paused and paused[0].end - paused[0].start >= 10.0
     assert any(i.state == "turn" and i.start < paused[0].start for i in result.intervals)  # stopped mid-turn
     assert result.contacts == [] and result.success, result.reason
+
+
+@pytest.mark.xfail(strict=True, reason="#31 open: the visible part of the table top's edge slides "
+                   "along it as the chair drives up, at about the chair's speed, and the tracker "
+                   "calls it someone who walked (2.5 s in): what the memory forgets of a mover is "
+                   "then forgotten of the table")
+def test_the_edge_of_a_table_top_the_chair_drives_along_is_never_someone_who_walked(tmp_path, monkeypatch):
+    walked = []
+    update = MoverTracker.update
+
+    def watched(self, *args, **kwargs):
+        moving = update(self, *args, **kwargs)
+        walked.extend(m for m in self.movers if m.walked)
+        return moving
+
+    monkeypatch.setattr(MoverTracker, "update", watched)
+    (tmp_path / "world.yaml").write_text(yaml.safe_dump(TABLE_HALL))
+    scenario = {"name": "table-top", "world": "world.yaml", "start": {"node": "start", "theta_deg": 0},
+                "chart": str(REPO_ROOT / "statecharts" / "ateks.yaml"), "time_limit": 30,
+                "mission": [{"kind": "move_in_room", "node": "beside"}]}  # fmt: skip
+    (tmp_path / "scenario.yaml").write_text(yaml.safe_dump(scenario))
+    result, _ = run_scenario(load_scenario(tmp_path / "scenario.yaml"), kinect=(160, 120))
+    assert result.success, result.reason
+    assert walked == []
