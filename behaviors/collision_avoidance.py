@@ -166,7 +166,7 @@ class CollisionAvoidance(Behavior):
         clear = (clearance >= minimum + self.params.side_margin
                  and ahead >= minimum + margin + stopping)  # fmt: skip
         self.clear_for = self.clear_for + 1 if clear else 0
-        approaching = self._approaching(observation, minimum)
+        approaching = self._approaching(observation, perception, minimum)
         if self.params.mode == "escape":
             return self._back_out(observation, obstacles, perception, minimum, approaching)
         outcome = "path_clear" if self.clear_for >= self.params.clear_ticks else None
@@ -225,11 +225,11 @@ class CollisionAvoidance(Behavior):
         return abs(observation.measured_v) <= self.params.spot_speed and \
             abs(observation.measured_w) <= self.params.turn_sweep_rate  # fmt: skip
 
-    def _approaching(self, observation: Observation, minimum: float) -> list[Mover]:
+    def _approaching(self, observation: Observation, perception, minimum: float) -> list[Mover]:
         """Moving tracks within ``people_reach`` that come nearer the chair and whose way, over
         ``approach_horizon`` seconds at their velocity, comes within ``minimum`` of its
         footprint: one who walks past it at a distance is stood for, not backed away from."""
-        pose, found, perception = observation.pose, [], leg_perception(self.context)
+        pose, found = observation.pose, []
         times = np.linspace(0.0, self.params.approach_horizon, 13)
         for mover in observation.movers:
             dx, dy = mover.x - pose.x, mover.y - pose.y

@@ -54,8 +54,8 @@ CHAIR = 1_000_000
 #: alone stands for good before a chair that fills a corridor, and so does the chair, which
 #: waits for it to pass; someone held up by a wheelchair steps back out of its way.
 PATIENCE = 4.0
-#: Slower than this share of its pace, with the chair within ``HELD_UP_REACH`` metres of
-#: touching it, a walker is held up by the chair.
+#: Slower than this share of its pace, within ``HELD_UP_REACH`` metres of the disc round the
+#: chair (its corners' circle), a walker is held up by the chair.
 HELD_UP_PACE = 0.2
 HELD_UP_REACH = 1.0
 

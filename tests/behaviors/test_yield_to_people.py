@@ -11,6 +11,7 @@ import yaml
 from ateks.files.resources import DEFAULT_CHART
 from ateks.geometry import Pose2D
 from ateks.mission import Leg
+from ateks.perception import PerceptionParams
 from ateks.perception.movers import Mover
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
@@ -177,7 +178,7 @@ def test_the_safety_layer_backs_straight_away_from_someone_walking_at_the_chair_
     command = behavior.step(seeing(from_behind, v=0.0))
     assert command.v > 0 and command.w == 0.0
     going_away = Mover(3, 1.4, 0.2, 1.0, 0.0, 0.25, True)
-    assert behavior._approaching(seeing(going_away), 0.12) == []
+    assert behavior._approaching(seeing(going_away), PerceptionParams(), 0.12) == []
 
 
 def test_the_escape_stands_instead_of_giving_up_while_someone_walks_at_the_chair():
