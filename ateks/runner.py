@@ -287,9 +287,10 @@ class Runner:
                 moving = self._movers.update(readings.time, pose, percept.near_points,
                                              readings.measured_w)  # fmt: skip
                 still = percept.near_points[~moving] if moving.any() else percept.near_points
+                p = self.perception
                 heard = sonar_audible(still, percept.near_heights[~moving], self.plant.kinect_mount,
-                                      self.plant.kinect_vfov, self.plant.sonar_height,
-                                      self.perception.sonar_slack)  # fmt: skip
+                                      self.plant.kinect_vfov, self.plant.sonar_height, p.sonar_slack,
+                                      p.audible_cell, p.audible_share)  # fmt: skip
                 self._memory.update(readings.time, pose, still, reach, heard)
                 self._map.update(readings.time, pose, still)
                 self._forget_movers()

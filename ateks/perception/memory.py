@@ -21,18 +21,29 @@ import numba
 import numpy as np
 
 from ateks.geometry import MountPose, Pose2D, local_xy, parent_xy
+from ateks.perception.movers import blob_labels
 from ateks.perception.params import PerceptionParams
 
 
 def sonar_audible(points: np.ndarray, heights: np.ndarray, mount: MountPose, vfov: float,
-                  sonar_height: float, slack: float) -> np.ndarray:  # fmt: skip
+                  sonar_height: float, slack: float, blob_cell: float = 0.0,
+                  blob_share: float = 0.5) -> np.ndarray:  # fmt: skip
     """Which near-field cells (robot-frame ``points`` (M, 2), each cell's lowest and highest
     point ``heights`` (M, 2)) a sonar listening at ``sonar_height`` would hear: the highest at or
     above it, the lowest within ``slack`` of it or of the bottom of the Kinect's view there
-    (seen from 1 m up, a person's legs show only from about 0.8 m on)."""
+    (seen from 1 m up, a person's legs show only from about 0.8 m on). With ``blob_cell``, every
+    cell reaching the ring's height of a blob (cells of ``blob_cell`` that touch) at least
+    ``blob_share`` of whose cells are heard is heard too: the cells at a person's edge hold a
+    few points that miss their legs, a table top's cells hardly any that reach the floor."""
     reach = np.hypot(points[:, 0] - mount.x, points[:, 1] - mount.y)
     bottom = mount.z - reach * math.tan(mount.tilt + vfov / 2)
-    return (heights[:, 1] >= sonar_height) & (heights[:, 0] <= np.maximum(bottom, sonar_height) + slack)
+    tall = heights[:, 1] >= sonar_height
+    heard = tall & (heights[:, 0] <= np.maximum(bottom, sonar_height) + slack)
+    if blob_cell <= 0 or not heard.any():
+        return heard
+    labels = blob_labels(points, blob_cell)
+    share = np.bincount(labels, heard) / np.bincount(labels)
+    return heard | (tall & (share[labels] >= blob_share))
 
 
 class NearFieldMemory:

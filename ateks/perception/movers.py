@@ -134,10 +134,17 @@ def _blob_table(points, walls, band, cell):
     return labels, count, mean, extent
 
 
+def blob_labels(points: np.ndarray, cell: float) -> np.ndarray:
+    """Each point's blob (N,) of touching cells (8-neighbours), numbered 0, 1, ... in the order
+    of their first points."""
+    labels, *_ = _blob_table(np.asarray(points, float).reshape(-1, 2), np.zeros((0, 4)), 0.0, cell)
+    return labels
+
+
 def blobs(points: np.ndarray, cell: float) -> list[np.ndarray]:
     """The points (N, 2) grouped into blobs of touching cells (8-neighbours), index arrays, the
     blob of the first point first."""
-    labels, *_ = _blob_table(np.asarray(points, float).reshape(-1, 2), np.zeros((0, 4)), 0.0, cell)
+    labels = blob_labels(points, cell)
     return [np.flatnonzero(labels == b) for b in range(int(labels.max()) + 1)] if len(labels) else []
 
 

@@ -59,6 +59,12 @@ class PerceptionParams(BaseModel):
     sonar_slack: float = Field(
         0.1, ge=0, description="a near-field cell whose lowest point is this near the ring's height, or the bottom of the Kinect's view, reaches down to the sonar ring [m]"
     )
+    audible_cell: float = Field(
+        0.1, ge=0, description="near-field cells this near join a blob that a sonar hears whole when enough of it is heard (0: cell by cell) [m]"
+    )
+    audible_share: float = Field(
+        0.5, gt=0, le=1, description="share of a blob's cells a sonar must hear for it to hear all of them that reach its height"
+    )
     carve_cone_deg: float = Field(
         10.0, ge=0, lt=180, description="band round a sonar's axis that clears remembered cells it hears nothing at [deg]"
     )

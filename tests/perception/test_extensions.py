@@ -144,6 +144,22 @@ def test_a_sonar_hears_what_reaches_its_height_from_above_and_down_to_it_or_out_
     assert heard.tolist() == [True, True, False, False, False]
 
 
+def test_a_sonar_hears_the_whole_of_a_blob_most_of_which_it_hears_and_never_a_table_top_by_its_legs():
+    """A person's blob 1.2 m ahead: its edge cell holds a few points from 0.6 m up, which alone no
+    sonar hears, yet it is heard with the rest. A table top 1.6 m out (0.7-0.75 m, a leg to the
+    floor at one corner) stays unheard but for the leg; cell by cell the person's edge is unheard."""
+    person = np.array([[1.2, y] for y in (-0.1, -0.05, 0.0, 0.05, 0.1)])
+    person_heights = np.array([[0.45, 1.2]] * 4 + [[0.6, 0.9]])
+    table = np.array([[1.6 + 0.05 * i, 0.6 + 0.05 * j] for i in range(6) for j in range(6)])
+    table_heights = np.tile([0.7, 0.75], (len(table), 1))
+    table_heights[0] = (0.05, 0.75)  # the leg under its corner
+    points, heights = np.concatenate((person, table)), np.concatenate((person_heights, table_heights))
+    whole = sonar_audible(points, heights, KINECT, VFOV, 0.4, P.sonar_slack, P.audible_cell, P.audible_share)
+    assert whole[:5].all() and whole[5] and not whole[6:].any()
+    by_cell = sonar_audible(points, heights, KINECT, VFOV, 0.4, P.sonar_slack)
+    assert not by_cell[4] and by_cell[:4].all()
+
+
 def test_a_sonar_that_hears_nothing_where_a_person_stood_clears_them_but_never_what_it_cannot_hear():
     """Beside the chair (where the Kinect never looks again) the memory keeps a person who stood
     there and a table top, however long the chair stands. The left sonar, looking through both
