@@ -241,12 +241,23 @@ class Crowd:
             self._next[index] = following
         return None
 
-    def _turn_back_if_held_up(self, index: int, walker: Walker, time: float, chair_distance: float) -> bool:
-        """A walker kept standing beside the chair for ``PATIENCE`` seconds heads back to the
-        route point it last passed (and from there takes its route on again)."""
-        gap = chair_distance - self.chair_reach - walker.radius
+    def _turn_back_if_held_up(self, index: int, walker: Walker, time: float, target: np.ndarray,
+                              chair: Pose2D) -> bool:  # fmt: skip
+        """A walker kept standing for ``PATIENCE`` seconds by the chair in its way (within
+        ``HELD_UP_REACH`` of the disc round it, ahead toward its target) heads back to the route
+        point it last passed, and from there takes its route on again; held up on the way back,
+        it turns round again. Slowed by anything else (ORCA slows a walker near a wall at the end
+        of its route) it is not held up by the chair."""
+        position = self.positions[index]
+        to_chair = np.array([chair.x, chair.y]) - position
+        heading = target - position
+        distance = float(np.hypot(*heading))
+        ahead = float(to_chair @ heading) / max(distance, 1e-9)
+        across = abs(float(heading[0] * to_chair[1] - heading[1] * to_chair[0])) / max(distance, 1e-9)
+        in_way = ahead > 0 and across < self.chair_reach + walker.radius
+        gap = float(np.hypot(*to_chair)) - self.chair_reach - walker.radius
         slow = float(np.hypot(*self.velocities[index])) < HELD_UP_PACE * walker.speed
-        if not (slow and gap < HELD_UP_REACH) or self._turned_back[index]:
+        if not (slow and in_way and gap < HELD_UP_REACH):
             self._held_since[index] = None
             return False
         if self._held_since[index] is None:
@@ -255,7 +266,7 @@ class Crowd:
         if time - self._held_since[index] < PATIENCE or not 0 <= previous < len(walker.route):
             return False
         self._held_since[index] = None
-        self._turned_back[index] = True
+        self._turned_back[index] = not self._turned_back[index]
         self._step[index] = -self._step[index]
         self._next[index] = previous
         return True
@@ -268,7 +279,7 @@ class Crowd:
         if target is None:
             return np.zeros(2)
         if walker.reacts or index in self._noticed:
-            if self._turn_back_if_held_up(index, walker, time, float(near.chair[index])):
+            if self._turn_back_if_held_up(index, walker, time, target, chair):
                 target = self._target(index, walker)
             wanted = self._avoiding(index, walker, target, period, chair, chair_velocity, near)
         else:

@@ -251,3 +251,35 @@ def test_a_walker_the_standing_chair_holds_up_in_a_corridor_turns_back_then_walk
     back = turned + int(np.argmax(x[turned:]))
     assert x[back] > 8.8 and x[turned + 1] > x[turned]  # then went back to its start
     assert x[-1] < x[back] - 2.0  # and set off along its route again
+
+
+def test_a_walker_slowed_by_the_end_wall_of_its_route_is_not_held_up_by_the_chair_behind_it():
+    """ORCA slows a walker to a crawl before the wall its route ends at (navground's 10 s horizon
+    for walls); the chair standing just behind it is not in its way, so it walks on toward its
+    last point instead of turning back, at the chair."""
+    corridor = WorldFile.model_validate({
+        "name": "narrow", "walls": [{"name": "outer", "points": [[0, 0], [14, 0], [14, 1.8], [0, 1.8], [0, 0]]}],
+        "nodes": {"a": [2.0, 0.9]}})  # fmt: skip
+    sim = Simulation(corridor, SPEC, seed=0, people=[Walker("w", ((11.8, 0.9), (13.5, 0.9)), speed=1.0)])
+    frames = [sim.reset(Pose2D(10.8, 0.9, 0.0))]
+    frames += [sim.step(0.0, 0.0) for _ in range(round(20.0 * SPEC.control_rate_hz))]
+    x = np.array([f.people[0][0] for f in frames])
+    assert x[-1] > 13.3 and np.all(np.diff(x) > -1e-6)  # on toward the end, never back
+
+
+def test_a_walker_held_up_again_on_its_way_back_turns_round_again():
+    """Held up by the chair in a 1.4 m corridor, the walker turns back east; the chair then stands
+    in its way there too: after PATIENCE seconds it turns round again and walks its route west,
+    rather than stand before the chair for good."""
+    corridor = WorldFile.model_validate({
+        "name": "narrow", "walls": [{"name": "outer", "points": [[0, 0], [14, 0], [14, 1.4], [0, 1.4], [0, 0]]}],
+        "nodes": {"a": [2.0, 0.7]}})  # fmt: skip
+    crowd = Crowd([Walker("w", ((9.0, 0.7), (1.0, 0.7)), speed=1.0)], compile_obstacles(corridor), 1.1, 0.65)
+    chair, x = Pose2D(4.0, 0.7, 0.0), []
+    for k in range(300):
+        if k == 110:  # on its way back east: the chair ahead of it again
+            chair = Pose2D(float(crowd.positions[0, 0]) + 1.2, 0.7, 0.0)
+        crowd.positions += crowd.plan(0.1 * k, 0.1, chair, (0.0, 0.0)) * 0.1
+        x.append(float(crowd.positions[0, 0]))
+    assert max(x[100:110]) > 6.5 and x[110] > x[100]  # it had turned back east
+    assert x[-1] < 2.5  # and, held up again, turned round and walked its route west
