@@ -113,6 +113,12 @@ class BuildingPlan:
         """The faces of the plan's wall ``name``; empty when the plan has no such wall."""
         return [face for wall in self.walls if wall.name == name for face in wall.faces()]
 
+    def wall_segments(self) -> np.ndarray:
+        """Every wall's outline as segments (S, 4: ax, ay, bx, by), for telling walls from
+        things that move."""
+        segments = [(*a, *b) for wall in self.walls for a, b in wall.outline()]
+        return np.array(segments, float).reshape(-1, 4)
+
     def wall_points(self, spacing: float = 0.05) -> np.ndarray:
         """Points every ``spacing`` metres along every wall's outline, (N, 2) world frame."""
         chunks = []

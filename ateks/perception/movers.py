@@ -68,6 +68,9 @@ class Mover:
     #: False: someone who walked and is lost to the sensors, kept where they were last seen
     #: (the Kinect sees ahead only, and the sonar ring has gaps beside the chair).
     seen: bool = True
+    #: Known only from a sonar echo that closes in on the chair (:mod:`ateks.perception.closing`):
+    #: someone walking at it beside the Kinect's view, not a blob to forget the memory round.
+    heard: bool = False
 
     @property
     def speed(self) -> float:
@@ -280,9 +283,16 @@ class MoverTracker:
         for b, (centre, radius, blob) in enumerate(found):
             if b not in used_blobs:
                 track = _Track(self._next_id, float(centre[0]), float(centre[1]),
-                               (float(centre[0]), float(centre[1])), time, radius, blob=int(blob))  # fmt: skip
+                               (float(centre[0]), float(centre[1])), time, radius, blob=int(blob),
+                               walked=self._someone_was_near(centre))  # fmt: skip
                 self._next_id += 1
                 self._tracks.append(track)
+
+    def _someone_was_near(self, centre: np.ndarray) -> bool:
+        """A new blob within ``gate`` of a track that walked and was lost (a person the view lost
+        a moment, or whose blob split off a wall or a neighbour) is that person: it has walked."""
+        return any(t.walked and math.dist(centre, (t.x, t.y)) <= self.params.gate
+                   for t in (*self._tracks, *self._unseen))  # fmt: skip
 
     def _advance(self, track: _Track, time: float, centre: np.ndarray, radius: float, blob: int) -> None:
         dt = time - track.time

@@ -135,6 +135,18 @@ def test_someone_who_walked_stays_a_person_standing_and_stays_where_last_seen_wh
     assert tracker.movers == ()  # what never walked is not remembered
 
 
+def test_a_new_blob_where_someone_who_walked_was_lost_has_walked_but_not_one_further_off():
+    """Someone walks, is lost for longer than ``lost_after`` and shows up again, standing, where
+    they were: a new track, of someone who walked. A blob 1 m off is someone else."""
+    params = MoverParams(lost_after=0.3, remember=2.0)
+    walking = [(t, disc((3.0 - 1.0 * t, 1.0))) for t in np.arange(0, 1.0, 0.1)]
+    gone = [(t, np.zeros((0, 2))) for t in np.arange(1.0, 1.5, 0.1)]
+    for where, walked in (((2.2, 1.0), True), ((2.0, 2.0), False)):
+        tracker, _ = track(walking + gone + [(1.5, disc(where))], MoverTracker(params))
+        (again,) = [m for m in tracker.movers if m.seen]
+        assert again.walked is walked and not again.moving
+
+
 def tracked_while_turning(centre_at, turn_rate):
     tracker = MoverTracker()
     for t in np.arange(0, 1.5, 0.1):
