@@ -8,9 +8,9 @@ that person stays beside the Kinect's view while it turns (`ateks bench people -
 seed 11). Each sonar's echo is placed on its axis, in the world frame of the pose estimate; one
 that comes toward its sonar by more than ``min_speed`` per second, tick after tick for ``ticks``
 ticks, within ``reach`` of it and nearer than any plan wall across its cone, is someone walking
-at the chair. The chair's own motion is taken out: the pace is from where the last echo point
-lies from the sonar now. A chair rolling faster than ``max_speed_rolling`` hears no one: a cone
-driven past a jamb or a wall's end meets it ever nearer (scenario 1 gave way to no one in door-a).
+at the chair. The chair's own motion is taken out: where the last echo point would lie from the
+sonar now, and a chair rolling faster than ``max_speed_rolling`` hears no one: a cone driven
+past a jamb or a wall's end meets it ever nearer (scenario 1 gave way to no one in door-a).
 Turning on the spot beside a box, a cone sweeping along the box's face slides its echo toward
 the sonar as fast as someone walking: then the chair gives way to no one for a moment
 (`ateks bench nav --set clutter` seed 49 takes 96 s, against 67 s without the closing echoes).
@@ -98,10 +98,10 @@ class ClosingEchoes:
             runs = np.where(steady, self._runs + 1, 0)
         self._points, self._time, self._runs = points, time, runs
         for s in np.flatnonzero(runs >= p.ticks):
-            pace = float((before[s] - ranges[s]) / dt)
+            speed = float((before[s] - ranges[s]) / dt)
             centre = points[s] + axis[s] * p.radius
             self._heard[int(s)] = (time, Mover(-1 - int(s), float(centre[0]), float(centre[1]),
-                                               float(-axis[s, 0] * pace), float(-axis[s, 1] * pace),
+                                               float(-axis[s, 0] * speed), float(-axis[s, 1] * speed),
                                                p.radius, True, True, True, True))  # fmt: skip
         return self._held(time)
 
