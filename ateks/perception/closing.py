@@ -78,36 +78,29 @@ class ClosingEchoes:
         closing in (a cone driven past a wall's end or a jamb meets it ever nearer)."""
         p = self.params
         ranges = np.asarray(ranges, float)
-        if abs(speed) > p.max_speed_rolling:  # nothing kept to close in from: start afresh
-            self._points = None
-            return self._held(time)
         mounts = np.asarray(mounts, float).reshape(-1, 3)
         sensor = pose.to_parent(mounts[:, :2])
         yaw = pose.theta + mounts[:, 2]
         axis = np.column_stack((np.cos(yaw), np.sin(yaw)))
-        heard = np.isfinite(ranges) & (ranges <= p.reach)
+        heard = np.isfinite(ranges) & (ranges <= p.reach) & (abs(speed) <= p.max_speed_rolling)
         points = np.where(heard[:, None], sensor + axis * np.where(heard, ranges, 0.0)[:, None], np.nan)
+        if heard.any() and len(self._wall_points):
+            heard[heard] = ~self._on_walls(sensor[heard], yaw[heard], ranges[heard])
         runs = np.zeros(len(ranges), np.int64)
         dt = time - self._time
         if self._points is not None and len(self._points) == len(ranges) and dt > 1e-9:
             before = np.hypot(*(self._points - sensor).T)  # where the last echo lies from the sonar now
             closing = (before - ranges) / dt
             steady = heard & np.isfinite(before) & (closing >= p.min_speed) & (closing <= p.max_speed)
-            if steady.any() and len(self._wall_points):  # the costly test, only for what closes in
-                steady[steady] = ~self._on_walls(sensor[steady], yaw[steady], ranges[steady])
             runs = np.where(steady, self._runs + 1, 0)
-        self._points, self._time, self._runs = points, time, runs
+        self._points, self._time, self._runs = np.where(heard[:, None], points, np.nan), time, runs
         for s in np.flatnonzero(runs >= p.ticks):
             speed = float((before[s] - ranges[s]) / dt)
             centre = points[s] + axis[s] * p.radius
             self._heard[int(s)] = (time, Mover(-1 - int(s), float(centre[0]), float(centre[1]),
                                                float(-axis[s, 0] * speed), float(-axis[s, 1] * speed),
                                                p.radius, True, True, True, True))  # fmt: skip
-        return self._held(time)
-
-    def _held(self, time: float) -> tuple[Mover, ...]:
-        """Everyone heard closing in within the last ``hold`` seconds, walked on to now."""
-        self._heard = {s: heard for s, heard in self._heard.items() if time - heard[0] <= self.params.hold}
+        self._heard = {s: heard for s, heard in self._heard.items() if time - heard[0] <= p.hold}
         return tuple(replace(m, x=m.at(time - when)[0], y=m.at(time - when)[1]) for when, m in self._heard.values())
 
     def _on_walls(self, sensor: np.ndarray, yaw: np.ndarray, ranges: np.ndarray) -> np.ndarray:
@@ -118,11 +111,8 @@ class ClosingEchoes:
         by a wall is nearer than the wall."""
         p = self.params
         explained = np.zeros(len(ranges), bool)
-        centre = sensor.mean(axis=0)
-        reach = float(ranges.max()) + p.wall_band + float(np.hypot(*(sensor - centre).T).max())
-        within = self._wall_points[np.hypot(*(self._wall_points - centre).T) <= reach]
         for k in range(len(ranges)):
-            offset = within - sensor[k]
+            offset = self._wall_points - sensor[k]
             distance = np.hypot(offset[:, 0], offset[:, 1])
             near = distance <= ranges[k] + p.wall_band
             if not near.any():
