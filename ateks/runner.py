@@ -292,8 +292,7 @@ class Runner:
                 self._forget_movers()
             self._memory.carve_sonar(pose, self.plant.sonar_mounts, readings.sonar)
             self._echoes.update(readings.time, pose, percept.sonar_points)
-            closing_in = self._closing.update(readings.time, pose, readings.sonar,
-                                              self.plant.sonar_mounts, readings.measured_v)  # fmt: skip
+            closing_in = self._closing.update(readings.time, pose, readings.sonar, self.plant.sonar_mounts)
             observation = Observation(readings.time, pose, readings, percepts,
                                       self._memory.robot_points(pose),
                                       self._echoes.robot_points(pose),

@@ -9,11 +9,8 @@ seed 11). Each sonar's echo is placed on its axis, in the world frame of the pos
 that comes toward its sonar by more than ``min_speed`` per second, tick after tick for ``ticks``
 ticks, within ``reach`` of it and nearer than any plan wall across its cone, is someone walking
 at the chair. The chair's own motion is taken out: where the last echo point would lie from the
-sonar now, and a chair rolling faster than ``max_speed_rolling`` hears no one: a cone driven
-past a jamb or a wall's end meets it ever nearer (scenario 1 gave way to no one in door-a).
-Turning on the spot beside a box, a cone sweeping along the box's face slides its echo toward
-the sonar as fast as someone walking: then the chair gives way to no one for a moment
-(`ateks bench nav --set clutter` seed 49 takes 96 s, against 67 s without the closing echoes).
+sonar now. Furniture can still seem to close in, as the edge of a cone driven past it side-on
+meets it ever nearer: then the chair gives way to no one for a moment.
 """
 
 from __future__ import annotations
@@ -26,19 +23,6 @@ from pydantic import BaseModel, ConfigDict, Field
 from ateks.geometry import Pose2D
 from ateks.perception.movers import Mover
 
-#: How far apart the points are that stand for the plan's walls in the cone test [m].
-WALL_SPACING = 0.03
-
-
-def _along(segments: np.ndarray, spacing: float) -> np.ndarray:
-    """Points every ``spacing`` metres along each segment (S, 4), ends included, (N, 2)."""
-    chunks = [np.zeros((0, 2))]
-    for ax, ay, bx, by in segments:
-        count = max(2, int(np.ceil(np.hypot(bx - ax, by - ay) / spacing)) + 1)
-        t = np.linspace(0.0, 1.0, count)[:, None]
-        chunks.append(np.column_stack((ax + t[:, 0] * (bx - ax), ay + t[:, 0] * (by - ay))))
-    return np.concatenate(chunks)
-
 
 class ClosingParams(BaseModel):
     """When a sonar echo is someone closing in."""
@@ -50,7 +34,6 @@ class ClosingParams(BaseModel):
     ticks: int = Field(3, ge=1, description="ticks in a row an echo must close in")
     reach: float = Field(1.5, gt=0, description="farthest echo that can be someone closing in [m]")
     wall_band: float = Field(0.05, ge=0, description="an echo no nearer than a plan wall across its cone less this is the wall [m]")
-    max_speed_rolling: float = Field(0.1, ge=0, description="rolling faster than this, the chair hears no one closing in: it turns on the spot or stands [m/s]")
     cone_deg: float = Field(20.0, gt=0, lt=180, description="a sonar's cone, across which the plan's walls are looked for [deg]")
     radius: float = Field(0.25, gt=0, description="radius given to someone heard closing in [m]")
     hold: float = Field(1.0, ge=0, description="how long someone heard closing in is kept walking on at their velocity once the echo stops closing (they walked out of the cone) [s]")
@@ -62,29 +45,25 @@ class ClosingEchoes:
     def __init__(self, params: ClosingParams | None = None, walls: np.ndarray | None = None):
         self.params = params or ClosingParams()
         self.walls = np.zeros((0, 4)) if walls is None else np.asarray(walls, float).reshape(-1, 4)
-        self._wall_points = _along(self.walls, WALL_SPACING)
         self._points: np.ndarray | None = None
         self._time = 0.0
         self._runs: np.ndarray | None = None
         self._heard: dict[int, tuple[float, Mover]] = {}  # per sonar: when, and who, last heard
 
-    def update(self, time: float, pose: Pose2D, ranges: np.ndarray, mounts: np.ndarray,
-               speed: float = 0.0) -> tuple[Mover, ...]:  # fmt: skip
+    def update(self, time: float, pose: Pose2D, ranges: np.ndarray, mounts: np.ndarray) -> tuple[Mover, ...]:
         """This tick's sonar ranges (S,) from ``mounts`` (S, 3: x, y, yaw, robot frame): someone
         closing in for each sonar whose echo has closed in for ``ticks`` ticks in a row, at the
         echo's point pushed ``radius`` back along the axis, walking along it toward the sonar;
-        and for ``hold`` seconds after, walking on at that velocity. ``speed``: the
-        chair's measured speed; rolling faster than ``max_speed_rolling`` it hears no one
-        closing in (a cone driven past a wall's end or a jamb meets it ever nearer)."""
+        and for ``hold`` seconds after, walking on at that velocity."""
         p = self.params
         ranges = np.asarray(ranges, float)
         mounts = np.asarray(mounts, float).reshape(-1, 3)
         sensor = pose.to_parent(mounts[:, :2])
         yaw = pose.theta + mounts[:, 2]
         axis = np.column_stack((np.cos(yaw), np.sin(yaw)))
-        heard = np.isfinite(ranges) & (ranges <= p.reach) & (abs(speed) <= p.max_speed_rolling)
+        heard = np.isfinite(ranges) & (ranges <= p.reach)
         points = np.where(heard[:, None], sensor + axis * np.where(heard, ranges, 0.0)[:, None], np.nan)
-        if heard.any() and len(self._wall_points):
+        if heard.any() and len(self.walls):
             heard[heard] = ~self._on_walls(sensor[heard], yaw[heard], ranges[heard])
         runs = np.zeros(len(ranges), np.int64)
         dt = time - self._time
@@ -104,20 +83,26 @@ class ClosingEchoes:
         return tuple(replace(m, x=m.at(time - when)[0], y=m.at(time - when)[1]) for when, m in self._heard.values())
 
     def _on_walls(self, sensor: np.ndarray, yaw: np.ndarray, ranges: np.ndarray) -> np.ndarray:
-        """Which echoes a plan wall explains: some point of a wall within the cone lies no
-        further than the echo (and ``wall_band``). Driving up to a wall side-on, the edge of a
-        side sonar's cone meets it ever nearer, faster than anyone walks, while the axis point
-        stays off it; a cone that just takes in a wall's end hears its corner; someone walking
-        by a wall is nearer than the wall."""
-        p = self.params
-        explained = np.zeros(len(ranges), bool)
-        for k in range(len(ranges)):
-            offset = self._wall_points - sensor[k]
-            distance = np.hypot(offset[:, 0], offset[:, 1])
-            near = distance <= ranges[k] + p.wall_band
-            if not near.any():
-                continue
-            bearing = np.arctan2(offset[near, 1], offset[near, 0]) - yaw[k]
-            off_axis = np.abs((bearing + np.pi) % (2 * np.pi) - np.pi)
-            explained[k] = bool((off_axis <= np.radians(p.cone_deg) / 2).any())
-        return explained
+        """Which echoes a plan wall explains: across the cone, the nearest wall lies no further
+        than the echo (and ``wall_band``). Driving up to a wall side-on, the edge of a side
+        sonar's cone meets it ever nearer, faster than anyone walks, while the axis point stays
+        off it; someone walking by a wall is nearer than the wall."""
+        half = np.radians(self.params.cone_deg) / 2
+        across = yaw[:, None] + np.linspace(-half, half, 7)[None, :]
+        nearest = _ray_hits(sensor, np.cos(across), np.sin(across), self.walls).min(axis=1)
+        return nearest <= ranges + self.params.wall_band
+
+
+def _ray_hits(origins: np.ndarray, dx: np.ndarray, dy: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Distance along each ray (S, R: from ``origins`` (S, 2) along unit (dx, dy)) to the nearest
+    of ``segments`` (W, 4), inf where it meets none."""
+    ax, ay, bx, by = (segments[:, k][None, None, :] for k in range(4))
+    ox, oy = origins[:, 0][:, None, None], origins[:, 1][:, None, None]
+    rx, ry = dx[:, :, None], dy[:, :, None]
+    ex, ey = bx - ax, by - ay
+    denominator = rx * ey - ry * ex
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = ((ax - ox) * ey - (ay - oy) * ex) / denominator  # along the ray
+        u = ((ax - ox) * ry - (ay - oy) * rx) / denominator  # along the segment
+    hit = (np.abs(denominator) > 1e-12) & (t >= 0) & (u >= 0) & (u <= 1)
+    return np.where(hit, t, np.inf).min(axis=2)

@@ -83,14 +83,3 @@ def test_someone_walking_at_the_chair_in_front_of_a_wall_is_heard():
     walls = np.array([[-5.0, mount[1] + 1.6, 5.0, mount[1] + 1.6]])
     found = heard(ClosingEchoes(walls=walls), [Pose2D()] * 5, [1.4 - 0.11 * k for k in range(5)])
     assert len(found[-1]) == 1
-
-
-def test_a_rolling_chair_hears_no_one_closing_in():
-    """Faster than max_speed_rolling a cone driven past a jamb meets it ever nearer: not heard."""
-    watch = ClosingEchoes()
-    ranges = [1.4 - 0.11 * k for k in range(5)]
-    found = [watch.update(k * DT, Pose2D(), ranges_with(LEFT, r), MOUNTS, speed=0.25) for k, r in enumerate(ranges)]
-    assert found[-1] == ()
-    slow = ClosingEchoes()
-    found = [slow.update(k * DT, Pose2D(), ranges_with(LEFT, r), MOUNTS, speed=0.05) for k, r in enumerate(ranges)]
-    assert len(found[-1]) == 1
