@@ -68,9 +68,6 @@ class Mover:
     #: False: someone who walked and is lost to the sensors, kept where they were last seen
     #: (the Kinect sees ahead only, and the sonar ring has gaps beside the chair).
     seen: bool = True
-    #: Known only from a sonar echo that closes in on the chair (:mod:`ateks.perception.closing`):
-    #: someone walking at it beside the Kinect's view, not a blob to forget the memory round.
-    heard: bool = False
 
     @property
     def speed(self) -> float:

@@ -93,18 +93,6 @@ def test_a_walker_who_walks_into_the_standing_chair_is_the_persons_contact_and_t
     assert metrics.people["person_contacts"] == 1 and metrics.people["chair_contacts"] == 0
 
 
-@pytest.mark.parametrize("x, start", [(2.5, 1.5), (1.8, 1.5), (2.0, 1.0)])
-def test_a_turn_on_the_spot_stops_for_someone_walking_at_its_corner_heard_only_by_the_sonar(tmp_path, x, start):
-    """Someone not looking walks down at the chair's left while it turns left on the spot: beside
-    the Kinect's view all the way, heard by the sonar ring as an echo closing in. The turn stops,
-    so the contact is theirs (each of these swung the corner into them before)."""
-    walker = {"name": "not-looking", "route": [[x, 5.7], [x, 0.5]], "speed": 1.2,
-              "start_time": start, "reacts": False}  # fmt: skip
-    result, metrics = fly(tmp_path, HALL, [{"kind": "turn", "heading_deg": 90}], [walker])
-    assert result.contacts == [] and metrics.people["chair_contacts"] == 0
-    assert [c.by for c in result.person_contacts] == ["person"]
-
-
 def yielding(mode: str):
     from ateks.behaviors.yield_to_people import YieldParams, YieldToPeople
 

@@ -34,8 +34,6 @@ TESTS = {
                                    "tests/test_sensing_boundary.py", "tests/test_docs.py"],
     "ateks/perception/movers.py": ["tests/perception/test_movers.py",
                                    "tests/behaviors/test_yield_to_people.py"],
-    "ateks/perception/closing.py": ["tests/perception/test_closing.py",
-                                    "tests/behaviors/test_yield_to_people.py"],
     "chart": _CHART,
     "runner": ["tests/chart/test_runner.py", "tests/chart/test_events_and_data.py",
                "tests/test_scenario_events.py", "tests/test_faults.py",
