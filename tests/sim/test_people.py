@@ -30,6 +30,13 @@ SPEC = SimSpec.model_validate({"kinect": {"width": 160, "height": 120}})
 WEST = Pose2D(2.0, 3.0, 0.0)
 
 
+def closed_corridor(length: float, width: float) -> WorldFile:
+    """A corridor of ``length`` x ``width`` closed at both ends, its lower left corner at (0, 0)."""
+    return WorldFile.model_validate({
+        "name": "corridor", "nodes": {"a": [2.0, width / 2]},
+        "walls": [{"name": "outer", "points": [[0, 0], [length, 0], [length, width], [0, width], [0, 0]]}]})  # fmt: skip
+
+
 def simulate(walkers, chair=WEST, seconds=4.0, command=(0.0, 0.0), seed=0):
     sim = Simulation(HALL, SPEC, seed=seed, people=walkers)
     frames = [sim.reset(chair)]
@@ -94,9 +101,7 @@ def test_reactive_walkers_coming_head_on_pass_each_other_without_touching():
 def test_a_walker_squeezed_between_a_wall_and_the_chair_steps_no_nearer_the_chairs_centre():
     """Inside the disc ORCA keeps round the chair (a wall left it no way round), ORCA alone sends
     the walker 0.13 m/s toward the chair's centre; it only slides along or steps away."""
-    corridor = WorldFile.model_validate({
-        "name": "corridor", "walls": [{"name": "outer", "points": [[0, 0], [20, 0], [20, 2.1], [0, 2.1], [0, 0]]}],
-        "nodes": {"a": [2.0, 1.0]}})  # fmt: skip
+    corridor = closed_corridor(20, 2.1)
     chair = Pose2D(12.55, 1.36, -2.74)  # turning across the corridor
     crowd = Crowd([Walker("w", ((12.1, 0.6), (14.8, 0.52)))], compile_obstacles(corridor), 1.1, 0.65)
     crowd.velocities[0] = (0.5, 0.0)
@@ -236,9 +241,7 @@ def test_a_walker_the_standing_chair_holds_up_in_a_corridor_turns_back_then_walk
     """A 1.4 m corridor leaves no way past a chair standing in it. The walker waits before it
     for PATIENCE seconds (ORCA alone would wait for good), turns back to the point it set out
     from, and from there takes its route on again, toward the chair."""
-    corridor = WorldFile.model_validate({
-        "name": "narrow", "walls": [{"name": "outer", "points": [[0, 0], [14, 0], [14, 1.4], [0, 1.4], [0, 0]]}],
-        "nodes": {"a": [2.0, 0.7]}})  # fmt: skip
+    corridor = closed_corridor(14, 1.4)
     sim = Simulation(corridor, SPEC, seed=0, people=[Walker("w", ((9.0, 0.7), (1.0, 0.7)), speed=1.0)])
     frames = [sim.reset(Pose2D(4.0, 0.7, 0.0))]
     frames += [sim.step(0.0, 0.0) for _ in range(round(22.0 * SPEC.control_rate_hz))]
@@ -257,9 +260,7 @@ def test_a_walker_slowed_by_the_end_wall_of_its_route_is_not_held_up_by_the_chai
     """ORCA slows a walker to a crawl before the wall its route ends at (navground's 10 s horizon
     for walls); the chair standing just behind it is not in its way, so it walks on toward its
     last point instead of turning back, at the chair."""
-    corridor = WorldFile.model_validate({
-        "name": "narrow", "walls": [{"name": "outer", "points": [[0, 0], [14, 0], [14, 1.8], [0, 1.8], [0, 0]]}],
-        "nodes": {"a": [2.0, 0.9]}})  # fmt: skip
+    corridor = closed_corridor(14, 1.8)
     sim = Simulation(corridor, SPEC, seed=0, people=[Walker("w", ((11.8, 0.9), (13.5, 0.9)), speed=1.0)])
     frames = [sim.reset(Pose2D(10.8, 0.9, 0.0))]
     frames += [sim.step(0.0, 0.0) for _ in range(round(20.0 * SPEC.control_rate_hz))]
@@ -271,9 +272,7 @@ def test_a_walker_held_up_again_on_its_way_back_turns_round_again():
     """Held up by the chair in a 1.4 m corridor, the walker turns back east; the chair then stands
     in its way there too: after PATIENCE seconds it turns round again and walks its route west,
     rather than stand before the chair for good."""
-    corridor = WorldFile.model_validate({
-        "name": "narrow", "walls": [{"name": "outer", "points": [[0, 0], [14, 0], [14, 1.4], [0, 1.4], [0, 0]]}],
-        "nodes": {"a": [2.0, 0.7]}})  # fmt: skip
+    corridor = closed_corridor(14, 1.4)
     crowd = Crowd([Walker("w", ((9.0, 0.7), (1.0, 0.7)), speed=1.0)], compile_obstacles(corridor), 1.1, 0.65)
     chair, x = Pose2D(4.0, 0.7, 0.0), []
     for k in range(300):
