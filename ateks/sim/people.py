@@ -39,11 +39,20 @@ TOUCH = 0.003
 DETOUR = 3.0
 #: How much room beyond touching a walker heads for beside the chair it passes [m].
 SIDE_STEP = 0.15
+#: The same where a corridor leaves no more beside a standing chair: ORCA's safety margin [m].
+PASSING_STEP = 0.05
 #: How far ahead in time ORCA keeps a walker clear of the others [s] (navground: 10): people
 #: adjust their pace a few seconds before they meet someone, not ten.
 TIME_HORIZON = 3.0
 #: How far ahead a reactive walker looks for walls and people [m] (ORCA's neighbourhood).
 NEIGHBOURHOOD = 4.0
+#: How far ahead in time ORCA keeps a walker clear of walls, furniture and a standing chair [s]
+#: (navground: 10, which lets a walker close on a wall at no more than a tenth of the gap per
+#: second: it never steps aside into the room beside a standing chair).
+STATIC_TIME_HORIZON = 10.0
+#: The same beside a standing chair, whose footprint is then one more static obstacle: a walker
+#: steps round it into the room beside it at a walking pace [s].
+PASSING_TIME_HORIZON = 3.0
 #: The room a reactive walker leaves the chair when there is room [m]: ORCA's social margin for
 #: it, which shrinks to half the gap when the gap is smaller (navground's linear modulation), so
 #: a narrow corridor is never walled off. People give a wheelchair a wider berth than each other.
@@ -58,6 +67,11 @@ PATIENCE = 4.0
 #: chair (its corners' circle), a walker is held up by the chair.
 HELD_UP_PACE = 0.2
 HELD_UP_REACH = 1.0
+#: Slower than this (and turning slower than this in rad/s) the chair stands, and a walker sees
+#: its footprint, not the disc its corners sweep when it turns [m/s].
+STANDING = 0.05
+#: The room a walker leaves a standing chair's footprint beyond its own safety margin [m].
+STANDING_BERTH = 0.1
 
 
 class PersonSpec(BaseModel):
@@ -167,7 +181,10 @@ class Crowd:
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
         self._lines, self._discs = self._orca_obstacles(static)
         self._orca = [self._orca_walker(w) if w.reacts else None for w in self.walkers]
-        self._handed: list[tuple[tuple[int, ...], tuple[int, ...]] | None] = [None] * len(self.walkers)
+        self._handed: list[tuple[tuple[int, ...], tuple[int, ...], bool] | None] = [None] * len(self.walkers)
+        self._squeezing = [False] * len(self.walkers)
+        self._chair_standing = False
+        self._chair_edges: list | None = None
 
     def _orca_obstacles(self, static: Obstacles):
         """The walls and furniture as ORCA sees them: rectangles' edges and circles, each with
@@ -205,12 +222,17 @@ class Crowd:
         behavior.safety_margin = 0.05
         behavior.horizon = NEIGHBOURHOOD
         behavior.set("time_horizon", TIME_HORIZON)
+        behavior.set("static_time_horizon", STATIC_TIME_HORIZON)
         behavior.social_margin.modulation = core.SocialMarginLinearModulation(2 * CHAIR_BERTH)
         behavior.social_margin.set(CHAIR_BERTH, CHAIR)
         return behavior
 
-    def plan(self, time: float, period: float, chair: Pose2D, chair_velocity: tuple[float, float]) -> np.ndarray:
-        """Each walker's velocity (P, 2) for the period that starts at ``time``."""
+    def plan(self, time: float, period: float, chair: Pose2D, chair_velocity: tuple[float, float],
+             chair_turn: float) -> np.ndarray:  # fmt: skip
+        """Each walker's velocity (P, 2) for the period that starts at ``time``, the chair at
+        ``chair`` moving at ``chair_velocity`` (world frame) and turning at ``chair_turn``."""
+        self._chair_standing = math.hypot(*chair_velocity) < STANDING and abs(chair_turn) < STANDING
+        self._chair_edges = None  # the standing chair's footprint edges, made when one needs them
         apart = np.hypot(*np.moveaxis(self.positions[:, None] - self.positions[None], 2, 0))
         np.fill_diagonal(apart, np.inf)
         segments, discs = self._near_obstacles()
@@ -296,20 +318,23 @@ class Crowd:
         position = self.positions[index]
         behavior.position = position
         behavior.velocity = self.velocities[index]
-        behavior.target = core.Target.Point(self._keep_right(index, position, target, chair), REACHED / 2)
+        point, self._squeezing[index] = self._keep_right(index, position, target, chair)
+        behavior.target = core.Target.Point(point, REACHED / 2)
         state = behavior.environment_state
         neighbours = [core.Neighbor(self.positions[j], self.walkers[j].radius, self.velocities[j], int(j))
                       for j in near.walkers[index]]  # fmt: skip
-        if near.chair[index] < NEIGHBOURHOOD + self.chair_length:
+        squeezing = self._squeezing[index]
+        if near.chair[index] < NEIGHBOURHOOD + self.chair_length and not squeezing:
             centre, radius = self._chair_disc(chair)
             neighbours.append(core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR))
         state.neighbors = neighbours
-        handed = (near.segments[index], near.discs[index])
-        if handed != self._handed[index]:  # handing them over copies each: only when they change
+        handed = (near.segments[index], near.discs[index], squeezing)
+        if handed != self._handed[index] or squeezing:  # handing them over copies each: only when they change
             lines, discs = self._lines[2], self._discs[2]
-            state.line_obstacles = [lines[k] for k in handed[0]]
+            state.line_obstacles = [lines[k] for k in handed[0]] + (self._footprint_edges(chair) if squeezing else [])
             state.static_obstacles = [discs[k] for k in handed[1]]
             self._handed[index] = handed
+            behavior.set("static_time_horizon", PASSING_TIME_HORIZON if squeezing else STATIC_TIME_HORIZON)
         command = behavior.compute_cmd(period, core.Frame.absolute)
         return np.asarray(command.velocity, float)
 
@@ -322,29 +347,58 @@ class Crowd:
         other changes, `--set crowd --count 20`: 0.55, against 0 with one disc)."""
         return np.array([chair.x, chair.y]), self.chair_reach
 
+    def _footprint_edges(self, chair: Pose2D) -> list:
+        """The standing chair's footprint, grown by ``STANDING_BERTH``, as four ORCA line obstacles."""
+        if self._chair_edges is None:
+            half = np.array([self.chair_length, self.chair_width]) / 2 + STANDING_BERTH
+            c, s = math.cos(chair.theta), math.sin(chair.theta)
+            local = np.array([(1, 1), (-1, 1), (-1, -1), (1, -1)]) * half
+            corners = local @ np.array([[c, s], [-s, c]]) + (chair.x, chair.y)
+            self._chair_edges = [self._core.LineSegment(a, b)
+                                 for a, b in zip(corners, np.roll(corners, -1, axis=0), strict=True)]  # fmt: skip
+        return self._chair_edges
+
     def _keep_right(self, index: int, position: np.ndarray, target: np.ndarray,
-                    chair: Pose2D) -> np.ndarray:  # fmt: skip
-        """Where to head: the target, or, with the chair in the way within ``DETOUR`` metres, a
-        point beside its far half, on the walker's right where a person fits there, else on its left
-        (people pass on the right, and ORCA alone can stand head-on before someone for good)."""
+                    chair: Pose2D) -> tuple[np.ndarray, bool]:  # fmt: skip
+        """Where to head, and whether it squeezes past a standing chair: the target, or, with the
+        chair in the way within ``DETOUR`` metres, a point beside its far half, on the walker's
+        right where a person fits there, else on its left (people pass on the right, and ORCA
+        alone can stand head-on before someone for good). Where neither fits beside the disc
+        round the chair (a corridor) but one fits beside a standing chair's footprint, the walker
+        squeezes past it there: ORCA then sees the footprint, not the disc that walls the
+        corridor off."""
         walker = self.walkers[index]
         reach = DETOUR + self.chair_reach + walker.radius + 0.2
         offset = target - position
         distance = float(np.hypot(*offset))
         if distance < 1e-9 or math.dist(position, (chair.x, chair.y)) > reach:
-            return target  # too far for the chair to be in the way: no arrays to build
+            return target, False  # too far for the chair to be in the way: no arrays to build
         d = offset / distance
         centre = np.array([chair.x, chair.y])
         c = centre - position
         along, across = float(c @ d), float(d[0] * c[1] - d[1] * c[0])
         clear = self.chair_reach + walker.radius
+        # One squeezing past a standing chair goes on seeing its footprint until clear of its disc.
+        still = self._squeezing[index] and self._chair_standing and math.hypot(*c) < clear + SIDE_STEP
         if not 0 < along < min(DETOUR, distance) or abs(across) > clear + 0.2:
-            return target
-        for side in (np.array([d[1], -d[0]]), np.array([-d[1], d[0]])):
-            point = centre + side * (clear + SIDE_STEP) + d * self.chair_length / 2  # past its middle
+            return target, still
+        sides = (np.array([d[1], -d[0]]), np.array([-d[1], d[0]]))
+        past = d * self.chair_length / 2  # past its middle
+        for side in sides:
+            point = centre + side * (clear + SIDE_STEP) + past
             if self._fits(walker, self._blocking[index], point):
-                return point
-        return target
+                return point, False
+        if not self._chair_standing:
+            return target, still
+        heading = np.array([math.cos(chair.theta), math.sin(chair.theta)])
+        for side in sides:
+            extent = abs(float(side @ heading)) * self.chair_length / 2 + \
+                abs(float(side[0] * heading[1] - side[1] * heading[0])) * self.chair_width / 2  # fmt: skip
+            for step in (SIDE_STEP, PASSING_STEP):  # wide of it where that fits, else closer
+                point = centre + side * (extent + STANDING_BERTH + walker.radius + step) + past
+                if self._fits(walker, self._blocking[index], point):
+                    return point, True
+        return target, still
 
     def _fits(self, walker: Walker, blocking: np.ndarray, point: np.ndarray) -> bool:
         """A walker at ``point`` keeps ORCA's margin to every wall and obstacle."""
@@ -396,6 +450,14 @@ class Crowd:
         the centre, only along or away, as ORCA alone does not (`ateks bench people --set
         corridor --count 40`: chair_contact_rate 0.10 -> 0.075)."""
         centre = np.array([chair.x, chair.y])
+        if self._squeezing[index]:  # past the standing chair's footprint, not round its disc
+            walker = self.walkers[index]
+            end = self.positions[index] + wanted * period
+            if chair_gap(end, walker.radius, chair, self.chair_length, self.chair_width) >= STANDING_BERTH:
+                return wanted
+            normal = self._away_from_chair(self.positions[index], chair)
+            inward = float(wanted @ normal)
+            return wanted - inward * normal if inward < 0 else wanted
         offset = self.positions[index] + wanted * period - centre
         if float(np.hypot(*offset)) >= reach:
             return wanted

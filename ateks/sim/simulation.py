@@ -125,7 +125,8 @@ class Simulation:
         period = substeps * self.physics.dt
         if self.crowd is not None:
             moving = tuple(self.physics.body.velocity)
-            self.physics.move_people(self.crowd.plan(self.time, period, self.pose, moving))
+            self.physics.move_people(self.crowd.plan(self.time, period, self.pose, moving,
+                                                     self.physics.body.angular_velocity))
         for _ in range(substeps):
             self.physics.step(v, w)
         left, right = self.physics.encoders.counts()

@@ -1,6 +1,7 @@
 """People in the simulator: the scenario keys, walkers that walk their routes and stop at walls,
 reactive ones that avoid the chair, sensors that see them, and contacts judged by who moved."""
 
+import math
 import textwrap
 
 import numpy as np
@@ -14,7 +15,7 @@ from ateks.record.tick import RunResult
 from ateks.scenario import load_scenario
 from ateks.sim import SimSpec, Simulation
 from ateks.sim.obstacles import compile_obstacles
-from ateks.sim.people import HELD_UP_PACE, PATIENCE, Crowd, Walker, chair_gap
+from ateks.sim.people import HELD_UP_PACE, PATIENCE, STANDING_BERTH, Crowd, Walker, chair_gap
 from ateks.sim.physics import Contact
 from ateks.sim.world import WorldFile
 
@@ -98,6 +99,41 @@ def test_reactive_walkers_coming_head_on_pass_each_other_without_touching():
     assert path[-1, 0, 0] > 16.5 and path[-1, 1, 0] < 12.0  # both got through (ORCA slows near the end)
 
 
+def walk_past(crowd: Crowd, chair: Pose2D, seconds: float, turn: float = 0.0) -> np.ndarray:
+    """The crowd's walkers stepped by their own velocities round a chair held at ``chair``
+    (standing, or turning on the spot at ``turn``): their positions (T, P, 2)."""
+    path = []
+    for k in range(round(seconds / 0.1)):
+        crowd.positions += crowd.plan(k * 0.1, 0.1, chair, (0.0, 0.0), turn) * 0.1
+        path.append(crowd.positions.copy())
+    return np.array(path)
+
+
+def test_a_walker_squeezes_past_a_standing_chair_in_a_corridor_the_disc_round_it_walls_off():
+    """1.9 m corridor, the chair standing 0.2 m off its middle: beside the disc round its corners
+    0.46 m are left, beside its footprint 0.78 m. Turning on the spot, it walls the way off."""
+    corridor = compile_obstacles(closed_corridor(20, 1.9))
+    chair = Pose2D(10.0, 1.15, 0.0)
+
+    def walker():
+        return Crowd([Walker("w", ((6.0, 0.95), (14.0, 0.95)))], corridor, 1.1, 0.65)
+
+    path = walk_past(walker(), chair, 15.0)[:, 0]
+    gaps = [chair_gap(p, 0.25, chair, 1.1, 0.65) for p in path]
+    assert path[-1, 0] > 13.0  # got past
+    assert min(gaps) > STANDING_BERTH  # and never nearer than the berth it leaves it
+    assert walk_past(walker(), chair, 15.0, turn=0.3)[:, 0, 0].max() < chair.x - 0.64
+
+
+def test_in_a_hall_a_walker_keeps_the_disc_round_a_standing_chair():
+    """With room to pass, a standing chair is the disc round its corners, as a moving one is."""
+    hall = compile_obstacles(closed_corridor(20, 6.0))
+    chair = Pose2D(10.0, 3.0, 0.0)
+    path = walk_past(Crowd([Walker("w", ((6.0, 3.0), (14.0, 3.0)))], hall, 1.1, 0.65), chair, 12.0)[:, 0]
+    assert path[-1, 0] > 13.0
+    assert np.hypot(*(path - (chair.x, chair.y)).T).min() > math.hypot(1.1, 0.65) / 2 + 0.25
+
+
 def test_a_walker_squeezed_between_a_wall_and_the_chair_steps_no_nearer_the_chairs_centre():
     """Inside the disc ORCA keeps round the chair (a wall left it no way round), ORCA alone sends
     the walker 0.13 m/s toward the chair's centre; it only slides along or steps away."""
@@ -105,7 +141,7 @@ def test_a_walker_squeezed_between_a_wall_and_the_chair_steps_no_nearer_the_chai
     chair = Pose2D(12.55, 1.36, -2.74)  # turning across the corridor
     crowd = Crowd([Walker("w", ((12.1, 0.6), (14.8, 0.52)))], compile_obstacles(corridor), 1.1, 0.65)
     crowd.velocities[0] = (0.5, 0.0)
-    velocity = crowd.plan(0.0, 0.1, chair, (0.0, 0.0))[0]
+    velocity = crowd.plan(0.0, 0.1, chair, (0.0, 0.0), 0.3)[0]
     inward = -(np.array([12.1, 0.6]) - (chair.x, chair.y)) / np.hypot(12.1 - chair.x, 0.6 - chair.y)
     assert velocity @ inward < 1e-6 and velocity[0] > 0.1  # on along the wall, none toward the centre
 
@@ -278,7 +314,7 @@ def test_a_walker_held_up_again_on_its_way_back_turns_round_again():
     for k in range(300):
         if k == 110:  # on its way back east: the chair ahead of it again
             chair = Pose2D(float(crowd.positions[0, 0]) + 1.2, 0.7, 0.0)
-        crowd.positions += crowd.plan(0.1 * k, 0.1, chair, (0.0, 0.0)) * 0.1
+        crowd.positions += crowd.plan(0.1 * k, 0.1, chair, (0.0, 0.0), 0.0) * 0.1
         x.append(float(crowd.positions[0, 0]))
     assert max(x[100:110]) > 6.5 and x[110] > x[100]  # it had turned back east
     assert x[-1] < 2.5  # and, held up again, turned round and walked its route west
