@@ -26,6 +26,10 @@ from pydantic import BaseModel, ConfigDict, Field
 from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
 from ateks.mission import corridor_end
+from ateks.perception.movers import near_segments
+
+#: Points this near a plan wall are the wall (the tracker's band) [m].
+WALL_BAND = 0.15
 
 #: (left, right) sonars facing either side at one point of the chair, front pair first.
 SIDE_PAIRS = (("left", "right"), ("rear_left_side", "rear_right_side"))
@@ -57,6 +61,12 @@ class CorridorParams(BaseModel):
     keep_right_for: float = Field(
         5.0, ge=0, description="how long it keeps right after it last saw someone coming [s]"
     )
+    stand_gap: float = Field(
+        0.6, ge=0, description="something off the plan's walls nearer than this ahead in the chair's lane stops it [m]"
+    )
+    stand_for: float = Field(
+        10.0, ge=0, description="how long it stands for something in its lane to move away before it drives on as without [s]"
+    )
 
 
 class FollowCorridor(Behavior):
@@ -86,6 +96,8 @@ class FollowCorridor(Behavior):
                       if a in names and b in names]  # fmt: skip
         self.line: np.ndarray | None = None  # two points of the measured centreline, odometry frame
         self.someone_coming = -math.inf  # when someone ahead last walked toward the chair
+        self.walls = plan.wall_segments()
+        self.standing_since: float | None = None
 
     def step(self, observation: Observation) -> Command:
         pose, p = observation.pose, self.params
@@ -96,6 +108,8 @@ class FollowCorridor(Behavior):
         bearing = math.atan2(fy, fx)
         if abs(bearing) > math.radians(p.heading_gate_deg):
             v, w = 0.0, math.copysign(self.perception.w_max, bearing)
+        elif self._stands_for_something(observation):
+            v, w = 0.0, 0.0
         else:
             v = self.perception.v_max * self._slowdown(observation)
             w = 2.0 * v * fy / (fx * fx + fy * fy)
@@ -170,6 +184,24 @@ class FollowCorridor(Behavior):
             angle = held_angle + p.angle_gain * math.remainder(angle - held_angle, 2 * math.pi)
         points = np.array([(0.0, offset), (math.cos(angle), offset + math.sin(angle))])
         self.line = observation.odometry.to_parent(points)
+
+    def _stands_for_something(self, observation: Observation) -> bool:
+        """Something off the plan's walls (someone standing, someone coming, a box) lies nearer
+        than ``stand_gap`` ahead in the chair's lane: stand still for up to ``stand_for`` seconds.
+        Creeping at it ends in the safety layer's back-and-forth, and a chair that stands is one a
+        person can pass (a wheelchair that edges on blocks a corridor for good)."""
+        points = np.concatenate((observation.remembered, observation.perceive(self.perception).near_points))
+        half_length, half_width = self.perception.footprint_length / 2, self.perception.footprint_width / 2
+        lane = points[(points[:, 0] > half_length) & (np.abs(points[:, 1]) < half_width + 0.05)
+                      & (points[:, 0] < half_length + self.params.stand_gap)]  # fmt: skip
+        if len(lane) and len(self.walls):
+            lane = lane[~near_segments(observation.pose.to_parent(lane), self.walls, WALL_BAND)]
+        if not len(lane):
+            self.standing_since = None
+            return False
+        if self.standing_since is None:
+            self.standing_since = observation.time
+        return observation.time - self.standing_since < self.params.stand_for
 
     def _slowdown(self, observation: Observation) -> float:
         """1 on a free corridor; down to 0.2 as something in the chair's path comes closer."""

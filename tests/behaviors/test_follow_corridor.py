@@ -128,3 +128,37 @@ def test_keeping_right_never_brings_the_chair_inside_the_legs_safety_distance_of
                                                           movers=(coming,)))  # fmt: skip
         gap_to_wall = 2.1 / 2 - shift - 0.65 / 2
         assert gap_to_wall == pytest.approx(min_distance + 0.2), min_distance
+
+
+def test_stands_for_something_off_the_walls_in_its_lane_then_drives_on_after_stand_for():
+    """Creeping at someone who stands in the corridor ends in the safety layer's back-and-forth,
+    and an edging chair is not one a person can pass: it stands, for ``stand_for`` seconds."""
+    behavior = started(FollowCorridor(CorridorParams(stand_gap=0.6, stand_for=10.0)),
+                       Leg(kind="follow_corridor", corridor="main"))
+    pose = Pose2D(5.0, 7.1, 0.0)
+
+    def tick(time, *points):
+        return behavior.step(observation_at(pose, time=time, remembered=np.array(points).reshape(-1, 2)))
+
+    assert tick(0.0).v == pytest.approx(0.5)  # nothing there
+    assert tick(0.1, (0.55 + 1.0, 0.1)).v > 0  # further than stand_gap: slows, drives on
+    assert tick(0.2, (0.55 + 0.6, 0.35)).v > 0  # beside the lane (its half width 0.325, and 0.05)
+    for time in (1.0, 5.0, 10.9):
+        command = tick(time, (0.55 + 0.5, 0.3))
+        assert (command.v, command.w) == (0.0, 0.0), time
+    assert tick(11.1, (0.55 + 0.5, 0.3)).v > 0  # stood 10 s for it: on as without the rule
+    assert tick(11.2).v == pytest.approx(0.5)
+    assert (tick(11.3, (0.55 + 0.5, 0.0)).v, tick(21.2, (0.55 + 0.5, 0.0)).v) == (0.0, 0.0)  # anew
+
+
+def test_a_plan_wall_in_its_lane_does_not_stop_it():
+    """Angled 15 degrees toward teknopark's corridor wall (y = 8.15), 0.4 m from it, the lane
+    meets the wall 1.0 m before the front: that is the wall, which the steering turns away from;
+    something off the wall (0.18 m from it) nearer stops it."""
+    behavior = started(FollowCorridor(CorridorParams(stand_gap=1.1)), Leg(kind="follow_corridor", corridor="main"))
+    pose = Pose2D(5.0, 7.75, math.radians(15))
+    ahead = (8.15 - 7.75) / math.sin(math.radians(15))
+    command = behavior.step(observation_at(pose, remembered=np.array([[ahead, 0.0]])))
+    assert command.v > 0 and command.w < 0
+    command = behavior.step(observation_at(pose, remembered=np.array([[ahead - 0.7, 0.0]])))
+    assert (command.v, command.w) == (0.0, 0.0)
