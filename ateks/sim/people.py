@@ -185,6 +185,7 @@ class Crowd:
         self._squeezing = [False] * len(self.walkers)
         self._chair_standing = False
         self._chair_edges: list | None = None
+        self._as_neighbour: list = [None] * len(self.walkers)
 
     def _orca_obstacles(self, static: Obstacles):
         """The walls and furniture as ORCA sees them: rectangles' edges and circles, each with
@@ -238,9 +239,18 @@ class Crowd:
         segments, discs = self._near_obstacles()
         near = _Near(_rows(segments), _rows(discs), _rows(apart < NEIGHBOURHOOD),
                      np.hypot(*(self.positions - (chair.x, chair.y)).T))  # fmt: skip
+        self._as_neighbour = [None] * len(self.walkers)
         for index, walker in enumerate(self.walkers):
             self.velocities[index] = self._velocity(index, walker, time, period, chair, chair_velocity, near)
+            self._as_neighbour[index] = None  # those planned after it see its new velocity
         return self.velocities
+
+    def _neighbour(self, index: int):
+        """Walker ``index`` as ORCA's neighbour for the others, made once per velocity it has."""
+        if self._as_neighbour[index] is None:
+            self._as_neighbour[index] = self._core.Neighbor(self.positions[index], self.walkers[index].radius,
+                                                            self.velocities[index], index)  # fmt: skip
+        return self._as_neighbour[index]
 
     def _target(self, index: int, walker: Walker) -> np.ndarray | None:
         """The route point the walker heads for, moving on past the ones it reached; None at
@@ -270,15 +280,14 @@ class Crowd:
         point it last passed, and from there takes its route on again; held up on the way back,
         it turns round again. Slowed by anything else (ORCA slows a walker near a wall at the end
         of its route) it is not held up by the chair."""
-        position = self.positions[index]
-        to_chair = np.array([chair.x, chair.y]) - position
-        heading = target - position
-        distance = float(np.hypot(*heading))
-        ahead = float(to_chair @ heading) / max(distance, 1e-9)
-        across = abs(float(heading[0] * to_chair[1] - heading[1] * to_chair[0])) / max(distance, 1e-9)
-        in_way = ahead > 0 and across < self.chair_reach + walker.radius
-        gap = float(np.hypot(*to_chair)) - self.chair_reach - walker.radius
-        slow = float(np.hypot(*self.velocities[index])) < HELD_UP_PACE * walker.speed
+        x, y = self.positions[index].tolist()
+        vx, vy = self.velocities[index].tolist()
+        cx, cy = chair.x - x, chair.y - y  # scalars: this runs for every walker every period
+        hx, hy = float(target[0]) - x, float(target[1]) - y
+        distance = max(math.hypot(hx, hy), 1e-9)
+        in_way = cx * hx + cy * hy > 0 and abs(hx * cy - hy * cx) / distance < self.chair_reach + walker.radius
+        gap = math.hypot(cx, cy) - self.chair_reach - walker.radius
+        slow = math.hypot(vx, vy) < HELD_UP_PACE * walker.speed
         if not (slow and in_way and gap < HELD_UP_REACH):
             self._held_since[index] = None
             return False
@@ -321,8 +330,7 @@ class Crowd:
         point, self._squeezing[index] = self._keep_right(index, position, target, chair)
         behavior.target = core.Target.Point(point, REACHED / 2)
         state = behavior.environment_state
-        neighbours = [core.Neighbor(self.positions[j], self.walkers[j].radius, self.velocities[j], int(j))
-                      for j in near.walkers[index]]  # fmt: skip
+        neighbours = [self._neighbour(j) for j in near.walkers[index]]
         squeezing = self._squeezing[index]
         if near.chair[index] < NEIGHBOURHOOD + self.chair_length and not squeezing:
             centre, radius = self._chair_disc(chair)
@@ -368,11 +376,13 @@ class Crowd:
         squeezes past it there: ORCA then sees the footprint, not the disc that walls the
         corridor off."""
         walker = self.walkers[index]
-        reach = DETOUR + self.chair_reach + walker.radius + 0.2
-        offset = target - position
-        distance = float(np.hypot(*offset))
-        if distance < 1e-9 or math.dist(position, (chair.x, chair.y)) > reach:
+        x, y = position.tolist()
+        if math.hypot(chair.x - x, chair.y - y) > DETOUR + self.chair_reach + walker.radius + 0.2:
             return target, False  # too far for the chair to be in the way: no arrays to build
+        offset = target - position
+        distance = math.hypot(*offset.tolist())
+        if distance < 1e-9:
+            return target, False
         d = offset / distance
         centre = np.array([chair.x, chair.y])
         c = centre - position
