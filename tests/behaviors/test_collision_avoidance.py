@@ -2,6 +2,7 @@ import dataclasses
 import math
 
 import numpy as np
+import pytest
 
 from ateks.behavior import BehaviorContext
 from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
@@ -95,6 +96,29 @@ def test_with_room_to_the_left_the_escape_keeps_moving_forward_where_it_is_safe(
     assert v > 0
     swept = swept_clearances(ahead, np.array([(v, w)]), behavior.params.horizon, PerceptionParams())
     assert swept[0] >= 0.12
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_too_near_something_before_a_front_corner_the_escape_backs_off_turning_toward_it(side):
+    """0.08 m from a post just ahead of the front-left corner (the leg wants 0.25 m), nothing
+    keeps the minimum, so it takes the motion that ends furthest off without coming closer:
+    backing off while turning toward that side swings the corner back and away (0.25 m after
+    1 s, against 0.18 m backing straight); mirrored, toward the right."""
+    post = np.array([[0.63, 0.32 * side]])
+    behavior = avoider("move_in_room")
+    v, w = behavior._escape(post, PerceptionParams(), 0.0, 0.25)
+    assert (v, w) == (-behavior.params.creep_speed, side * behavior.params.turn_rate)
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_between_something_ahead_and_something_behind_the_escape_turns_on_the_spot(side):
+    """A post 0.12 m before the front, left of its middle, and one behind the rear right corner:
+    every move along the way comes closer, only turning left on the spot gains (0.09 -> 0.14 m
+    in 1 s); mirrored, turning right."""
+    posts = np.array([[0.67, 0.16 * side], [-0.63, -0.36 * side]])
+    behavior = avoider("move_in_room")
+    v, w = behavior._escape(posts, PerceptionParams(), 0.0, 0.25)
+    assert (v, w) == (0.0, side * behavior.params.turn_rate)
 
 
 def test_in_a_doorway_leg_the_escape_only_moves_along_the_axis():

@@ -117,6 +117,17 @@ def test_keeps_right_while_someone_comes_toward_it_and_for_keep_right_for_second
     assert behavior._right_shift(at(6.1)) == 0.0
 
 
+def test_someone_coming_toward_it_turns_it_to_the_right_of_the_centreline():
+    """On the middle the side sonars measure (teknopark's 2.1 m corridor: 0.725 m each side)."""
+    behavior = started(FollowCorridor(CorridorParams()), Leg(kind="follow_corridor", corridor="main"))
+    pose = Pose2D(5.0, 7.1, 0.0)
+    sides = {name: 0.725 for name in ("left", "right", "rear_left_side", "rear_right_side")}
+    alone = behavior.step(observation_at(pose, sonar=sides))
+    coming = Mover(2, 8.0, 7.1, -1.0, 0.0, 0.25, True)
+    meeting = behavior.step(dataclasses.replace(observation_at(pose, time=0.1, sonar=sides), movers=(coming,)))
+    assert alone.w == 0.0 and meeting.w < 0 and meeting.v > 0
+
+
 def test_keeping_right_never_brings_the_chair_inside_the_legs_safety_distance_of_the_wall():
     """Nearer the wall than the leg's min_distance the safety layer stops the chair: the shift
     leaves that distance and ``keep_right`` more, whatever the leg sets."""

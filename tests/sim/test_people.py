@@ -125,6 +125,16 @@ def test_a_walker_squeezes_past_a_standing_chair_in_a_corridor_the_disc_round_it
     assert walk_past(walker(), chair, 15.0, turn=0.3)[:, 0, 0].max() < chair.x - 0.64
 
 
+def test_orca_sees_a_standing_chair_as_its_footprint_grown_by_the_berth():
+    crowd = Crowd([Walker("w", ((6.0, 0.95), (14.0, 0.95)))], compile_obstacles(closed_corridor(20, 1.9)), 1.1, 0.65)
+    chair = Pose2D(10.0, 1.15, math.radians(30))
+    crowd.plan(0.0, 0.1, chair, (0.0, 0.0), 0.0)
+    corners = np.array([chair.to_local(np.array([edge.p1]))[0] for edge in crowd._footprint_edges(chair)])
+    half = np.array([1.1, 0.65]) / 2 + STANDING_BERTH
+    assert np.abs(corners) == pytest.approx(np.tile(half, (4, 1)))
+    assert sorted(map(tuple, np.sign(corners))) == [(-1, -1), (-1, 1), (1, -1), (1, 1)]
+
+
 def test_in_a_hall_a_walker_keeps_the_disc_round_a_standing_chair():
     """With room to pass, a standing chair is the disc round its corners, as a moving one is."""
     hall = compile_obstacles(closed_corridor(20, 6.0))
@@ -203,6 +213,8 @@ def scenario(tmp_path, people: str):
     ("- {route: [[2.0, 7.0]]}", "people.0.route", "at least 2"),
     ("- {route: [[2.0, 7.0], 4], speed: 3.0}", "people.0.speed", "less than or equal to 2.5"),
     ("- {route: [[2.0, 7.0], 4], pace: 1.0}", "people.0.pace", "unknown key"),
+    ("- {route: [[2.0, 7.0], 4], radius: 0.09}", "people.0.radius", "greater than or equal to 0.1"),
+    ("- {route: [[2.0, 7.0], 4], radius: 1.01}", "people.0.radius", "less than or equal to 1"),
     ("- {name: a, route: [3, 4]}\n- {name: a, route: [4, 3]}", "people.1.name", "two people"),
 ])  # fmt: skip
 def test_a_bad_person_is_a_located_error(tmp_path, person, where, message):
@@ -302,6 +314,21 @@ def test_a_walker_slowed_by_the_end_wall_of_its_route_is_not_held_up_by_the_chai
     frames += [sim.step(0.0, 0.0) for _ in range(round(20.0 * SPEC.control_rate_hz))]
     x = np.array([f.people[0][0] for f in frames])
     assert x[-1] > 13.3 and np.all(np.diff(x) > -1e-6)  # on toward the end, never back
+
+
+def test_held_up_means_slower_than_a_fifth_of_its_pace_for_patience_seconds():
+    """The chair 1 m ahead in the way of a walker whose pace is 2 m/s: walking at 0.3 of its
+    pace it is not held up, at 0.15 it turns back after PATIENCE seconds (and not before)."""
+    corridor = compile_obstacles(closed_corridor(20, 1.9))
+    chair = Pose2D(10.0, 0.95, 0.0)
+    for pace, held in ((0.3, False), (0.15, True)):
+        crowd = Crowd([Walker("w", ((6.0, 0.95), (14.0, 0.95)), speed=2.0)], corridor, 1.1, 0.65)
+        crowd.positions[0] = (8.2, 0.95)
+        crowd.velocities[0] = (pace * 2.0, 0.0)
+        target = np.array([14.0, 0.95])
+        turned = [crowd._turn_back_if_held_up(0, crowd.walkers[0], t, target, chair)
+                  for t in (0.0, PATIENCE - 0.1, PATIENCE + 0.1)]  # fmt: skip
+        assert turned == [False, False, held], pace
 
 
 def test_a_walker_held_up_again_on_its_way_back_turns_round_again():
