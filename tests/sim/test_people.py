@@ -277,6 +277,17 @@ def test_a_looping_walker_goes_back_to_its_first_point_and_out_again():
     assert xs[back] == pytest.approx(12.15, abs=0.1) and xs[-1] > xs[back] + 1.0
 
 
+def test_a_looping_walker_walks_every_point_of_its_route_back_to_the_first():
+    """Out 12 -> 14 (east), then 1.5 m north; back the same way to its first point, and out again."""
+    walker = Walker("w", ((12.0, 4.0), (14.0, 4.0), (14.0, 5.5)), speed=1.0, loop=True, reacts=False)
+    _, frames = simulate([walker], seconds=10.0)
+    path = np.array([f.people[0] for f in frames])
+    top = int(np.argmax(path[:50, 1]))  # the first time up north
+    assert path[top, 1] == pytest.approx(5.35, abs=0.1)
+    back = top + int(np.argmin(path[top:, 0]))
+    assert path[back] == pytest.approx((12.15, 4.0), abs=0.1) and path[-1, 0] > path[back, 0] + 1.0
+
+
 def test_two_walkers_who_do_not_react_stop_before_walking_into_each_other():
     walkers = [Walker("a", ((12.0, 4.0), (18.0, 4.0)), speed=1.0, reacts=False),
                Walker("b", ((16.0, 4.0), (11.0, 4.0)), speed=1.0, reacts=False)]  # fmt: skip
