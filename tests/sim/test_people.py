@@ -135,6 +135,22 @@ def test_orca_sees_a_standing_chair_as_its_footprint_grown_by_the_berth():
     assert sorted(map(tuple, np.sign(corners))) == [(-1, -1), (-1, 1), (1, -1), (1, 1)]
 
 
+@pytest.mark.parametrize(("local", "out"), [
+    ((1.0, 0.1), (1.0, 0.0)),     # before its front: out through the front
+    ((0.2, -0.6), (0.0, -1.0)),   # beside its right: out to the right
+    ((0.5, 0.05), (1.0, 0.0)),    # a centre inside, nearer the front (0.05) than a side (0.275)
+    ((-0.1, 0.25), (0.0, 1.0)),   # inside, nearer the left side (0.075) than the rear (0.45)
+])  # fmt: skip
+def test_a_walker_touching_the_chair_steps_off_it_through_the_nearest_side(local, out):
+    """The way off the footprint a walker that touches it slides or steps, for a chair turned
+    120 degrees: a walker's centre inside it (a step from touching) leaves through the nearer side."""
+    crowd = Crowd([Walker("w", ((6.0, 3.0), (14.0, 3.0)))], compile_obstacles(HALL), 1.1, 0.65)
+    chair = Pose2D(10.0, 4.0, math.radians(120))
+    point = chair.to_parent(np.array([local]))[0]
+    expected = chair.to_parent(np.array([out]))[0] - (chair.x, chair.y)
+    assert crowd._away_from_chair(point, chair) == pytest.approx(expected)
+
+
 def test_in_a_hall_a_walker_keeps_the_disc_round_a_standing_chair():
     """With room to pass, a standing chair is the disc round its corners, as a moving one is."""
     hall = compile_obstacles(closed_corridor(20, 6.0))
