@@ -12,7 +12,9 @@ the line under the chair. Until a pair has measured it, the plan's centreline st
 Pure pursuit of a carrot ``lookahead`` ahead on that line gives a smooth, non-oscillating path;
 small turn rates inside a dead band are dropped, so sensor noise does not make w chatter around
 zero. While someone sensed ahead walks toward the chair (``Observation.movers``), the carrot moves
-to the right, leaving the leg's safety distance and ``keep_right`` more to the wall, for ``keep_right_for`` seconds after it last saw them: people pass on the right. Something in the chair's path slows it down; the safety region handles the rest. Ends with
+to the right, leaving the leg's safety distance and ``keep_right`` more to the wall, for ``keep_right_for`` seconds after it last saw them: people pass on the right. Something in the chair's path slows it down; something off the plan's walls
+within ``stand_gap`` ahead in its lane stops it for up to ``stand_for`` seconds (someone in the
+corridor gets past a chair that stands); the safety region handles the rest. Ends with
 ``follow_corridor_accomplished`` within eps of the end.
 """
 

@@ -458,7 +458,8 @@ class Crowd:
         """Within ``reach`` of the chair's centre (inside the disc ORCA keeps it out of, where a
         wall, a door's jambs or a crowd left it no way round), a reactive walker steps no nearer
         the centre, only along or away, as ORCA alone does not (`ateks bench people --set
-        corridor --count 40`: chair_contact_rate 0.10 -> 0.075)."""
+        corridor --count 40`: chair_contact_rate 0.10 -> 0.075). One squeezing past a standing
+        chair steps no nearer its footprint than ``STANDING_BERTH``."""
         centre = np.array([chair.x, chair.y])
         if self._squeezing[index]:  # past the standing chair's footprint, not round its disc
             walker = self.walkers[index]
