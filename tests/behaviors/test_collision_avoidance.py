@@ -291,3 +291,22 @@ def test_a_standing_chair_answers_only_for_where_someone_walking_is_a_rolling_on
     command = watch(0.2)
     assert command is not None and command.outcome == "collision_imminent"
     assert watch(0.0) is None
+
+
+def test_someone_lost_from_view_ahead_stops_a_chair_rolling_at_them_within_a_second():
+    """Rolling at 0.3 m/s, someone who walked and was lost from view 0.45 m before the front: the
+    chair could stop 0.33 m short of them (its stopping sweep), but within a second it would be
+    0.15 m off, inside the leg's 0.25 m, so it stops now; standing, the same person is no reason."""
+    leg = Leg(kind="move_in_room", node="n", min_distance=0.25)
+    cursor = MissionCursor(MissionPlan(legs=[leg]))
+    cursor.advance()
+    watcher = CollisionAvoidance(CollisionParams(mode="watch"))
+    watcher.start(BehaviorContext(state="watching", start_time=0.0, mission=cursor))
+    lost = Mover(1, 0.55 + 0.45 + 0.25, 0.0, 0.0, 0.0, 0.25, False, walked=True, seen=False)
+
+    def tick(v):
+        observation = harness.observation_at(Pose2D(0.0, 0.0, 0.0), measured_v=v)
+        return watcher.step(dataclasses.replace(observation, movers=(lost,)))
+
+    assert tick(0.3).outcome == "collision_imminent"
+    assert tick(0.0) is None
