@@ -159,6 +159,13 @@ def _rows(mask: np.ndarray) -> list[tuple[int, ...]]:
     return [tuple(columns[start:end]) for start, end in zip([0, *ends], ends, strict=False)]
 
 
+def _none_along(wanted: np.ndarray, toward: np.ndarray) -> np.ndarray:
+    """``wanted`` less its component along the unit vector ``toward`` where it has one: a step
+    that slides along or away, never in that direction."""
+    into = float(wanted @ toward)
+    return wanted - into * toward if into > 0 else wanted
+
+
 class Crowd:
     """The walkers of one run: where each is, and the velocity each takes for the next period."""
 
@@ -448,9 +455,7 @@ class Crowd:
             self._orca[index] = self._orca_walker(walker)
             self._handed[index] = None
         if now <= 0:  # touching: slide along the chair, never into it
-            normal = self._away_from_chair(self.positions[index], chair)
-            inward = float(wanted @ normal)
-            return wanted - inward * normal if inward < 0 else wanted
+            return _none_along(wanted, -self._away_from_chair(self.positions[index], chair))
         return wanted * (now + TOUCH) / (float(np.hypot(*wanted)) * period)
 
     def _no_closer(self, index: int, wanted: np.ndarray, period: float, chair: Pose2D,
@@ -466,9 +471,7 @@ class Crowd:
             end = self.positions[index] + wanted * period
             if chair_gap(end, walker.radius, chair, self.chair_length, self.chair_width) >= STANDING_BERTH:
                 return wanted
-            normal = self._away_from_chair(self.positions[index], chair)
-            inward = float(wanted @ normal)
-            return wanted - inward * normal if inward < 0 else wanted
+            return _none_along(wanted, -self._away_from_chair(self.positions[index], chair))
         offset = self.positions[index] + wanted * period - centre
         if float(np.hypot(*offset)) >= reach:
             return wanted
@@ -476,9 +479,7 @@ class Crowd:
         norm = float(np.hypot(*radial))
         if norm < 1e-9:
             return wanted
-        radial /= norm
-        inward = float(wanted @ radial)
-        return wanted - inward * radial if inward < 0 else wanted
+        return _none_along(wanted, -radial / norm)
 
     def _away_from_chair(self, point: np.ndarray, chair: Pose2D) -> np.ndarray:
         """Unit vector from the nearest point of the chair's footprint to ``point``."""
