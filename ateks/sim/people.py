@@ -72,6 +72,19 @@ HELD_UP_REACH = 1.0
 STANDING = 0.05
 #: The room a walker leaves a standing chair's footprint beyond its own safety margin [m].
 STANDING_BERTH = 0.1
+#: How often a reactive walker decides its velocity again on a straight stretch of its route,
+#: by its gap to the disc round the chair [s]: every control period within ``CLOSE_GAP``,
+#: ``NEAR_DECISION`` while the chair may be in its way (``DETOUR``), ``FAR_DECISION`` beyond;
+#: at each route point it decides at once. People need no ten decisions a second with the chair
+#: metres off, and ten walkers' ORCA every period cost more than the chair's own tick (CrowdSim
+#: steps its ORCA humans every 0.25 s).
+CLOSE_GAP = 1.0
+NEAR_DECISION = 0.2
+FAR_DECISION = 0.4
+#: The spacing of the probes that look for a wall between the chair and a point beside it [m].
+WALL_PROBE = 0.05
+#: How far a walker walks before the walls and furniture that may be near it are culled again [m].
+PIECES_MARGIN = 1.0
 
 
 class PersonSpec(BaseModel):
@@ -140,23 +153,15 @@ def chair_gap(point: np.ndarray, radius: float, pose: Pose2D, length: float, wid
     return float(footprint_circle_gap(pose.x, pose.y, pose.theta, point[0], point[1], radius, length, width))
 
 
-@dataclass(frozen=True)
-class _Near:
-    """What lies near each walker this period, one entry per walker: the indices of the edges and
-    the discs within ORCA's reach and of the other walkers in its neighbourhood, and the
-    distance to the chair's centre."""
+@dataclass(slots=True)
+class _OrcaWalker:
+    """A reactive walker's ORCA behavior, its environment state, and what was last handed to
+    them (the target point; the obstacles near it and whether it squeezed past the chair)."""
 
-    segments: list[tuple[int, ...]]
-    discs: list[tuple[int, ...]]
-    walkers: list[tuple[int, ...]]
-    chair: np.ndarray
-
-
-def _rows(mask: np.ndarray) -> list[tuple[int, ...]]:
-    """The column indices of each row's True entries, ascending (one pass for every row)."""
-    columns = np.nonzero(mask)[1].tolist()
-    ends = np.cumsum(mask.sum(axis=1)).tolist()
-    return [tuple(columns[start:end]) for start, end in zip([0, *ends], ends, strict=False)]
+    behavior: object
+    state: object
+    aim: tuple[float, ...] | None = None
+    handed: tuple[tuple[int, ...], tuple[int, ...], bool] | None = None
 
 
 def _none_along(wanted: np.ndarray, toward: np.ndarray) -> np.ndarray:
@@ -188,11 +193,13 @@ class Crowd:
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
         self._lines, self._discs = self._orca_obstacles(static)
         self._orca = [self._orca_walker(w) if w.reacts else None for w in self.walkers]
-        self._handed: list[tuple[tuple[int, ...], tuple[int, ...], bool] | None] = [None] * len(self.walkers)
         self._squeezing = [False] * len(self.walkers)
         self._chair_standing = False
         self._chair_edges: list | None = None
         self._as_neighbour: list = [None] * len(self.walkers)
+        self._decided: list[tuple[float, int, int] | None] = [None] * len(self.walkers)
+        self._around: list[tuple | None] = [None] * len(self.walkers)
+        self._where: list[list[float]] = []
 
     def _orca_obstacles(self, static: Obstacles):
         """The walls and furniture as ORCA sees them: rectangles' edges and circles, each with
@@ -214,14 +221,31 @@ class Crowd:
         return tuple((np.array(c, float).reshape(-1, 2), np.array(r, float), items)
                      for c, r, items in (lines, discs))  # fmt: skip
 
-    def _near_obstacles(self) -> tuple[np.ndarray, np.ndarray]:
-        """Which edges (P, L) and discs (P, D) have their piece's centre within ORCA's
-        neighbourhood plus the piece's reach from each walker, for all walkers at once."""
-        px, py = self.positions[:, :1], self.positions[:, 1:]
-        return tuple(np.hypot(px - centres[:, 0], py - centres[:, 1]) < NEIGHBOURHOOD + reach
-                     for centres, reach, _ in (self._lines, self._discs))  # fmt: skip
+    def _near(self, index: int) -> tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...]]:
+        """What lies near walker ``index``: the edges and the discs whose piece's centre is
+        within ORCA's neighbourhood plus the piece's reach, and the other walkers within it."""
+        x, y = self.positions[index].tolist()
+        around = self._around[index]
+        if around is None or math.hypot(x - around[0], y - around[1]) >= PIECES_MARGIN - 1e-9:
+            around = self._around[index] = self._pieces_around(x, y)
+        pieces = tuple(tuple(candidates[np.hypot(cx - x, cy - y) < threshold].tolist())
+                       for candidates, cx, cy, threshold in around[2])  # fmt: skip
+        walkers = tuple(j for j, (wx, wy) in enumerate(self._where) if j != index and
+                        math.hypot(wx - x, wy - y) < NEIGHBOURHOOD)  # fmt: skip
+        return pieces[0], pieces[1], walkers
 
-    def _orca_walker(self, walker: Walker):
+    def _pieces_around(self, x: float, y: float) -> tuple:
+        """(x, y, candidates): for the edges and for the discs, those that can be near a walker
+        within ``PIECES_MARGIN`` of (x, y), with their centres and thresholds, so that each
+        period tests a few dozen pieces, not every wall of the world."""
+        candidates = []
+        for centres, reach, _ in (self._lines, self._discs):
+            threshold = NEIGHBOURHOOD + reach
+            keep = np.flatnonzero(np.hypot(centres[:, 0] - x, centres[:, 1] - y) < threshold + PIECES_MARGIN)
+            candidates.append((keep, centres[keep, 0].copy(), centres[keep, 1].copy(), threshold[keep].copy()))
+        return x, y, candidates
+
+    def _orca_walker(self, walker: Walker) -> _OrcaWalker:
         core = self._core
         behavior = core.Behavior.make_type("ORCA")
         behavior.kinematics = core.kinematics.OmnidirectionalKinematics(max_speed=walker.speed * 1.2)
@@ -233,7 +257,7 @@ class Crowd:
         behavior.set("static_time_horizon", STATIC_TIME_HORIZON)
         behavior.social_margin.modulation = core.SocialMarginLinearModulation(2 * CHAIR_BERTH)
         behavior.social_margin.set(CHAIR_BERTH, CHAIR)
-        return behavior
+        return _OrcaWalker(behavior, behavior.environment_state)
 
     def plan(self, time: float, period: float, chair: Pose2D, chair_velocity: tuple[float, float],
              chair_turn: float) -> np.ndarray:  # fmt: skip
@@ -241,16 +265,33 @@ class Crowd:
         ``chair`` moving at ``chair_velocity`` (world frame) and turning at ``chair_turn``."""
         self._chair_standing = math.hypot(*chair_velocity) < STANDING and abs(chair_turn) < STANDING
         self._chair_edges = None  # the standing chair's footprint edges, made when one needs them
-        apart = np.hypot(*np.moveaxis(self.positions[:, None] - self.positions[None], 2, 0))
-        np.fill_diagonal(apart, np.inf)
-        segments, discs = self._near_obstacles()
-        near = _Near(_rows(segments), _rows(discs), _rows(apart < NEIGHBOURHOOD),
-                     np.hypot(*(self.positions - (chair.x, chair.y)).T))  # fmt: skip
+        self._where = self.positions.tolist()
         self._as_neighbour = [None] * len(self.walkers)
         for index, walker in enumerate(self.walkers):
-            self.velocities[index] = self._velocity(index, walker, time, period, chair, chair_velocity, near)
+            if self._holds(index, walker, time, chair):
+                continue
+            self.velocities[index] = self._velocity(index, walker, time, period, chair, chair_velocity)
             self._as_neighbour[index] = None  # those planned after it see its new velocity
         return self.velocities
+
+    def _holds(self, index: int, walker: Walker, time: float, chair: Pose2D) -> bool:
+        """Whether a reactive walker keeps its velocity for this period: on the same stretch of
+        its route, less than its decision interval (by its gap to the chair) after it last
+        decided."""
+        if self._orca[index] is None or time < walker.start_time - 1e-9:
+            return False
+        x, y = self.positions[index].tolist()
+        gap = math.hypot(chair.x - x, chair.y - y) - self.chair_reach - walker.radius
+        stretch = (self._next[index], self._step[index])
+        heading = walker.route[stretch[0]]
+        decided = self._decided[index]
+        if gap >= CLOSE_GAP and decided is not None and decided[1:] == stretch and \
+                math.hypot(heading[0] - x, heading[1] - y) >= REACHED:  # fmt: skip
+            interval = NEAR_DECISION if gap < DETOUR + 0.2 else FAR_DECISION
+            if time - decided[0] < interval - 1e-9:
+                return True
+        self._decided[index] = (time, *stretch)
+        return False
 
     def _neighbour(self, index: int):
         """Walker ``index`` as ORCA's neighbour for the others, made once per velocity it has."""
@@ -310,7 +351,7 @@ class Crowd:
         return True
 
     def _velocity(self, index: int, walker: Walker, time: float, period: float, chair: Pose2D,
-                  chair_velocity: tuple[float, float], near: _Near) -> np.ndarray:  # fmt: skip
+                  chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip
         if time < walker.start_time - 1e-9:
             return np.zeros(2)
         target = self._target(index, walker)
@@ -319,36 +360,41 @@ class Crowd:
         if walker.reacts or index in self._noticed:
             if self._turn_back_if_held_up(index, walker, time, target, chair):
                 target = self._target(index, walker)
-            wanted = self._avoiding(index, walker, target, period, chair, chair_velocity, near)
+            wanted = self._avoiding(index, walker, target, period, chair, chair_velocity)
         else:
             offset = target - self.positions[index]
             distance = float(np.hypot(*offset))
             wanted = self._regardless(index, walker, offset / distance * min(walker.speed, distance / period), period)
-        return self._no_push(index, walker, wanted, period, chair, near.chair[index])
+        chair_distance = math.hypot(self.positions[index, 0] - chair.x, self.positions[index, 1] - chair.y)
+        return self._no_push(index, walker, wanted, period, chair, chair_distance)
 
     def _avoiding(self, index: int, walker: Walker, target: np.ndarray, period: float, chair: Pose2D,
-                  chair_velocity: tuple[float, float], near: _Near) -> np.ndarray:  # fmt: skip
+                  chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip
         """ORCA's velocity toward the target among the other walkers, the chair and the walls."""
         core = self._core
-        behavior = self._orca[index]
+        orca = self._orca[index]
+        behavior, state = orca.behavior, orca.state
         position = self.positions[index]
         behavior.position = position
         behavior.velocity = self.velocities[index]
         point, self._squeezing[index] = self._keep_right(index, position, target, chair)
-        behavior.target = core.Target.Point(point, REACHED / 2)
-        state = behavior.environment_state
-        neighbours = [self._neighbour(j) for j in near.walkers[index]]
+        aim = tuple(point.tolist())
+        if aim != orca.aim:  # each of navground's setters costs microseconds: only when it changes
+            behavior.target = core.Target.Point(point, REACHED / 2)
+            orca.aim = aim
+        edges, discs, walkers = self._near(index)
+        neighbours = [self._neighbour(j) for j in walkers]
         squeezing = self._squeezing[index]
-        if near.chair[index] < NEIGHBOURHOOD + self.chair_length and not squeezing:
+        if math.hypot(position[0] - chair.x, position[1] - chair.y) < NEIGHBOURHOOD + self.chair_length and not squeezing:
             centre, radius = self._chair_disc(chair)
             neighbours.append(core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR))
         state.neighbors = neighbours
-        handed = (near.segments[index], near.discs[index], squeezing)
-        if handed != self._handed[index] or squeezing:  # handing them over copies each: only when they change
-            lines, discs = self._lines[2], self._discs[2]
-            state.line_obstacles = [lines[k] for k in handed[0]] + (self._footprint_edges(chair) if squeezing else [])
-            state.static_obstacles = [discs[k] for k in handed[1]]
-            self._handed[index] = handed
+        handed = (edges, discs, squeezing)
+        if handed != orca.handed or squeezing:  # handing them over copies each: only when they change
+            every_edge, every_disc = self._lines[2], self._discs[2]
+            state.line_obstacles = [every_edge[k] for k in edges] + (self._footprint_edges(chair) if squeezing else [])
+            state.static_obstacles = [every_disc[k] for k in discs]
+            orca.handed = handed
             behavior.set("static_time_horizon", PASSING_TIME_HORIZON if squeezing else STATIC_TIME_HORIZON)
         command = behavior.compute_cmd(period, core.Frame.absolute)
         return np.asarray(command.velocity, float)
@@ -403,7 +449,7 @@ class Crowd:
         past = d * self.chair_length / 2  # past its middle
         for side in sides:
             point = centre + side * (clear + SIDE_STEP) + past
-            if self._fits(walker, self._blocking[index], point):
+            if self._fits(walker, self._blocking[index], point, centre):
                 return point, False
         if not self._chair_standing:
             return target, still
@@ -413,14 +459,21 @@ class Crowd:
                 abs(float(side[0] * heading[1] - side[1] * heading[0])) * self.chair_width / 2  # fmt: skip
             for step in (SIDE_STEP, PASSING_STEP):  # wide of it where that fits, else closer
                 point = centre + side * (extent + STANDING_BERTH + walker.radius + step) + past
-                if self._fits(walker, self._blocking[index], point):
+                if self._fits(walker, self._blocking[index], point, centre):
                     return point, True
         return target, still
 
-    def _fits(self, walker: Walker, blocking: np.ndarray, point: np.ndarray) -> bool:
-        """A walker at ``point`` keeps ORCA's margin to every wall and obstacle."""
-        margin = walker.radius + 0.05
-        return not len(blocking) or footprint_distance(self._static, blocking, point).min() >= margin
+    def _fits(self, walker: Walker, blocking: np.ndarray, point: np.ndarray, chair: np.ndarray) -> bool:
+        """A walker at ``point`` keeps ORCA's margin to every wall and obstacle, on the chair's
+        side of them: no wall lies between the chair's centre and the point (beside a chair
+        against a corridor's wall, the point beyond the wall is free, and out of reach)."""
+        if not len(blocking):
+            return True
+        if footprint_distance(self._static, blocking, point).min() < walker.radius + 0.05:
+            return False
+        samples = np.linspace(0.0, 1.0, max(2, math.ceil(math.dist(point, chair) / WALL_PROBE) + 1))
+        along = chair + samples[:, None] * (point - chair)
+        return footprint_distance(self._static, blocking, along).min() >= WALL_PROBE / 2
 
     def _regardless(self, index: int, walker: Walker, wanted: np.ndarray, period: float) -> np.ndarray:
         """The route's velocity, stopped where the step ends inside a wall, an obstacle or
@@ -453,7 +506,6 @@ class Crowd:
         if not walker.reacts and index not in self._noticed:
             self._noticed.add(index)
             self._orca[index] = self._orca_walker(walker)
-            self._handed[index] = None
         if now <= 0:  # touching: slide along the chair, never into it
             return _none_along(wanted, -self._away_from_chair(self.positions[index], chair))
         return wanted * (now + TOUCH) / (float(np.hypot(*wanted)) * period)

@@ -125,6 +125,17 @@ def test_a_walker_squeezes_past_a_standing_chair_in_a_corridor_the_disc_round_it
     assert walk_past(walker(), chair, 15.0, turn=0.3)[:, 0, 0].max() < chair.x - 0.64
 
 
+def test_the_point_a_walker_heads_for_beside_a_standing_chair_is_never_beyond_a_wall():
+    """Beside the chair, 0.75 m off the corridor's upper wall, the point beside its disc on that
+    side lies beyond the wall, clear of it: the walker squeezes past on the open side instead."""
+    corridor = compile_obstacles(closed_corridor(20, 1.9))
+    chair = Pose2D(10.0, 1.15, 0.0)
+    crowd = Crowd([Walker("w", ((9.96, 0.424), (14.0, 0.95)))], corridor, 1.1, 0.65)
+    crowd.plan(0.0, 0.1, chair, (0.0, 0.0), 0.0)
+    point, squeezing = crowd._keep_right(0, np.array([9.96, 0.424]), np.array([14.0, 0.95]), chair)
+    assert 0.3 <= point[1] < chair.y and squeezing
+
+
 def test_orca_sees_a_standing_chair_as_its_footprint_grown_by_the_berth():
     crowd = Crowd([Walker("w", ((6.0, 0.95), (14.0, 0.95)))], compile_obstacles(closed_corridor(20, 1.9)), 1.1, 0.65)
     chair = Pose2D(10.0, 1.15, math.radians(30))
