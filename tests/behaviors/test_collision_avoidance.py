@@ -310,3 +310,46 @@ def test_someone_lost_from_view_ahead_stops_a_chair_rolling_at_them_within_a_sec
 
     assert tick(0.3).outcome == "collision_imminent"
     assert tick(0.0) is None
+
+
+def heard_coming(sonar: str, echo: float, *, speed: float = 0.0, time: float = 0.0, coming: bool = True):
+    """An observation at the origin whose ``sonar`` hears an echo at ``echo`` m, which the
+    approach detector says comes at the chair (or not)."""
+    observation = harness.observation_at(Pose2D(), time=time, sonar={sonar: echo}, measured_v=speed)
+    names = [m.name for m in harness.SONAR.mounts]
+    mask = np.array([name == sonar and coming for name in names])
+    return dataclasses.replace(observation, coming=mask)
+
+
+def test_watch_stops_a_rolling_chair_for_an_echo_that_comes_at_it_not_a_standing_one():
+    """An echo 1 m off the front-left corner is far from the leg's 0.12 m: only its coming at
+    the chair (someone walking out beside a doorway, before any track) stops a rolling chair.
+    Standing or turning on the spot, the chair is walked into: the person's contact."""
+    command = moded("watch").step(heard_coming("front_left", 1.0, speed=0.25))
+    assert command is not None and command.outcome == "collision_imminent"
+    assert moded("watch").step(heard_coming("front_left", 1.0, speed=0.25, coming=False)) is None
+    assert moded("watch").step(heard_coming("front_left", 1.0, speed=0.0)) is None
+    turning = dataclasses.replace(heard_coming("front_left", 1.0), readings=dataclasses.replace(
+        heard_coming("front_left", 1.0).readings, measured_w=0.5))  # fmt: skip
+    assert moded("watch").step(turning) is None
+
+
+def test_avoid_backs_away_from_an_echo_coming_at_its_front_and_creeps_from_one_coming_behind():
+    def avoid(sonar):
+        command = moded("avoid").step(heard_coming(sonar, 0.8))
+        return command.v, command.w
+
+    assert avoid("front") == (-0.1, 0.0)
+    assert avoid("front_right") == (-0.1, 0.0)
+    assert avoid("rear") == (0.1, 0.0)
+
+
+def test_after_an_echo_last_came_avoid_stands_for_coming_hold_seconds_before_it_hands_back():
+    """Whoever came at the chair crosses its way or stands there: with the readings clear from
+    the next tick on, it stands (never creeps toward them) until ``coming_hold`` (1 s) has passed,
+    then hands back after ``clear_ticks`` (3) clear ticks, as it does with nothing near."""
+    behavior = moded("avoid")
+    behavior.step(heard_coming("front", 0.8))
+    commands = [behavior.step(heard_coming("front", 1.5, time=0.1 * k, coming=False)) for k in range(1, 13)]
+    assert all((c.v, c.w) == (0.0, 0.0) for c in commands[:9])  # t = 0.1 .. 0.9 s
+    assert [c.outcome for c in commands] == [None] * 11 + ["path_clear"]
