@@ -42,7 +42,6 @@ from ateks.perception import (
     grid_key,
     perceive,
     sonar_cone_points,
-    sonar_points,
 )
 from ateks.perception.movers import Mover
 from ateks.readings import Readings
@@ -127,8 +126,6 @@ class Observation:
     ``pose`` when not given.
     ``movers``: blobs of sensed points tracked with a velocity (:mod:`ateks.perception.movers`),
     world frame: a person is one of these, never a name or a true position.
-    ``coming``: which sonars (S,) hear an echo that comes at the chair faster than its own motion
-    explains (:mod:`ateks.perception.approach`): someone walking at it, before any track does.
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """
@@ -142,7 +139,6 @@ class Observation:
     mapped: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     odometry: Pose2D | None = None
     movers: tuple[Mover, ...] = ()
-    coming: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
 
     def __post_init__(self):
         if self.odometry is None:
@@ -155,13 +151,6 @@ class Observation:
         mounts = self.percepts.sonar_mounts
         cones = sonar_cone_points(self.readings.sonar, mounts, params.sonar_cone_deg)
         return np.concatenate((self.remembered, near, cones, self.echoes))
-
-    def coming_echoes(self) -> np.ndarray:
-        """Robot-frame points (M, 2) of the echoes that come at the chair (``coming``)."""
-        if not self.coming.any():
-            return np.zeros((0, 2))
-        mounts = self.percepts.sonar_mounts
-        return sonar_points(self.readings.sonar[self.coming], mounts[self.coming])[0]
 
     def predicted_movers(self, seconds: Sequence[float], spokes: int = 8) -> np.ndarray:
         """Robot-frame points on the outline of each moving track at each of ``seconds`` from

@@ -31,7 +31,6 @@ from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.navigation.localization import Odometry, PoseFilter
 from ateks.perception import NearFieldMemory, PerceptionParams
-from ateks.perception.approach import SonarApproach
 from ateks.perception.memory import sonar_audible
 from ateks.perception.movers import MoverTracker
 from ateks.plan import BuildingPlan
@@ -219,9 +218,7 @@ class Runner:
                                        self.plant.kinect_hfov)  # fmt: skip
         self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                     self.plant.kinect_hfov, seconds=self.perception.map_seconds)
-        walls = self.plan.wall_segments() if self.plan is not None else None
-        self._movers = MoverTracker(walls=walls)
-        self._approach = SonarApproach(self.plant.sonar_mounts, self.perception.sonar_cone_deg, walls)
+        self._movers = MoverTracker(walls=self.plan.wall_segments() if self.plan is not None else None)
         self._time = 0.0
         self._chart_seconds = self._stepping = 0.0
         self._data = ChartData(self.chart.data, self._data_changed)
@@ -293,12 +290,11 @@ class Runner:
                 self._forget_movers()
             self._memory.carve_sonar(pose, self.plant.sonar_mounts, readings.sonar)
             self._echoes.update(readings.time, pose, percept.sonar_points)
-            mapped = self._map.robot_points(pose)
-            coming = self._approach.update(readings.time, pose, readings.sonar, *motion[:2], mapped)
             observation = Observation(readings.time, pose, readings, percepts,
                                       self._memory.robot_points(pose),
                                       self._echoes.robot_points(pose),
-                                      mapped, odometry, self._movers.movers, coming)  # fmt: skip
+                                      self._map.robot_points(pose), odometry,
+                                      self._movers.movers)  # fmt: skip
             self._scope.observation = observation
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix

@@ -67,7 +67,6 @@ class CollisionParams(BaseModel):
     escape_distance: float = Field(1.0, gt=0, description="how far escape mode backs out [m]")
     kinect_stale: float = Field(0.3, gt=0, description="Kinect frame age that stops the chair [s]")
     approach_horizon: float = Field(3.0, gt=0, description="someone walking whose way meets the footprint within this is backed away from; one who walks past is stood for [s]")
-    coming_hold: float = Field(1.0, ge=0, description="after a sonar last heard something come at the chair, it hands back no sooner than this: whoever it was crosses its way or stands [s]")
     people_reach: float = Field(2.5, gt=0, description="someone walking nearer than this who comes closer is backed away from, never turned at; someone standing who walked is waited for [m]")
 
 
@@ -86,7 +85,6 @@ class CollisionAvoidance(Behavior):
         self.clear_for = 0
         self.escape: int | None = None
         self.backed_from = None
-        self.coming_until = -math.inf
 
     def _min_distance(self) -> float:
         leg = self.context.leg
@@ -159,8 +157,7 @@ class CollisionAvoidance(Behavior):
                 return Command(0.0, 0.0)  # the Kinect is late or gone: brake, never drive blind
             if (clearance < minimum or ahead < minimum + stopping
                     or self._stopping_sweep(observation, seen, obstacles, perception) < minimum
-                    or self._sweep_at_people(observation, np.concatenate(people), perception) < minimum
-                    or (abs(observation.measured_v) > self.params.spot_speed and observation.coming.any())):  # fmt: skip
+                    or self._sweep_at_people(observation, np.concatenate(people), perception) < minimum):  # fmt: skip
                 return Command(0.0, 0.0, outcome="collision_imminent")
             return None
         # Ahead it wants room to spare; all round only a little more than the minimum: a wall
@@ -169,19 +166,14 @@ class CollisionAvoidance(Behavior):
         clear = (clearance >= minimum + self.params.side_margin
                  and ahead >= minimum + margin + stopping)  # fmt: skip
         self.clear_for = self.clear_for + 1 if clear else 0
-        if observation.coming.any():
-            self.coming_until = observation.time + self.params.coming_hold
-        self.clear_for = 0 if observation.time < self.coming_until - 1e-9 else self.clear_for
         approaching = self._approaching(observation, perception, minimum)
         if self.params.mode == "escape":
             return self._back_out(observation, obstacles, perception, minimum, approaching)
         outcome = "path_clear" if self.clear_for >= self.params.clear_ticks else None
-        coming = observation.coming_echoes()
-        if approaching or len(coming):
-            ahead = self._ahead_of(approaching, observation) if approaching else bool((coming[:, 0] > 0).all())
-            v, w = self._away_from(ahead, observation, obstacles, perception, minimum)
+        if approaching:
+            v, w = self._away_from(approaching, observation, obstacles, perception, minimum)
             return Command(v, w, outcome=outcome)
-        if self._people_near(observation) or observation.time < self.coming_until - 1e-9:
+        if self._people_near(observation):
             return Command(0.0, 0.0, outcome=outcome)  # someone stands by: a turn swings into them
         escape = self._escape(obstacles, perception, observation.measured_v, minimum)
         return Command(*limit(*escape, perception), outcome=outcome)
@@ -256,17 +248,13 @@ class CollisionAvoidance(Behavior):
         return any((m.moving or m.walked) and pose.distance_to(m.x, m.y) < self.params.people_reach
                    for m in observation.movers)  # fmt: skip
 
-    @staticmethod
-    def _ahead_of(movers: list[Mover], observation: Observation) -> bool:
-        """The nearest of ``movers`` is ahead of the chair's centre."""
-        nearest = min(movers, key=lambda m: observation.pose.distance_to(m.x, m.y))
-        return bool(observation.pose.to_local(np.array([[nearest.x, nearest.y]]))[0, 0] > 0)
-
-    def _away_from(self, ahead: bool, observation: Observation, obstacles: np.ndarray,
+    def _away_from(self, movers: list[Mover], observation: Observation, obstacles: np.ndarray,
                    perception, minimum: float) -> tuple[float, float]:  # fmt: skip
-        """Someone walking comes at the chair (ahead of its centre, or behind): never turn (a
-        corner swings into whoever is beside it) and never move toward them; back straight away
-        where that stays clear, else stand."""
+        """Someone walking comes at the chair: never turn (a corner swings into whoever is beside
+        it) and never move toward them; back straight away from the nearest where that stays
+        clear, else stand."""
+        nearest = min(movers, key=lambda m: observation.pose.distance_to(m.x, m.y))
+        ahead = observation.pose.to_local(np.array([[nearest.x, nearest.y]]))[0, 0] > 0
         away = np.array([(-self.params.creep_speed if ahead else self.params.creep_speed, 0.0)])
         clear = swept_clearances(obstacles, away, self.params.horizon, perception)[0] >= minimum / 2
         if abs(observation.measured_v) > self.params.creep_speed + 0.05 or not clear:
@@ -286,6 +274,6 @@ class CollisionAvoidance(Behavior):
         if self.clear_for >= p.clear_ticks or backed >= p.escape_distance:
             return Command(0.0, 0.0, outcome="path_clear")
         if not safe:
-            waiting = approaching or observation.coming.any() or self._people_near(observation)
+            waiting = approaching or self._people_near(observation)
             return Command(0.0, 0.0, outcome=None if waiting else "escape_failed")
         return Command(-p.creep_speed, 0.0)

@@ -32,8 +32,6 @@ TESTS = {
     "perception": ["tests/perception", "tests/test_sensing_boundary.py", "tests/test_docs.py"],
     "ateks/perception/memory.py": ["tests/perception", "tests/behaviors/test_hazards.py",
                                    "tests/test_sensing_boundary.py", "tests/test_docs.py"],
-    "ateks/perception/approach.py": ["tests/perception/test_approach.py",
-                                     "tests/behaviors/test_collision_avoidance.py"],
     "ateks/perception/movers.py": ["tests/perception/test_movers.py",
                                    "tests/behaviors/test_yield_to_people.py"],
     "chart": _CHART,
