@@ -65,7 +65,6 @@ class CollisionParams(BaseModel):
     horizon: float = Field(1.0, gt=0, description="how far ahead escape motions are checked [s]")
     clear_cap: float = Field(0.6, gt=0, description="clearance beyond which escapes rank equal [m]")
     escape_distance: float = Field(1.0, gt=0, description="how far escape mode backs out [m]")
-    escape_wait: float = Field(10.0, ge=0, description="where reversing is not safe, how long escape mode stands for the way to clear before it gives up [s]")
     kinect_stale: float = Field(0.3, gt=0, description="Kinect frame age that stops the chair [s]")
     approach_horizon: float = Field(3.0, gt=0, description="someone walking whose way meets the footprint within this is backed away from; one who walks past is stood for [s]")
     people_reach: float = Field(2.5, gt=0, description="someone walking nearer than this who comes closer is backed away from, never turned at; someone standing who walked is waited for [m]")
@@ -264,10 +263,8 @@ class CollisionAvoidance(Behavior):
 
     def _back_out(self, observation: Observation, obstacles: np.ndarray, perception,
                   minimum: float, approaching: list[Mover]) -> Command:  # fmt: skip
-        """Escape mode: reverse straight, the way the chair came, while that stays safe. Where it
-        is not, stand: for ``escape_wait`` seconds (whatever blocks the way may move off, and
-        people squeeze past a chair that stands, never one that edges about), and for as long as
-        someone walking is at the chair (the chart's timeout ends it); then ``escape_failed``."""
+        """Escape mode: reverse straight, the way the chair came, while that stays safe; with
+        someone walking at the chair where that is not safe, stand (the chart's timeout ends it)."""
         p = self.params
         if self.backed_from is None:
             self.backed_from = observation.pose
@@ -277,7 +274,6 @@ class CollisionAvoidance(Behavior):
         if self.clear_for >= p.clear_ticks or backed >= p.escape_distance:
             return Command(0.0, 0.0, outcome="path_clear")
         if not safe:
-            waiting = approaching or self._people_near(observation) or \
-                observation.time - self.context.start_time < p.escape_wait - 1e-9  # fmt: skip
+            waiting = approaching or self._people_near(observation)
             return Command(0.0, 0.0, outcome=None if waiting else "escape_failed")
         return Command(-p.creep_speed, 0.0)

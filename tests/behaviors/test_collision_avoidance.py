@@ -200,16 +200,11 @@ def test_too_close_all_round_the_escape_stands_rather_than_turn_in_place_for_not
 
 def test_escape_mode_backs_out_straight_and_gives_up_where_reversing_comes_too_close():
     """Open behind: reverse at creep speed. A wall 0.15 m behind the rear: a second of
-    reversing at 0.1 m/s leaves 0.05 m, under half the leg's 0.12 m: boxed in by a wall ahead too,
-    it stands for the way to clear, and gives up once ``escape_wait`` (10 s) has passed."""
+    reversing at 0.1 m/s leaves 0.05 m, under half the leg's 0.12 m, so it fails at once."""
     open_behind = observe(moded("escape"))
     assert (open_behind.v, open_behind.w, open_behind.outcome) == (-0.1, 0.0, None)
     behind = wall(-0.55 - 0.15, -0.5, -0.55 - 0.15, 0.5)
-    boxed = np.concatenate((behind, wall(0.55 + 0.05, -0.5, 0.55 + 0.05, 0.5)))  # and 0.05 m ahead
-    escape = moded("escape")
-    waits = [observe(escape, boxed, time=t) for t in (0.0, 5.0, 9.9)]
-    assert all((c.v, c.w, c.outcome) == (0.0, 0.0, None) for c in waits)
-    blocked = observe(escape, boxed, time=10.0)
+    blocked = observe(moded("escape"), behind)
     assert (blocked.v, blocked.w, blocked.outcome) == (0.0, 0.0, "escape_failed")
     roomier = observe(moded("escape"), wall(-0.55 - 0.3, -0.5, -0.55 - 0.3, 0.5))  # 0.2 m left after
     assert (roomier.v, roomier.w, roomier.outcome) == (-0.1, 0.0, None)

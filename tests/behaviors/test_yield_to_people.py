@@ -186,8 +186,7 @@ def test_the_escape_stands_instead_of_giving_up_while_someone_walks_at_the_chair
     at = dataclasses.replace(observation_at(Pose2D(), remembered=wall_behind),
                              movers=(Mover(1, 1.5, 0.0, -1.0, 0.0, 0.25, True),))  # fmt: skip
     assert avoiding("escape").step(at).outcome is None
-    assert avoiding("escape").step(dataclasses.replace(at, time=10.0)).outcome is None
-    alone = observation_at(Pose2D(), remembered=wall_behind, time=10.0)
+    alone = observation_at(Pose2D(), remembered=wall_behind)
     assert avoiding("escape").step(alone).outcome == "escape_failed"
 
 
