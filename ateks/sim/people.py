@@ -196,6 +196,7 @@ class Crowd:
         self._squeezing = [False] * len(self.walkers)
         self._chair_standing = False
         self._chair_edges: list | None = None
+        self._chair_neighbour = None
         self._as_neighbour: list = [None] * len(self.walkers)
         self._decided: list[tuple[float, int, int] | None] = [None] * len(self.walkers)
         self._around: list[tuple | None] = [None] * len(self.walkers)
@@ -265,6 +266,7 @@ class Crowd:
         ``chair`` moving at ``chair_velocity`` (world frame) and turning at ``chair_turn``."""
         self._chair_standing = math.hypot(*chair_velocity) < STANDING and abs(chair_turn) < STANDING
         self._chair_edges = None  # the standing chair's footprint edges, made when one needs them
+        self._chair_neighbour = None  # and the chair as ORCA's neighbour
         self._where = self.positions.tolist()
         self._as_neighbour = [None] * len(self.walkers)
         for index, walker in enumerate(self.walkers):
@@ -386,8 +388,10 @@ class Crowd:
         neighbours = [self._neighbour(j) for j in walkers]
         squeezing = self._squeezing[index]
         if math.hypot(position[0] - chair.x, position[1] - chair.y) < NEIGHBOURHOOD + self.chair_length and not squeezing:
-            centre, radius = self._chair_disc(chair)
-            neighbours.append(core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR))
+            if self._chair_neighbour is None:  # the same for every walker this period
+                centre, radius = self._chair_disc(chair)
+                self._chair_neighbour = core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR)
+            neighbours.append(self._chair_neighbour)
         state.neighbors = neighbours
         handed = (edges, discs, squeezing)
         if handed != orca.handed or squeezing:  # handing them over copies each: only when they change
@@ -469,11 +473,10 @@ class Crowd:
         against a corridor's wall, the point beyond the wall is free, and out of reach)."""
         if not len(blocking):
             return True
-        if footprint_distance(self._static, blocking, point).min() < walker.radius + 0.05:
-            return False
         samples = np.linspace(0.0, 1.0, max(2, math.ceil(math.dist(point, chair) / WALL_PROBE) + 1))
-        along = chair + samples[:, None] * (point - chair)
-        return footprint_distance(self._static, blocking, along).min() >= WALL_PROBE / 2
+        probes = np.vstack((point, chair + samples[:, None] * (point - chair)))  # one kernel call
+        distances = footprint_distance(self._static, blocking, probes)
+        return distances[0].min() >= walker.radius + 0.05 and distances[1:].min() >= WALL_PROBE / 2
 
     def _regardless(self, index: int, walker: Walker, wanted: np.ndarray, period: float) -> np.ndarray:
         """The route's velocity, stopped where the step ends inside a wall, an obstacle or
