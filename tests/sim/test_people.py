@@ -15,9 +15,20 @@ from ateks.record.tick import RunResult
 from ateks.scenario import load_scenario
 from ateks.sim import SimSpec, Simulation
 from ateks.sim.obstacles import compile_obstacles
-from ateks.sim.people import HELD_UP_PACE, PATIENCE, STANDING_BERTH, Crowd, Walker, chair_gap
+from ateks.sim.people import (
+    CLOSE_GAP,
+    DETOUR,
+    FAR_DECISION,
+    HELD_UP_PACE,
+    NEAR_DECISION,
+    PATIENCE,
+    STANDING_BERTH,
+    Crowd,
+    Walker,
+    chair_gap,
+)
 from ateks.sim.physics import Contact
-from ateks.sim.world import WorldFile
+from ateks.sim.world import WorldFile, load_world
 
 HALL = WorldFile.model_validate({
     "name": "hall",
@@ -86,6 +97,64 @@ def test_a_reactive_walker_stops_for_a_wall_that_was_beyond_its_reach_when_it_se
     _, frames = simulate([walker], chair=Pose2D(2.0, 5.0, 0.0), seconds=14.0)
     x = np.array([f.people[0][0] for f in frames])
     assert 7.0 < x.max() < 9.95 - 0.25  # it walked up to the screen's face and stood before it
+
+
+def decisions(monkeypatch, walker: Walker, chair: Pose2D, seconds: float = 1.2) -> list[float]:
+    """When ``walker`` decided its velocity, in an open hall, the chair standing at ``chair``."""
+    crowd = Crowd([walker], compile_obstacles(WorldFile.model_validate(
+        {"name": "open", "walls": [{"points": [[0, 0], [40, 0], [40, 20], [0, 20], [0, 0]]}]})), 1.1, 0.65)  # fmt: skip
+    when, decide = [], Crowd._velocity
+
+    def counted(self, index, walker, time, *rest):
+        when.append(round(time, 3))
+        return decide(self, index, walker, time, *rest)
+
+    monkeypatch.setattr(Crowd, "_velocity", counted)
+    for k in range(round(seconds / 0.1)):
+        crowd.positions += crowd.plan(k * 0.1, 0.1, chair, (0.0, 0.0), 0.0) * 0.1
+    return when
+
+
+def test_a_walker_decides_every_period_near_the_chair_and_less_often_the_further_off_it_is(monkeypatch):
+    """The chair's disc reaches 0.64 m from its centre, a walker's 0.25 m more: a slow walker
+    10 m off decides every ``FAR_DECISION`` (0.4 s), 1.5 m beyond the disc every
+    ``NEAR_DECISION`` (0.2 s), 0.7 m beyond it (within ``CLOSE_GAP``) every period."""
+    def walker_at(x):
+        return Walker("w", ((x, 10.0), (x + 20.0, 10.0)), speed=0.1)
+
+    reach = math.hypot(1.1, 0.65) / 2 + 0.25
+    assert CLOSE_GAP < 1.5 < DETOUR and (NEAR_DECISION, FAR_DECISION) == (0.2, 0.4)
+    chair = Pose2D(10.0, 10.0, 0.0)
+    assert decisions(monkeypatch, walker_at(10.0 + reach + 9.0), chair) == [0.0, 0.4, 0.8]
+    assert decisions(monkeypatch, walker_at(10.0 + reach + 1.5), chair) == [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
+    assert len(decisions(monkeypatch, walker_at(10.0 + reach + 0.7), chair)) == 12
+
+
+def test_a_walker_far_off_decides_again_at_once_when_it_reaches_a_route_point(monkeypatch):
+    """At 1 m/s from 20.0 it comes within 0.15 m of the point at 20.3 after its second step (with
+    no point there, the next decision would be at 0.4 s)."""
+    walker = Walker("w", ((20.0, 10.0), (20.3, 10.0), (20.3, 15.0)), speed=1.0)
+    assert decisions(monkeypatch, walker, Pose2D(5.0, 10.0, 0.0), seconds=0.9)[:2] == [0.0, 0.2]
+    straight = Walker("w", ((20.0, 10.0), (20.0, 15.0)), speed=1.0)
+    assert decisions(monkeypatch, straight, Pose2D(5.0, 10.0, 0.0), seconds=0.9) == [0.0, 0.4, 0.8]
+
+
+def test_the_walls_culled_once_per_metre_are_exactly_those_within_orcas_reach_at_every_step():
+    """Teknopark's walls and furniture, a walker stepped 0.07 m at a time across the building:
+    the edges and discs handed to ORCA are those whose piece's centre lies within its 4 m
+    neighbourhood plus the piece's reach, as if every piece were tested every period."""
+    world = load_world(REPO_ROOT / "worlds/teknopark/world.yaml")
+    crowd = Crowd([Walker("w", ((1.0, 7.0), (23.0, 7.0)))], compile_obstacles(world), 1.1, 0.65)
+    path = np.column_stack((np.linspace(1.0, 23.0, 320), 7.0 + 3.0 * np.sin(np.linspace(0.0, 6.0, 320))))
+    rebuilt = 0
+    for point in path:
+        crowd.positions[0] = point
+        before = crowd._around[0]
+        edges, discs, _ = crowd._near(0)
+        rebuilt += crowd._around[0] is not before
+        for found, (centres, reach, _) in zip((edges, discs), (crowd._lines, crowd._discs), strict=True):
+            assert found == tuple(np.flatnonzero(np.hypot(*(centres - point).T) < 4.0 + reach).tolist())
+    assert 10 < rebuilt < 60  # once per metre or so of a 30 m walk, not every step
 
 
 def test_reactive_walkers_coming_head_on_pass_each_other_without_touching():
