@@ -77,7 +77,9 @@ STANDING_BERTH = 0.1
 #: ``NEAR_DECISION`` while the chair may be in its way (``DETOUR``), ``FAR_DECISION`` beyond;
 #: at each route point it decides at once. People need no ten decisions a second with the chair
 #: metres off, and ten walkers' ORCA every period cost more than the chair's own tick (CrowdSim
-#: steps its ORCA humans every 0.25 s).
+#: steps its ORCA humans every 0.25 s). Nobody reaches the chair on a held velocity: at ORCA's top
+#: speed (1.2 x 2.5 m/s) against a chair at 1 m/s, 0.2 s closes 0.8 m of a gap of 1 m or more, and
+#: 0.4 s closes 1.6 m of one beyond ``DETOUR``.
 CLOSE_GAP = 1.0
 NEAR_DECISION = 0.2
 FAR_DECISION = 0.4
