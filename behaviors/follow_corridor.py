@@ -28,10 +28,10 @@ from pydantic import BaseModel, ConfigDict, Field
 from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
 from ateks.mission import corridor_end
-from ateks.perception.movers import near_segments
+from ateks.perception.movers import MoverParams, near_segments
 
-#: Points this near a plan wall are the wall (the tracker's band) [m].
-WALL_BAND = 0.15
+#: Points this near a plan wall are the wall: the tracker's band [m].
+WALL_BAND = MoverParams().wall_band
 
 #: (left, right) sonars facing either side at one point of the chair, front pair first.
 SIDE_PAIRS = (("left", "right"), ("rear_left_side", "rear_right_side"))

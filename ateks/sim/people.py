@@ -272,20 +272,23 @@ class Crowd:
         self._where = self.positions.tolist()
         self._as_neighbour = [None] * len(self.walkers)
         for index, walker in enumerate(self.walkers):
-            if self._holds(index, walker, time, chair):
+            x, y = self._where[index]
+            chair_distance = math.hypot(x - chair.x, y - chair.y)  # centre to centre
+            if self._holds(index, walker, time, chair_distance):
                 continue
-            self.velocities[index] = self._velocity(index, walker, time, period, chair, chair_velocity)
+            self.velocities[index] = self._velocity(index, walker, time, period, chair, chair_velocity,
+                                                    chair_distance)  # fmt: skip
             self._as_neighbour[index] = None  # those planned after it see its new velocity
         return self.velocities
 
-    def _holds(self, index: int, walker: Walker, time: float, chair: Pose2D) -> bool:
+    def _holds(self, index: int, walker: Walker, time: float, chair_distance: float) -> bool:
         """Whether a reactive walker keeps its velocity for this period: on the same stretch of
         its route, less than its decision interval (by its gap to the chair) after it last
         decided."""
         if self._orca[index] is None or time < walker.start_time - 1e-9:
             return False
-        x, y = self.positions[index].tolist()
-        gap = math.hypot(chair.x - x, chair.y - y) - self.chair_reach - walker.radius
+        x, y = self._where[index]
+        gap = chair_distance - self.chair_reach - walker.radius
         stretch = (self._next[index], self._step[index])
         heading = walker.route[stretch[0]]
         decided = self._decided[index]
@@ -355,7 +358,7 @@ class Crowd:
         return True
 
     def _velocity(self, index: int, walker: Walker, time: float, period: float, chair: Pose2D,
-                  chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip
+                  chair_velocity: tuple[float, float], chair_distance: float) -> np.ndarray:  # fmt: skip
         if time < walker.start_time - 1e-9:
             return np.zeros(2)
         target = self._target(index, walker)
@@ -364,16 +367,15 @@ class Crowd:
         if walker.reacts or index in self._noticed:
             if self._turn_back_if_held_up(index, walker, time, target, chair):
                 target = self._target(index, walker)
-            wanted = self._avoiding(index, walker, target, period, chair, chair_velocity)
+            wanted = self._avoiding(index, walker, target, period, chair, chair_velocity, chair_distance)
         else:
             offset = target - self.positions[index]
             distance = float(np.hypot(*offset))
             wanted = self._regardless(index, walker, offset / distance * min(walker.speed, distance / period), period)
-        chair_distance = math.hypot(self.positions[index, 0] - chair.x, self.positions[index, 1] - chair.y)
         return self._no_push(index, walker, wanted, period, chair, chair_distance)
 
     def _avoiding(self, index: int, walker: Walker, target: np.ndarray, period: float, chair: Pose2D,
-                  chair_velocity: tuple[float, float]) -> np.ndarray:  # fmt: skip
+                  chair_velocity: tuple[float, float], chair_distance: float) -> np.ndarray:  # fmt: skip
         """ORCA's velocity toward the target among the other walkers, the chair and the walls."""
         core = self._core
         orca = self._orca[index]
@@ -389,7 +391,7 @@ class Crowd:
         edges, discs, walkers = self._near(index)
         neighbours = [self._neighbour(j) for j in walkers]
         squeezing = self._squeezing[index]
-        if math.hypot(position[0] - chair.x, position[1] - chair.y) < NEIGHBOURHOOD + self.chair_length and not squeezing:
+        if chair_distance < NEIGHBOURHOOD + self.chair_length and not squeezing:
             if self._chair_neighbour is None:  # the same for every walker this period
                 centre, radius = self._chair_disc(chair)
                 self._chair_neighbour = core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR)
@@ -418,9 +420,7 @@ class Crowd:
         """The standing chair's footprint, grown by ``STANDING_BERTH``, as four ORCA line obstacles."""
         if self._chair_edges is None:
             half = np.array([self.chair_length, self.chair_width]) / 2 + STANDING_BERTH
-            c, s = math.cos(chair.theta), math.sin(chair.theta)
-            local = np.array([(1, 1), (-1, 1), (-1, -1), (1, -1)]) * half
-            corners = local @ np.array([[c, s], [-s, c]]) + (chair.x, chair.y)
+            corners = chair.to_parent(np.array([(1, 1), (-1, 1), (-1, -1), (1, -1)]) * half)
             self._chair_edges = [self._core.LineSegment(a, b)
                                  for a, b in zip(corners, np.roll(corners, -1, axis=0), strict=True)]  # fmt: skip
         return self._chair_edges
