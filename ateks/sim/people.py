@@ -25,7 +25,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.geometry import Pose2D, footprint_circle_gap
 from ateks.sim.obstacles import CIRCLE, KINECT_VISIBLE, RECT, SONAR_VISIBLE, Obstacles
-from ateks.sim.raycast import footprint_distance
+from ateks.sim.raycast import footprint_distance, footprint_distances
 from ateks.sim.world import NodeName, Point
 
 #: A route point: coordinates [x, y] or the name of a node of the world.
@@ -193,6 +193,11 @@ class Crowd:
         self._noticed: set[int] = set()
         self._static = static
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
+        # Each piece's reach from its centre (a rectangle's corner, a circle's radius): nothing of it
+        # lies nearer a point than the point's distance to its centre less its reach.
+        self._reach = np.where(static.kind == RECT, np.hypot(static.half[:, 0], static.half[:, 1]), static.half[:, 0])
+        self._beyond_chair: np.ndarray | None = None
+        self._probe_spacing: dict[int, np.ndarray] = {}
         self._lines, self._discs = self._orca_obstacles(static)
         self._orca = [self._orca_walker(w) if w.reacts else None for w in self.walkers]
         self._squeezing = [False] * len(self.walkers)
@@ -269,6 +274,7 @@ class Crowd:
         self._chair_standing = math.hypot(*chair_velocity) < STANDING and abs(chair_turn) < STANDING
         self._chair_edges = None  # the standing chair's footprint edges, made when one needs them
         self._chair_neighbour = None  # and the chair as ORCA's neighbour
+        self._beyond_chair = None  # and how far each piece lies beyond the chair's centre
         self._where = self.positions.tolist()
         self._as_neighbour = [None] * len(self.walkers)
         for index, walker in enumerate(self.walkers):
@@ -473,12 +479,26 @@ class Crowd:
         """A walker at ``point`` keeps ORCA's margin to every wall and obstacle, on the chair's
         side of them: no wall lies between the chair's centre and the point (beside a chair
         against a corridor's wall, the point beyond the wall is free, and out of reach)."""
+        if self._beyond_chair is None:  # the same for every walker this period
+            self._beyond_chair = np.hypot(self._static.center[:, 0] - chair[0],
+                                          self._static.center[:, 1] - chair[1]) - self._reach  # fmt: skip
+        length = math.dist(point, chair)
+        margin = walker.radius + 0.05
+        # Every probe lies within ``length`` of the chair's centre: a piece farther beyond it than
+        # that and the margin cannot decide the answer (the tests' thresholds are at most the margin).
+        blocking = blocking[self._beyond_chair[blocking] < length + margin + 1e-6]
         if not len(blocking):
             return True
-        samples = np.linspace(0.0, 1.0, max(2, math.ceil(math.dist(point, chair) / WALL_PROBE) + 1))
-        probes = np.vstack((point, chair + samples[:, None] * (point - chair)))  # one kernel call
-        distances = footprint_distance(self._static, blocking, probes)
-        return distances[0].min() >= walker.radius + 0.05 and distances[1:].min() >= WALL_PROBE / 2
+        count = max(2, math.ceil(length / WALL_PROBE) + 1)
+        if count not in self._probe_spacing:
+            self._probe_spacing[count] = np.linspace(0.0, 1.0, count)[:, None]
+        probes = np.empty((count + 1, 2))  # one kernel call for the point and the line to it
+        probes[0] = point
+        probes[1:] = chair + self._probe_spacing[count] * (point - chair)
+        static = self._static
+        distances = footprint_distances(static.kind, static.center, static.half, static.cos, static.sin,
+                                        blocking, probes)  # fmt: skip
+        return distances[0].min() >= margin and distances[1:].min() >= WALL_PROBE / 2
 
     def _regardless(self, index: int, walker: Walker, wanted: np.ndarray, period: float) -> np.ndarray:
         """The route's velocity, stopped where the step ends inside a wall, an obstacle or

@@ -74,6 +74,7 @@ class PhysicsWorld:
         self.space.on_collision(CHAIR_TYPE, OBSTACLE_TYPE, begin=self._on_begin,
                                 post_solve=self._on_contact)  # fmt: skip
         self.people: list[pymunk.Body] = []
+        self._people_velocities: list[tuple[float, float]] = []  # as last handed to pymunk
         self._person_parted: dict[str, float] = {}
         self.space.on_collision(CHAIR_TYPE, PERSON_TYPE, begin=self._on_person,
                                 separate=self._parted)  # fmt: skip
@@ -121,11 +122,14 @@ class PhysicsWorld:
             self._labels[shape] = label
             self.space.add(body, shape)
             self.people.append(body)
+            self._people_velocities.append((0.0, 0.0))
 
     def move_people(self, velocities) -> None:
-        """The people's velocities until the next call [m/s], (P, 2)."""
-        for body, (vx, vy) in zip(self.people, velocities, strict=True):
-            body.velocity = (float(vx), float(vy))
+        """The people's velocities until the next call [m/s], a (P, 2) array."""
+        for index, velocity in enumerate(map(tuple, velocities.tolist())):
+            if velocity != self._people_velocities[index]:  # pymunk's setter costs microseconds
+                self.people[index].velocity = velocity
+                self._people_velocities[index] = velocity
 
     def people_positions(self):
         """Where the people are, [(x, y), ...]."""

@@ -28,6 +28,7 @@ from ateks.sim.people import (
     chair_gap,
 )
 from ateks.sim.physics import Contact
+from ateks.sim.raycast import footprint_distance
 from ateks.sim.world import WorldFile, load_world
 
 HALL = WorldFile.model_validate({
@@ -155,6 +156,29 @@ def test_the_walls_culled_once_per_metre_are_exactly_those_within_orcas_reach_at
         for found, (centres, reach, _) in zip((edges, discs), (crowd._lines, crowd._discs), strict=True):
             assert found == tuple(np.flatnonzero(np.hypot(*(centres - point).T) < 4.0 + reach).tolist())
     assert 10 < rebuilt < 60  # once per metre or so of a 30 m walk, not every step
+
+
+def test_whether_a_walker_fits_beside_the_chair_is_what_testing_every_wall_would_say():
+    """Teknopark, the chair at points across the building, points round it out to 2 m: the walls
+    and furniture culled by their distance beyond the chair's centre never change the answer that
+    testing every piece of the world gives (ORCA's margin at the point, no wall across the line
+    from the chair's centre to it), and both answers come up."""
+    world = load_world(REPO_ROOT / "worlds/teknopark/world.yaml")
+    static = compile_obstacles(world)
+    walker = Walker("w", ((1.0, 7.0), (23.0, 7.0)))
+    crowd = Crowd([walker], static, 1.1, 0.65)
+    every = np.flatnonzero(static.z[:, 0] < walker.height)
+    rng = np.random.default_rng(5)
+    answers = []
+    for chair in np.column_stack((rng.uniform(0.5, 23.5, 40), rng.uniform(0.5, 14.0, 40))):
+        crowd.plan(0.0, 0.1, Pose2D(*chair, 0.0), (0.0, 0.0), 0.0)
+        for point in chair + rng.uniform(-2.0, 2.0, (25, 2)):
+            line = chair + np.linspace(0.0, 1.0, max(2, math.ceil(math.dist(point, chair) / 0.05) + 1))[:, None] * (point - chair)
+            expected = bool(footprint_distance(static, every, point).min() >= walker.radius + 0.05
+                            and footprint_distance(static, every, line).min() >= 0.025)  # fmt: skip
+            assert crowd._fits(walker, crowd._blocking[0], point, chair) == expected
+            answers.append(expected)
+    assert 0.2 < np.mean(answers) < 0.8
 
 
 def test_reactive_walkers_coming_head_on_pass_each_other_without_touching():
