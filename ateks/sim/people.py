@@ -67,6 +67,9 @@ PATIENCE = 4.0
 #: chair (its corners' circle), a walker is held up by the chair.
 HELD_UP_PACE = 0.2
 HELD_UP_REACH = 1.0
+#: How far back a held-up walker goes at least: to the first point of its route behind it this
+#: far off (or its route's first point) [m].
+BACK_OFF = 1.5
 #: Slower than this (and turning slower than this in rad/s) the chair stands, and a walker sees
 #: its footprint, not the disc its corners sweep when it turns [m/s].
 STANDING = 0.05
@@ -359,7 +362,10 @@ class Crowd:
             return False
         self._held_since[index] = None
         self._turned_back[index] = not self._turned_back[index]
-        self._step[index] = -self._step[index]
+        back, route = -self._step[index], walker.route
+        while math.dist(route[previous], (x, y)) < BACK_OFF and 0 <= previous + back < len(route):
+            previous += back  # out of the chair's way, not to a point a step behind
+        self._step[index] = back
         self._next[index] = previous
         return True
 

@@ -16,12 +16,14 @@ from ateks.scenario import load_scenario
 from ateks.sim import SimSpec, Simulation
 from ateks.sim.obstacles import compile_obstacles
 from ateks.sim.people import (
+    BACK_OFF,
     CLOSE_GAP,
     DETOUR,
     FAR_DECISION,
     HELD_UP_PACE,
     NEAR_DECISION,
     PATIENCE,
+    REACHED,
     STANDING_BERTH,
     Crowd,
     Walker,
@@ -433,6 +435,21 @@ def test_a_walker_the_standing_chair_holds_up_in_a_corridor_turns_back_then_walk
     back = turned + int(np.argmax(x[turned:]))
     assert x[back] > 8.8 and x[turned + 1] > x[turned]  # then went back to its start
     assert x[-1] < x[back] - 2.0  # and set off along its route again
+
+
+def test_a_held_up_walker_goes_back_out_of_the_chairs_way_not_to_a_point_a_step_behind_it():
+    """Its route turns a corner 0.3 m before the chair blocks it (someone stepping out of a door
+    into a corridor): held up, it goes back past that point to one at least BACK_OFF away (here
+    its first point), not to the corner a step behind, where it would stand in the chair's way."""
+    corridor = closed_corridor(14, 1.4)
+    route = ((9.0, 0.7), (6.3, 0.7), (6.0, 0.7), (1.0, 0.7))
+    sim = Simulation(corridor, SPEC, seed=0, people=[Walker("w", route, speed=1.0)])
+    frames = [sim.reset(Pose2D(4.0, 0.7, 0.0))]
+    frames += [sim.step(0.0, 0.0) for _ in range(round(14.0 * SPEC.control_rate_hz))]
+    x = np.array([f.people[0][0] for f in frames])
+    turned = int(np.argmin(x))
+    assert x[turned] < 6.0 - 0.3  # it was held up past the corner
+    assert x[turned:].max() >= x[turned] + BACK_OFF - REACHED  # and went back at least BACK_OFF
 
 
 def test_a_walker_slowed_by_the_end_wall_of_its_route_is_not_held_up_by_the_chair_behind_it():
