@@ -68,6 +68,7 @@ class CollisionParams(BaseModel):
     kinect_stale: float = Field(0.3, gt=0, description="Kinect frame age that stops the chair [s]")
     approach_horizon: float = Field(3.0, gt=0, description="someone walking whose way meets the footprint within this is backed away from; one who walks past is stood for [s]")
     people_reach: float = Field(2.5, gt=0, description="someone walking nearer than this who comes closer is backed away from, never turned at; someone standing who walked is waited for [m]")
+    people_distance: float = Field(DEFAULT_MIN_DISTANCE, ge=0, description="the gap kept from anyone who has walked, whatever the leg's minimum (a doorway leg's is for its jambs) [m]")
 
 
 class CollisionAvoidance(Behavior):
@@ -152,19 +153,23 @@ class CollisionAvoidance(Behavior):
                     self._sonar_ahead(observation, perception))  # fmt: skip
         minimum = self._min_distance()
         stopping = self._stopping_distance(observation.measured_v)
+        # A person is no door jamb: whoever has walked keeps at least ``people_distance``.
+        from_people = max(minimum, self.params.people_distance)
+        people_gap = self._people_gap(observation, perception)
         if self.params.mode == "watch":
             if observation.readings.cloud_age > self.params.kinect_stale:
                 return Command(0.0, 0.0)  # the Kinect is late or gone: brake, never drive blind
-            if (clearance < minimum or ahead < minimum + stopping
+            if (clearance < minimum or ahead < minimum + stopping or people_gap < from_people
                     or self._stopping_sweep(observation, seen, obstacles, perception) < minimum
-                    or self._sweep_at_people(observation, np.concatenate(people), perception) < minimum):  # fmt: skip
+                    or self._sweep_at_people(observation, np.concatenate(people), perception) < from_people):  # fmt: skip
                 return Command(0.0, 0.0, outcome="collision_imminent")
             return None
         # Ahead it wants room to spare; all round only a little more than the minimum: a wall
         # beside a corridor or gap may never be further away than that.
         margin = self.params.clear_margin
         clear = (clearance >= minimum + self.params.side_margin
-                 and ahead >= minimum + margin + stopping)  # fmt: skip
+                 and ahead >= minimum + margin + stopping
+                 and people_gap >= from_people + self.params.side_margin)  # fmt: skip
         self.clear_for = self.clear_for + 1 if clear else 0
         approaching = self._approaching(observation, perception, minimum)
         if self.params.mode == "escape":
@@ -241,6 +246,17 @@ class CollisionAvoidance(Behavior):
                 if gaps.min() < minimum:
                     found.append(mover)
         return found
+
+    def _people_gap(self, observation: Observation, perception) -> float:
+        """Least gap of the footprint to anyone who has walked (moving now or standing), where
+        the tracker has them now."""
+        pose = observation.pose
+        people = [m for m in observation.movers if m.moving or m.walked]
+        if not people:
+            return np.inf
+        x, y, radius = (np.array(values, float) for values in zip(*((m.x, m.y, m.radius) for m in people), strict=True))
+        return float(np.min(footprint_circle_gap(pose.x, pose.y, pose.theta, x, y, radius,
+                                                 perception.footprint_length, perception.footprint_width)))  # fmt: skip
 
     def _people_near(self, observation: Observation) -> bool:
         """Someone who has walked (moving now or standing) is within ``people_reach``."""

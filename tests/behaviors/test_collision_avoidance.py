@@ -293,6 +293,27 @@ def test_a_standing_chair_answers_only_for_where_someone_walking_is_a_rolling_on
     assert watch(0.0) is None
 
 
+def test_in_a_doorway_leg_the_chair_keeps_people_distance_from_someone_who_walked_not_3_cm():
+    """A doorway leg keeps 3 cm from what it senses (the jambs). Someone who walked, standing
+    0.15 m before the front, is no jamb: watching, the chair stops for them (`people_distance`,
+    0.25 m), and avoiding, it does not hand back; a track that never moved, or a person 0.3 m
+    off, is no reason."""
+    def step(mode, mover, **params):
+        behavior = avoider("doorway_passing")
+        behavior.params = CollisionParams(mode=mode, **params)
+        observation = dataclasses.replace(harness.observation_at(Pose2D()), movers=(mover,))
+        return [behavior.step(dataclasses.replace(observation, time=0.1 * k)) for k in range(4)][-1]
+
+    standing = Mover(1, 0.55 + 0.15 + 0.25, 0.0, 0.0, 0.0, 0.25, False, True)
+    command = step("watch", standing)
+    assert command is not None and command.outcome == "collision_imminent"
+    assert step("watch", standing, people_distance=0.1) is None
+    assert step("watch", dataclasses.replace(standing, walked=False)) is None
+    assert step("watch", dataclasses.replace(standing, x=0.55 + 0.3 + 0.25)) is None
+    assert step("avoid", standing).outcome is None
+    assert step("avoid", dataclasses.replace(standing, x=0.55 + 0.3 + 0.25)).outcome == "path_clear"
+
+
 def test_someone_lost_from_view_ahead_stops_a_chair_rolling_at_them_within_a_second():
     """Rolling at 0.3 m/s, someone who walked and was lost from view 0.45 m before the front: the
     chair could stop 0.33 m short of them (its stopping sweep), but within a second it would be
