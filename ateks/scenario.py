@@ -35,9 +35,9 @@ from ateks.perception import PerceptionParams
 from ateks.plan import BuildingPlan
 from ateks.profiles import DEFAULT_PROFILE, PROFILES, Profile, profile_problems, rebind, variants
 from ateks.sim.obstacles import Obstacles, compile_obstacles
-from ateks.sim.people import PersonSpec, Walker, walkers_of
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.simulation import SimSpec
+from ateks.sim.walkers import PersonSpec, Walker, walkers_of
 from ateks.sim.world import Coordinate, NodeName, WorldFile, load_world
 
 

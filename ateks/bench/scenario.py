@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ateks.files.resources import DEFAULT_WORLD
-from ateks.sim.people import Walker
+from ateks.sim.walkers import Walker
 
 
 def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[str, float]:

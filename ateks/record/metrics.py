@@ -13,8 +13,8 @@ from ateks.geometry import footprint_outline, segment_distance, wrap_angle
 from ateks.record.social import people_metrics
 from ateks.record.tick import RunResult
 from ateks.sim.obstacles import compile_obstacles
-from ateks.sim.people import Walker
 from ateks.sim.raycast import footprint_distance
+from ateks.sim.walkers import Walker
 from ateks.sim.world import WorldFile, object_faces
 
 #: A hand-over counts when the chair was commanded at least this fast just before it [m/s].

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 import rerun as rr
 
-from ateks.sim.people import Walker
+from ateks.sim.walkers import Walker
 
 #: Colour of the people in the 3D view (the chair's path is blue, goals yellow).
 COLOUR = (220, 60, 160)

@@ -17,7 +17,7 @@ from ateks.record.metrics import Transition, moving_transitions  # noqa: E402
 from ateks.record.social import person_gaps  # noqa: E402
 from ateks.record.tick import RunResult  # noqa: E402
 from ateks.record.worldmap import draw_world  # noqa: E402
-from ateks.sim.people import Walker  # noqa: E402
+from ateks.sim.walkers import Walker  # noqa: E402
 from ateks.sim.world import WorldFile  # noqa: E402
 
 #: The paper's states keep their colour in every figure of every run; others take one from their name.

@@ -29,8 +29,8 @@ from ateks.record.graph_log import log_graph, log_route
 from ateks.record.people_log import log_people_paths, log_people_static, send_people
 from ateks.record.tick import TickRecord
 from ateks.sim.obstacles import KINECT_VISIBLE, RECT, compile_obstacles
-from ateks.sim.people import Walker
 from ateks.sim.simulation import SimSpec
+from ateks.sim.walkers import Walker
 from ateks.sim.world import WorldFile
 
 if TYPE_CHECKING:

@@ -1,8 +1,8 @@
 """People who walk through a world: scripted walkers and reactive ones (ORCA, from navground).
 
-A scenario's ``people:`` list says who walks where (:class:`PersonSpec`); the simulator turns each
-into a :class:`Walker` with its route in world coordinates, and a :class:`Crowd` chooses every
-walker's velocity once per control period. The physics moves them as kinematic bodies, and the
+A scenario's ``people:`` list says who walks where (``ateks.sim.walkers.PersonSpec``); the
+simulator turns each into a ``Walker`` with its route in world coordinates, and a :class:`Crowd`
+chooses every walker's velocity once per control period. The physics moves them as kinematic bodies, and the
 Kinect and the sonar see each as a cylinder of its radius and height; the behaviors never see a
 walker, only the points it leaves in the sensors (DESIGN.md, third wave).
 
@@ -21,15 +21,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.geometry import Pose2D, footprint_circle_gap
-from ateks.sim.obstacles import CIRCLE, KINECT_VISIBLE, RECT, SONAR_VISIBLE, Obstacles
+from ateks.sim.obstacles import RECT, Obstacles
 from ateks.sim.raycast import footprint_distance, footprint_distances
-from ateks.sim.world import NodeName, Point
+from ateks.sim.stepping_aside import aside_point
+from ateks.sim.walkers import Walker
 
-#: A route point: coordinates [x, y] or the name of a node of the world.
-Waypoint = Point | NodeName
 #: How near a walker comes to a route point before it walks to the next [m].
 REACHED = 0.15
 #: How far a walker that does not react steps into the chair it walks into: a contact, not a
@@ -67,6 +65,9 @@ PATIENCE = 4.0
 #: chair (its corners' circle), a walker is held up by the chair.
 HELD_UP_PACE = 0.2
 HELD_UP_REACH = 1.0
+#: How long a held-up walker that stepped aside (``ateks.sim.stepping_aside``) waits there for the
+#: chair to pass before it walks on [s].
+ASIDE_FOR = 15.0
 #: How far back a held-up walker goes at least: to the first point of its route behind it this
 #: far off (or its route's first point) [m].
 BACK_OFF = 1.5
@@ -92,67 +93,6 @@ WALL_PROBE = 0.05
 PIECES_MARGIN = 1.0
 
 
-class PersonSpec(BaseModel):
-    """One entry of a scenario's ``people:`` list."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid")
-
-    name: str | None = Field(None, min_length=1, max_length=100,
-                             description="default person-1, person-2, ... in list order")
-    route: list[Waypoint] = Field(min_length=2, max_length=1000,
-                                  description="points [x, y] or world node names, walked in order")
-    speed: float = Field(1.2, gt=0, le=2.5, description="preferred walking speed [m/s]")
-    start_time: float = Field(0.0, ge=0, le=86_400,
-                              description="[s] stands at the first point until then")
-    loop: bool = Field(False, description="walk the route back and forth for the whole run")
-    reacts: bool = Field(True, description="avoid the chair, other people and walls (ORCA); "
-                         "false: walk the route regardless (still stopping at walls)")
-    radius: float = Field(0.25, ge=0.1, le=1.0, description="[m]")
-    height: float = Field(1.75, ge=0.3, le=2.5, description="[m]")
-
-
-@dataclass(frozen=True)
-class Walker:
-    """A person as the simulator flies it: its route in world coordinates."""
-
-    name: str
-    route: tuple[tuple[float, float], ...]
-    speed: float = 1.2
-    start_time: float = 0.0
-    loop: bool = False
-    reacts: bool = True
-    radius: float = 0.25
-    height: float = 1.75
-
-
-def walkers_of(people: Sequence[PersonSpec], nodes: dict[str, tuple[float, float]]) -> tuple[Walker, ...]:
-    """The scenario's people with their node names resolved (every name must be in ``nodes``)."""
-    return tuple(
-        Walker(person.name or f"person-{index + 1}",
-               tuple((float(p[0]), float(p[1])) if not isinstance(p, str) else tuple(nodes[p])
-                     for p in person.route),
-               person.speed, person.start_time, person.loop, person.reacts, person.radius,
-               person.height)
-        for index, person in enumerate(people)
-    )  # fmt: skip
-
-
-def person_primitives(walkers: Sequence[Walker]) -> Obstacles:
-    """One upright cylinder per walker at its first route point, seen by the Kinect and the sonar;
-    the simulator moves their centres every period."""
-    count = len(walkers)
-    return Obstacles(
-        kind=np.full(count, CIRCLE, np.int8),
-        center=np.array([w.route[0] for w in walkers], float).reshape(count, 2),
-        half=np.array([(w.radius, w.radius) for w in walkers], float).reshape(count, 2),
-        cos=np.ones(count),
-        sin=np.zeros(count),
-        z=np.array([(0.0, w.height) for w in walkers], float).reshape(count, 2),
-        flags=np.full(count, KINECT_VISIBLE | SONAR_VISIBLE, np.uint8),
-        labels=tuple(f"person {w.name!r}" for w in walkers),
-    )
-
-
 def chair_gap(point: np.ndarray, radius: float, pose: Pose2D, length: float, width: float) -> float:
     """Gap between a person's circle at ``point`` and the chair's footprint (negative: overlap)."""
     return float(footprint_circle_gap(pose.x, pose.y, pose.theta, point[0], point[1], radius, length, width))
@@ -166,7 +106,7 @@ class _OrcaWalker:
     behavior: object
     state: object
     aim: tuple[float, ...] | None = None
-    handed: tuple[tuple[int, ...], tuple[int, ...], bool] | None = None
+    handed: tuple[tuple[int, ...], tuple[int, ...], bool, bool] | None = None
 
 
 def _none_along(wanted: np.ndarray, toward: np.ndarray) -> np.ndarray:
@@ -193,6 +133,7 @@ class Crowd:
         self._step = [1] * len(self.walkers)
         self._held_since: list[float | None] = [None] * len(self.walkers)
         self._turned_back = [False] * len(self.walkers)
+        self._aside: list[tuple[np.ndarray, float] | None] = [None] * len(self.walkers)
         self._noticed: set[int] = set()
         self._static = static
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
@@ -340,10 +281,12 @@ class Crowd:
     def _turn_back_if_held_up(self, index: int, walker: Walker, time: float, target: np.ndarray,
                               chair: Pose2D) -> bool:  # fmt: skip
         """A walker kept standing for ``PATIENCE`` seconds by the chair in its way (within
-        ``HELD_UP_REACH`` of the disc round it, ahead toward its target) heads back to the route
-        point it last passed, and from there takes its route on again; held up on the way back,
-        it turns round again. Slowed by anything else (ORCA slows a walker near a wall at the end
-        of its route) it is not held up by the chair."""
+        ``HELD_UP_REACH`` of the disc round it, ahead toward its target) steps aside where the
+        walls leave the chair room to drive by (:func:`aside_point`; False, and
+        :meth:`_standing_aside` holds it there), else heads back to the first route point behind
+        it ``BACK_OFF`` away, and from there takes its route on again (True); held up on the way
+        back, it turns round again. Slowed by anything else (ORCA slows a walker near a wall at
+        the end of its route) it is not held up by the chair."""
         x, y = self.positions[index].tolist()
         vx, vy = self.velocities[index].tolist()
         cx, cy = chair.x - x, chair.y - y  # scalars: this runs for every walker every period
@@ -361,6 +304,12 @@ class Crowd:
         if time - self._held_since[index] < PATIENCE or not 0 <= previous < len(walker.route):
             return False
         self._held_since[index] = None
+        heading = (target - self.positions[index]) / distance
+        aside = aside_point(self._static, self._blocking[index], self.positions[index], walker.radius, heading,
+                            chair, self.chair_width)  # fmt: skip
+        if aside is not None:
+            self._aside[index] = (aside, time)
+            return False
         self._turned_back[index] = not self._turned_back[index]
         back, route = -self._step[index], walker.route
         while math.dist(route[previous], (x, y)) < BACK_OFF and 0 <= previous + back < len(route):
@@ -368,6 +317,19 @@ class Crowd:
         self._step[index] = back
         self._next[index] = previous
         return True
+
+    def _standing_aside(self, index: int, time: float, target: np.ndarray, chair: Pose2D) -> np.ndarray | None:
+        """Where a walker that stepped aside for the chair stands: until the chair is no longer
+        ahead of it toward its target (it has passed, or gone), at most ``ASIDE_FOR`` seconds."""
+        if self._aside[index] is None:
+            return None
+        point, since = self._aside[index]
+        x, y = self.positions[index].tolist()
+        ahead = (chair.x - x) * (target[0] - x) + (chair.y - y) * (target[1] - y) > 0
+        if time - since >= ASIDE_FOR or not ahead or math.hypot(chair.x - x, chair.y - y) > NEIGHBOURHOOD:
+            self._aside[index] = None
+            return None
+        return point
 
     def _velocity(self, index: int, walker: Walker, time: float, period: float, chair: Pose2D,
                   chair_velocity: tuple[float, float], chair_distance: float) -> np.ndarray:  # fmt: skip
@@ -377,9 +339,13 @@ class Crowd:
         if target is None:
             return np.zeros(2)
         if walker.reacts or index in self._noticed:
-            if self._turn_back_if_held_up(index, walker, time, target, chair):
+            aside = self._standing_aside(index, time, target, chair)
+            if aside is not None:
+                target = aside
+            elif self._turn_back_if_held_up(index, walker, time, target, chair):
                 target = self._target(index, walker)
-            wanted = self._avoiding(index, walker, target, period, chair, chair_velocity, chair_distance)
+            wanted = self._avoiding(index, walker, target, period, chair, chair_velocity, chair_distance,
+                                    aside is not None)  # fmt: skip
         else:
             offset = target - self.positions[index]
             distance = float(np.hypot(*offset))
@@ -387,8 +353,10 @@ class Crowd:
         return self._no_push(index, walker, wanted, period, chair, chair_distance)
 
     def _avoiding(self, index: int, walker: Walker, target: np.ndarray, period: float, chair: Pose2D,
-                  chair_velocity: tuple[float, float], chair_distance: float) -> np.ndarray:  # fmt: skip
-        """ORCA's velocity toward the target among the other walkers, the chair and the walls."""
+                  chair_velocity: tuple[float, float], chair_distance: float, aside: bool) -> np.ndarray:  # fmt: skip
+        """ORCA's velocity toward the target among the other walkers, the chair and the walls.
+        Squeezing past a standing chair or stepping aside for one (``aside``), it closes on the
+        walls at a walking pace (navground's 10 s horizon for them: a tenth of the gap a second)."""
         core = self._core
         orca = self._orca[index]
         behavior, state = orca.behavior, orca.state
@@ -409,13 +377,14 @@ class Crowd:
                 self._chair_neighbour = core.Neighbor(centre, radius, np.asarray(chair_velocity, float), CHAIR)
             neighbours.append(self._chair_neighbour)
         state.neighbors = neighbours
-        handed = (edges, discs, squeezing)
+        passing = squeezing or aside
+        handed = (edges, discs, squeezing, passing)
         if handed != orca.handed or squeezing:  # handing them over copies each: only when they change
             every_edge, every_disc = self._lines[2], self._discs[2]
             state.line_obstacles = [every_edge[k] for k in edges] + (self._footprint_edges(chair) if squeezing else [])
             state.static_obstacles = [every_disc[k] for k in discs]
             orca.handed = handed
-            behavior.set("static_time_horizon", PASSING_TIME_HORIZON if squeezing else STATIC_TIME_HORIZON)
+            behavior.set("static_time_horizon", PASSING_TIME_HORIZON if passing else STATIC_TIME_HORIZON)
         command = behavior.compute_cmd(period, core.Frame.absolute)
         return np.asarray(command.velocity, float)
 

@@ -17,10 +17,11 @@ from ateks.geometry import Pose2D
 from ateks.sim.chair import ChairSpec
 from ateks.sim.kinect import Kinect, KinectSpec
 from ateks.sim.obstacles import Obstacles, compile_obstacles
-from ateks.sim.people import Crowd, Walker, person_primitives
+from ateks.sim.people import Crowd
 from ateks.sim.physics import Contact, PhysicsWorld
 from ateks.sim.positioning import Positioning, PositioningSpec
 from ateks.sim.sonar import SonarRing, SonarSpec
+from ateks.sim.walkers import Walker, person_primitives
 from ateks.sim.world import WorldFile
 
 

@@ -5,15 +5,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-#: Report groups and the source files in them (relative to the checkout).
-GROUPS = {
+#: Report groups and the source files in them (relative to the checkout): a pattern or several.
+GROUPS: dict[str, str | tuple[str, ...]] = {
     "perception": "ateks/perception/*.py",
     "chart": "ateks/chart/*.py",
     "runner": "ateks/runner.py",
     "yamlsource": "ateks/files/yamlsource.py",
     "navigation": "ateks/navigation/*.py",
     "cli": "ateks/cli/*.py",
-    "people": "ateks/sim/people.py",
+    "people": ("ateks/sim/people.py", "ateks/sim/walkers.py", "ateks/sim/stepping_aside.py"),
     "behaviors": "behaviors/*.py",
     "ros": "ateks/ros/*.py",
     "scenario": "ateks/scenario.py",
@@ -78,8 +78,13 @@ TESTS = {
 }  # fmt: skip
 
 
+def _patterns(group: str) -> tuple[str, ...]:
+    patterns = GROUPS[group]
+    return (patterns,) if isinstance(patterns, str) else patterns
+
+
 def group_of(path: str) -> str:
-    return next(name for name, pattern in GROUPS.items() if Path(path).match(pattern))
+    return next(name for name in GROUPS if any(Path(path).match(p) for p in _patterns(name)))
 
 
 def tests_for(path: str) -> list[str]:
@@ -96,5 +101,5 @@ def sources(root: Path, groups: list[str] | None = None) -> list[str]:
     unknown = sorted(set(chosen) - set(GROUPS))
     if unknown:
         raise SystemExit(f"unknown module group(s) {unknown}; choose from {sorted(GROUPS)}")
-    return sorted({str(p.relative_to(root)) for g in chosen for p in root.glob(GROUPS[g])
-                   if p.name not in SKIPPED})  # fmt: skip
+    return sorted({str(p.relative_to(root)) for g in chosen for pattern in _patterns(g)
+                   for p in root.glob(pattern) if p.name not in SKIPPED})  # fmt: skip

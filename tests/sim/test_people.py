@@ -26,11 +26,11 @@ from ateks.sim.people import (
     REACHED,
     STANDING_BERTH,
     Crowd,
-    Walker,
     chair_gap,
 )
 from ateks.sim.physics import Contact
 from ateks.sim.raycast import footprint_distance
+from ateks.sim.walkers import Walker
 from ateks.sim.world import WorldFile, load_world
 
 HALL = WorldFile.model_validate({
@@ -450,6 +450,52 @@ def test_a_held_up_walker_goes_back_out_of_the_chairs_way_not_to_a_point_a_step_
     turned = int(np.argmin(x))
     assert x[turned] < 6.0 - 0.3  # it was held up past the corner
     assert x[turned:].max() >= x[turned] + BACK_OFF - REACHED  # and went back at least BACK_OFF
+
+
+def test_a_walker_held_up_where_there_is_room_steps_against_the_wall_until_the_chair_has_passed():
+    """A 3 m corridor, the chair creeping along its middle at 0.1 m/s toward someone coming the
+    other way (a moving chair's disc leaves no way past it): held up, the walker steps to its
+    right against the wall, far enough from the chair's line for the chair to drive by, waits
+    there until the chair has passed, then walks on to the end of its route."""
+    corridor = closed_corridor(20, 3.0)
+    sim = Simulation(corridor, SPEC, seed=0, people=[Walker("w", ((12.0, 1.5), (1.0, 1.5)), speed=1.0)])
+    frames = [sim.reset(Pose2D(4.0, 1.5, 0.0))]
+    aside = []
+    for _ in range(400):
+        frames.append(sim.step(0.1, 0.0))
+        aside.append(sim.crowd._aside[0] is not None)
+    where = np.array([f.people[0] for f in frames[1:]])
+    chair_x = np.array([f.true_pose.x for f in frames[1:]])
+    standing = np.flatnonzero(aside)
+    assert sim.contacts == [] and len(standing) > 30
+    last = standing[-1]
+    assert where[last, 1] - 1.5 - 0.25 > 0.325 + 0.3  # on its right, clear of the chair's line
+    assert abs(where[last, 0] - chair_x[last]) < 0.3  # it stood until the chair came level
+    assert where[-1, 0] < 2.0  # then walked on
+
+
+def test_no_room_beside_the_way_means_no_step_aside_and_the_side_away_from_the_chair():
+    """The point to step aside to: none in a 2.4 m corridor (the chair would pass less than
+    PASSING_ROOM from the walker), nor where the chair is not driving along the walker's way (it
+    heads across it, 40 degrees off); in a 3 m one, against the wall on the walker's right, or on
+    its left when the chair is to its right."""
+    from ateks.sim.stepping_aside import aside_point
+
+    def point(width, chair_y, walker_y=None, theta=0.0):
+        static = compile_obstacles(closed_corridor(20, width))
+        walker_y = width / 2 if walker_y is None else walker_y
+        found = aside_point(static, np.arange(len(static)), np.array([8.0, walker_y]), 0.25,
+                            np.array([-1.0, 0.0]), Pose2D(6.0, chair_y, theta), 0.65)  # fmt: skip
+        wall = None if found is None else float(footprint_distance(static, np.arange(len(static)), found).min())
+        return found, wall
+
+    assert point(2.4, 1.2) == (None, None)
+    assert point(3.0, 1.5, theta=math.radians(40)) == (None, None)
+    assert point(3.0, 1.5, theta=math.radians(180 - 25))[0] is not None
+    (right, wall) = point(3.0, 1.5)
+    assert right[0] == 8.0 and right[1] > 1.5 and 0.3 <= wall <= 0.35 + 1e-9  # against the wall, to a probe
+    (left, wall) = point(3.0, 1.9, walker_y=1.2)
+    assert left[0] == 8.0 and left[1] < 1.2 and 0.3 <= wall <= 0.35 + 1e-9
 
 
 def test_a_walker_slowed_by_the_end_wall_of_its_route_is_not_held_up_by_the_chair_behind_it():
