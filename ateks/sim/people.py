@@ -2,9 +2,10 @@
 
 A scenario's ``people:`` list says who walks where (``ateks.sim.walkers.PersonSpec``); the
 simulator turns each into a ``Walker`` with its route in world coordinates, and a :class:`Crowd`
-chooses every walker's velocity once per control period. The physics moves them as kinematic bodies, and the
-Kinect and the sonar see each as a cylinder of its radius and height; the behaviors never see a
-walker, only the points it leaves in the sensors (DESIGN.md, third wave).
+chooses every walker's velocity once per control period. The physics moves them as kinematic
+bodies, and the Kinect and the sonar see each as a cylinder of its radius and height; the
+behaviors never see a walker, only the points it leaves in the sensors (DESIGN.md, third wave).
+A walker held up by the chair steps aside (``ateks.sim.stepping_aside``) or turns back.
 
 Reactive walkers (``reacts: true``) avoid each other, the chair and the walls with navground's
 ORCA (Optimal Reciprocal Collision Avoidance; van den Berg et al. 2011), a pure computation with no
