@@ -134,7 +134,7 @@ class Crowd:
         self._step = [1] * len(self.walkers)
         self._held_since: list[float | None] = [None] * len(self.walkers)
         self._turned_back = [False] * len(self.walkers)
-        self._aside: list[tuple[np.ndarray, float] | None] = [None] * len(self.walkers)
+        self._aside: list[tuple[np.ndarray, np.ndarray, float] | None] = [None] * len(self.walkers)
         self._noticed: set[int] = set()
         self._static = static
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
@@ -305,11 +305,12 @@ class Crowd:
         if time - self._held_since[index] < PATIENCE or not 0 <= previous < len(walker.route):
             return False
         self._held_since[index] = None
-        heading = (target - self.positions[index]) / distance
+        way = np.subtract(walker.route[self._next[index]], walker.route[previous])  # the stretch it walks
+        heading = way / max(float(np.hypot(*way)), 1e-9)
         aside = aside_point(self._static, self._blocking[index], self.positions[index], walker.radius, heading,
                             chair, self.chair_width)  # fmt: skip
         if aside is not None:
-            self._aside[index] = (aside, time)
+            self._aside[index] = (aside, heading, time)
             return False
         self._turned_back[index] = not self._turned_back[index]
         back, route = -self._step[index], walker.route
@@ -319,14 +320,14 @@ class Crowd:
         self._next[index] = previous
         return True
 
-    def _standing_aside(self, index: int, time: float, target: np.ndarray, chair: Pose2D) -> np.ndarray | None:
-        """Where a walker that stepped aside for the chair stands: until the chair is no longer
-        ahead of it toward its target (it has passed, or gone), at most ``ASIDE_FOR`` seconds."""
+    def _standing_aside(self, index: int, chair: Pose2D, time: float) -> np.ndarray | None:
+        """Where a walker that stepped aside for the chair stands: until the chair's centre has
+        come level with it along its way (or gone off), at most ``ASIDE_FOR`` seconds."""
         if self._aside[index] is None:
             return None
-        point, since = self._aside[index]
+        point, heading, since = self._aside[index]
         x, y = self.positions[index].tolist()
-        ahead = (chair.x - x) * (target[0] - x) + (chair.y - y) * (target[1] - y) > 0
+        ahead = (chair.x - x) * heading[0] + (chair.y - y) * heading[1] > 0
         if time - since >= ASIDE_FOR or not ahead or math.hypot(chair.x - x, chair.y - y) > NEIGHBOURHOOD:
             self._aside[index] = None
             return None
@@ -340,7 +341,7 @@ class Crowd:
         if target is None:
             return np.zeros(2)
         if walker.reacts or index in self._noticed:
-            aside = self._standing_aside(index, time, target, chair)
+            aside = self._standing_aside(index, chair, time)
             if aside is not None:
                 target = aside
             elif self._turn_back_if_held_up(index, walker, time, target, chair):

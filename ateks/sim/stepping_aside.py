@@ -46,7 +46,10 @@ def aside_point(static: Obstacles, blocking: np.ndarray, position: np.ndarray, r
     steps = np.arange(0.0, ASIDE_REACH + 1e-9, PROBE)
     probes = position + steps[:, None] * side
     reach = np.where(static.kind == RECT, np.hypot(static.half[:, 0], static.half[:, 1]), static.half[:, 0])
-    near = blocking[np.hypot(*(static.center[blocking] - position).T) - reach[blocking] < ASIDE_REACH + radius + 1.0]
+    # Every probe lies within ASIDE_REACH of the walker: a piece farther than that and its margin
+    # cannot stop the step.
+    near = blocking[np.hypot(*(static.center[blocking] - position).T) - reach[blocking]
+                    < ASIDE_REACH + radius + WALL_MARGIN + 1e-6]  # fmt: skip
     if len(near):
         gaps = footprint_distances(static.kind, static.center, static.half, static.cos, static.sin, near,
                                    np.ascontiguousarray(probes)).min(axis=1)  # fmt: skip

@@ -337,6 +337,8 @@ def scenario(tmp_path, people: str):
     ("- {route: [[2.0, 7.0], 4], pace: 1.0}", "people.0.pace", "unknown key"),
     ("- {route: [[2.0, 7.0], 4], radius: 0.09}", "people.0.radius", "greater than or equal to 0.1"),
     ("- {route: [[2.0, 7.0], 4], radius: 1.01}", "people.0.radius", "less than or equal to 1"),
+    ("- {route: [[2.0, 7.0], 4], height: 0.29}", "people.0.height", "greater than or equal to 0.3"),
+    ("- {route: [[2.0, 7.0], 4], height: 2.51}", "people.0.height", "less than or equal to 2.5"),
     ("- {name: a, route: [3, 4]}\n- {name: a, route: [4, 3]}", "people.1.name", "two people"),
 ])  # fmt: skip
 def test_a_bad_person_is_a_located_error(tmp_path, person, where, message):
@@ -348,6 +350,22 @@ def test_a_bad_person_is_a_located_error(tmp_path, person, where, message):
     line = next(i for i, text in enumerate(path.read_text().splitlines(), 1) if "route" in text)
     assert found[0].startswith(f"{path}:")
     assert int(found[0].split(":")[1]) >= line
+
+
+def test_a_person_and_a_walker_are_values_nobody_changes_after_loading():
+    """The scenario's people and the simulator's walkers are frozen: a run cannot change the
+    scenario it was loaded from, nor one walker another's route."""
+    import dataclasses
+
+    import pydantic
+
+    from ateks.sim.walkers import PersonSpec
+
+    person = PersonSpec(route=[[2.0, 7.0], [3.0, 7.0]], height=2.5)
+    with pytest.raises(pydantic.ValidationError):
+        person.speed = 2.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        Walker("w", ((0.0, 0.0), (1.0, 0.0))).speed = 2.0
 
 
 def test_people_keys_resolve_node_names_and_take_their_defaults(tmp_path):
@@ -470,8 +488,36 @@ def test_a_walker_held_up_where_there_is_room_steps_against_the_wall_until_the_c
     assert sim.contacts == [] and len(standing) > 30
     last = standing[-1]
     assert where[last, 1] - 1.5 - 0.25 > 0.325 + 0.3  # on its right, clear of the chair's line
-    assert abs(where[last, 0] - chair_x[last]) < 0.3  # it stood until the chair came level
+    assert abs(where[last, 0] - chair_x[last]) < 0.05  # it stood until the chair's centre came level
     assert where[-1, 0] < 2.0  # then walked on
+
+
+def test_the_step_aside_goes_as_far_as_testing_every_wall_of_the_world_says():
+    """Teknopark, walkers at points across the building heading east or north, the chair 2 m
+    ahead of them: the point stepped to is the last probe, 5 cm apart out to ASIDE_REACH, that
+    keeps ORCA's margin to every wall and piece of furniture (culling the far ones changes
+    nothing), or none where the first probe already fails or that leaves the chair too little
+    room; in the open it is the full ASIDE_REACH away."""
+    from ateks.sim.stepping_aside import ASIDE_REACH, PASSING_ROOM, aside_point
+
+    static = compile_obstacles(load_world(REPO_ROOT / "worlds/teknopark/world.yaml"))
+    every = np.arange(len(static))
+    rng = np.random.default_rng(11)
+    reached = 0
+    for position in np.column_stack((rng.uniform(0.5, 23.5, 150), rng.uniform(0.5, 14.0, 150))):
+        for heading in (np.array([1.0, 0.0]), np.array([0.0, 1.0])):
+            chair = Pose2D(*(position + 2.0 * heading), math.atan2(heading[1], heading[0]))
+            found = aside_point(static, every, position, 0.25, heading, chair, 0.65)
+            side = np.array([heading[1], -heading[0]])  # the chair is straight ahead: the right
+            probes = position + np.arange(0.0, ASIDE_REACH + 1e-9, 0.05)[:, None] * side
+            clear = footprint_distance(static, every, probes).min(axis=1) >= 0.25 + 0.05
+            kept = probes[: int(np.argmin(clear))] if not clear.all() else probes
+            if not len(kept) or abs(float((kept[-1] - position) @ side)) - 0.25 < 0.325 + PASSING_ROOM:
+                assert found is None
+                continue
+            assert found is not None and np.allclose(found, kept[-1])
+            reached += bool(clear.all())
+    assert reached > 5  # some steps aside reach ASIDE_REACH in the open
 
 
 def test_no_room_beside_the_way_means_no_step_aside_and_the_side_away_from_the_chair():
