@@ -16,6 +16,7 @@ from ateks.scenario import load_scenario
 from ateks.sim import SimSpec, Simulation
 from ateks.sim.obstacles import compile_obstacles
 from ateks.sim.people import (
+    ASIDE_FOR,
     BACK_OFF,
     CLOSE_GAP,
     DETOUR,
@@ -520,6 +521,21 @@ def test_the_step_aside_goes_as_far_as_testing_every_wall_of_the_world_says():
     assert reached > 5  # some steps aside reach ASIDE_REACH in the open
 
 
+def test_a_walker_stands_aside_no_longer_than_aside_for_when_the_chair_never_comes():
+    """The chair creeps up until the walker has stepped aside, then stands for good: the walker
+    waits ASIDE_FOR seconds, then walks on (past the standing chair)."""
+    corridor = closed_corridor(20, 3.0)
+    sim = Simulation(corridor, SPEC, seed=0, people=[Walker("w", ((12.0, 1.5), (1.0, 1.5)), speed=1.0)])
+    sim.reset(Pose2D(4.0, 1.5, 0.0))
+    aside = []
+    for _ in range(500):
+        sim.step(0.0 if any(aside) else 0.1, 0.0)
+        aside.append(sim.crowd._aside[0] is not None)
+    standing = np.flatnonzero(aside)
+    assert ASIDE_FOR - 0.15 <= (standing[-1] - standing[0] + 1) / SPEC.control_rate_hz <= ASIDE_FOR + 0.15
+    assert sim.contacts == [] and sim.crowd.positions[0][0] < 2.0  # then it went its way
+
+
 def test_no_room_beside_the_way_means_no_step_aside_and_the_side_away_from_the_chair():
     """The point to step aside to: none in a 2.4 m corridor (the chair would pass less than
     PASSING_ROOM from the walker), nor where the chair is not driving along the walker's way (it
@@ -537,6 +553,13 @@ def test_no_room_beside_the_way_means_no_step_aside_and_the_side_away_from_the_c
 
     assert point(2.4, 1.2) == (None, None)
     assert point(3.0, 1.5, theta=math.radians(40)) == (None, None)
+    static = compile_obstacles(closed_corridor(20, 6.0))
+    diagonal = np.array([0.6, 0.8])  # a chair driving 20 degrees off a diagonal way, then 40 and 35
+    for off, expected in ((20, True), (40, False), (-35, False)):
+        theta = math.atan2(0.8, 0.6) + math.radians(off)
+        found = aside_point(static, np.arange(len(static)), np.array([8.0, 2.0]), 0.25, diagonal,
+                            Pose2D(8.0 + 1.2, 2.0 + 1.6, theta), 0.65)  # fmt: skip
+        assert (found is not None) == expected
     assert point(3.0, 1.5, theta=math.radians(180 - 25))[0] is not None
     (right, wall) = point(3.0, 1.5)
     assert right[0] == 8.0 and right[1] > 1.5 and 0.3 <= wall <= 0.35 + 1e-9  # against the wall, to a probe
