@@ -5,7 +5,7 @@ and sonar echoes that just left every sensor) violates the active leg's minimum 
 closer ahead than that distance plus the chair's stopping distance at its measured speed (ahead:
 what the Kinect and its memory hold, and a sonar looking ahead whose echo is in the path), or comes
 within that distance of the footprint swept along the measured motion until the chair could stop
-(a turn on the spot against the sonar echoes too);
+(a turn on the spot, and reversing, against the sonar echoes too);
 then it raises ``collision_imminent``. In ``avoid`` mode it overrides every mission command (a
 higher priority): it brakes, then picks the escape motion (turn, creep or back off) whose swept
 footprint keeps the most clearance (``ateks.perception.swept_clearances``, the one clearance model),
@@ -112,7 +112,9 @@ class CollisionAvoidance(Behavior):
         if abs(v) < 1e-3:
             return np.inf
         horizon = self._stopping_distance(abs(v)) / abs(v)
-        return float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0])
+        # Reversing, only the sonar ring looks where the chair goes: its echoes count too.
+        ahead = obstacles if v < 0 else seen
+        return float(swept_clearances(ahead, np.array([(v, w)]), horizon, perception)[0])
 
     def _sonar_ahead(self, observation: Observation, perception) -> float:
         """Gap ahead of the front to the nearest echo of a sonar that looks within

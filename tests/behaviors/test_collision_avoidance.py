@@ -230,6 +230,21 @@ def test_watch_sweeps_a_turn_on_the_spot_against_what_only_the_sonar_hears():
     assert watch(0.4, speed=0.3, sonar="front_left") is None
 
 
+def test_reversing_the_chair_stops_for_an_echo_behind_it_that_only_the_sonar_hears():
+    """Backing out at 0.25 m/s, an echo 0.18 m behind the rear on the rear sonar's axis (the
+    leg keeps 0.12 m, and stopping takes 0.09 m more): only the sonar ring looks behind, so its
+    echo is in the sweep, and the chair stops; rolling forward away from it, or standing, it
+    is no reason."""
+    def watch(speed):
+        observation = harness.observation_at(Pose2D(), sonar={"rear": 0.18}, measured_v=speed)
+        return moded("watch").step(observation)
+
+    command = watch(-0.25)
+    assert command is not None and command.outcome == "collision_imminent"
+    assert watch(0.25) is None
+    assert watch(0.0) is None
+
+
 def test_a_sonar_looking_ahead_says_what_lies_in_the_path_where_the_kinect_is_blind():
     """Nearer than 0.8 m the Kinect sees nothing. An echo 0.18 m ahead of the front, on the front
     sonar's axis, is in the path: at 0.25 m/s the chair needs the leg's 0.12 m and 0.09 m to stop,
