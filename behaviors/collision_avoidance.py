@@ -256,7 +256,7 @@ class CollisionAvoidance(Behavior):
         people = [m for m in observation.movers if m.moving or m.walked]
         if not people:
             return np.inf
-        x, y, radius = (np.array(values, float) for values in zip(*((m.x, m.y, m.radius) for m in people), strict=True))
+        x, y, radius = np.array([(m.x, m.y, m.radius) for m in people], float).T
         return float(np.min(footprint_circle_gap(pose.x, pose.y, pose.theta, x, y, radius,
                                                  perception.footprint_length, perception.footprint_width)))  # fmt: skip
 

@@ -54,6 +54,11 @@ class Obstacles:
             labels=self.labels + other.labels,
         )
 
+    def reach(self) -> np.ndarray:
+        """Each primitive's reach from its centre (a rectangle's corner, a circle's radius): no
+        part of it lies nearer a point than the point's distance to its centre less its reach."""
+        return np.where(self.kind == RECT, np.hypot(self.half[:, 0], self.half[:, 1]), self.half[:, 0])
+
     def rect_corners(self, k: int) -> np.ndarray:
         """The four corners (4, 2) of rectangle ``k``, counter-clockwise."""
         return self._corners(np.array([k]))[0]

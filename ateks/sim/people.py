@@ -138,9 +138,7 @@ class Crowd:
         self._noticed: set[int] = set()
         self._static = static
         self._blocking = [np.flatnonzero(static.z[:, 0] < w.height) for w in self.walkers]
-        # Each piece's reach from its centre (a rectangle's corner, a circle's radius): nothing of it
-        # lies nearer a point than the point's distance to its centre less its reach.
-        self._reach = np.where(static.kind == RECT, np.hypot(static.half[:, 0], static.half[:, 1]), static.half[:, 0])
+        self._reach = static.reach()
         self._beyond_chair: np.ndarray | None = None
         self._probe_spacing: dict[int, np.ndarray] = {}
         self._lines, self._discs = self._orca_obstacles(static)
@@ -164,8 +162,8 @@ class Crowd:
             if static.kind[k] == RECT:
                 corners = static.rect_corners(k)
                 for a, b in zip(corners, np.roll(corners, -1, axis=0), strict=True):
-                    for into, value in zip(lines, (centre, float(np.hypot(*static.half[k])),
-                                                   core.LineSegment(a, b)), strict=True):  # fmt: skip
+                    for into, value in zip(lines, (centre, float(self._reach[k]), core.LineSegment(a, b)),
+                                           strict=True):  # fmt: skip
                         into.append(value)
             else:
                 radius = float(static.half[k, 0])

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ateks.geometry import Pose2D
-from ateks.sim.obstacles import RECT, Obstacles
+from ateks.sim.obstacles import Obstacles
 from ateks.sim.raycast import footprint_distances
 
 #: How far a walker looks for room beside its way [m].
@@ -45,10 +45,9 @@ def aside_point(static: Obstacles, blocking: np.ndarray, position: np.ndarray, r
     side = -right if float(offset @ right) > 0.1 else right  # away from the chair; right by default
     steps = np.arange(0.0, ASIDE_REACH + 1e-9, PROBE)
     probes = position + steps[:, None] * side
-    reach = np.where(static.kind == RECT, np.hypot(static.half[:, 0], static.half[:, 1]), static.half[:, 0])
     # Every probe lies within ASIDE_REACH of the walker: a piece farther than that and its margin
     # cannot stop the step.
-    near = blocking[np.hypot(*(static.center[blocking] - position).T) - reach[blocking]
+    near = blocking[np.hypot(*(static.center[blocking] - position).T) - static.reach()[blocking]
                     < ASIDE_REACH + radius + WALL_MARGIN + 1e-6]  # fmt: skip
     if len(near):
         gaps = footprint_distances(static.kind, static.center, static.half, static.cos, static.sin, near,

@@ -78,3 +78,15 @@ def test_the_overlap_agrees_with_a_dense_sampling_of_the_footprint_for_boxes_and
         compared += 1
         overlapping += expected
     assert compared > 200 and 50 < overlapping < compared - 50
+
+
+def test_no_part_of_a_primitive_lies_nearer_a_point_than_its_centre_less_its_reach():
+    """``Obstacles.reach``, which the crowd culls walls by: a box's corner and a circle's rim
+    are exactly that far from their centres, and nothing of either is nearer a point."""
+    from ateks.sim.raycast import footprint_distance
+
+    shapes = primitives((RECT, 1.0, 2.0, 0.6, 0.2, 30, 0.0), (CIRCLE, -1.0, 0.5, 0.4, 0.4, 0, 0.0))
+    assert np.allclose(shapes.reach(), (math.hypot(0.6, 0.2), 0.4))
+    points = np.random.default_rng(3).uniform(-4.0, 4.0, (500, 2))
+    bound = np.hypot(*(points[:, None, :] - shapes.center[None]).transpose(2, 0, 1)) - shapes.reach()
+    assert (footprint_distance(shapes, np.arange(2), points) >= bound - 1e-9).all()
