@@ -1,6 +1,8 @@
 """Generated worlds with people: ordinary scenario files whose people: entries pass `ateks check`,
 the same for a seed, as wide as promised; and the people bench's figures."""
 
+import math
+
 import pytest
 from typer.testing import CliRunner
 
@@ -8,7 +10,7 @@ from ateks.bench.people import PeopleCase, PeopleOutcome, summarise
 from ateks.cli import app
 from ateks.generate import generate_office
 from ateks.generate.families import generate_world
-from ateks.generate.traffic import OfficePeopleParams, generate_office_floor
+from ateks.generate.traffic import CHAIR_ROOM, OfficePeopleParams, generate_office_floor
 from ateks.scenario import load_scenario
 
 
@@ -45,6 +47,18 @@ def test_an_office_without_people_is_the_floor_it_always_was():
         assert generate_office_floor(seed, OfficePeopleParams()) == generate_office(seed)
         with_people = generate_office_floor(seed, OfficePeopleParams(people=3))
         assert with_people.world == generate_office(seed).world
+
+
+@pytest.mark.parametrize("family", ["corridor-traffic", "office"])
+def test_nobody_waits_or_ends_their_walk_where_the_chair_starts_or_parks(family):
+    """Office seed 27 had a walker's first point 0.5 m from the chair's start: a contact at t=0."""
+    for seed in range(40):
+        generated = generate_world(family, seed, ["people=8.0"] if family == "office" else [])
+        nodes = generated.world["nodes"]
+        for person in generated.scenario["people"]:
+            for end in (person["route"][0], person["route"][-1]):
+                gap = min(math.dist(end, nodes[n]) for n in ("start", "goal"))
+                assert gap >= CHAIR_ROOM - 1e-3, (seed, person)  # routes are written in mm
 
 
 def test_the_crowd_hall_puts_its_people_across_the_chairs_way():

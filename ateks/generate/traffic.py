@@ -23,6 +23,9 @@ from ateks.sim.world import WorldFile
 
 Point = tuple[float, float]
 RADIUS = 0.25
+#: How far a walker's place in a room keeps from where the chair starts and parks: someone who
+#: stands there (until their start time, or for good at their route's end) blocks the mission.
+CHAIR_ROOM = 1.5
 #: The pace the chair's time to a place is guessed at, for timing who steps out in front of it.
 CHAIR_PACE = 0.4
 
@@ -39,6 +42,7 @@ class _Floor:
                       for door in world["doors"]]  # fmt: skip
         parsed = WorldFile.model_validate(world)
         self.obstacles = compile_obstacles(parsed)
+        self.chair_places = [tuple(world["nodes"][name]) for name in ("start", "goal") if name in world["nodes"]]
 
     def fits(self, point: Point) -> bool:
         """A person stands at ``point`` clear of every wall and obstacle."""
@@ -50,11 +54,12 @@ class _Floor:
         return self.mid + float(rng.uniform(-1, 1)) * self.width / 3
 
     def room_point(self, rng: np.random.Generator, door: tuple[str, Point, int]) -> Point | None:
-        """A place in the room behind ``door`` a person fits at, or None after 30 tries."""
+        """A place in the room behind ``door`` a person fits at, away from the chair's start and
+        goal, or None after 30 tries."""
         _, (x, y), side = door
         for _ in range(30):
             point = (x + float(rng.uniform(-1.2, 1.2)), y + side * float(rng.uniform(1.3, 3.0)))
-            if self.fits(point):
+            if self.fits(point) and all(math.dist(point, place) >= CHAIR_ROOM for place in self.chair_places):
                 return point
         return None
 
