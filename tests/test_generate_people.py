@@ -50,14 +50,17 @@ def test_an_office_without_people_is_the_floor_it_always_was():
 
 
 @pytest.mark.parametrize("family", ["corridor-traffic", "office"])
-def test_nobody_waits_or_ends_their_walk_where_the_chair_starts_or_parks(family):
-    """Office seed 27 had a walker's first point 0.5 m from the chair's start: a contact at t=0."""
+def test_nobody_waits_or_ends_their_walk_where_the_chair_starts_passes_or_parks(family):
+    """Office seed 27 had a walker's first point 0.5 m from the chair's start (a contact at t=0),
+    seed 11 one 0.75 m from the point before its door, setting off as the chair came by."""
     for seed in range(40):
         generated = generate_world(family, seed, ["people=8.0"] if family == "office" else [])
         nodes = generated.world["nodes"]
         for person in generated.scenario["people"]:
-            for end in (person["route"][0], person["route"][-1]):
-                gap = min(math.dist(end, nodes[n]) for n in ("start", "goal"))
+            # Corridor traffic walks to and fro to the corridor's ends, and only turns there.
+            lane = family == "corridor-traffic" and person["name"] != "out-of-door"
+            for end in (person["route"][0],) * (not lane) + (person["route"][-1],) * (not person["loop"]):
+                gap = min(math.dist(end, node) for node in nodes.values())
                 assert gap >= CHAIR_ROOM - 1e-3, (seed, person)  # routes are written in mm
 
 

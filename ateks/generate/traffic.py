@@ -23,8 +23,9 @@ from ateks.sim.world import WorldFile
 
 Point = tuple[float, float]
 RADIUS = 0.25
-#: How far a walker's place in a room keeps from where the chair starts and parks: someone who
-#: stands there (until their start time, or for good at their route's end) blocks the mission.
+#: How far a walker's place in a room keeps from the chair's mission nodes (where it starts, the
+#: point before its door, where it parks): someone who stands there, until their start time or
+#: for good at their route's end, blocks the mission, or sets off into the chair beside them.
 CHAIR_ROOM = 1.5
 #: The pace the chair's time to a place is guessed at, for timing who steps out in front of it.
 CHAIR_PACE = 0.4
@@ -42,7 +43,7 @@ class _Floor:
                       for door in world["doors"]]  # fmt: skip
         parsed = WorldFile.model_validate(world)
         self.obstacles = compile_obstacles(parsed)
-        self.chair_places = [tuple(world["nodes"][name]) for name in ("start", "goal") if name in world["nodes"]]
+        self.chair_places = [tuple(point) for point in world["nodes"].values()]
 
     def fits(self, point: Point) -> bool:
         """A person stands at ``point`` clear of every wall and obstacle."""
@@ -53,13 +54,30 @@ class _Floor:
         """A walking line along the corridor, off its centre by up to a third of its width."""
         return self.mid + float(rng.uniform(-1, 1)) * self.width / 3
 
+    def clear(self, point: Point) -> bool:
+        """``point`` keeps ``CHAIR_ROOM`` from every mission node of the chair."""
+        return all(math.dist(point, place) >= CHAIR_ROOM for place in self.chair_places)
+
+    def walk(self, y: float, start_x: float, end_x: float) -> list[Point]:
+        """A walk along lane ``y`` from ``start_x`` to ``end_x``, each end moved toward the
+        other in quarter metres until it keeps clear of the chair's nodes: there a walker waits
+        for its start time, and stands for good at the end of a walk it does not repeat. (Corridor
+        traffic walks to and fro to the corridor's ends: it only turns there.)"""
+        ends = []
+        for x, other in ((start_x, end_x), (end_x, start_x)):
+            step = math.copysign(0.25, other - x)
+            while not self.clear((x, y)) and abs(other - x) > 1.0:
+                x += step
+            ends.append((x, y))
+        return ends
+
     def room_point(self, rng: np.random.Generator, door: tuple[str, Point, int]) -> Point | None:
-        """A place in the room behind ``door`` a person fits at, away from the chair's start and
-        goal, or None after 30 tries."""
+        """A place in the room behind ``door`` a person fits at, away from the chair's mission
+        nodes, or None after 30 tries."""
         _, (x, y), side = door
         for _ in range(30):
             point = (x + float(rng.uniform(-1.2, 1.2)), y + side * float(rng.uniform(1.3, 3.0)))
-            if self.fits(point) and all(math.dist(point, place) >= CHAIR_ROOM for place in self.chair_places):
+            if self.fits(point) and self.clear(point):
                 return point
         return None
 
@@ -140,7 +158,7 @@ def office_walkers(generated: Generated, rng: np.random.Generator, count: int) -
         if inside_a is None or inside_b is None or rng.random() < 0.3:
             y = floor.lane(rng)
             ends = sorted((floor.x0, floor.x1), key=lambda _: rng.random())
-            route = [(ends[0], y), (ends[1], y)]
+            route = floor.walk(y, *ends)
         else:
             route = [inside_a, *floor.through(a, outward=True), *floor.through(b, outward=False), inside_b]
         people.append(_person(f"walker-{index + 1}", route, speed, start, loop=loop, reacts=reacts))
