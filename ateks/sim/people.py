@@ -26,7 +26,7 @@ import numpy as np
 from ateks.geometry import Pose2D, footprint_circle_gap
 from ateks.sim.obstacles import RECT, Obstacles
 from ateks.sim.raycast import footprint_distance, footprint_distances
-from ateks.sim.stepping_aside import aside_point
+from ateks.sim.stepping_aside import aside_point, drives_along
 from ateks.sim.walkers import Walker
 
 #: How near a walker comes to a route point before it walks to the next [m].
@@ -134,6 +134,7 @@ class Crowd:
         self._step = [1] * len(self.walkers)
         self._held_since: list[float | None] = [None] * len(self.walkers)
         self._turned_back = [False] * len(self.walkers)
+        self._went_back = [False] * len(self.walkers)
         self._aside: list[tuple[np.ndarray, np.ndarray, float] | None] = [None] * len(self.walkers)
         self._noticed: set[int] = set()
         self._static = static
@@ -267,6 +268,7 @@ class Crowd:
                 return np.asarray(route[self._next[index]], float)
             if self._turned_back[index]:
                 self._turned_back[index] = False
+                self._went_back[index] = True
                 self._step[index] = -self._step[index]
             following = self._next[index] + self._step[index]
             if not 0 <= following < len(route):
@@ -283,8 +285,9 @@ class Crowd:
         ``HELD_UP_REACH`` of the disc round it, ahead toward its target) steps aside where the
         walls leave the chair room to drive by (:func:`aside_point`; False, and
         :meth:`_standing_aside` holds it there), else heads back to the first route point behind
-        it ``BACK_OFF`` away, and from there takes its route on again (True); held up on the way
-        back, it turns round again. Slowed by anything else (ORCA slows a walker near a wall at
+        it ``BACK_OFF`` away, waits there as one that stepped aside does where the chair drives
+        along its way (not in a hall the chair crosses), and then takes its route on again (True); held up on the way back, it turns round again. Walking on at once, it met
+        the chair again a few seconds later: in and out of a door the chair waited at for 100 s. Slowed by anything else (ORCA slows a walker near a wall at
         the end of its route) it is not held up by the chair."""
         x, y = self.positions[index].tolist()
         vx, vy = self.velocities[index].tolist()
@@ -319,7 +322,7 @@ class Crowd:
         return True
 
     def _standing_aside(self, index: int, chair: Pose2D, time: float) -> np.ndarray | None:
-        """Where a walker that stepped aside for the chair stands: until the chair's centre has
+        """Where a walker that stepped aside for the chair, or went back for it, stands: until the chair's centre has
         come level with it along its way (or gone off), at most ``ASIDE_FOR`` seconds."""
         if self._aside[index] is None:
             return None
@@ -339,6 +342,12 @@ class Crowd:
         if target is None:
             return np.zeros(2)
         if walker.reacts or index in self._noticed:
+            if self._went_back[index]:  # back where it went: it waits there as if aside
+                self._went_back[index] = False
+                way = target - self.positions[index]
+                way = way / max(float(np.hypot(*way)), 1e-9)
+                if drives_along(chair, way):  # in a hall the chair crosses its way: it may go on
+                    self._aside[index] = (self.positions[index].copy(), way, time)
             aside = self._standing_aside(index, chair, time)
             if aside is not None:
                 target = aside

@@ -30,6 +30,12 @@ PROBE = 0.05
 WALL_MARGIN = 0.05
 
 
+def drives_along(chair: Pose2D, heading: np.ndarray) -> bool:
+    """The chair heads along the unit vector ``heading`` (either way, within ``ALONG_DEG``):
+    down the walker's corridor, or through the walker's door, not across its way."""
+    return abs(math.cos(chair.theta) * heading[0] + math.sin(chair.theta) * heading[1]) >= math.cos(math.radians(ALONG_DEG))
+
+
 def aside_point(static: Obstacles, blocking: np.ndarray, position: np.ndarray, radius: float,
                 heading: np.ndarray, chair: Pose2D, chair_width: float) -> np.ndarray | None:  # fmt: skip
     """The point beside the walker at ``position``, walking along the unit vector ``heading``,
@@ -38,7 +44,7 @@ def aside_point(static: Obstacles, blocking: np.ndarray, position: np.ndarray, r
     None where that leaves the chair, driving along the walker's way, less than ``PASSING_ROOM``
     beyond its half width, and None where the chair is not driving along that way (within
     ``ALONG_DEG``): in a room it may be heading anywhere, the spot beside the walker included."""
-    if abs(math.cos(chair.theta) * heading[0] + math.sin(chair.theta) * heading[1]) < math.cos(math.radians(ALONG_DEG)):
+    if not drives_along(chair, heading):
         return None
     right = np.array([heading[1], -heading[0]])
     offset = np.array([chair.x, chair.y]) - position

@@ -608,3 +608,31 @@ def test_a_walker_held_up_again_on_its_way_back_turns_round_again():
         x.append(float(crowd.positions[0, 0]))
     assert max(x[100:110]) > 6.5 and x[110] > x[100]  # it had turned back east
     assert x[-1] < 2.5  # and, held up again, turned round and walked its route west
+
+
+@pytest.mark.parametrize(("chair_leaves", "heading"), [(None, 0.0), (12.0, 0.0), (None, math.pi / 2)])
+def test_a_walker_that_went_back_for_the_chair_waits_there_until_it_has_gone(chair_leaves, heading):
+    """Held up in a 1.4 m corridor by a chair standing 3 m from its first point, the walker goes
+    back there and waits (walking on at once, it met the chair again seconds later): for good
+    ASIDE_FOR seconds while the chair stands, and only until the chair drives off when it does.
+    A chair across its way (as in a hall the chair crosses) it does not wait for."""
+    corridor = closed_corridor(14, 1.4)
+    crowd = Crowd([Walker("w", ((7.0, 0.7), (1.0, 0.7)), speed=1.0)], compile_obstacles(corridor), 1.1, 0.65)
+    chair, x = Pose2D(4.0, 0.7, heading), []
+    for k in range(400):
+        if chair_leaves is not None and 0.1 * k >= chair_leaves:
+            chair = Pose2D(-4.0, 0.7, 0.0)  # gone off down the corridor
+        crowd.positions += crowd.plan(0.1 * k, 0.1, chair, (0.0, 0.0), 0.0) * 0.1
+        x.append(float(crowd.positions[0, 0]))
+    x = np.array(x)
+    turned = int(np.argmin(x[:100]))  # the first 10 s
+    assert x[turned] < 5.6  # held up before the chair
+    back = turned + int(np.argmax(x[turned:] > 6.8))  # and back at its first point
+    set_off = back + int(np.argmax(x[back:] < 6.7))
+    waited = 0.1 * (set_off - back)
+    if heading:
+        assert waited < 2.0  # turning round only
+    elif chair_leaves is None:
+        assert ASIDE_FOR - 0.5 <= waited <= ASIDE_FOR + 1.5
+    else:
+        assert 0.1 * set_off == pytest.approx(chair_leaves, abs=1.0) and waited < ASIDE_FOR - 3
