@@ -126,6 +126,8 @@ class Observation:
     ``pose`` when not given.
     ``movers``: blobs of sensed points tracked with a velocity (:mod:`ateks.perception.movers`),
     world frame: a person is one of these, never a name or a true position.
+    ``closing``: how fast each sonar's echo closes beyond what the chair's own motion explains
+    [m/s] (:mod:`ateks.perception.closing`), one per sonar; empty when not given (none closes).
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """
@@ -139,6 +141,7 @@ class Observation:
     mapped: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     odometry: Pose2D | None = None
     movers: tuple[Mover, ...] = ()
+    closing: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def __post_init__(self):
         if self.odometry is None:

@@ -31,6 +31,7 @@ from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
 from ateks.navigation.localization import Odometry, PoseFilter
 from ateks.perception import NearFieldMemory, PerceptionParams
+from ateks.perception.closing import ClosingEchoes
 from ateks.perception.memory import sonar_audible
 from ateks.perception.movers import MoverTracker
 from ateks.plan import BuildingPlan
@@ -218,6 +219,7 @@ class Runner:
                                        self.plant.kinect_hfov)  # fmt: skip
         self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                     self.plant.kinect_hfov, seconds=self.perception.map_seconds)
+        self._closing = ClosingEchoes()
         self._movers = MoverTracker(walls=self.plan.wall_segments() if self.plan is not None else None)
         self._time = 0.0
         self._chart_seconds = self._stepping = 0.0
@@ -290,11 +292,12 @@ class Runner:
                 self._forget_movers()
             self._memory.carve_sonar(pose, self.plant.sonar_mounts, readings.sonar)
             self._echoes.update(readings.time, pose, percept.sonar_points)
+            closing = self._closing.update(readings.time, readings.sonar, self.plant.sonar_mounts, *motion[:2])
             observation = Observation(readings.time, pose, readings, percepts,
                                       self._memory.robot_points(pose),
                                       self._echoes.robot_points(pose),
                                       self._map.robot_points(pose), odometry,
-                                      self._movers.movers)  # fmt: skip
+                                      self._movers.movers, closing)  # fmt: skip
             self._scope.observation = observation
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix

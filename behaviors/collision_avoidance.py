@@ -2,16 +2,18 @@
 
 In ``watch`` mode it has no opinion until a reading (Kinect, sonar, or the memories of Kinect cells
 and sonar echoes that just left every sensor) violates the active leg's minimum distance, comes
-closer ahead than that distance plus the chair's stopping distance at its measured speed (ahead:
-what the Kinect and its memory hold, and a sonar looking ahead whose echo is in the path), or comes
-within that distance of the footprint swept along the measured motion until the chair could stop
-(a turn on the spot, and reversing, against the sonar echoes too);
-then it raises ``collision_imminent``. In ``avoid`` mode it overrides every mission command (a
-higher priority): it brakes, then picks the escape motion (turn, creep or back off) whose swept
-footprint keeps the most clearance (``ateks.perception.swept_clearances``, the one clearance model),
-counting where each moving track will be over the next second, and where each person lost to
-the sensors was last seen, as sensed too, and raises ``path_clear`` once the readings have stayed
-clear for a few ticks. (Watching a standing chair, it answers only for where people are, not
+closer ahead than that distance plus the chair's stopping distance at the speed it will have when
+a stop acts (ahead: what the Kinect and its memory hold, and a sonar looking ahead whose echo is in
+the path), or comes within that distance of the footprint swept along the measured motion until
+the chair could stop (a turn on the spot, and reversing, against the sonar echoes too), or a sonar
+beside the chair hears someone close on it, nearer than it could stand for them
+(``Observation.closing``); then it raises ``collision_imminent``. In ``avoid`` mode it
+overrides every mission command (a higher priority): it brakes, then picks the escape motion
+(turn, creep or back off) whose swept footprint keeps the most clearance
+(``ateks.perception.swept_clearances``, the one clearance model), counting where each moving track
+will be over the next second, and where each person lost to the sensors was last seen, as sensed
+too (someone it hears coming it stands for, or creeps straight away from), and raises
+``path_clear`` once the readings have stayed clear for a few ticks. (Watching a standing chair, it answers only for where people are, not
 where they will be: walking into a standing chair is the person's contact.) With someone near
 who has walked it never turns: it backs away from one whose way meets the footprint, or stands.
 In ``escape`` mode (the chart enters it when avoiding takes too long) it reverses straight, the
@@ -31,11 +33,16 @@ from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception, limit
 from ateks.geometry import footprint_circle_gap
 from ateks.mission import DEFAULT_MIN_DISTANCE
-from ateks.perception import footprint_clearance, sonar_points, swept_clearances
+from ateks.perception import footprint_clearance, sonar_cone_points, sonar_points, swept_clearances
 from ateks.perception.movers import Mover
 
 #: Seconds ahead at which someone walking counts where they will be (``Observation.predicted_movers``).
 PREDICTED = (0.25, 0.5, 0.75, 1.0)
+#: How far beyond half the footprint's length from a door's line the jambs may still be beside it:
+#: a wall's half thickness and more [m].
+DOOR_FRAME = 0.15
+#: An echo within this of something static the Kinect saw is that thing, not someone coming [m].
+STATIC_ECHO = 0.15
 
 
 class CollisionParams(BaseModel):
@@ -69,6 +76,9 @@ class CollisionParams(BaseModel):
     approach_horizon: float = Field(3.0, gt=0, description="someone walking whose way meets the footprint within this is backed away from; one who walks past is stood for [s]")
     people_reach: float = Field(2.5, gt=0, description="someone walking nearer than this who comes closer is backed away from, never turned at; someone standing who walked is waited for [m]")
     people_distance: float = Field(DEFAULT_MIN_DISTANCE, ge=0, description="the gap kept from anyone who has walked, whatever the leg's minimum (a doorway leg's is for its jambs) [m]")
+    closing_speed: float = Field(0.3, gt=0, description="a sonar echo beside or behind the chair closing faster than this beyond the chair's own motion is someone coming at it [m/s]")
+    closing_beside_deg: float = Field(60.0, ge=0, le=180, description="watching, sonars looking at least this far off straight ahead listen for someone coming (ahead, the Kinect's tracker sees them); avoiding, every sonar [deg]")
+    closing_margin: float = Field(0.3, ge=0, description="someone coming is stood for when they would reach the leg's minimum distance less than this after the chair could stand [s]")
 
 
 class CollisionAvoidance(Behavior):
@@ -86,6 +96,8 @@ class CollisionAvoidance(Behavior):
         self.clear_for = 0
         self.escape: int | None = None
         self.backed_from = None
+        self.last_speed: tuple[float, float] | None = None
+        self.plan_walls: np.ndarray | None = None
 
     def _min_distance(self) -> float:
         leg = self.context.leg
@@ -96,6 +108,17 @@ class CollisionAvoidance(Behavior):
     def _stopping_distance(self, speed: float) -> float:
         speed = max(speed, 0.0)
         return speed * self.params.reaction_time + speed * speed / (2 * self.params.deceleration)
+
+    def _reachable_speed(self, observation: Observation) -> float:
+        """The speed the chair may reach before a stop acts: one gaining speed goes on gaining it
+        for the reaction time (its ramp has the faster command in hand). From a stand, a chair
+        0.15 m short of someone ran into them with the measured speed's stopping distance."""
+        time, speed = observation.readings.time, observation.measured_v
+        last, self.last_speed = self.last_speed, (time, speed)
+        if last is None or time <= last[0] or speed <= 0:
+            return speed
+        gain = (speed - last[1]) / (time - last[0])
+        return speed + max(gain, 0.0) * self.params.reaction_time
 
     def _stopping_sweep(self, observation: Observation, seen: np.ndarray, obstacles: np.ndarray,
                         perception) -> float:  # fmt: skip
@@ -126,6 +149,52 @@ class CollisionAvoidance(Behavior):
         points, _ = sonar_points(observation.readings.sonar[forward], mounts[forward])
         return footprint_clearance(points, perception)[1]
 
+    def _someone_coming(self, observation: Observation, minimum: float) -> float | None:
+        """A sonar beside or behind the chair (avoiding, any sonar) hears something close on it
+        steadily faster than ``closing_speed`` beyond the chair's own motion
+        (``Observation.closing``), which would come within ``minimum`` before the chair could
+        stand, ``closing_margin`` to spare: someone not looking who walks at its side, where the
+        Kinect is blind. A chair that stands when they arrive is walked into; one still turning
+        swings its corner into them. The yaw of the sonar that hears the nearest, or None."""
+        p = self.params
+        v, w = observation.measured_v, observation.measured_w
+        mounts = observation.percepts.sonar_mounts
+        ranges = observation.readings.sonar
+        closing = observation.closing
+        if len(closing) != len(mounts) or not (closing > p.closing_speed).any():
+            return None  # nobody coming: most ticks end here
+        # Watching a chair on its way, ahead is the Kinect tracker's; an avoiding one answers to
+        # every sonar (its escape creeps forward too).
+        beside = np.abs(mounts[:, 2]) >= math.radians(p.closing_beside_deg) if p.mode == "watch" else True
+        standing_in = p.reaction_time + abs(v) / p.deceleration + abs(w) / p.angular_deceleration
+        with np.errstate(invalid="ignore"):
+            coming = beside & (closing > p.closing_speed) & \
+                (ranges - minimum < closing * (standing_in + p.closing_margin))  # fmt: skip
+        if not coming.any():
+            return None
+        seen = np.concatenate((observation.mapped, observation.remembered))
+        walls = observation.pose.to_local(self._plan_walls())
+        static = np.concatenate((seen, walls[np.hypot(*walls.T) < np.nanmax(ranges[coming]) + 1.0]))
+        for sonar in sorted(np.flatnonzero(coming), key=lambda k: ranges[k]):
+            # The cone's edge grazing a wall or a shelf end closes fast too; where the plan has
+            # a wall or the Kinect saw something across the cone at the echo's range, it is that.
+            arc = sonar_cone_points(ranges[sonar:sonar + 1], mounts[sonar:sonar + 1],
+                                    self.context.perception.sonar_cone_deg, spread=9)  # fmt: skip
+            if not len(static) or np.hypot(*(arc[:, None, :] - static[None]).T).min() > STATIC_ECHO:
+                return float(mounts[sonar, 2])
+        return None
+
+    def _plan_walls(self) -> np.ndarray:
+        """The plan's wall outlines as points (world frame), their door openings left out (the
+        plan draws walls across them): where a sonar hears something known to be static."""
+        if self.plan_walls is None:
+            plan = self.context.plan
+            points = plan.wall_points() if plan is not None else np.zeros((0, 2))
+            for door in plan.doors.values() if plan is not None else ():
+                points = points[np.hypot(*(points - door.center).T) > door.width / 2]
+            self.plan_walls = points
+        return self.plan_walls
+
     def _sweep_at_people(self, observation: Observation, people: np.ndarray, perception) -> float:
         """Least gap to someone walking or lost from view of the footprint swept along the
         measured (v, w) for ``horizon`` seconds: a turn in place swings the corners, and beside
@@ -154,14 +223,15 @@ class CollisionAvoidance(Behavior):
         ahead = min(footprint_clearance(seen, perception)[1], percept.kinect_ahead,
                     self._sonar_ahead(observation, perception))  # fmt: skip
         minimum = self._min_distance()
-        stopping = self._stopping_distance(observation.measured_v)
+        stopping = self._stopping_distance(self._reachable_speed(observation))
         # A person is no door jamb: whoever has walked keeps at least ``people_distance``.
         from_people = max(minimum, self.params.people_distance)
         people_gap = self._people_gap(observation, perception)
+        coming = self._someone_coming(observation, minimum)
         if self.params.mode == "watch":
             if observation.readings.cloud_age > self.params.kinect_stale:
                 return Command(0.0, 0.0)  # the Kinect is late or gone: brake, never drive blind
-            if (clearance < minimum or ahead < minimum + stopping or people_gap < from_people
+            if (clearance < minimum or ahead < minimum + stopping or people_gap < from_people or coming is not None
                     or self._stopping_sweep(observation, seen, obstacles, perception) < minimum
                     or self._sweep_at_people(observation, np.concatenate(people), perception) < from_people):  # fmt: skip
                 return Command(0.0, 0.0, outcome="collision_imminent")
@@ -171,37 +241,40 @@ class CollisionAvoidance(Behavior):
         margin = self.params.clear_margin
         clear = (clearance >= minimum + self.params.side_margin
                  and ahead >= minimum + margin + stopping
-                 and people_gap >= from_people + self.params.side_margin)  # fmt: skip
+                 and people_gap >= from_people + self.params.side_margin and coming is None)  # fmt: skip
         self.clear_for = self.clear_for + 1 if clear else 0
         approaching = self._approaching(observation, perception, minimum)
         if self.params.mode == "escape":
-            return self._back_out(observation, obstacles, perception, minimum, approaching)
+            return self._back_out(observation, obstacles, perception, minimum, approaching, coming)
         outcome = "path_clear" if self.clear_for >= self.params.clear_ticks else None
         if approaching:
             v, w = self._away_from(approaching, observation, obstacles, perception, minimum)
             return Command(v, w, outcome=outcome)
+        if coming is not None:
+            return Command(*self._out_of_the_way(coming, observation, obstacles, perception, minimum), outcome=outcome)
         if self._people_near(observation):
             return Command(0.0, 0.0, outcome=outcome)  # someone stands by: a turn swings into them
-        escape = self._escape(obstacles, perception, observation.measured_v, minimum)
+        escape = self._escape(obstacles, perception, observation, minimum)
         return Command(*limit(*escape, perception), outcome=outcome)
 
-    def _escape(self, obstacles: np.ndarray, perception, speed: float,
+    def _escape(self, obstacles: np.ndarray, perception, observation: Observation,
                 minimum: float) -> tuple[float, float]:  # fmt: skip
         """An escape motion judged by sweeping the footprint along it for ``horizon`` seconds.
 
         While the chair still rolls faster than an escape it only brakes. Then, of the candidates
         that keep ``minimum`` clearance all along, it prefers creeping forward; when none does, only
-        a motion that gains clearance. In a doorway leg the chair may stand in a frame whose jambs
+        a motion that gains clearance. In a doorway leg, or wherever it stands in a door's frame
+        (the next leg starts before the rear is out), the chair may stand in a frame whose jambs
         no sensor sees from so close, so it only moves along its axis there: forward or back.
         """
         p = self.params
-        if abs(speed) > p.creep_speed + 0.05 or len(obstacles) == 0:
+        if abs(observation.measured_v) > p.creep_speed + 0.05 or len(obstacles) == 0:
             return 0.0, 0.0
         candidates = np.array([(0.0, 0.0), (p.creep_speed, 0.0), (-p.creep_speed, 0.0),
                                (0.0, p.turn_rate), (0.0, -p.turn_rate),
                                (p.creep_speed, p.turn_rate), (p.creep_speed, -p.turn_rate),
                                (-p.creep_speed, p.turn_rate), (-p.creep_speed, -p.turn_rate)])  # fmt: skip
-        if self._in_doorway():
+        if self._in_doorway() or self._in_door_frame(observation.pose, perception):
             candidates = candidates[:3]
         clearances = swept_clearances(obstacles, candidates, p.horizon, perception)
         now = clearances[0]
@@ -226,6 +299,18 @@ class CollisionAvoidance(Behavior):
     def _in_doorway(self) -> bool:
         leg = self.context.leg
         return leg is not None and leg.kind == "doorway_passing"
+
+    def _in_door_frame(self, pose, perception) -> bool:
+        """Some part of the footprint may lie between a door's jambs: the chair's centre is
+        within half its length (and ``DOOR_FRAME`` more) of the door's line, inside its width."""
+        plan = self.context.plan
+        for door in plan.doors.values() if plan is not None else ():
+            dx, dy = pose.x - door.center[0], pose.y - door.center[1]
+            across = abs(dx * door.normal[0] + dy * door.normal[1])
+            along = abs(dy * door.normal[0] - dx * door.normal[1])
+            if across < perception.footprint_length / 2 + DOOR_FRAME and along < door.width / 2:
+                return True
+        return False
 
     def _standing(self, observation: Observation) -> bool:
         """The chair neither rolls nor turns faster than a turn on the spot is swept at."""
@@ -279,10 +364,24 @@ class CollisionAvoidance(Behavior):
             return 0.0, 0.0
         return float(away[0, 0]), 0.0
 
+    def _out_of_the_way(self, bearing: float, observation: Observation, obstacles: np.ndarray,
+                        perception, minimum: float) -> tuple[float, float]:  # fmt: skip
+        """Someone the tracker does not see comes at the chair from ``bearing`` (the hearing
+        sonar's yaw): never turn; straight away from them where they come from ahead or behind
+        and that stays clear; else (from the side, whose line a creeping chair cannot leave in
+        time) stand: they walk into a chair that stands."""
+        p = self.params
+        if abs(observation.measured_v) > p.creep_speed + 0.05 or abs(math.cos(bearing)) <= 0.5:
+            return 0.0, 0.0
+        away = np.array([(-p.creep_speed if math.cos(bearing) > 0 else p.creep_speed, 0.0)])
+        clear = swept_clearances(obstacles, away, p.horizon, perception)[0] >= minimum / 2
+        return (float(away[0, 0]), 0.0) if clear else (0.0, 0.0)
+
     def _back_out(self, observation: Observation, obstacles: np.ndarray, perception,
-                  minimum: float, approaching: list[Mover]) -> Command:  # fmt: skip
-        """Escape mode: reverse straight, the way the chair came, while that stays safe; with
-        someone walking at the chair where that is not safe, stand (the chart's timeout ends it)."""
+                  minimum: float, approaching: list[Mover], coming: float | None) -> Command:  # fmt: skip
+        """Escape mode: reverse straight, the way the chair came, while that stays safe and
+        nobody comes at it from beside or behind; with someone walking at the chair where that
+        is not safe, stand (the chart's timeout ends it)."""
         p = self.params
         if self.backed_from is None:
             self.backed_from = observation.pose
@@ -291,6 +390,8 @@ class CollisionAvoidance(Behavior):
         safe = swept_clearances(obstacles, reverse, p.horizon, perception)[0] >= minimum / 2
         if self.clear_for >= p.clear_ticks or backed >= p.escape_distance:
             return Command(0.0, 0.0, outcome="path_clear")
+        if coming is not None:
+            return Command(0.0, 0.0)
         if not safe:
             waiting = approaching or self._people_near(observation)
             return Command(0.0, 0.0, outcome=None if waiting else "escape_failed")

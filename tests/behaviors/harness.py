@@ -89,10 +89,12 @@ def ticks_in(result: RunResult, state: str) -> np.ndarray:
 
 def observation_at(pose: Pose2D, *, time: float = 0.0, cloud: np.ndarray | None = None,
                    sonar: dict[str, float] | None = None, remembered: np.ndarray | None = None,
-                   measured_v: float = 0.0, measured_w: float = 0.0) -> Observation:  # fmt: skip
+                   measured_v: float = 0.0, measured_w: float = 0.0,
+                   closing: dict[str, float] | None = None) -> Observation:  # fmt: skip
     """One tick's Observation for stepping a behavior by hand at ``pose``: a robot-frame
     ``cloud`` (none by default), sonar ranges by name (the others silent), ``remembered``
-    robot-frame points (what the near-field memory would hold)."""
+    robot-frame points (what the near-field memory would hold), the speeds at which sonars'
+    echoes close beyond the chair's motion by name (the others 0)."""
     names = [m.name for m in SONAR.mounts]
     ranges = np.full(len(names), np.nan)
     for name, value in (sonar or {}).items():
@@ -102,7 +104,10 @@ def observation_at(pose: Pose2D, *, time: float = 0.0, cloud: np.ndarray | None 
                         sonar=ranges, measured_v=measured_v, measured_w=measured_w)  # fmt: skip
     cache = PerceptionCache(readings, np.eye(4), SONAR.mount_array())
     held = np.zeros((0, 2)) if remembered is None else remembered
-    return Observation(time, pose, readings, cache, remembered=held)
+    speeds = np.zeros(len(names))
+    for name, value in (closing or {}).items():
+        speeds[names.index(name)] = value
+    return Observation(time, pose, readings, cache, remembered=held, closing=speeds)
 
 
 def started(behavior: Behavior, leg: Leg, state: str = "s") -> Behavior:

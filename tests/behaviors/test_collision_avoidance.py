@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from ateks.behavior import BehaviorContext
+from ateks.behavior import BehaviorContext, Command
 from ateks.behaviors.collision_avoidance import CollisionAvoidance, CollisionParams
 from ateks.geometry import Pose2D
 from ateks.mission import Leg, MissionCursor, MissionPlan
@@ -67,6 +67,10 @@ def wall(x0, y0, x1, y1, step=0.02):
     return np.column_stack((np.linspace(x0, x1, count), np.linspace(y0, y1, count)))
 
 
+#: A chair standing at the origin, seeing nothing: what an escape is judged from by hand.
+STANDING = harness.observation_at(Pose2D())
+
+
 def avoider(kind: str) -> CollisionAvoidance:
     leg = Leg(kind=kind, door="d") if kind == "doorway_passing" else Leg(kind=kind, node="n")
     cursor = MissionCursor(MissionPlan(legs=[leg]))
@@ -83,7 +87,7 @@ def test_in_a_dead_end_pocket_the_escape_backs_out_straight():
                              wall(0.65, -0.445, 0.65, 0.445)))  # fmt: skip
     for kind in ("move_in_room", "doorway_passing"):  # a door frame's escape may reverse too
         behavior = avoider(kind)
-        v, w = behavior._escape(pocket, PerceptionParams(), 0.0, 0.12)
+        v, w = behavior._escape(pocket, PerceptionParams(), STANDING, 0.12)
         assert (v, w) == (-behavior.params.creep_speed, 0.0), kind
 
 
@@ -92,7 +96,7 @@ def test_with_room_to_the_left_the_escape_keeps_moving_forward_where_it_is_safe(
     # safe for the next second and ranks first (forward first); the choice is always a safe one.
     ahead = wall(0.95, -1.5, 0.95, 0.2)
     behavior = avoider("move_in_room")
-    v, w = behavior._escape(ahead, PerceptionParams(), 0.0, 0.12)
+    v, w = behavior._escape(ahead, PerceptionParams(), STANDING, 0.12)
     assert v > 0
     swept = swept_clearances(ahead, np.array([(v, w)]), behavior.params.horizon, PerceptionParams())
     assert swept[0] >= 0.12
@@ -106,7 +110,7 @@ def test_too_near_something_before_a_front_corner_the_escape_backs_off_turning_t
     1 s, against 0.18 m backing straight); mirrored, toward the right."""
     post = np.array([[0.63, 0.32 * side]])
     behavior = avoider("move_in_room")
-    v, w = behavior._escape(post, PerceptionParams(), 0.0, 0.25)
+    v, w = behavior._escape(post, PerceptionParams(), STANDING, 0.25)
     assert (v, w) == (-behavior.params.creep_speed, side * behavior.params.turn_rate)
 
 
@@ -117,15 +121,19 @@ def test_between_something_ahead_and_something_behind_the_escape_turns_on_the_sp
     in 1 s); mirrored, turning right."""
     posts = np.array([[0.67, 0.16 * side], [-0.63, -0.36 * side]])
     behavior = avoider("move_in_room")
-    v, w = behavior._escape(posts, PerceptionParams(), 0.0, 0.25)
+    v, w = behavior._escape(posts, PerceptionParams(), STANDING, 0.25)
     assert (v, w) == (0.0, side * behavior.params.turn_rate)
 
 
 def test_in_a_doorway_leg_the_escape_only_moves_along_the_axis():
     """In a door frame a turn would sweep the corners into jambs no sensor sees from so close: over
-    random clutter around the chair, a doorway leg's escape never turns, while a room leg's does."""
+    random clutter around the chair, a doorway leg's escape never turns, nor a room leg's whose
+    chair still stands in teknopark's door A (its rear 0.25 m past the door's line), while a room
+    leg's does in the room."""
     rng = np.random.default_rng(0)
-    turned = {"doorway_passing": 0, "move_in_room": 0}
+    turned = {"doorway_passing": 0, "move_in_room": 0, "in_frame": 0, "in_room": 0}
+    room_leg = Leg(kind="move_in_room", node="n")
+    poses = {"in_frame": Pose2D(4.0, 6.3, math.pi / 2), "in_room": Pose2D(4.0, 3.0, math.pi / 2)}
     for _ in range(40):
         segments = []
         for _ in range(3):
@@ -135,10 +143,13 @@ def test_in_a_doorway_leg_the_escape_only_moves_along_the_axis():
             segments.append(wall(x - dx, y - dy, x + dx, y + dy))
         clutter = np.concatenate(segments)
         for kind in turned:
-            _, w = avoider(kind)._escape(clutter, PerceptionParams(), 0.0, 0.03)
+            pose = poses.get(kind, Pose2D())
+            behavior = avoider(kind) if kind not in poses else harness.started(
+                CollisionAvoidance(CollisionParams(mode="avoid")), room_leg)  # fmt: skip
+            _, w = behavior._escape(clutter, PerceptionParams(), harness.observation_at(pose), 0.03)
             turned[kind] += w != 0.0
-    assert turned["doorway_passing"] == 0
-    assert turned["move_in_room"] > 0  # the same clutter makes a room leg turn
+    assert turned["doorway_passing"] == turned["in_frame"] == 0
+    assert turned["move_in_room"] > 0 and turned["in_room"] > 0  # the same clutter makes a room leg turn
 
 
 def test_a_legs_min_distance_overrides_the_kind_default_for_the_safety_check():
@@ -195,7 +206,7 @@ def test_too_close_all_round_the_escape_stands_rather_than_turn_in_place_for_not
     corner = math.hypot(0.55, 0.325)
     angles = np.linspace(-math.pi, math.pi, 400, endpoint=False)
     ring = (corner + 0.05) * np.column_stack((np.cos(angles), np.sin(angles)))
-    assert avoider("move_in_room")._escape(ring, PerceptionParams(), 0.0, 0.12) == (0.0, 0.0)
+    assert avoider("move_in_room")._escape(ring, PerceptionParams(), STANDING, 0.12) == (0.0, 0.0)
 
 
 def test_escape_mode_backs_out_straight_and_gives_up_where_reversing_comes_too_close():
@@ -243,6 +254,23 @@ def test_reversing_the_chair_stops_for_an_echo_behind_it_that_only_the_sonar_hea
     assert command is not None and command.outcome == "collision_imminent"
     assert watch(0.25) is None
     assert watch(0.0) is None
+
+
+def test_a_chair_gaining_speed_is_judged_by_the_speed_it_will_have_when_a_stop_acts():
+    """An echo 0.2 m ahead of the front: at a steady 0.15 m/s the chair needs the leg's 0.12 m
+    and 0.04 m to stop. Gaining 0.8 m/s^2 it goes on gaining for the reaction time (0.31 m/s
+    when a stop acts, 0.12 m to stop), so the same echo is imminent; slowing down, it is not."""
+    def watch(before, now):
+        behavior = moded("watch")
+        for time, speed in ((0.0, before), (0.1, now)):
+            observation = harness.observation_at(Pose2D(), time=time, sonar={"front": 0.2}, measured_v=speed)
+            command = behavior.step(observation)
+        return command
+
+    assert watch(0.15, 0.15) is None
+    assert watch(0.23, 0.15) is None
+    command = watch(0.07, 0.15)
+    assert command is not None and command.outcome == "collision_imminent"
 
 
 def test_a_sonar_looking_ahead_says_what_lies_in_the_path_where_the_kinect_is_blind():
@@ -346,3 +374,61 @@ def test_someone_lost_from_view_ahead_stops_a_chair_rolling_at_them_within_a_sec
 
     assert tick(0.3).outcome == "collision_imminent"
     assert tick(0.0) is None
+
+
+def watch_echo(sonar, echo, closing, pose, mode="watch", v=0.0, w=0.3):
+    """The collision avoidance's answer in teknopark to one echo from ``sonar`` closing at
+    ``closing`` m/s beyond the chair's motion (the chair turning left on the spot)."""
+    behavior = harness.started(CollisionAvoidance(CollisionParams(mode=mode)), Leg(kind="move_in_room", node="n"))
+    return behavior.step(harness.observation_at(pose, sonar={sonar: echo}, closing={sonar: closing},
+                                                measured_v=v, measured_w=w))  # fmt: skip
+
+
+#: In teknopark's corridor facing south: the left sonar looks east along it, open for metres.
+ALONG = Pose2D(12.0, 7.1, -math.pi / 2)
+#: Facing east: the left sonar looks north at the corridor's wall, 0.73 m off.
+AT_WALL = Pose2D(12.0, 7.1, 0.0)
+
+
+def test_someone_walking_at_the_chairs_side_where_the_kinect_is_blind_stops_it_in_time():
+    """An echo closing at 1.5 m/s on the left sonar of a chair turning at 0.3 rad/s: at 0.6 m
+    it would reach the leg's 0.12 m within the 0.7 s the chair needs to stand (reaction, turn
+    braking, margin); at 1.7 m not yet; closing at 0.25 m/s (below ``closing_speed``)
+    nobody is coming. At 1 m the turning chair must stand (it needs 0.7 s), the standing one not
+    yet (0.5 s). Ahead is the Kinect tracker's."""
+    for echo, w in ((0.6, 0.3), (1.0, 0.3), (0.6, 0.0)):
+        command = watch_echo("left", echo, 1.5, ALONG, w=w)
+        assert command is not None and command.outcome == "collision_imminent", (echo, w)
+    assert watch_echo("left", 1.0, 1.5, ALONG, w=0.0) is None
+    assert watch_echo("left", 1.7, 1.5, ALONG) is None
+    assert watch_echo("left", 0.2, 0.25, ALONG) is None
+    assert watch_echo("front", 0.6, 1.5, ALONG) is None
+
+
+def test_an_echo_that_closes_onto_a_wall_of_the_plan_is_the_wall():
+    """The cone's edge grazing a wall closes as fast as someone walking: an echo where the plan
+    has the corridor's wall is that wall; one short of it is not."""
+    assert watch_echo("left", 0.73, 1.5, AT_WALL) is None
+    command = watch_echo("left", 0.45, 1.5, AT_WALL)
+    assert command is not None and command.outcome == "collision_imminent"
+
+
+@pytest.mark.parametrize("mode", ["avoid", "escape"])
+def test_avoiding_or_escaping_the_chair_stands_while_someone_comes_at_its_side(mode):
+    assert watch_echo("left", 0.6, 1.5, ALONG, mode) == Command(0.0, 0.0)
+    assert watch_echo("left", 0.6, 0.0, ALONG, mode) != Command(0.0, 0.0)
+
+
+@pytest.mark.parametrize(("sonar", "away"), [("front", -0.1), ("rear", 0.1)])
+def test_avoiding_the_chair_creeps_straight_away_from_someone_it_hears_coming_from_ahead_or_behind(sonar, away):
+    """Avoiding, every sonar counts: someone heard coming from ahead (not yet tracked) is backed
+    away from, never crept at, and someone from behind crept away from."""
+    assert watch_echo(sonar, 0.3, 1.5, ALONG, "avoid") == Command(away, 0.0)  # the walls are 0.5-0.6 m off
+
+
+def test_avoid_hands_back_only_once_nobody_comes_at_the_chairs_side():
+    behavior = harness.started(CollisionAvoidance(CollisionParams(mode="avoid")), Leg(kind="move_in_room", node="n"))
+    outcomes = [behavior.step(harness.observation_at(ALONG, time=0.1 * k, sonar={"left": 0.6},
+                                                     closing={"left": 1.5 if k < 4 else 0.0})).outcome
+                for k in range(7)]  # fmt: skip
+    assert outcomes == [None] * 6 + ["path_clear"]

@@ -89,8 +89,24 @@ def test_a_walker_who_walks_into_the_standing_chair_is_the_persons_contact_and_t
     walker = {"name": "not-looking", "route": [[9.0, 3.0], [1.0, 3.0]], "speed": 1.2, "reacts": False}
     mission = [{"kind": "turn", "heading_deg": 90}, {"kind": "move_in_room", "node": "goal"}]
     result, metrics = fly(tmp_path, HALL, mission, [walker], start_heading=0)
-    assert result.contacts == [] and [c.by for c in result.person_contacts] == ["person"]
-    assert metrics.people["person_contacts"] == 1 and metrics.people["chair_contacts"] == 0
+    # The sonar hears them coming and the chair stands; pressed against its side, beside the
+    # Kinect's view, they may bump it again as they push past.
+    assert result.contacts == [] and result.person_contacts
+    assert {c.by for c in result.person_contacts} == {"person"}
+    assert metrics.people["person_contacts"] == len(result.person_contacts) and metrics.people["chair_contacts"] == 0
+    assert result.success  # the run went on
+
+
+def test_the_chair_stops_turning_for_someone_who_walks_at_its_side_where_the_kinect_is_blind(tmp_path):
+    """Turning on the spot from facing west, the chair has someone not looking walk at its left
+    side from 2.4 m: only the left sonar hears them, closing at 1.2 m/s. The chair stands before
+    they arrive (else its corner swings into them)."""
+    walker = {"name": "not-looking", "route": [[2.0, 0.6], [2.0, 5.4]], "speed": 1.2, "start_time": 0.5,
+              "reacts": False}  # fmt: skip
+    mission = [{"kind": "turn"}, {"kind": "move_in_room", "node": "goal"}]
+    result, metrics = fly(tmp_path, HALL, mission, [walker], start_heading=180)
+    assert result.contacts == [] and metrics.people["chair_contacts"] == 0
+    assert any(e.event == "collision_imminent" and e.time < 2.0 for e in result.events)
 
 
 def yielding(mode: str):
