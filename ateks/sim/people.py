@@ -322,8 +322,9 @@ class Crowd:
         return True
 
     def _standing_aside(self, index: int, chair: Pose2D, time: float) -> np.ndarray | None:
-        """Where a walker that stepped aside for the chair, or went back for it, stands: until the chair's centre has
-        come level with it along its way (or gone off), at most ``ASIDE_FOR`` seconds."""
+        """Where a walker that stepped aside for the chair, or went back for it, stands: until
+        the chair's centre has come level with it along its way (or gone off), at most
+        ``ASIDE_FOR`` seconds."""
         if self._aside[index] is None:
             return None
         point, heading, since = self._aside[index]
