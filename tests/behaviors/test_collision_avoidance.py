@@ -432,3 +432,13 @@ def test_avoid_hands_back_only_once_nobody_comes_at_the_chairs_side():
                                                      closing={"left": 1.5 if k < 4 else 0.0})).outcome
                 for k in range(7)]  # fmt: skip
     assert outcomes == [None] * 6 + ["path_clear"]
+
+
+@pytest.mark.parametrize(("x", "y", "inside"), [(4.3, 6.3, True), (4.3, 5.4, True), (3.6, 6.6, True),
+                                                (4.6, 6.3, False), (3.4, 6.3, False), (4.3, 6.75, False),
+                                                (4.3, 5.2, False), (10.2, 6.5, True)])  # fmt: skip
+def test_a_chair_is_in_a_doors_frame_within_half_its_length_and_a_wall_of_the_doors_line(x, y, inside):
+    """Teknopark's doors A (x 4) and B (x 10) are 0.95 m wide in the wall at y 6: the 1.1 m chair's
+    jambs may be beside it within 0.55 + 0.15 m of that line, inside 0.475 m of the centre."""
+    behavior = harness.started(CollisionAvoidance(CollisionParams(mode="avoid")), Leg(kind="move_in_room", node="n"))
+    assert behavior._in_door_frame(Pose2D(x, y, 1.0), PerceptionParams()) is inside
