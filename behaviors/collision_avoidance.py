@@ -15,8 +15,8 @@ will be over the next second, and where each person lost to the sensors was last
 too (someone it hears coming it stands for, or creeps straight away from), and raises
 ``path_clear`` once the readings have stayed clear for a few ticks. (Watching a standing chair,
 it answers only for where people are, not where they will be: walking into a standing chair is
-the person's contact.) With someone near
-who has walked it never turns: it backs away from one whose way meets the footprint, or stands.
+the person's contact.) With someone near who has walked it never turns: it backs away from one
+whose way meets the footprint, or stands.
 In ``escape`` mode (the chart enters it when avoiding takes too long) it reverses straight, the
 way the chair came, for up to ``escape_distance``; ``escape_failed`` when even that is not safe
 and nobody who walked is near (then it stands, and the chart's timeout ends it).

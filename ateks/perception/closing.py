@@ -5,12 +5,13 @@ The Kinect sees 57 degrees ahead, and the mover tracker follows only what it see
 walks at the chair's side or back is heard by one sonar, whose echo is a range on its cone's
 axis. Over three readings each range is compared with what the chair's own motion does to the
 echo of something static: the mount's speed along its axis (a surface square to it closes that
-fast, an oblique one slower), and its cone sliding or sweeping across a surface seen obliquely,
-by the cone's speed across its axis (the mount's, and the turn's at the echo's range) times
-``SLACK`` (up to 60 degrees of incidence). What closes faster than that, steadily, is coming at
-the chair, or a surface the cone's edge grazes (beside a door jamb or a shelf end a 20 degree
-cone's echo closes 5.7 times as fast as the cone slides): the caller tells the two apart by
-what it knows is static there.
+fast, an oblique one slower), and its cone sliding across a surface seen obliquely, by the
+mount's speed across its axis (the turn's share of it included) times ``SLACK`` (up to 60 degrees
+of incidence). What closes faster than that, steadily, is coming at the chair, or a surface the
+cone's edge grazes or its turn sweeps across (beside a door jamb or a shelf end a 20 degree
+cone's echo closes 5.7 times as fast as the cone slides; allowing for that, someone walking at
+the side of a turning chair went unheard): the caller tells the two apart by what it knows is
+static there.
 """
 
 from __future__ import annotations

@@ -286,9 +286,11 @@ class Crowd:
         walls leave the chair room to drive by (:func:`aside_point`; False, and
         :meth:`_standing_aside` holds it there), else heads back to the first route point behind
         it ``BACK_OFF`` away, waits there as one that stepped aside does where the chair drives
-        along its way (not in a hall the chair crosses), and then takes its route on again (True); held up on the way back, it turns round again. Walking on at once, it met
-        the chair again a few seconds later: in and out of a door the chair waited at for 100 s. Slowed by anything else (ORCA slows a walker near a wall at
-        the end of its route) it is not held up by the chair."""
+        along its way (not in a hall the chair crosses), and then takes its route on again
+        (True); held up on the way back, it turns round again. Walking on at once, it met the
+        chair again a few seconds later: in and out of a door the chair waited at for 100 s.
+        Slowed by anything else (ORCA slows a walker near a wall at the end of its route) it is
+        not held up by the chair."""
         x, y = self.positions[index].tolist()
         vx, vy = self.velocities[index].tolist()
         cx, cy = chair.x - x, chair.y - y  # scalars: this runs for every walker every period
