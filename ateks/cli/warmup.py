@@ -11,7 +11,8 @@ import os
 KERNEL_MODULES = ("ateks.sim.kinect", "ateks.sim.raycast", "ateks.sim.sonar", "ateks.perception.grid",
                   "ateks.perception.memory", "ateks.perception.forces", "ateks.perception.clearance",
                   "ateks.perception.sectors", "ateks.perception.sonar", "ateks.perception.movers", "ateks.geometry",
-                  "ateks.navigation.routing", "ateks.navigation.lattice", "ateks.perception.numsum")  # fmt: skip
+                  "ateks.navigation.routing", "ateks.navigation.lattice", "ateks.perception.numsum",
+                  "ateks.perception.closing")  # fmt: skip
 
 
 def uncached_kernels() -> list[str]:
