@@ -292,7 +292,8 @@ class Runner:
                 self._forget_movers()
             self._memory.carve_sonar(pose, self.plant.sonar_mounts, readings.sonar)
             self._echoes.update(readings.time, pose, percept.sonar_points)
-            closing = self._closing.update(readings.time, readings.sonar, self.plant.sonar_mounts, *motion[:2])
+            closing = self._closing.update(readings.time, readings.sonar, self.plant.sonar_mounts,
+                                           readings.measured_v, readings.measured_w)  # fmt: skip
             observation = Observation(readings.time, pose, readings, percepts,
                                       self._memory.robot_points(pose),
                                       self._echoes.robot_points(pose),

@@ -32,7 +32,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception, limit
-from ateks.geometry import footprint_circle_gap
+from ateks.geometry import Pose2D, footprint_circle_gap
 from ateks.mission import DEFAULT_MIN_DISTANCE
 from ateks.perception import footprint_clearance, sonar_cone_points, sonar_points, swept_clearances
 from ateks.perception.movers import Mover
@@ -301,7 +301,7 @@ class CollisionAvoidance(Behavior):
         leg = self.context.leg
         return leg is not None and leg.kind == "doorway_passing"
 
-    def _in_door_frame(self, pose, perception) -> bool:
+    def _in_door_frame(self, pose: Pose2D, perception) -> bool:
         """Some part of the footprint may lie between a door's jambs: the chair's centre is
         within half its length (and ``DOOR_FRAME`` more) of the door's line, inside its width."""
         plan = self.context.plan

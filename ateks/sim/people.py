@@ -337,6 +337,16 @@ class Crowd:
             return None
         return point
 
+    def _wait_where_it_went_back(self, index: int, target: np.ndarray, chair: Pose2D, time: float) -> None:
+        """Back at the point it went back to for the chair, the walker waits there as one that
+        stepped aside does (:meth:`_standing_aside`), where the chair drives along its way: in a
+        hall the chair crosses, waiting there stood in its way."""
+        self._went_back[index] = False
+        way = target - self.positions[index]
+        way = way / max(float(np.hypot(*way)), 1e-9)
+        if drives_along(chair, way):
+            self._aside[index] = (self.positions[index].copy(), way, time)
+
     def _velocity(self, index: int, walker: Walker, time: float, period: float, chair: Pose2D,
                   chair_velocity: tuple[float, float], chair_distance: float) -> np.ndarray:  # fmt: skip
         if time < walker.start_time - 1e-9:
@@ -345,12 +355,8 @@ class Crowd:
         if target is None:
             return np.zeros(2)
         if walker.reacts or index in self._noticed:
-            if self._went_back[index]:  # back where it went: it waits there as if aside
-                self._went_back[index] = False
-                way = target - self.positions[index]
-                way = way / max(float(np.hypot(*way)), 1e-9)
-                if drives_along(chair, way):  # in a hall the chair crosses its way: it may go on
-                    self._aside[index] = (self.positions[index].copy(), way, time)
+            if self._went_back[index]:
+                self._wait_where_it_went_back(index, target, chair, time)
             aside = self._standing_aside(index, chair, time)
             if aside is not None:
                 target = aside
