@@ -44,7 +44,7 @@ from ateks.sim.world import WorldFile
 if TYPE_CHECKING:
     from ateks.building.goals import GoalPlanner
 
-#: Remembered cells this much beyond a moving track's radius were that track [m].
+#: Remembered cells this much beyond a person's radius in the tracker were that person [m].
 FORGET_MARGIN = 0.1
 #: Chart steps one tick may take before the runner calls it a livelock.
 MAX_MICROSTEPS = 32
@@ -292,6 +292,7 @@ class Runner:
                 self._forget_movers()
             self._memory.carve_sonar(pose, self.plant.sonar_mounts, readings.sonar)
             self._echoes.update(readings.time, pose, percept.sonar_points)
+            self._movers.hear(readings.time, pose, readings.sonar, self.plant.sonar_mounts, self.perception.sonar_cone_deg)
             closing = self._closing.update(readings.time, readings.sonar, self.plant.sonar_mounts,
                                            readings.measured_v, readings.measured_w)  # fmt: skip
             observation = Observation(readings.time, pose, readings, percepts,
@@ -332,11 +333,12 @@ class Runner:
             index += 1
 
     def _forget_movers(self) -> None:
-        """What a moving track covers now was that track, not an obstacle to keep."""
-        moving = [m for m in self._movers.movers if m.moving]
-        if moving:
-            centres = np.array([(m.x, m.y) for m in moving])
-            radii = np.array([m.radius + FORGET_MARGIN for m in moving])
+        """What a person the tracker has in view covers now is that person, not an obstacle to
+        keep (``MoverTracker.people_in_view``)."""
+        people = self._movers.people_in_view()
+        if people:
+            centres = np.array([(m.x, m.y) for m in people])
+            radii = np.array([m.radius + FORGET_MARGIN for m in people])
             self._memory.forget_near(centres, radii)
             self._map.forget_near(centres, radii)
 

@@ -171,18 +171,26 @@ class CollisionAvoidance(Behavior):
         with np.errstate(invalid="ignore"):
             coming = beside & (closing > p.closing_speed) & \
                 (ranges - minimum < closing * (standing_in + p.closing_margin))  # fmt: skip
-        if not coming.any():
+        # The cone's edge grazing a wall or a shelf end closes fast too.
+        sonar = self._unexplained_echo(observation, coming)
+        return None if sonar is None else float(mounts[sonar, 2])
+
+    def _unexplained_echo(self, observation: Observation, among: np.ndarray) -> int | None:
+        """The nearest of the sonars ``among`` (a mask) whose echo nothing known to be static
+        explains: no plan wall, and nothing the Kinect saw, across its cone at the echo's range
+        (``STATIC_ECHO``). Someone, maybe; else None."""
+        ranges, mounts = observation.readings.sonar, observation.percepts.sonar_mounts
+        among = among & np.isfinite(ranges)
+        if not among.any():
             return None
-        seen = np.concatenate((observation.mapped, observation.remembered))
         walls = observation.pose.to_local(self._plan_walls())
-        static = np.concatenate((seen, walls[np.hypot(*walls.T) < np.nanmax(ranges[coming]) + 1.0]))
-        for sonar in sorted(np.flatnonzero(coming), key=lambda k: ranges[k]):
-            # The cone's edge grazing a wall or a shelf end closes fast too; where the plan has
-            # a wall or the Kinect saw something across the cone at the echo's range, it is that.
+        static = np.concatenate((observation.mapped, observation.remembered,
+                                 walls[np.hypot(*walls.T) < ranges[among].max() + 1.0]))  # fmt: skip
+        for sonar in sorted(np.flatnonzero(among), key=lambda k: ranges[k]):
             arc = sonar_cone_points(ranges[sonar:sonar + 1], mounts[sonar:sonar + 1],
                                     self.context.perception.sonar_cone_deg, spread=9)  # fmt: skip
             if not len(static) or np.hypot(*(arc[:, None, :] - static[None]).T).min() > STATIC_ECHO:
-                return float(mounts[sonar, 2])
+                return int(sonar)
         return None
 
     def _plan_walls(self) -> np.ndarray:
@@ -394,6 +402,10 @@ class CollisionAvoidance(Behavior):
         if coming is not None:
             return Command(0.0, 0.0)
         if not safe:
-            waiting = approaching or self._people_near(observation)
+            # Someone who walked, or an echo near the chair that nothing static explains (a
+            # person beside it, lost to the Kinect), may yet go: wait for them.
+            near = observation.readings.sonar < p.people_reach
+            waiting = approaching or self._people_near(observation) or \
+                self._unexplained_echo(observation, near) is not None  # fmt: skip
             return Command(0.0, 0.0, outcome=None if waiting else "escape_failed")
         return Command(-p.creep_speed, 0.0)

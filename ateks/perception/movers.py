@@ -16,7 +16,10 @@ the plan's walls are left out before blobs are formed, so a wall that slides thr
 blob at all.
 
 Moving tracks serve two things: what the near-field memory and the route map must not keep (a
-walked-through corridor is not blocked), and the velocities a yielding behavior predicts with.
+walked-through corridor is not blocked, and where someone who walked stands is them, not an
+obstacle), and the velocities a yielding behavior predicts with. Someone who walked and is lost to
+the view stays where last seen for ``remember`` seconds, and for as long as a sonar hears
+something there (up to ``remember_heard``): beside the chair the Kinect is blind.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.geometry import Pose2D
+from ateks.perception.clearance import sonar_cone_points
 
 
 class MoverParams(BaseModel):
@@ -50,6 +54,8 @@ class MoverParams(BaseModel):
     turning_approach: float = Field(0.6, gt=0, description="...unless it comes straight at the chair faster than this [m/s]")
     wall_band: float = Field(0.15, ge=0, description="points this near a plan wall are the wall [m]")
     remember: float = Field(3.0, ge=0, description="how long someone who walked and then left every view still stands where last seen [s]")
+    heard_gap: float = Field(0.3, ge=0, description="a sonar echo off the plan's walls this near (beyond their radius) where someone lost to the sensors was last seen says they still stand there [m]")
+    remember_heard: float = Field(15.0, ge=0, description="how long after it last saw them a sonar that hears something there keeps someone lost to the sensors [s]")
 
 
 @dataclass(frozen=True, slots=True)
@@ -93,6 +99,8 @@ class _Track:
     walked: bool = False
     #: The blob of this frame that it matched (-1: none).
     blob: int = -1
+    #: When a sonar last heard something where it was lost.
+    heard: float = -math.inf
 
 
 @numba.njit(cache=True, nogil=True)
@@ -238,11 +246,39 @@ class MoverTracker:
                 moving |= labels == track.blob
             movers.append(Mover(track.id, track.x, track.y, track.vx, track.vy, track.radius,
                                 is_moving, track.walked))  # fmt: skip
-        self._unseen = [t for t in self._unseen if time - t.time <= p.lost_after + p.remember
+        self._unseen = [t for t in self._unseen if time - max(t.time + p.lost_after, t.heard) <= p.remember
                         and all(math.dist((t.x, t.y), (m.x, m.y)) > p.gate for m in movers)]  # fmt: skip
         movers += [Mover(t.id, t.x, t.y, 0.0, 0.0, t.radius, False, True, False) for t in self._unseen]
         self.movers = tuple(movers)
         return moving
+
+    def people_in_view(self) -> list[Mover]:
+        """The tracks the view has now that are people: moving, or standing having walked. What
+        the memory holds where they stand is them, not an obstacle to keep: the Kinect shows
+        them while in view, and lost to it the tracker keeps them where last seen. Kept, the
+        cells of someone who stood at the chair's front, nearer than the Kinect sees, stayed
+        there after they walked off, and the chair stood before nobody until its escape gave up."""
+        return [m for m in self.movers if m.seen and m.walked]
+
+    def hear(self, time: float, pose: Pose2D, ranges: np.ndarray, mounts: np.ndarray, cone_deg: float) -> None:
+        """Someone who walked and was lost to the view still stands where last seen while a sonar
+        hears something there, off the plan's walls: beside the chair, where the Kinect is blind,
+        a person waits as long as the chair does (``remember`` alone let a chair that stood for
+        someone at its front corner turn into them four seconds later)."""
+        p = self.params
+        lost = [t for t in self._unseen if time - t.time <= p.remember_heard]
+        if not lost:
+            return
+        spread = 5
+        arcs = sonar_cone_points(ranges, mounts, cone_deg, spread)
+        if not len(arcs):
+            return
+        points = pose.to_parent(arcs)
+        on_wall = near_segments(points, self.walls, p.wall_band).reshape(-1, spread).any(axis=1)
+        points = points.reshape(-1, spread, 2)[~on_wall].reshape(-1, 2)
+        for track in lost:
+            if len(points) and np.hypot(*(points - (track.x, track.y)).T).min() <= track.radius + p.heard_gap:
+                track.heard = time
 
     def _coming_at(self, track: _Track, pose: Pose2D) -> bool:
         """It comes straight at the chair faster than ``turning_approach``: a box the turning
