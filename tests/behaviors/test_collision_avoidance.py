@@ -442,3 +442,26 @@ def test_a_chair_is_in_a_doors_frame_within_half_its_length_and_a_wall_of_the_do
     jambs may be beside it within 0.55 + 0.15 m of that line, inside 0.475 m of the centre."""
     behavior = harness.started(CollisionAvoidance(CollisionParams(mode="avoid")), Leg(kind="move_in_room", node="n"))
     assert behavior._in_door_frame(Pose2D(x, y, 1.0), PerceptionParams()) is inside
+
+
+def escaping_with(pose: Pose2D, sonar: dict[str, float], remembered: np.ndarray) -> str | None:
+    """The escape's outcome in teknopark at ``pose``, with something remembered right behind
+    the chair (backing out is not safe) and the echoes ``sonar``."""
+    wall_behind = np.column_stack((np.full(20, -0.7), np.linspace(-0.5, 0.5, 20)))
+    behavior = harness.started(CollisionAvoidance(CollisionParams(mode="escape")), Leg(kind="move_in_room", node="n"))
+    observation = harness.observation_at(pose, sonar=sonar, remembered=np.concatenate((wall_behind, remembered)))
+    return behavior.step(observation).outcome
+
+
+def test_the_escape_waits_for_an_echo_beside_the_chair_that_nothing_static_explains():
+    """Lost to the Kinect beside the chair, a person is only an echo: while nothing static
+    explains it, the escape stands for them to go instead of giving up. An echo that the
+    Kinect's cells across its cone explain, the plan's wall, or one beyond ``people_reach`` is
+    no reason to wait."""
+    nothing = np.zeros((0, 2))
+    assert escaping_with(ALONG, {"right": 0.6}, nothing) is None
+    right = harness.SONAR.mounts[[m.name for m in harness.SONAR.mounts].index("right")]
+    seen_there = np.column_stack((right.x + np.linspace(-0.3, 0.3, 13), np.full(13, right.y - 0.6)))
+    assert escaping_with(ALONG, {"right": 0.6}, seen_there) == "escape_failed"
+    assert escaping_with(AT_WALL, {"left": 0.73}, nothing) == "escape_failed"  # the corridor's wall
+    assert escaping_with(ALONG, {"right": 3.0}, nothing) == "escape_failed"

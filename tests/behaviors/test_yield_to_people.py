@@ -15,7 +15,7 @@ from ateks.perception import PerceptionParams
 from ateks.perception.movers import Mover
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
-from tests.behaviors.harness import SONAR, observation_at, started
+from tests.behaviors.harness import observation_at, started
 
 HALL = {"walls": [{"name": "hall", "points": [[0, 0], [14, 0], [14, 6], [0, 6], [0, 0]]}],
         "nodes": {"start": [2.0, 3.0], "goal": [12.0, 3.0]}}  # fmt: skip
@@ -247,20 +247,3 @@ def test_the_safety_layer_stops_a_turn_in_place_that_swings_into_someone_lost_fr
     points = turning.unseen_people(spokes=4)
     assert points.shape == (4, 2) and points.mean(axis=0) == pytest.approx([0.55, 0.75])
 
-
-def test_the_escape_waits_for_an_echo_beside_the_chair_that_nothing_static_explains():
-    """Lost to the Kinect beside the chair, a person is only an echo: while nothing the plan or
-    the Kinect holds explains it, the escape stands for them to go, instead of giving up; an
-    echo the Kinect's cells explain (a wall it saw) is no reason to wait."""
-    wall_behind = np.column_stack((np.full(20, -0.7), np.linspace(-0.5, 0.5, 20)))
-    heard = observation_at(Pose2D(), remembered=wall_behind, sonar={"right": 0.6})
-    assert avoiding("escape").step(heard).outcome is None
-    right = SONAR.mounts[[m.name for m in SONAR.mounts].index("right")]
-    yaw = np.radians(right.yaw_deg)  # the right sonar looks straight right: its arc runs along x
-    seen_there = np.array([[right.x + 0.6 * np.cos(yaw) + dx, right.y + 0.6 * np.sin(yaw)]
-                           for dx in np.linspace(-0.3, 0.3, 13)])  # fmt: skip
-    explained = observation_at(Pose2D(), remembered=np.concatenate((wall_behind, seen_there)),
-                               sonar={"right": 0.6})  # fmt: skip
-    assert avoiding("escape").step(explained).outcome == "escape_failed"
-    far = observation_at(Pose2D(), remembered=wall_behind, sonar={"right": 3.0})
-    assert avoiding("escape").step(far).outcome == "escape_failed"  # beyond people_reach
