@@ -333,14 +333,16 @@ class Runner:
             index += 1
 
     def _forget_movers(self) -> None:
-        """What a person the tracker has in view covers now is that person, not an obstacle to
-        keep (``MoverTracker.people_in_view``)."""
-        people = self._movers.people_in_view()
-        if people:
-            centres = np.array([(m.x, m.y) for m in people])
-            radii = np.array([m.radius + FORGET_MARGIN for m in people])
-            self._memory.forget_near(centres, radii)
-            self._map.forget_near(centres, radii)
+        """What a moving track covers now was that track; where someone who walked stands in view
+        (``MoverTracker.people_in_view``), what a sonar would hear is them, not an obstacle to
+        keep, and a table top above the ring stays whatever the tracker makes of its edge."""
+        standing = [m for m in self._movers.people_in_view() if not m.moving]
+        for people, audible_only in (([m for m in self._movers.movers if m.moving], False), (standing, True)):
+            if people:
+                centres = np.array([(m.x, m.y) for m in people])
+                radii = np.array([m.radius + FORGET_MARGIN for m in people])
+                self._memory.forget_near(centres, radii, audible_only)
+                self._map.forget_near(centres, radii, audible_only)
 
     def _tick(self, observation: Observation) -> tuple[list[ChartEvent], Command, str | None]:
         started, self._stepping = time.perf_counter(), 0.0

@@ -75,13 +75,16 @@ class NearFieldMemory:
             self.params.near_cell, time, reach,
         )  # fmt: skip
 
-    def forget_near(self, centres: np.ndarray, radii: np.ndarray) -> None:
-        """Drop the cells within ``radii`` of world points ``centres`` (K, 2): where something
-        that moves is now, what was remembered there was that thing."""
+    def forget_near(self, centres: np.ndarray, radii: np.ndarray, audible_only: bool = False) -> None:
+        """Drop the cells within ``radii`` of world points ``centres`` (K, 2), only those a sonar
+        would hear when ``audible_only``: where something that moves is now, what was
+        remembered there was that thing; where a person stands, what reaches down to the ring
+        (their legs) is them, and a table top above it is not."""
         if not len(self.points) or not len(centres):
             return
         gaps = np.hypot(*(self.points[:, None, :] - np.asarray(centres)[None, :, :]).transpose(2, 0, 1))
-        self._keep((gaps > np.asarray(radii)[None, :]).all(axis=1))
+        keep = (gaps > np.asarray(radii)[None, :]).all(axis=1)
+        self._keep(keep | ~self.audible if audible_only else keep)
 
     def carve_sonar(self, pose: Pose2D, mounts: np.ndarray, ranges: np.ndarray) -> None:
         """Drop the audible cells a sonar looks straight through: within ``carve_cone_deg`` of its

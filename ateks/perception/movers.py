@@ -16,10 +16,11 @@ the plan's walls are left out before blobs are formed, so a wall that slides thr
 blob at all.
 
 Moving tracks serve two things: what the near-field memory and the route map must not keep (a
-walked-through corridor is not blocked, and where someone who walked stands is them, not an
-obstacle), and the velocities a yielding behavior predicts with. Someone who walked and is lost to
-the view stays where last seen for ``remember`` seconds, and for as long as a sonar hears
-something there (up to ``remember_heard``): beside the chair the Kinect is blind.
+walked-through corridor is not blocked, and what a sonar would hear where someone who walked
+stands is them, not an obstacle), and the velocities a yielding behavior predicts with. Someone
+who walked and is lost to the view stays where last seen for ``remember`` seconds, and for as
+long as a sonar hears something there (up to ``remember_heard``): beside the chair the Kinect
+is blind.
 """
 
 from __future__ import annotations
@@ -254,10 +255,11 @@ class MoverTracker:
 
     def people_in_view(self) -> list[Mover]:
         """The tracks the view has now that are people: moving, or standing having walked. What
-        the memory holds where they stand is them, not an obstacle to keep: the Kinect shows
-        them while in view, and lost to it the tracker keeps them where last seen. Kept, the
-        cells of someone who stood at the chair's front, nearer than the Kinect sees, stayed
-        there after they walked off, and the chair stood before nobody until its escape gave up."""
+        the memory holds where they stand, that a sonar would hear, is them, not an obstacle to
+        keep: the Kinect shows them while in view, and lost to it the tracker keeps them where
+        last seen. Kept, the cells of someone who stood at the chair's front, nearer than the
+        Kinect sees, stayed after they walked off, and the chair stood before nobody until its
+        escape gave up."""
         return [m for m in self.movers if m.seen and m.walked]
 
     def hear(self, time: float, pose: Pose2D, ranges: np.ndarray, mounts: np.ndarray, cone_deg: float) -> None:

@@ -57,6 +57,20 @@ def test_memory_keeps_what_left_the_view_and_forgets_what_is_gone():
     assert len(memory.robot_points(Pose2D())) == 0
 
 
+def test_memory_forgets_near_a_person_everything_or_only_what_a_sonar_would_hear():
+    """Where someone walks now, all that was remembered there was them; where someone stands,
+    only what reaches down to the sonar ring (their legs): a table top above it stays."""
+    def remembered(audible_only: bool) -> np.ndarray:
+        memory = NearFieldMemory(P, MountPose(), math.radians(57))
+        cells = np.array([[0.3, 0.0], [0.3, 0.1], [2.0, 2.0]])  # legs, a table's edge, far off
+        memory.update(0.0, Pose2D(), cells, audible=np.array([True, False, True]))
+        memory.forget_near(np.array([[0.3, 0.05]]), np.array([0.2]), audible_only)
+        return memory.robot_points(Pose2D())
+
+    np.testing.assert_allclose(remembered(False), [[2.0, 2.0]], atol=0.03)
+    np.testing.assert_allclose(sorted(remembered(True).tolist()), [[0.3, 0.1], [2.0, 2.0]], atol=0.03)
+
+
 def test_memory_forgets_after_its_retention_time_only_what_the_chair_is_not_beside():
     """A table top 0.3 m ahead (too close to be seen again, so never carved) stays while the chair
     is beside it, however long; something 1.5 m to the side (beyond the reach) goes after
