@@ -150,17 +150,18 @@ def test_the_people_in_view_are_those_that_walk_or_walked_and_stand_in_view_now(
     assert len(tracker.movers) == 1 and tracker.people_in_view() == []  # lost
 
 
-def lost_and_heard(walls=None, heard_at=(2.0, 1.0), until=3.5, **params):
+def lost_and_heard(walls=None, heard_at=((2.0, 1.0),), until=3.5, **params):
     """Someone walks toward (2, 1) and the view loses them there; from then on, every 0.1 s to
-    ``until``, a sonar at the chair's centre hears something at ``heard_at``. The movers at
-    ``until``."""
+    ``until``, one sonar at the chair's centre for each point of ``heard_at`` hears something
+    there. The movers at ``until``."""
     tracker = MoverTracker(MoverParams(lost_after=0.3, remember=2.0, **params), walls)
     walking = [(t, disc((3.0 - 1.0 * t, 1.0))) for t in np.arange(0, 1.0, 0.1)]
     track(walking, tracker)
-    mount = np.array([[0.0, 0.0, math.atan2(heard_at[1], heard_at[0])]])
+    mounts = np.array([[0.0, 0.0, math.atan2(y, x)] for x, y in heard_at])
+    ranges = np.array([math.hypot(x, y) - 0.25 for x, y in heard_at])
     for t in np.arange(1.0, until + 0.05, 0.1):
         tracker.update(float(t), Pose2D(), np.zeros((0, 2)))
-        tracker.hear(float(t), Pose2D(), np.array([math.hypot(*heard_at) - 0.25]), mount, 20.0)
+        tracker.hear(float(t), Pose2D(), ranges, mounts, 20.0)
     return tracker.movers
 
 
@@ -168,13 +169,18 @@ def test_someone_lost_where_a_sonar_still_hears_something_is_kept_until_it_has_n
     """Beside the chair the Kinect is blind: while a sonar hears something where someone who
     walked was lost, they still stand there (a chair that stood for them at its corner turned
     into them once they were forgotten); not when what it hears is a plan wall or a metre beyond,
-    nor for longer than ``remember_heard`` after they were last seen."""
+    nor for longer than ``remember_heard`` after they were last seen. Each echo is judged whole:
+    a wall behind the chair heard by another sonar neither keeps them nor lets them go."""
     (kept,) = lost_and_heard()
     assert not kept.seen and (kept.x, kept.y) == pytest.approx((2.0, 1.0), abs=0.1)
     assert lost_and_heard(until=12.0, remember_heard=5.0) == ()  # heard, but lost 11 s ago
-    wall = np.array([[1.0, 1.5, 3.0, 0.5]])  # through (2, 1): the echo is the wall's
-    assert lost_and_heard(walls=wall) == ()
-    assert lost_and_heard(heard_at=(3.0, 1.5)) == ()  # a metre beyond them: they have gone
+    through = np.array([[1.0, 1.5, 3.0, 0.5]])  # through (2, 1): the echo is the wall's
+    assert lost_and_heard(walls=through) == ()
+    assert lost_and_heard(heard_at=((3.0, 1.5),)) == ()  # a metre beyond them: they have gone
+    behind = np.array([[-1.5, -2.0, -1.5, 2.0]])
+    (kept,) = lost_and_heard(walls=behind, heard_at=((2.0, 1.0), (-1.75, 0.0)))
+    assert not kept.seen
+    assert lost_and_heard(walls=np.concatenate((through, behind)), heard_at=((2.0, 1.0), (-1.75, 0.0))) == ()
 
 
 def test_a_new_blob_where_someone_who_walked_was_lost_has_walked_but_not_one_further_off():
