@@ -18,8 +18,9 @@ it answers only for where people are, not where they will be: walking into a sta
 the person's contact.) With someone near who has walked it never turns: it backs away from one
 whose way meets the footprint, or stands.
 In ``escape`` mode (the chart enters it when avoiding takes too long) it reverses straight, the
-way the chair came, for up to ``escape_distance``; ``escape_failed`` when even that is not safe
-and nobody who walked is near (then it stands, and the chart's timeout ends it).
+way the chair came, for up to ``escape_distance``; ``escape_failed`` when even that is not safe,
+nobody who walked is near and no sonar hears something near that nothing static explains
+(someone beside it, lost to the Kinect: then it stands, and the chart's timeout ends it).
 """
 
 from __future__ import annotations
@@ -389,8 +390,9 @@ class CollisionAvoidance(Behavior):
     def _back_out(self, observation: Observation, obstacles: np.ndarray, perception,
                   minimum: float, approaching: list[Mover], coming: float | None) -> Command:  # fmt: skip
         """Escape mode: reverse straight, the way the chair came, while that stays safe and
-        nobody comes at it from beside or behind; with someone walking at the chair where that
-        is not safe, stand (the chart's timeout ends it)."""
+        nobody comes at it from beside or behind; where that is not safe, stand while someone
+        who walked is near or an echo near the chair is unexplained (the chart's timeout ends
+        it), else ``escape_failed``."""
         p = self.params
         if self.backed_from is None:
             self.backed_from = observation.pose

@@ -246,4 +246,3 @@ def test_the_safety_layer_stops_a_turn_in_place_that_swings_into_someone_lost_fr
     assert avoiding("watch").step(observation_at(Pose2D(), measured_w=0.4)) is None
     points = turning.unseen_people(spokes=4)
     assert points.shape == (4, 2) and points.mean(axis=0) == pytest.approx([0.55, 0.75])
-
