@@ -368,11 +368,7 @@ class CollisionAvoidance(Behavior):
         clear, else stand."""
         nearest = min(movers, key=lambda m: observation.pose.distance_to(m.x, m.y))
         ahead = observation.pose.to_local(np.array([[nearest.x, nearest.y]]))[0, 0] > 0
-        away = np.array([(-self.params.creep_speed if ahead else self.params.creep_speed, 0.0)])
-        clear = swept_clearances(obstacles, away, self.params.horizon, perception)[0] >= minimum / 2
-        if abs(observation.measured_v) > self.params.creep_speed + 0.05 or not clear:
-            return 0.0, 0.0
-        return float(away[0, 0]), 0.0
+        return self._straight_away(ahead, observation, obstacles, perception, minimum)
 
     def _out_of_the_way(self, bearing: float, observation: Observation, obstacles: np.ndarray,
                         perception, minimum: float) -> tuple[float, float]:  # fmt: skip
@@ -380,10 +376,19 @@ class CollisionAvoidance(Behavior):
         sonar's yaw): never turn; straight away from them where they come from ahead or behind
         and that stays clear; else (from the side, whose line a creeping chair cannot leave in
         time) stand: they walk into a chair that stands."""
-        p = self.params
-        if abs(observation.measured_v) > p.creep_speed + 0.05 or abs(math.cos(bearing)) <= 0.5:
+        if abs(math.cos(bearing)) <= 0.5:
             return 0.0, 0.0
-        away = np.array([(-p.creep_speed if math.cos(bearing) > 0 else p.creep_speed, 0.0)])
+        return self._straight_away(math.cos(bearing) > 0, observation, obstacles, perception, minimum)
+
+    def _straight_away(self, ahead: bool, observation: Observation, obstacles: np.ndarray,
+                       perception, minimum: float) -> tuple[float, float]:  # fmt: skip
+        """Creep straight back from someone ``ahead``, else straight forward, where the footprint
+        swept along it keeps half of ``minimum``, once the chair rolls no faster than an escape
+        creeps; else stand."""
+        p = self.params
+        if abs(observation.measured_v) > p.creep_speed + 0.05:
+            return 0.0, 0.0
+        away = np.array([(-p.creep_speed if ahead else p.creep_speed, 0.0)])
         clear = swept_clearances(obstacles, away, p.horizon, perception)[0] >= minimum / 2
         return (float(away[0, 0]), 0.0) if clear else (0.0, 0.0)
 
