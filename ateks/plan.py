@@ -125,3 +125,11 @@ class BuildingPlan:
         for wall in self.walls:
             chunks += [segment_points(a, b, spacing) for a, b in wall.outline()]
         return np.vstack(chunks) if chunks else np.zeros((0, 2))
+
+    def solid_wall_points(self, spacing: float = 0.05) -> np.ndarray:
+        """``wall_points`` without those in a door's opening (the plan draws walls across it):
+        where something sensed is known to be static."""
+        points = self.wall_points(spacing)
+        for door in self.doors.values():
+            points = points[np.hypot(*(points - door.center).T) > door.width / 2]
+        return points

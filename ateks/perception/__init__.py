@@ -4,7 +4,13 @@ cloud -> occupancy grid counts (eq. 6) -> sector table (eq. 7, Table II) -> repu
 (eq. 3-4) + goal attraction (eq. 5) -> (v, w). See docs/perception.md for the symbol mapping.
 """
 
-from ateks.perception.clearance import points_after, sonar_cone_points, swept_clearances
+from ateks.perception.clearance import (
+    berth_margin,
+    on_walls,
+    points_after,
+    sonar_cone_points,
+    swept_clearances,
+)
 from ateks.perception.forces import (
     attraction,
     field_resultant,
@@ -35,6 +41,7 @@ __all__ = [
     "PerceptionParams",
     "SectorTable",
     "attraction",
+    "berth_margin",
     "bisectors",
     "cell_centres",
     "field_resultant",
@@ -46,6 +53,7 @@ __all__ = [
     "near_repulsion",
     "grid_counts",
     "grid_key",
+    "on_walls",
     "perceive",
     "points_after",
     "point_repulsion",

@@ -32,6 +32,39 @@ def sonar_cone_points(ranges: np.ndarray, mounts: np.ndarray, cone_deg: float,
     return points.reshape(-1, 2)
 
 
+#: A sensed point this near a plan wall is that wall [m].
+ON_WALL = 0.15
+
+
+def on_walls(points: np.ndarray, walls: np.ndarray) -> np.ndarray:
+    """Which of ``points`` lie within ``ON_WALL`` of one of ``walls`` (points along the plan's
+    solid walls, the same frame): those are the walls, known to be static."""
+    if len(points) == 0 or len(walls) == 0:
+        return np.zeros(len(points), bool)
+    return np.hypot(*(points[:, None, :] - walls[None]).T).min(axis=0) <= ON_WALL
+
+
+def berth_margin(points: np.ndarray, static: np.ndarray, command: tuple[float, float], horizon: float,
+                 params: PerceptionParams, minimum: float, berth: float) -> float:  # fmt: skip
+    """Room beyond what it must keep (negative: too near) of the footprint swept along
+    ``command`` for ``horizon`` seconds (robot frame throughout), for the motions that go where
+    the Kinect does not look (a turn on the spot, reversing). Points within ``ON_WALL`` of
+    ``static`` (what is known not to be anyone: the plan's solid walls, say) keep ``minimum``;
+    everything else sensed keeps ``berth`` at least: it may be someone standing by, whose
+    circle bulges between the cells and echoes that place them. Points beyond the swept
+    footprint's reach by more than both gaps leave room and are passed over (inf: none is
+    nearer)."""
+    keep = max(berth, minimum)
+    reach = math.hypot(params.footprint_length, params.footprint_width) / 2 + abs(command[0]) * horizon + keep
+    points = points[np.hypot(*points.T) <= reach] if len(points) else points
+    if len(points) == 0:
+        return math.inf
+    known = on_walls(points, static[np.hypot(*static.T) <= reach + ON_WALL])
+    motion = np.array([command], float)
+    return min(float(swept_clearances(points[known], motion, horizon, params)[0]) - minimum,
+               float(swept_clearances(points[~known], motion, horizon, params)[0]) - keep)  # fmt: skip
+
+
 def swept_clearances(points: np.ndarray, commands: np.ndarray, horizon: float,
                      params: PerceptionParams, steps: int = 6) -> np.ndarray:  # fmt: skip
     """Smallest footprint-to-point gap along each command's arc (robot frame), shape (K,).

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from ateks.perception import PerceptionParams, sonar_cone_points, swept_clearances
+from ateks.perception import PerceptionParams, berth_margin, sonar_cone_points, swept_clearances
 from ateks.perception.clearance import points_after
 
 P = PerceptionParams()  # footprint 1.10 x 0.65 m
@@ -24,6 +24,25 @@ def test_turning_in_place_sweeps_the_corners_into_a_point_beside_the_chair():
     still, spin = swept_clearances(beside, [(0.0, 0.0), (0.0, -0.4)], 1.0, P)
     assert still == pytest.approx(0.125)
     assert spin < 0.01  # the front right corner swings through it (sampled at 6 instants)
+
+
+def test_a_turn_on_the_spot_keeps_the_leg_minimum_from_a_plan_wall_and_the_berth_from_the_rest():
+    """A point 0.16 m off the right side near the rear: a left turn for 0.5 s swings the rear
+    corner to 0.06 m of it. On a plan wall it keeps the 0.03 m minimum (room 0.03 m to spare);
+    off every wall it must keep the 0.1 m berth (0.04 m short); a right turn swings away."""
+    point = np.array([[-0.45, -0.325 - 0.16]])
+    turn = (0.0, 0.4)
+    gap = swept_clearances(point, [turn], 0.5, P)[0]
+    assert 0.04 < gap < 0.08
+    on_wall = np.array([[-0.45, -0.325 - 0.16 - 0.1], [-0.40, -0.325 - 0.16 - 0.05]])
+    assert berth_margin(point, on_wall, turn, 0.5, P, 0.03, 0.1) == pytest.approx(gap - 0.03)
+    assert berth_margin(point, np.zeros((0, 2)), turn, 0.5, P, 0.03, 0.1) == pytest.approx(gap - 0.1)
+    far_wall = on_wall - [0.0, 0.1]  # 0.15 m and more from the point: not the point's wall
+    assert berth_margin(point, far_wall, turn, 0.5, P, 0.03, 0.1) == pytest.approx(gap - 0.1)
+    assert berth_margin(point, np.zeros((0, 2)), (0.0, -0.4), 0.5, P, 0.03, 0.1) > 0.05
+    # A berth below the minimum is the minimum; nothing sensed leaves all the room there is.
+    assert berth_margin(point, np.zeros((0, 2)), turn, 0.5, P, 0.05, 0.0) == pytest.approx(gap - 0.05)
+    assert berth_margin(np.zeros((0, 2)), on_wall, turn, 0.5, P, 0.03, 0.1) == math.inf
 
 
 def test_nothing_sensed_is_clear_for_every_command():
