@@ -128,6 +128,8 @@ class Observation:
     world frame: a person is one of these, never a name or a true position.
     ``closing``: how fast each sonar's echo closes beyond what the chair's own motion explains
     [m/s] (:mod:`ateks.perception.closing`), one per sonar; empty when not given (none closes).
+    ``audible``: which ``remembered`` cells reach the sonar ring's height (a person's legs, a
+    box; not a table top above the ring), one per cell; empty when not known (none does).
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """
@@ -142,6 +144,7 @@ class Observation:
     odometry: Pose2D | None = None
     movers: tuple[Mover, ...] = ()
     closing: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    audible: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
 
     def __post_init__(self):
         if self.odometry is None:

@@ -299,7 +299,7 @@ class Runner:
                                       self._memory.robot_points(pose),
                                       self._echoes.robot_points(pose),
                                       self._map.robot_points(pose), odometry,
-                                      self._movers.movers, closing)  # fmt: skip
+                                      self._movers.movers, closing, self._memory.audible)  # fmt: skip
             self._scope.observation = observation
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix

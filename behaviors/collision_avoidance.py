@@ -18,9 +18,10 @@ it answers only for where people are, not where they will be: walking into a sta
 the person's contact.) With someone near who has walked it never turns: it backs away from one
 whose way meets the footprint, or stands.
 In ``escape`` mode (the chart enters it when avoiding takes too long) it reverses straight, the
-way the chair came, for up to ``escape_distance``; ``escape_failed`` when even that is not safe,
-nobody who walked is near and no sonar hears something near that nothing static explains
-(someone beside it, lost to the Kinect: then it stands, and the chart's timeout ends it).
+way the chair came, for up to ``escape_distance``. Where that is not safe it stands while someone
+who walked is near or a sonar hears something near that nothing static explains (someone beside
+it, lost to the Kinect: the chart's timeout ends it); with nobody about it takes any motion that
+gains clearance, and ``escape_failed`` once none has for ``give_up_after``.
 """
 
 from __future__ import annotations
@@ -35,7 +36,14 @@ from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception, limit
 from ateks.geometry import Pose2D, footprint_circle_gap
 from ateks.mission import DEFAULT_MIN_DISTANCE
-from ateks.perception import footprint_clearance, sonar_cone_points, sonar_points, swept_clearances
+from ateks.perception import (
+    berth_margin,
+    footprint_clearance,
+    on_walls,
+    sonar_cone_points,
+    sonar_points,
+    swept_clearances,
+)
 from ateks.perception.movers import Mover
 
 #: Seconds ahead at which someone walking counts where they will be (``Observation.predicted_movers``).
@@ -59,6 +67,7 @@ class CollisionParams(BaseModel):
     deceleration: float = Field(0.8, gt=0, description="braking the chair can count on [m/s^2]")
     angular_deceleration: float = Field(1.6, gt=0, description="turn-rate braking the chair can count on [rad/s^2]")
     turn_sweep_rate: float = Field(0.15, ge=0, description="turn rate above which a turn on the spot is swept against the sonar echoes too [rad/s]")
+    turn_berth: float = Field(0.1, ge=0, description="a turn on the spot or reversing keeps at least this from whatever sensed may be someone (no plan wall, no table top above the sonar ring) [m]")
     spot_speed: float = Field(0.05, ge=0, description="speed below which a turn is on the spot [m/s]")
     ahead_sonar_deg: float = Field(40.0, ge=0, le=90, description="a sonar looking within this of straight ahead says what lies ahead where its echo is in the path [deg]")
     reaction_time: float = Field(0.2, ge=0, description="sensing and control latency [s]")
@@ -69,10 +78,12 @@ class CollisionParams(BaseModel):
         0.02, ge=0, description="extra distance all round before handing back [m]"
     )
     clear_ticks: int = Field(3, ge=1, description="ticks the readings must stay clear")
+    recheck_gap: float = Field(0.85, ge=0, description="something only remembered in the chair's way nearer its front than this is backed away from until the Kinect sees there again, before handing back [m]")
     turn_rate: float = Field(0.3, ge=0, description="turn rate of the escape candidates [rad/s]")
     creep_speed: float = Field(0.1, ge=0, description="speed of the escape candidates [m/s]")
     horizon: float = Field(1.0, gt=0, description="how far ahead escape motions are checked [s]")
     clear_cap: float = Field(0.6, gt=0, description="clearance beyond which escapes rank equal [m]")
+    give_up_after: float = Field(2.0, ge=0, description="how long the escape must find no motion that gains clearance, with nobody to wait for, before it fails [s]")
     escape_distance: float = Field(1.0, gt=0, description="how far escape mode backs out [m]")
     kinect_stale: float = Field(0.3, gt=0, description="Kinect frame age that stops the chair [s]")
     approach_horizon: float = Field(3.0, gt=0, description="someone walking whose way meets the footprint within this is backed away from; one who walks past is stood for [s]")
@@ -98,6 +109,8 @@ class CollisionAvoidance(Behavior):
         self.clear_for = 0
         self.escape: int | None = None
         self.backed_from = None
+        self.pinned = False  # reversing was blocked with nobody about: no going back to it
+        self.stuck_since: float | None = None  # no escape motion, nobody to wait for, since
         self.last_speed: tuple[float, float] | None = None
         self.plan_walls: np.ndarray | None = None
 
@@ -122,24 +135,54 @@ class CollisionAvoidance(Behavior):
         gain = (speed - last[1]) / (time - last[0])
         return speed + max(gain, 0.0) * self.params.reaction_time
 
-    def _stopping_sweep(self, observation: Observation, seen: np.ndarray, obstacles: np.ndarray,
-                        perception) -> float:  # fmt: skip
-        """Least gap of the footprint swept along the measured (v, w) until the chair could stop:
-        a corner that runs at an obstacle beside the path is caught as early as the front. A turn
-        on the spot (slower than ``spot_speed``, faster than ``turn_sweep_rate``) is swept until
-        it could stop turning, against the sonar echoes too: beside the chair, where its corners
-        swing, only the sonar ring hears."""
+    def _stopping_too_near(self, observation: Observation, seen: np.ndarray, obstacles: np.ndarray,
+                           perception, minimum: float) -> bool:  # fmt: skip
+        """The footprint swept along the measured (v, w) until the chair could stop comes within
+        ``minimum``: a corner that runs at an obstacle beside the path is caught as early as the
+        front. Where the Kinect does not look, only the sonar ring hears: a turn on the spot
+        (slower than ``spot_speed``, faster than ``turn_sweep_rate``), swept until it could stop
+        turning, counts the echoes too; reversing counts each echo anywhere across its cone. Both
+        keep ``turn_berth`` from whatever may be someone (``_berth_margin``)."""
         p = self.params
         v, w = observation.measured_v, observation.measured_w
-        if abs(v) <= p.spot_speed and abs(w) > p.turn_sweep_rate:
+        spot = abs(v) <= p.spot_speed and abs(w) > p.turn_sweep_rate
+        if not spot and abs(v) < 1e-3:
+            return False
+        if not spot and v > 0:
+            horizon = self._stopping_distance(v) / v
+            return float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0]) < minimum
+        if spot:
             horizon = p.reaction_time + abs(w) / p.angular_deceleration
-            return float(swept_clearances(obstacles, np.array([(v, w)]), horizon, perception)[0])
-        if abs(v) < 1e-3:
-            return np.inf
-        horizon = self._stopping_distance(abs(v)) / abs(v)
-        # Reversing, only the sonar ring looks where the chair goes: its echoes count too.
-        ahead = obstacles if v < 0 else seen
-        return float(swept_clearances(ahead, np.array([(v, w)]), horizon, perception)[0])
+            return self._berth_margin(observation, obstacles, (v, w), horizon, perception, minimum) < 0
+        cones = sonar_cone_points(observation.readings.sonar, observation.percepts.sonar_mounts,
+                                  perception.sonar_cone_deg)  # fmt: skip
+        horizon = self._stopping_distance(-v) / -v
+        return self._berth_margin(observation, np.concatenate((seen, cones)), (v, w), horizon, perception, minimum) < 0
+
+    def _turning_at_a_jamb(self, observation: Observation, perception, minimum: float) -> bool:
+        """Outside a doorway leg, the chair turns with part of it still in a door's frame and
+        the footprint swept along the measured (v, w) until it could stop turning comes within
+        ``minimum`` of the plan's walls: no sensor sees the jambs behind a chair that has just
+        come through (no memory is kept in a doorway leg), and a rear corner swung into one
+        (``ateks bench people --set office --count 1 --seed 1 --pose-noise``)."""
+        v, w = observation.measured_v, observation.measured_w
+        if abs(w) < 0.02 or self._in_doorway() or not self._in_door_frame(observation.pose, perception):
+            return False
+        walls = observation.pose.to_local(self._plan_walls())
+        walls = walls[np.hypot(*walls.T) < 1.5] if len(walls) else walls
+        horizon = self.params.reaction_time + abs(w) / self.params.angular_deceleration
+        return bool(swept_clearances(walls, np.array([(v, w)]), horizon, perception)[0] < minimum)
+
+    def _berth_margin(self, observation: Observation, points: np.ndarray, command: tuple[float, float],
+                      horizon: float, perception, minimum: float) -> float:  # fmt: skip
+        """``berth_margin`` of ``points`` keeping ``turn_berth`` from what may be someone; the plan's
+        walls, and remembered cells that do not reach the sonar ring (a table top: nobody's
+        legs), keep only ``minimum``: a turn leg's manoeuvre beside a table needs its 4 cm."""
+        known = observation.pose.to_local(self._plan_walls())
+        cells, audible = observation.remembered, observation.audible
+        if len(audible) == len(cells) and len(cells):
+            known = np.concatenate((known, cells[~audible]))
+        return berth_margin(points, known, command, horizon, perception, minimum, self.params.turn_berth)
 
     def _sonar_ahead(self, observation: Observation, perception) -> float:
         """Gap ahead of the front to the nearest echo of a sonar that looks within
@@ -199,10 +242,7 @@ class CollisionAvoidance(Behavior):
         plan draws walls across them): where a sonar hears something known to be static."""
         if self.plan_walls is None:
             plan = self.context.plan
-            points = plan.wall_points() if plan is not None else np.zeros((0, 2))
-            for door in plan.doors.values() if plan is not None else ():
-                points = points[np.hypot(*(points - door.center).T) > door.width / 2]
-            self.plan_walls = points
+            self.plan_walls = plan.solid_wall_points() if plan is not None else np.zeros((0, 2))
         return self.plan_walls
 
     def _sweep_at_people(self, observation: Observation, people: np.ndarray, perception) -> float:
@@ -242,15 +282,20 @@ class CollisionAvoidance(Behavior):
             if observation.readings.cloud_age > self.params.kinect_stale:
                 return Command(0.0, 0.0)  # the Kinect is late or gone: brake, never drive blind
             if (clearance < minimum or ahead < minimum + stopping or people_gap < from_people or coming is not None
-                    or self._stopping_sweep(observation, seen, obstacles, perception) < minimum
+                    or self._stopping_too_near(observation, seen, obstacles, perception, minimum)
+                    or self._turning_at_a_jamb(observation, perception, minimum)
                     or self._sweep_at_people(observation, np.concatenate(people), perception) < from_people):  # fmt: skip
                 return Command(0.0, 0.0, outcome="collision_imminent")
             return None
         # Ahead it wants room to spare; all round only a little more than the minimum: a wall
         # beside a corridor or gap may never be further away than that.
         margin = self.params.clear_margin
+        # Backing off to look again only helps where the chair can back off; where it cannot,
+        # what it remembers is judged as what it is (``ahead``, ``clearance``).
+        blind = (self._blind_ahead(observation, perception, minimum)
+                 and self._creep_clear(-self.params.creep_speed, obstacles, perception, minimum))  # fmt: skip
         clear = (clearance >= minimum + self.params.side_margin
-                 and ahead >= minimum + margin + stopping
+                 and ahead >= minimum + margin + stopping and not blind
                  and people_gap >= from_people + self.params.side_margin and coming is None)  # fmt: skip
         self.clear_for = self.clear_for + 1 if clear else 0
         approaching = self._approaching(observation, perception, minimum)
@@ -264,6 +309,10 @@ class CollisionAvoidance(Behavior):
             return Command(*self._out_of_the_way(coming, observation, obstacles, perception, minimum), outcome=outcome)
         if self._people_near(observation):
             return Command(0.0, 0.0, outcome=outcome)  # someone stands by: a turn swings into them
+        if blind and clearance >= minimum:
+            # Only the memory holds it there, too near for the Kinect to see whether it is still
+            # there: back off straight until the Kinect looks again (who stood there may be gone).
+            return Command(*self._straight_away(True, observation, obstacles, perception, minimum), outcome=outcome)
         escape = self._escape(obstacles, perception, observation, minimum)
         return Command(*limit(*escape, perception), outcome=outcome)
 
@@ -344,6 +393,40 @@ class CollisionAvoidance(Behavior):
                     found.append(mover)
         return found
 
+    def _blind_ahead(self, observation: Observation, perception, minimum: float) -> bool:
+        """A remembered cell that reaches the sonar ring's height and that no plan wall explains
+        lies in the chair's way (across its width and ``minimum`` more) nearer its front than
+        ``recheck_gap``, where the Kinect sees nothing now and no sonar hears anything: the
+        Kinect cannot see that near, and the sonar ring has gaps beside its front axis, so only
+        backing off tells a box from where someone stood and walked off unseen (whose cells the
+        memory keeps for as long as the chair stands near them). A table top above the ring is
+        no one's legs: it stays remembered as it is."""
+        cells, audible = observation.remembered, observation.audible
+        if len(audible) != len(cells) or not audible.any():
+            return False
+        half_length, half_width = perception.footprint_length / 2, perception.footprint_width / 2
+        way = cells[audible & (cells[:, 0] > half_length) & (cells[:, 0] < half_length + self.params.recheck_gap)
+                    & (np.abs(cells[:, 1]) <= half_width + minimum)]  # fmt: skip
+        if not len(way):
+            return False
+        walls = observation.pose.to_local(self._plan_walls())
+        way = way[~on_walls(way, walls[np.hypot(*walls.T) < half_length + self.params.recheck_gap + 1.0])]
+        seen = observation.perceive(perception).near_points
+        if len(way) and len(seen):  # what the Kinect sees now is no memory
+            way = way[np.hypot(*(way[:, None, :] - seen[None]).T).min(axis=0) > perception.near_cell]
+        return len(way) > 0 and not self._heard_at(observation, way).any()
+
+    def _heard_at(self, observation: Observation, points: np.ndarray) -> np.ndarray:
+        """Which of ``points`` (robot frame) a sonar hears now: inside its cone, its echo no
+        further than they are (``STATIC_ECHO`` to spare)."""
+        mounts, ranges = observation.percepts.sonar_mounts, observation.readings.sonar
+        dx = points[:, None, 0] - mounts[None, :, 0]
+        dy = points[:, None, 1] - mounts[None, :, 1]
+        off_axis = np.abs((np.arctan2(dy, dx) - mounts[None, :, 2] + math.pi) % (2 * math.pi) - math.pi)
+        inside = off_axis <= math.radians(self.context.perception.sonar_cone_deg) / 2
+        with np.errstate(invalid="ignore"):
+            return (inside & (ranges[None, :] <= np.hypot(dx, dy) + STATIC_ECHO)).any(axis=1)
+
     def _people_gap(self, observation: Observation, perception) -> float:
         """Least gap of the footprint to anyone who has walked (moving now or standing), where
         the tracker has them now."""
@@ -388,31 +471,48 @@ class CollisionAvoidance(Behavior):
         p = self.params
         if abs(observation.measured_v) > p.creep_speed + 0.05:
             return 0.0, 0.0
-        away = np.array([(-p.creep_speed if ahead else p.creep_speed, 0.0)])
-        clear = swept_clearances(obstacles, away, p.horizon, perception)[0] >= minimum / 2
-        return (float(away[0, 0]), 0.0) if clear else (0.0, 0.0)
+        away = -p.creep_speed if ahead else p.creep_speed
+        return (away, 0.0) if self._creep_clear(away, obstacles, perception, minimum) else (0.0, 0.0)
+
+    def _creep_clear(self, v: float, obstacles: np.ndarray, perception, minimum: float) -> bool:
+        """The footprint swept for ``horizon`` creeping straight at ``v`` keeps half of ``minimum``."""
+        swept = swept_clearances(obstacles, np.array([(v, 0.0)]), self.params.horizon, perception)
+        return bool(swept[0] >= minimum / 2)
 
     def _back_out(self, observation: Observation, obstacles: np.ndarray, perception,
                   minimum: float, approaching: list[Mover], coming: float | None) -> Command:  # fmt: skip
         """Escape mode: reverse straight, the way the chair came, while that stays safe and
         nobody comes at it from beside or behind; where that is not safe, stand while someone
         who walked is near or an echo near the chair is unexplained (the chart's timeout ends
-        it), else ``escape_failed``."""
+        it); with nobody about, take whatever motion gains clearance (``_escape``), and where
+        none does, ``escape_failed`` once the chair has stood ``give_up_after`` seconds."""
         p = self.params
         if self.backed_from is None:
             self.backed_from = observation.pose
         backed = observation.pose.distance_to(self.backed_from.x, self.backed_from.y)
-        reverse = np.array([(-p.creep_speed, 0.0)])
-        safe = swept_clearances(obstacles, reverse, p.horizon, perception)[0] >= minimum / 2
+        safe = self._creep_clear(-p.creep_speed, obstacles, perception, minimum)
         if self.clear_for >= p.clear_ticks or backed >= p.escape_distance:
             return Command(0.0, 0.0, outcome="path_clear")
         if coming is not None:
             return Command(0.0, 0.0)
-        if not safe:
-            # Someone who walked, or an echo near the chair that nothing static explains (a
-            # person beside it, lost to the Kinect), may yet go: wait for them.
-            near = observation.readings.sonar < p.people_reach
-            waiting = approaching or self._people_near(observation) or \
-                self._unexplained_echo(observation, near) is not None  # fmt: skip
-            return Command(0.0, 0.0, outcome=None if waiting else "escape_failed")
-        return Command(-p.creep_speed, 0.0)
+        if safe and not self.pinned:
+            self.stuck_since = None
+            return Command(-p.creep_speed, 0.0)
+        # Someone who walked, or an echo near the chair that nothing static explains (a person
+        # beside it, lost to the Kinect), may yet go: wait for them.
+        near = observation.readings.sonar < p.people_reach
+        if approaching or self._people_near(observation) or self._unexplained_echo(observation, near) is not None:
+            self.stuck_since = None
+            return Command(0.0, 0.0)
+        # Backed into something with nobody about: any motion that gains clearance (``_escape``)
+        # gets the chair out of a pinch that reversing cannot, and it keeps to that (reversing
+        # again as soon as it was safe rocked the chair back and forth in the pinch).
+        self.pinned = True
+        v, w = limit(*self._escape(obstacles, perception, observation, minimum), perception)
+        if v or w:
+            self.stuck_since = None
+            return Command(v, w)
+        # Someone who just stepped off is given ``give_up_after`` to clear the way.
+        self.stuck_since = observation.time if self.stuck_since is None else self.stuck_since
+        failed = observation.time - self.stuck_since >= p.give_up_after
+        return Command(0.0, 0.0, outcome="escape_failed" if failed else None)

@@ -35,7 +35,13 @@ from ateks.behaviors.navigation import (
 )
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import door_control_points
-from ateks.perception import attraction, goal_in_robot_frame, resultant, velocity_command
+from ateks.perception import (
+    attraction,
+    berth_margin,
+    goal_in_robot_frame,
+    resultant,
+    velocity_command,
+)
 
 SIDE_TRUST = {"left": 1.0, "right": 1.0, "rear_left_side": 1.0, "rear_right_side": 1.0,
               "front_left": 0.6, "front_right": 0.6, "front": 0.3}  # fmt: skip
@@ -57,6 +63,7 @@ class DoorwayParams(BaseModel):
     )
     control_offset: float = Field(1.0, gt=0, description="control points before/after the door [m]")
     approach_radius: float = Field(0.12, gt=0, description="the near control point is reached [m]")
+    reapproach_radius: float = Field(0.3, gt=0, description="aligning further than this off the near control point approaches it again [m]")
     approach_speed: float = Field(0.35, gt=0, description="fastest approach [m/s]")
     approach_ease: float = Field(0.15, gt=0, description="how fast a faster arrival slows to "
                                  "approach_speed [m/s^2]")
@@ -65,6 +72,8 @@ class DoorwayParams(BaseModel):
     align_tolerance_deg: float = Field(1.5, gt=0, description="heading error that counts as aligned")
     settle_rate: float = Field(0.04, gt=0, description="turn rate that counts as stopped [rad/s]")
     turn_gain: float = Field(1.2, gt=0, description="turn rate per radian while aligning [1/s]")
+    align_horizon: float = Field(1.0, gt=0, description="how far ahead the aligning turn is swept [s]")
+    align_berth: float = Field(0.1, ge=0, description="the aligning turn's least gap to what no plan wall explains [m]")
     pass_speed: float = Field(0.25, gt=0, description="speed along the door axis [m/s]")
     lateral_gain: float = Field(2.5, ge=0, description="heading wanted per metre off the axis")
     max_correction: float = Field(0.3, gt=0, description="largest heading off the axis [rad]")
@@ -174,6 +183,7 @@ class DoorwayPassing(Behavior):
         self.blocked_since: float | None = None
         self.arrival: tuple[float, float] | None = None  # (time, measured speed) at the first step
         self.tight_ticks = 0
+        self.walls: np.ndarray | None = None
         names = context.sonar_names
         self.side_pairs = [(names.index(a), names.index(b)) for a, b in SIDE_PAIRS
                            if a in names and b in names]  # fmt: skip
@@ -240,8 +250,7 @@ class DoorwayPassing(Behavior):
         pose, door, p = observation.pose, self.door, self.params
         goal = door.near_point()
         distance = pose.distance_to(*goal)
-        on_axis = door.along(pose) >= -door.offset and abs(door.lateral(pose)) <= p.approach_radius
-        if distance <= p.approach_radius or (on_axis and door.along(pose) < -0.5):
+        if self._at_control_point(pose, p.approach_radius):
             return Command(0.0, 0.0, outcome="at_control_point")
         if distance < 1.5:
             self._lateral(observation)
@@ -252,6 +261,13 @@ class DoorwayPassing(Behavior):
         braking = math.sqrt(2 * p.approach_braking * max(distance - p.approach_radius, 0.0))
         v = min(v, self._arrival_cap(observation), max(0.08, braking))
         return Command(*limit(v, w, self.perception))
+
+    def _at_control_point(self, pose: Pose2D, radius: float) -> bool:
+        """Within ``radius`` of the near control point, or within it of the axis between that
+        point and half a metre short of the door."""
+        door = self.door
+        on_axis = door.along(pose) >= -door.offset and abs(door.lateral(pose)) <= radius
+        return pose.distance_to(*door.near_point()) <= radius or (on_axis and door.along(pose) < -0.5)
 
     def _arrival_cap(self, observation: Observation) -> float:
         """``approach_speed``, reached gently from the speed the chair arrived at: a hand-over
@@ -264,6 +280,13 @@ class DoorwayPassing(Behavior):
     # align -------------------------------------------------------------------------------------
     def _align(self, observation: Observation) -> Command:
         pose, p = observation.pose, self.params
+        if not self._at_control_point(pose, p.reapproach_radius):
+            # Moved well off it (collision avoidance backed the chair away): faced from there,
+            # the opening is met askew, its jambs within reach of a front corner. Approach it
+            # again (from just off it, the approach drove at the wall beside the door instead,
+            # and avoidance backed the chair off it again, for a minute: corridor seed 6).
+            approach = self._approach(observation)
+            return Command(approach.v, approach.w)
         lateral = self._lateral(observation)
         # Face the opening's centre: driving straight at it takes the offset out by the plane.
         wanted = -math.atan2(lateral, max(-self.door.along(pose), 0.3))
@@ -273,7 +296,20 @@ class DoorwayPassing(Behavior):
             return Command(0.0, 0.0, outcome="aligned")
         rate = -p.turn_gain * error
         rate = math.copysign(max(abs(rate), 0.05), rate) if abs(error) > math.radians(0.5) else 0.0
-        return Command(*limit(0.0, rate, self.perception))
+        turn = limit(0.0, rate, self.perception)
+        if rate and self._turn_too_near(observation, turn):
+            return Command(0.0, 0.0)  # someone beside a corner, maybe: wait (the chart times out)
+        return Command(*turn)
+
+    def _turn_too_near(self, observation: Observation, turn: tuple[float, float]) -> bool:
+        """The turn on the spot, swept for ``align_horizon`` seconds against everything sensed,
+        comes nearer the plan's walls than the leg's minimum or nearer anything else than
+        ``align_berth`` (``berth_margin``): a corner swings wide of the sides the sensors watch."""
+        if self.walls is None:
+            self.walls = self.context.plan.solid_wall_points()
+        p, pose = self.params, observation.pose
+        return berth_margin(observation.sensed_points(self.perception), pose.to_local(self.walls), turn,
+                           p.align_horizon, self.perception, self.context.leg.safety_distance, p.align_berth) < 0  # fmt: skip
 
     # pass --------------------------------------------------------------------------------------
     def _corner_gap(self, lateral: float, heading: float) -> float:

@@ -90,11 +90,12 @@ def ticks_in(result: RunResult, state: str) -> np.ndarray:
 def observation_at(pose: Pose2D, *, time: float = 0.0, cloud: np.ndarray | None = None,
                    sonar: dict[str, float] | None = None, remembered: np.ndarray | None = None,
                    measured_v: float = 0.0, measured_w: float = 0.0,
-                   closing: dict[str, float] | None = None) -> Observation:  # fmt: skip
+                   closing: dict[str, float] | None = None, audible: bool = False) -> Observation:  # fmt: skip
     """One tick's Observation for stepping a behavior by hand at ``pose``: a robot-frame
     ``cloud`` (none by default), sonar ranges by name (the others silent), ``remembered``
-    robot-frame points (what the near-field memory would hold), the speeds at which sonars'
-    echoes close beyond the chair's motion by name (the others 0)."""
+    robot-frame points (what the near-field memory would hold; ``audible``: all of them reach
+    the sonar ring's height, else none), the speeds at which sonars' echoes close beyond the
+    chair's motion by name (the others 0)."""
     names = [m.name for m in SONAR.mounts]
     ranges = np.full(len(names), np.nan)
     for name, value in (sonar or {}).items():
@@ -107,7 +108,8 @@ def observation_at(pose: Pose2D, *, time: float = 0.0, cloud: np.ndarray | None 
     speeds = np.zeros(len(names))
     for name, value in (closing or {}).items():
         speeds[names.index(name)] = value
-    return Observation(time, pose, readings, cache, remembered=held, closing=speeds)
+    return Observation(time, pose, readings, cache, remembered=held, closing=speeds,
+                       audible=np.full(len(held), audible))  # fmt: skip
 
 
 def started(behavior: Behavior, leg: Leg, state: str = "s") -> Behavior:

@@ -69,6 +69,9 @@ def wall(x0, y0, x1, y1, step=0.02):
 
 #: A chair standing at the origin, seeing nothing: what an escape is judged from by hand.
 STANDING = harness.observation_at(Pose2D())
+#: Points all round the chair, 5 cm outside the footprint's corners: no motion gains clearance.
+RING_ANGLES = np.linspace(-math.pi, math.pi, 400, endpoint=False)
+RING = (math.hypot(0.55, 0.325) + 0.05) * np.column_stack((np.cos(RING_ANGLES), np.sin(RING_ANGLES)))
 
 
 def avoider(kind: str) -> CollisionAvoidance:
@@ -200,25 +203,62 @@ def test_watch_counts_a_remembered_obstacle_beside_the_chair():
     assert observe(moded("watch"), np.array([[0.0, -0.325 - 0.5]])) is None
 
 
+def test_avoid_backs_off_until_the_kinect_can_look_again_at_what_only_its_memory_holds_ahead():
+    """Remembered cells 0.3 m ahead of the front on the axis (the leg keeps 0.12 m, so in the
+    open the chair would hand back): where they reach the sonar ring's height, the Kinect sees
+    nothing there and the front sonar hears nothing, they may be where someone stood and left,
+    so avoid backs straight off and never hands back; a front sonar hearing them there, cells
+    that do not reach the ring (a table top), the Kinect seeing them now, or a wall 0.15 m behind
+    the rear (backing off would come within half the minimum of it) leave the usual hand-back
+    after three clear ticks."""
+    ahead = np.array([[0.85, y] for y in (-0.05, 0.0, 0.05)])
+    behind = wall(-0.55 - 0.15, -0.5, -0.55 - 0.15, 0.5)
+    seen = np.column_stack((np.full(200, 0.85), np.linspace(-0.06, 0.06, 200), np.full(200, 0.5)))
+
+    def avoid(sonar=None, audible=True, cloud=None, also=None):
+        behavior = moded("avoid")
+        held = ahead if also is None else np.concatenate((ahead, also))
+        return [behavior.step(harness.observation_at(Pose2D(), time=0.1 * k, remembered=held, sonar=sonar,
+                                                     audible=audible, cloud=cloud)) for k in range(5)]  # fmt: skip
+
+    blind = avoid()
+    assert [(c.v, c.w) for c in blind] == [(-0.1, 0.0)] * 5
+    assert not any(c.outcome for c in blind)
+    for commands in (avoid(sonar={"front": 0.3}), avoid(audible=False), avoid(cloud=seen.astype(np.float32)),
+                     avoid(also=behind)):
+        assert all(c.v >= 0.0 for c in commands)
+        assert commands[2].outcome == "path_clear"
+
+
 def test_too_close_all_round_the_escape_stands_rather_than_turn_in_place_for_nothing():
     """A ring of points 5 cm outside the footprint's corners: nothing is safe, and spinning keeps
     the gap but gains nothing, so the chair stands (it only takes a motion that ends further away)."""
-    corner = math.hypot(0.55, 0.325)
-    angles = np.linspace(-math.pi, math.pi, 400, endpoint=False)
-    ring = (corner + 0.05) * np.column_stack((np.cos(angles), np.sin(angles)))
-    assert avoider("move_in_room")._escape(ring, PerceptionParams(), STANDING, 0.12) == (0.0, 0.0)
+    assert avoider("move_in_room")._escape(RING, PerceptionParams(), STANDING, 0.12) == (0.0, 0.0)
 
 
-def test_escape_mode_backs_out_straight_and_gives_up_where_reversing_comes_too_close():
+def test_escape_mode_backs_out_straight_and_creeps_forward_where_reversing_comes_too_close():
     """Open behind: reverse at creep speed. A wall 0.15 m behind the rear: a second of
-    reversing at 0.1 m/s leaves 0.05 m, under half the leg's 0.12 m, so it fails at once."""
+    reversing at 0.1 m/s leaves 0.05 m, under half the leg's 0.12 m, so with nobody about it
+    creeps forward out of the pinch, and keeps to that once reversing would be safe again (it
+    rocked back and forth in the pinch). With 0.3 m behind it reverses."""
     open_behind = observe(moded("escape"))
     assert (open_behind.v, open_behind.w, open_behind.outcome) == (-0.1, 0.0, None)
-    behind = wall(-0.55 - 0.15, -0.5, -0.55 - 0.15, 0.5)
-    blocked = observe(moded("escape"), behind)
-    assert (blocked.v, blocked.w, blocked.outcome) == (0.0, 0.0, "escape_failed")
-    roomier = observe(moded("escape"), wall(-0.55 - 0.3, -0.5, -0.55 - 0.3, 0.5))  # 0.2 m left after
-    assert (roomier.v, roomier.w, roomier.outcome) == (-0.1, 0.0, None)
+    escaping = moded("escape")
+    pinched = observe(escaping, wall(-0.55 - 0.15, -0.5, -0.55 - 0.15, 0.5))
+    assert (pinched.v, pinched.w, pinched.outcome) == (0.1, 0.0, None)
+    roomier = wall(-0.55 - 0.3, -0.5, -0.55 - 0.3, 0.5)
+    out = observe(escaping, roomier, time=0.1)
+    assert (out.v, out.outcome) == (0.1, None)
+    assert observe(moded("escape"), roomier).v == -0.1
+
+
+def test_boxed_in_the_escape_stands_and_gives_up_after_give_up_after():
+    """Something 5 cm outside the footprint's corners all round: no motion gains clearance, so
+    the escape stands, and fails once that has lasted ``give_up_after`` (2 s)."""
+    for last, outcome in ((1.9, None), (2.0, "escape_failed")):
+        escaping = moded("escape")
+        blocked = [observe(escaping, RING, time=t) for t in (0.0, last)]
+        assert [(c.v, c.w, c.outcome) for c in blocked] == [(0.0, 0.0, None), (0.0, 0.0, outcome)]
 
 
 def test_watch_sweeps_a_turn_on_the_spot_against_what_only_the_sonar_hears():
@@ -241,6 +281,30 @@ def test_watch_sweeps_a_turn_on_the_spot_against_what_only_the_sonar_hears():
     assert watch(0.4, speed=0.3, sonar="front_left") is None
 
 
+def test_a_turn_on_the_spot_keeps_the_berth_from_what_no_plan_wall_explains():
+    """A turn leg keeps 0.04 m. Something remembered 0.15 m off the rear-right side is swept to
+    0.06 m by a left turn at 0.4 rad/s before it could stop: off every plan wall (it may be
+    someone standing by) that is under the 0.1 m ``turn_berth``, imminent; the same spot on a
+    plan wall, or a cell that does not reach the sonar ring (a table top: nobody's legs), keeps
+    the leg's 0.04 m, and a right turn swings the corner away."""
+    def watch(pose, turn_rate, audible=True):
+        behavior = avoider("turn")
+        behavior.params = CollisionParams(mode="watch")
+        behavior.context = dataclasses.replace(behavior.context, plan=harness.TEKNOPARK_PLAN)
+        observation = harness.observation_at(pose, measured_w=turn_rate, audible=audible,
+                                             remembered=np.array([[-0.45, -0.325 - 0.15]]))  # fmt: skip
+        return behavior.step(observation)
+
+    in_room = Pose2D(4.0, 3.0, 0.0)  # room A of teknopark: no wall within 2 m
+    command = watch(in_room, 0.4)
+    assert command is not None and command.outcome == "collision_imminent"
+    assert watch(in_room, -0.4) is None
+    assert watch(in_room, 0.4, audible=False) is None
+    # Facing north 0.475 m west of wall-ab's west face (x 7.95): the point lies on that wall.
+    by_wall = Pose2D(7.95 - 0.475, 3.0, math.pi / 2)
+    assert watch(by_wall, 0.4) is None
+
+
 def test_reversing_the_chair_stops_for_an_echo_behind_it_that_only_the_sonar_hears():
     """Backing out at 0.25 m/s, an echo 0.18 m behind the rear on the rear sonar's axis (the
     leg keeps 0.12 m, and stopping takes 0.09 m more): only the sonar ring looks behind, so its
@@ -254,6 +318,23 @@ def test_reversing_the_chair_stops_for_an_echo_behind_it_that_only_the_sonar_hea
     assert command is not None and command.outcome == "collision_imminent"
     assert watch(0.25) is None
     assert watch(0.0) is None
+
+
+def test_reversing_keeps_the_berth_from_an_echo_anywhere_across_its_cone():
+    """A doorway leg keeps 0.03 m (for its jambs). Backing at 0.15 m/s, the rear-left sonar
+    (looking 145 degrees round) hears something 0.15 m off: on its axis that is 0.12 m behind
+    the rear-left corner, but the echo may come from anywhere across the cone, and what no plan
+    wall explains (someone standing behind) keeps the 0.1 m ``turn_berth``: the chair stops.
+    At 0.2 m it is clear; rolling forward, away from it, it is no reason."""
+    def watch(echo, speed):
+        behavior = avoider("doorway_passing")
+        behavior.params = CollisionParams(mode="watch")
+        return behavior.step(harness.observation_at(Pose2D(), sonar={"rear_left": echo}, measured_v=speed))
+
+    command = watch(0.15, -0.15)
+    assert command is not None and command.outcome == "collision_imminent"
+    assert watch(0.2, -0.15) is None
+    assert watch(0.15, 0.15) is None
 
 
 def test_a_chair_gaining_speed_is_judged_by_the_speed_it_will_have_when_a_stop_acts():
@@ -445,12 +526,15 @@ def test_a_chair_is_in_a_doors_frame_within_half_its_length_and_a_wall_of_the_do
 
 
 def escaping_with(pose: Pose2D, sonar: dict[str, float], remembered: np.ndarray) -> str | None:
-    """The escape's outcome in teknopark at ``pose``, with something remembered right behind
-    the chair (backing out is not safe) and the echoes ``sonar``."""
-    wall_behind = np.column_stack((np.full(20, -0.7), np.linspace(-0.5, 0.5, 20)))
+    """The escape's outcome in teknopark at ``pose``, ``give_up_after`` seconds after it found
+    itself with something remembered all round the chair (no motion is safe, ``RING``) and the
+    echoes ``sonar``."""
     behavior = harness.started(CollisionAvoidance(CollisionParams(mode="escape")), Leg(kind="move_in_room", node="n"))
-    observation = harness.observation_at(pose, sonar=sonar, remembered=np.concatenate((wall_behind, remembered)))
-    return behavior.step(observation).outcome
+    for time in (0.0, CollisionParams().give_up_after):
+        observation = harness.observation_at(pose, time=time, sonar=sonar,
+                                             remembered=np.concatenate((RING, remembered)))  # fmt: skip
+        outcome = behavior.step(observation).outcome
+    return outcome
 
 
 def test_the_escape_waits_for_an_echo_beside_the_chair_that_nothing_static_explains():
@@ -465,3 +549,50 @@ def test_the_escape_waits_for_an_echo_beside_the_chair_that_nothing_static_expla
     assert escaping_with(ALONG, {"right": 0.6}, seen_there) == "escape_failed"
     assert escaping_with(AT_WALL, {"left": 0.73}, nothing) == "escape_failed"  # the corridor's wall
     assert escaping_with(ALONG, {"right": 3.0}, nothing) == "escape_failed"
+
+
+def test_watch_brakes_a_chair_whose_kinect_frame_is_stale_without_raising_anything():
+    """In the open, rolling at 0.5 m/s: a Kinect frame older than ``kinect_stale`` (0.3 s) makes
+    watch brake (the chair never drives blind) without leaving the mission; a fresh one leaves
+    the chair to it."""
+    fresh = harness.observation_at(Pose2D(), measured_v=0.5)
+    assert moded("watch").step(fresh) is None
+    late = dataclasses.replace(fresh, readings=dataclasses.replace(fresh.readings, cloud_time=-0.31))
+    assert moded("watch").step(late) == Command(0.0, 0.0)
+
+
+@pytest.mark.parametrize(("sonar", "bearing_deg", "heard"), [
+    ("front", 8.0, True), ("front", -8.0, True), ("front", 12.0, False),
+    ("rear", 8.0, True), ("rear", -8.0, True), ("rear", -12.0, False),
+])  # fmt: skip
+def test_a_sonar_hears_a_point_inside_its_cone_no_nearer_than_its_echo(sonar, bearing_deg, heard):
+    """``_heard_at``: 0.5 m from the mount, 8 degrees off its axis is inside the 20 degree cone
+    (either side, behind the chair as well as ahead, where the bearings wrap round), 12 off is
+    not; an echo from further away than the point means the sonar looks past it."""
+    mount = harness.SONAR.mounts[[m.name for m in harness.SONAR.mounts].index(sonar)]
+    angle = math.radians(mount.yaw_deg + bearing_deg)
+    point = np.array([[mount.x + 0.5 * math.cos(angle), mount.y + 0.5 * math.sin(angle)]])
+    behavior = moded("avoid")
+    for echo, expected in ((0.5, heard), (1.0, False)):
+        observation = harness.observation_at(Pose2D(), sonar={sonar: echo})
+        assert bool(behavior._heard_at(observation, point)[0]) is expected, echo
+
+
+def test_watch_stops_a_turn_that_swings_a_corner_at_a_jamb_of_the_door_the_chair_is_still_in():
+    """Just through teknopark's door A (0.95 m in the wall at y 6), facing north with the rear
+    still in the frame and nothing sensed (no sensor sees the jambs behind it): a room leg's turn
+    either way swings a rear corner within its 0.12 m of a jamb, imminent. Not turning, in a
+    doorway leg (which never turns in the frame), clear of the frame or in the room, no stop."""
+    def watch(pose, turn_rate, leg=None):
+        leg = leg or Leg(kind="move_in_room", node="n")
+        behavior = harness.started(CollisionAvoidance(CollisionParams(mode="watch")), leg)
+        return behavior.step(harness.observation_at(pose, measured_w=turn_rate))
+
+    in_frame = Pose2D(4.0, 6.45, math.pi / 2)
+    for rate in (0.3, -0.3):
+        command = watch(in_frame, rate)
+        assert command is not None and command.outcome == "collision_imminent", rate
+    assert watch(in_frame, 0.0) is None
+    assert watch(in_frame, 0.3, Leg(kind="doorway_passing", door="door-a")) is None
+    assert watch(Pose2D(4.0, 6.9, math.pi / 2), 0.3) is None
+    assert watch(Pose2D(4.0, 3.0, math.pi / 2), 0.3) is None

@@ -68,6 +68,32 @@ def test_align_turns_in_place_toward_the_opening_centre_at_turn_gain():
     assert beside.w == pytest.approx(1.2 * math.atan2(0.1, 1.0))
 
 
+def test_align_waits_while_its_turn_would_swing_a_corner_at_something_beside_the_chair():
+    """Something 0.125 m off the right side by the rear (remembered, no plan wall there): the
+    left turn back onto the axis would swing the rear corner to 2 cm of it within a second, so
+    align stands; the same thing off the left side (which the turn swings away from) keeps
+    0.14 m, beyond ``align_berth``, and align turns."""
+    pose = Pose2D(4.0, 5.0, NORTH - math.radians(10))
+    right = step(started("align"), pose, remembered=np.array([[-0.45, -0.45]]))
+    assert (right.v, right.w, right.outcome) == (0.0, 0.0, None)
+    left = step(started("align"), pose, remembered=np.array([[-0.45, 0.45]]))
+    assert left.w == pytest.approx(1.2 * math.radians(10))
+
+
+def test_align_moved_well_off_the_control_point_approaches_it_again_before_turning():
+    """0.5 m short of the near control point (collision avoidance backed the chair off it),
+    further than ``reapproach_radius``, align drives as the approach does from there, without
+    its outcome; 0.25 m off it, or back on it, align turns on the spot."""
+    off = Pose2D(4.0, 4.5, NORTH - math.radians(10))
+    command = tick("align", off)
+    approach = tick("approach", off)
+    assert approach.outcome is None and approach.v > 0
+    assert (command.v, command.w, command.outcome) == (approach.v, approach.w, None)
+    for near in (Pose2D(3.75, 5.0, NORTH - math.radians(10)), Pose2D(4.0, 5.0, NORTH - math.radians(10))):
+        turn = tick("align", near)
+        assert turn.v == 0.0 and turn.w != 0.0
+
+
 def test_align_ends_only_once_the_turn_has_settled():
     assert tick("align", Pose2D(4.0, 5.0, NORTH)).outcome == "aligned"
     turning = tick("align", Pose2D(4.0, 5.0, NORTH + math.radians(0.3)), measured_w=0.1)

@@ -198,12 +198,17 @@ def test_the_safety_layer_backs_straight_away_from_someone_walking_at_the_chair_
 
 
 def test_the_escape_stands_instead_of_giving_up_while_someone_walks_at_the_chair():
-    wall_behind = np.column_stack((np.full(20, -0.7), np.linspace(-0.5, 0.5, 20)))
-    at = dataclasses.replace(observation_at(Pose2D(), remembered=wall_behind),
-                             movers=(Mover(1, 1.5, 0.0, -1.0, 0.0, 0.25, True),))  # fmt: skip
-    assert avoiding("escape").step(at).outcome is None
-    alone = observation_at(Pose2D(), remembered=wall_behind)
-    assert avoiding("escape").step(alone).outcome == "escape_failed"
+    """Boxed in 5 cm outside the footprint's corners (no motion is safe): with someone walking
+    at the chair the escape stands for as long as it takes; alone, it gives up once it has
+    stood ``give_up_after``."""
+    angles = np.linspace(-np.pi, np.pi, 400, endpoint=False)
+    boxed = (np.hypot(0.55, 0.325) + 0.05) * np.column_stack((np.cos(angles), np.sin(angles)))
+    walker = (Mover(1, 1.5, 0.0, -1.0, 0.0, 0.25, True),)
+    for movers, outcome in ((walker, None), ((), "escape_failed")):
+        escaping = avoiding("escape")
+        commands = [escaping.step(dataclasses.replace(observation_at(Pose2D(), time=t, remembered=boxed), movers=movers))
+                    for t in (0.0, 1.0, escaping.params.give_up_after)]  # fmt: skip
+        assert [(c.v, c.w, c.outcome) for c in commands] == [(0.0, 0.0, None)] * 2 + [(0.0, 0.0, outcome)]
 
 
 def test_where_someone_walking_will_be_is_sensed_in_the_robot_frame():
