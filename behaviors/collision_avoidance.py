@@ -40,6 +40,7 @@ from ateks.perception import (
     berth_margin,
     footprint_clearance,
     on_walls,
+    sonar_bearings,
     sonar_cone_points,
     sonar_points,
     swept_clearances,
@@ -145,15 +146,14 @@ class CollisionAvoidance(Behavior):
         keep ``turn_berth`` from whatever may be someone (``_berth_margin``)."""
         p = self.params
         v, w = observation.measured_v, observation.measured_w
-        spot = abs(v) <= p.spot_speed and abs(w) > p.turn_sweep_rate
-        if not spot and abs(v) < 1e-3:
-            return False
-        if not spot and v > 0:
-            horizon = self._stopping_distance(v) / v
-            return float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0]) < minimum
-        if spot:
+        if abs(v) <= p.spot_speed and abs(w) > p.turn_sweep_rate:
             horizon = p.reaction_time + abs(w) / p.angular_deceleration
             return self._berth_margin(observation, obstacles, (v, w), horizon, perception, minimum) < 0
+        if abs(v) < 1e-3:
+            return False
+        if v > 0:
+            horizon = self._stopping_distance(v) / v
+            return float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0]) < minimum
         cones = sonar_cone_points(observation.readings.sonar, observation.percepts.sonar_mounts,
                                   perception.sonar_cone_deg)  # fmt: skip
         horizon = self._stopping_distance(-v) / -v
@@ -168,8 +168,7 @@ class CollisionAvoidance(Behavior):
         v, w = observation.measured_v, observation.measured_w
         if abs(w) < 0.02 or self._in_doorway() or not self._in_door_frame(observation.pose, perception):
             return False
-        walls = observation.pose.to_local(self._plan_walls())
-        walls = walls[np.hypot(*walls.T) < 1.5] if len(walls) else walls
+        walls = self._walls_near(observation.pose, 1.5)
         horizon = self.params.reaction_time + abs(w) / self.params.angular_deceleration
         return bool(swept_clearances(walls, np.array([(v, w)]), horizon, perception)[0] < minimum)
 
@@ -227,15 +226,19 @@ class CollisionAvoidance(Behavior):
         among = among & np.isfinite(ranges)
         if not among.any():
             return None
-        walls = observation.pose.to_local(self._plan_walls())
         static = np.concatenate((observation.mapped, observation.remembered,
-                                 walls[np.hypot(*walls.T) < ranges[among].max() + 1.0]))  # fmt: skip
+                                 self._walls_near(observation.pose, ranges[among].max() + 1.0)))  # fmt: skip
         for sonar in sorted(np.flatnonzero(among), key=lambda k: ranges[k]):
             arc = sonar_cone_points(ranges[sonar:sonar + 1], mounts[sonar:sonar + 1],
                                     self.context.perception.sonar_cone_deg, spread=9)  # fmt: skip
             if not len(static) or np.hypot(*(arc[:, None, :] - static[None]).T).min() > STATIC_ECHO:
                 return int(sonar)
         return None
+
+    def _walls_near(self, pose: Pose2D, reach: float) -> np.ndarray:
+        """The plan's wall points within ``reach`` of the chair's centre, in its frame."""
+        walls = self._plan_walls()
+        return pose.to_local(walls[np.hypot(*(walls - (pose.x, pose.y)).T) < reach]) if len(walls) else walls
 
     def _plan_walls(self) -> np.ndarray:
         """The plan's wall outlines as points (world frame), their door openings left out (the
@@ -409,8 +412,7 @@ class CollisionAvoidance(Behavior):
                     & (np.abs(cells[:, 1]) <= half_width + minimum)]  # fmt: skip
         if not len(way):
             return False
-        walls = observation.pose.to_local(self._plan_walls())
-        way = way[~on_walls(way, walls[np.hypot(*walls.T) < half_length + self.params.recheck_gap + 1.0])]
+        way = way[~on_walls(way, self._walls_near(observation.pose, half_length + self.params.recheck_gap + 1.0))]
         seen = observation.perceive(perception).near_points
         if len(way) and len(seen):  # what the Kinect sees now is no memory
             way = way[np.hypot(*(way[:, None, :] - seen[None]).T).min(axis=0) > perception.near_cell]
@@ -419,13 +421,10 @@ class CollisionAvoidance(Behavior):
     def _heard_at(self, observation: Observation, points: np.ndarray) -> np.ndarray:
         """Which of ``points`` (robot frame) a sonar hears now: inside its cone, its echo no
         further than they are (``STATIC_ECHO`` to spare)."""
-        mounts, ranges = observation.percepts.sonar_mounts, observation.readings.sonar
-        dx = points[:, None, 0] - mounts[None, :, 0]
-        dy = points[:, None, 1] - mounts[None, :, 1]
-        off_axis = np.abs((np.arctan2(dy, dx) - mounts[None, :, 2] + math.pi) % (2 * math.pi) - math.pi)
+        distance, off_axis = sonar_bearings(points, observation.percepts.sonar_mounts)
         inside = off_axis <= math.radians(self.context.perception.sonar_cone_deg) / 2
         with np.errstate(invalid="ignore"):
-            return (inside & (ranges[None, :] <= np.hypot(dx, dy) + STATIC_ECHO)).any(axis=1)
+            return (inside & (observation.readings.sonar[None, :] <= distance + STATIC_ECHO)).any(axis=1)
 
     def _people_gap(self, observation: Observation, perception) -> float:
         """Least gap of the footprint to anyone who has walked (moving now or standing), where

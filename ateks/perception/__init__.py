@@ -8,6 +8,7 @@ from ateks.perception.clearance import (
     berth_margin,
     on_walls,
     points_after,
+    sonar_bearings,
     sonar_cone_points,
     swept_clearances,
 )
@@ -62,6 +63,7 @@ __all__ = [
     "sector_of_bearing",
     "sector_repulsion",
     "sector_table",
+    "sonar_bearings",
     "sonar_cone_points",
     "sonar_points",
     "swept_clearances",

@@ -32,6 +32,15 @@ def sonar_cone_points(ranges: np.ndarray, mounts: np.ndarray, cone_deg: float,
     return points.reshape(-1, 2)
 
 
+def sonar_bearings(points: np.ndarray, mounts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """How far each of ``points`` (robot frame, (P, 2)) lies from each sonar of ``mounts`` (S, 3:
+    x, y, yaw) and how far off its axis [rad], both (P, S): where a sonar would hear them."""
+    dx = points[:, None, 0] - mounts[None, :, 0]
+    dy = points[:, None, 1] - mounts[None, :, 1]
+    off_axis = np.abs((np.arctan2(dy, dx) - mounts[None, :, 2] + math.pi) % (2 * math.pi) - math.pi)
+    return np.hypot(dx, dy), off_axis
+
+
 #: A sensed point this near a plan wall is that wall [m].
 ON_WALL = 0.15
 

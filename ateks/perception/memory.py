@@ -21,6 +21,7 @@ import numba
 import numpy as np
 
 from ateks.geometry import MountPose, Pose2D, local_xy, parent_xy
+from ateks.perception.clearance import sonar_bearings
 from ateks.perception.movers import blob_labels
 from ateks.perception.params import PerceptionParams
 
@@ -93,12 +94,9 @@ class NearFieldMemory:
         heard = np.flatnonzero(self.audible)
         if not len(heard):
             return
-        local = pose.to_local(self.points[heard])
-        dx = local[:, None, 0] - mounts[None, :, 0]
-        dy = local[:, None, 1] - mounts[None, :, 1]
-        off_axis = np.abs((np.arctan2(dy, dx) - mounts[None, :, 2] + math.pi) % (2 * math.pi) - math.pi)
+        distance, off_axis = sonar_bearings(pose.to_local(self.points[heard]), mounts)
         free = np.where(np.isfinite(ranges), np.minimum(ranges, p.carve_reach), p.carve_reach) - p.carve_margin
-        through = ((off_axis <= math.radians(p.carve_cone_deg) / 2) & (np.hypot(dx, dy) < free[None, :])).any(axis=1)
+        through = ((off_axis <= math.radians(p.carve_cone_deg) / 2) & (distance < free[None, :])).any(axis=1)
         if through.any():
             keep = np.ones(len(self.points), np.bool_)
             keep[heard[through]] = False

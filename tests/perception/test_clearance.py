@@ -5,7 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from ateks.perception import PerceptionParams, berth_margin, sonar_cone_points, swept_clearances
+from ateks.perception import (
+    PerceptionParams,
+    berth_margin,
+    sonar_bearings,
+    sonar_cone_points,
+    swept_clearances,
+)
 from ateks.perception.clearance import points_after
 
 P = PerceptionParams()  # footprint 1.10 x 0.65 m
@@ -112,3 +118,15 @@ def test_swept_clearances_and_points_after_match_the_definition_on_random_motion
             expected = (math.cos(theta) * (px - x) + math.sin(theta) * (py - y),
                         -math.sin(theta) * (px - x) + math.cos(theta) * (py - y))  # fmt: skip
             assert (mx, my) == pytest.approx(expected, abs=1e-9)
+
+
+def test_sonar_bearings_are_each_points_distance_and_angle_off_each_sonars_axis():
+    """A point 0.5 m straight out of a front sonar is on its axis; the same point seen from a sonar
+    facing back lies 180 degrees off (the wrap keeps it within [0, pi]); 0.5 m at 30 degrees off."""
+    mounts = np.array([[0.55, 0.0, 0.0], [-0.55, 0.0, math.pi]])
+    points = np.array([[1.05, 0.0], [0.55 + 0.5 * math.cos(math.radians(-30)), 0.5 * math.sin(math.radians(-30))]])
+    distance, off_axis = sonar_bearings(points, mounts)
+    assert distance[:, 0] == pytest.approx([0.5, 0.5])
+    assert distance[0, 1] == pytest.approx(1.6)
+    assert off_axis[:, 0] == pytest.approx([0.0, math.radians(30)])
+    assert off_axis[0, 1] == pytest.approx(math.pi)
