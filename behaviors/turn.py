@@ -98,8 +98,8 @@ class Turn(Behavior):
         if self.arcing is None:
             self.speed = min(observation.measured_v, self.limits.v_max)
             self.arcing = self.params.arc and self.speed >= self.params.arc_min_speed
-            plan, legs = self.context.plan, (self.context.leg, self.context.mission.upcoming)
-            arc = arc_onto_door(plan, legs, observation.pose) if plan is not None else None
+            arc = arc_onto_door(require_plan(self.context), (self.context.leg, self.context.mission.upcoming),
+                                observation.pose)  # fmt: skip
             if self.arcing and arc is not None and abs(arc.to_start) <= DOOR_ARC_LATE:
                 self.onto_door = arc
         if self.arcing:
