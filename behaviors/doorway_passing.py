@@ -34,7 +34,6 @@ from ateks.behaviors.navigation import (
     require_leg,
     require_plan,
     sonar_weights,
-    walls_near,
 )
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import door_control_points
@@ -50,9 +49,6 @@ SIDE_TRUST = {"left": 1.0, "right": 1.0, "rear_left_side": 1.0, "rear_right_side
               "front_left": 0.6, "front_right": 0.6, "front": 0.3}  # fmt: skip
 #: Sonars facing left and right at one point of the chair: inside a frame both hear the jambs.
 SIDE_PAIRS = (("left", "right"), ("rear_left_side", "rear_right_side"))
-#: The plan's walls within this of the chair's centre are swept against by the aligning turn: its
-#: corners' reach (0.64 m) and a sweep's worth more [m].
-ALIGN_WALL_REACH = 1.5
 PHASE_OUTCOMES = {
     "approach": ("at_control_point",),
     "align": ("aligned",),
@@ -98,6 +94,7 @@ class DoorwayParams(BaseModel):
     sense_until: float = Field(0.25, description="front's distance to the door plane where "
                                "measuring the opening stops [m]")
     rear_clearance: float = Field(0.45, ge=0, description="rear's distance past the door when done [m]")
+    turn_rear_clearance: float = Field(0.15, ge=0, description="the same where a Turn leg follows: it arcs on at the pass speed from there, its sweep counting the jambs [m]")
     back_speed: float = Field(0.15, gt=0, description="reverse speed when backing out [m/s]")
     max_attempts: int = Field(3, ge=1, description="back-outs on one leg before giving up")
     sonar_reliability: dict[str, float] = Field(
@@ -191,6 +188,7 @@ class DoorwayPassing(Behavior):
         self.blocked_since: float | None = None
         self.arrival: tuple[float, float] | None = None  # (time, measured speed) at the first step
         self.tight_ticks = 0
+        self.walls: np.ndarray | None = None
         names = context.sonar_names
         self.side_pairs = [(names.index(a), names.index(b)) for a, b in SIDE_PAIRS
                            if a in names and b in names]  # fmt: skip
@@ -276,15 +274,6 @@ class DoorwayPassing(Behavior):
         on_axis = door.along(pose) >= -door.offset and abs(door.lateral(pose)) <= radius
         return pose.distance_to(*door.near_point()) <= radius or (on_axis and door.along(pose) < -0.5)
 
-    def _on_axis_short(self, pose: Pose2D) -> bool:
-        """Within ``reapproach_radius`` of the axis between the near control point and the door:
-        aligning there is a small turn, swept; approaching the control point behind the chair
-        again was a spin by the wall (``ateks bench people --set corridor --count 1 --seed 99``:
-        collision avoidance had nudged it a few centimetres nearer the door than the approach's
-        half metre)."""
-        door = self.door
-        return abs(door.lateral(pose)) <= self.params.reapproach_radius and -door.offset <= door.along(pose) < 0
-
     def _rolling_on_axis(self, observation: Observation) -> bool:
         """Rolling at ``rolling_speed`` or more on the axis past the control point, facing through
         within ``rolling_align_deg``, short of the door's centre and with the corners clear of the
@@ -307,8 +296,7 @@ class DoorwayPassing(Behavior):
     # align -------------------------------------------------------------------------------------
     def _align(self, observation: Observation) -> Command:
         pose, p = observation.pose, self.params
-        if not (self._at_control_point(pose, p.reapproach_radius) or self._on_axis_short(pose)
-                or self._rolling_on_axis(observation)):  # fmt: skip
+        if not (self._at_control_point(pose, p.reapproach_radius) or self._rolling_on_axis(observation)):
             # Moved well off it (collision avoidance backed the chair away): faced from there,
             # the opening is met askew, its jambs within reach of a front corner. Approach it
             # again (from just off it, the approach drove at the wall beside the door instead,
@@ -331,16 +319,14 @@ class DoorwayPassing(Behavior):
         return Command(*turn)
 
     def _turn_too_near(self, observation: Observation, turn: tuple[float, float]) -> bool:
-        """The turn on the spot, swept for ``align_horizon`` seconds against everything sensed and
-        the plan's walls, comes nearer those walls than the leg's minimum or nearer anything else
-        than ``align_berth`` (``berth_margin``): a corner swings wide of the sides the sensors
-        watch, and a wall there is where the plan has it whether sensed or not (corridor seed 99:
-        a rear corner swung into the corridor's wall beside the door, which nothing sensed)."""
+        """The turn on the spot, swept for ``align_horizon`` seconds against everything sensed,
+        comes nearer the plan's walls than the leg's minimum or nearer anything else than
+        ``align_berth`` (``berth_margin``): a corner swings wide of the sides the sensors watch."""
+        if self.walls is None:
+            self.walls = self.context.plan.solid_wall_points()
         p, pose = self.params, observation.pose
-        walls = walls_near(self.context.plan, pose, ALIGN_WALL_REACH)
-        points = np.concatenate((observation.sensed_points(self.perception), walls))
-        return berth_margin(points, walls, turn, p.align_horizon, self.perception,
-                            self.context.leg.safety_distance, p.align_berth) < 0  # fmt: skip
+        return berth_margin(observation.sensed_points(self.perception), pose.to_local(self.walls), turn,
+                           p.align_horizon, self.perception, self.context.leg.safety_distance, p.align_berth) < 0  # fmt: skip
 
     # pass --------------------------------------------------------------------------------------
     def _corner_gap(self, lateral: float, heading: float) -> float:
@@ -354,7 +340,7 @@ class DoorwayPassing(Behavior):
         pose, door, p = observation.pose, self.door, self.params
         along = door.along(pose)
         half_l = self.perception.footprint_length / 2
-        if along - half_l >= p.rear_clearance:
+        if along - half_l >= self._rear_clearance():
             return Command(0.0, 0.0, outcome="doorway_passing_accomplished")
         lateral = self._offset_now(observation)
         heading = door.heading_error(pose)
@@ -374,6 +360,15 @@ class DoorwayPassing(Behavior):
         wanted = -self._correction(lateral, front_to_plane)
         w = p.heading_gain * (wanted - heading)
         return Command(*limit(p.pass_speed, w, self.perception))
+
+    def _rear_clearance(self) -> float:
+        """How far past the door the rear is when the pass is done: a Turn that follows arcs at
+        speed from just outside the frame (a spin there is swept against the jambs: it drives
+        on before it spins)."""
+        upcoming = self.context.mission.upcoming
+        if upcoming is not None and upcoming.kind == "turn":
+            return min(self.params.turn_rear_clearance, self.params.rear_clearance)
+        return self.params.rear_clearance
 
     def _offset_now(self, observation: Observation) -> float:
         """The offset from the opening's centre: the side sonars' where they hear both jambs

@@ -11,8 +11,8 @@ it turns in place and ends once the heading is within the tolerance and the chai
 rotating. The rate is proportional to the remaining angle, never above wmax. Where the swept
 footprint would touch something, it manoeuvres (arcs and creeps, forward and back, found by a
 small search) until the rest of the turn can be spun. Arcs, spins and manoeuvres are swept
-against the plan's walls near the chair as well as what it senses: no sensor sees the jambs
-beside and behind a chair that has just come through a door.
+against the plan's walls near the chair as well as what it senses: a turn that follows a door
+begins with the rear just out of the frame, beside jambs no sensor sees.
 """
 
 from __future__ import annotations

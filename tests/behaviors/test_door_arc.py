@@ -1,7 +1,8 @@
 """Corridor, turn and door at one go: Follow Corridor ends where a Turn's quarter arc onto a
 door's axis begins, braked to that arc's speed; the Turn arcs onto the axis facing through; Doorway
-Passing takes a chair rolling on its axis as arrived and aligned. Stepped by hand at poses by
-teknopark's door-e (centre (12, 8.2) in the corridor's north wall; the corridor's middle is y 7.1)."""
+Passing takes a chair rolling on its axis as arrived and aligned; a door pass that a Turn follows
+ends with the rear just out of the frame. Stepped by hand at poses by teknopark's door-e (centre
+(12, 8.2) in the corridor's north wall; the corridor's middle is y 7.1) and door-a (centre (4, 6))."""
 
 import dataclasses
 import math
@@ -90,6 +91,18 @@ def test_doorway_passing_takes_a_chair_rolling_on_its_axis_as_arrived_and_aligne
     askew = Pose2D(12.0, 7.75, NORTH + math.radians(8))
     behavior = started(DoorwayPassing(DoorwayParams(phase="approach")), DOOR_E, "approach")
     assert behavior.step(observation_at(askew, measured_v=0.18)).outcome is None
+
+
+def test_the_pass_ends_with_the_rear_just_out_of_the_frame_where_a_turn_follows():
+    """The rear 0.2 m past door-a's line: a Turn that follows arcs on from there at the pass
+    speed, so the pass is done; a room or corridor leg takes over once the rear is 0.45 m past."""
+    door_a = Leg(kind="doorway_passing", door="door-a")
+    for legs, done in (((), None), ((TURN, CORRIDOR), "doorway_passing_accomplished")):
+        behavior = started(DoorwayPassing(DoorwayParams(phase="pass")), door_a, "pass", legs)
+        behavior.step(observation_at(Pose2D(4.0, 5.9, NORTH), measured_v=0.25))  # in the frame: from the south
+        assert behavior.step(observation_at(Pose2D(4.0, 6.75, NORTH), time=0.1, measured_v=0.25)).outcome == done
+        out = behavior.step(observation_at(Pose2D(4.0, 7.05, NORTH), time=0.2, measured_v=0.25))
+        assert out.outcome == "doorway_passing_accomplished"
 
 
 def test_a_remembered_echo_in_a_doors_opening_is_its_jamb_not_something_in_the_way():

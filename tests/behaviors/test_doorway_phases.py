@@ -94,17 +94,6 @@ def test_align_moved_well_off_the_control_point_approaches_it_again_before_turni
         assert turn.v == 0.0 and turn.w != 0.0
 
 
-def test_align_on_the_axis_nearer_the_door_than_the_approach_turns_there_and_sweeps_the_plans_walls():
-    """On the axis 0.46 m short of door-a (collision avoidance nudged the chair past where the
-    approach ends) align turns toward the opening where it stands, instead of approaching the
-    control point behind it again (a spin by the wall). 45 degrees off, that turn would swing
-    the front right corner into the wall beside the door, which nothing senses: it stands."""
-    assert tick("align", Pose2D(4.0, 5.54, NORTH - math.radians(10))).w > 0.0
-    askew = tick("align", Pose2D(4.0, 5.54, math.radians(45)))
-    assert (askew.v, askew.w, askew.outcome) == (0.0, 0.0, None)
-    assert tick("align", Pose2D(4.0, 5.0, math.radians(45))).w > 0.0  # at the control point: room to turn
-
-
 def test_align_ends_only_once_the_turn_has_settled():
     assert tick("align", Pose2D(4.0, 5.0, NORTH)).outcome == "aligned"
     turning = tick("align", Pose2D(4.0, 5.0, NORTH + math.radians(0.3)), measured_w=0.1)

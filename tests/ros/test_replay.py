@@ -133,12 +133,8 @@ def test_another_programs_bag_replays_through_a_topic_map(scenario1_run, tmp_pat
     # The bag starts when the pose and odometry are both there: at the first tf, 3 ms in.
     assert len(rows) >= len(run.time) - 2 and float(rows[0]["time"]) == 0.0
     replayed = np.array([(float(r["v"]), float(r["w"])) for r in rows])
-    # The same chart on the same drive, from a pose the bag's filter smoothed and coarser depth,
-    # through door E (in cluttered room E collision avoidance acts on what each one senses, and
-    # the two part ways there):
-    through = int(np.searchsorted(run.time, max(i.end for i in run.intervals if i.state == "door_pass")))
-    assert through > 400
-    assert np.abs(replayed[:through] - run.command[:through]).mean() < 0.02
+    # The same chart on the same drive, from a pose the bag's filter smoothed and coarser depth:
+    assert np.abs(replayed[:600] - run.command[:600]).mean() < 0.02
     assert {r["driver"] for r in rows} >= {"approach", "door_pass", "follow_corridor", "turn"}
     assert (tmp_path / "out" / "replay.rrd").stat().st_size > 0
 

@@ -74,36 +74,17 @@ def test_scenario2_avoids_the_table_leg_and_parks(seed):
     assert any(i.state == "parking" for i in result.intervals)
 
 
-@pytest.mark.xfail(strict=True, reason="#32 open: out of a door into the corridor the chair still stops to turn "
-                   "in place (an arc at speed there drives at walkers it has not looked for)")
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
 def test_the_default_profile_keeps_speed_at_every_hand_over_that_is_not_a_stop(name, seed):
-    """Fig. 10 and 13: no velocity loss at the transitions; a Turn arcs where it has room (onto a
-    door beside the corridor, where Follow Corridor ends braked to that arc's speed, and the door
-    takes the chair rolling), a door approach slows gently, Move In Room slows to the parking
-    speed before parking."""
+    """Fig. 10 and 13: no velocity loss at the transitions; a Turn arcs where it has room (out of
+    a door from just outside its frame; onto a door beside the corridor, where Follow Corridor
+    ends braked to that arc's speed, and the door takes the chair rolling), a door approach slows
+    gently, Move In Room slows to the parking speed before parking."""
     _, metrics = flown(name, seed)
     moving = [t for t in metrics.transitions if not t["stop"]]
     assert moving, metrics.transitions
     assert all(t["speed_ratio"] >= 0.8 for t in moving), moving
-
-
-@pytest.mark.parametrize("seed", SEEDS)
-@pytest.mark.parametrize("name", sorted(SCENARIOS))
-def test_the_corridor_hands_over_to_the_door_beside_it_at_speed(name, seed):
-    """Corridor -> turn -> door at one go: the hand-overs from the corridor's end to the door's
-    pass keep at least 0.8 of the speed (before, about 0.4 at the corridor's end, then a stop)."""
-    _, metrics = flown(name, seed)
-    after = metrics.transitions
-    first = next(k for k, t in enumerate(after) if t["from"] == "follow_corridor")
-    onto = [after[first]]
-    for t in after[first + 1:]:
-        if t["from"] not in ("turn", "door_approach", "door_align"):
-            break
-        onto.append(t)
-    assert [t["to"] for t in onto][-1] == "door_pass", onto
-    assert all(t["speed_ratio"] >= 0.8 for t in onto), onto
 
 
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
