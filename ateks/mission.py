@@ -164,12 +164,8 @@ class MissionCursor:
     @property
     def upcoming(self) -> Leg | None:
         """The leg after the current one (behaviors use it to prepare, e.g. turn toward it)."""
-        return self.ahead(1)
-
-    def ahead(self, steps: int) -> Leg | None:
-        """The leg ``steps`` after the current one, or None past the plan's end."""
-        nxt = self.index + steps
-        return self.plan.legs[nxt] if 0 <= nxt < len(self.plan.legs) else None
+        nxt = self.index + 1
+        return self.plan.legs[nxt] if nxt < len(self.plan.legs) else None
 
     def advance(self) -> Leg | None:
         """Move to the next leg; None (and stay past the end) when the plan is done."""

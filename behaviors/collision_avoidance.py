@@ -33,7 +33,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.behaviors.navigation import in_openings, leg_perception, limit, walls_near
+from ateks.behaviors.navigation import leg_perception, limit
 from ateks.geometry import Pose2D, footprint_circle_gap
 from ateks.mission import DEFAULT_MIN_DISTANCE
 from ateks.perception import (
@@ -113,6 +113,7 @@ class CollisionAvoidance(Behavior):
         self.pinned = False  # reversing was blocked with nobody about: no going back to it
         self.stuck_since: float | None = None  # no escape motion, nobody to wait for, since
         self.last_speed: tuple[float, float] | None = None
+        self.plan_walls: np.ndarray | None = None
 
     def _min_distance(self) -> float:
         leg = self.context.leg
@@ -236,13 +237,16 @@ class CollisionAvoidance(Behavior):
 
     def _walls_near(self, pose: Pose2D, reach: float) -> np.ndarray:
         """The plan's wall points within ``reach`` of the chair's centre, in its frame."""
-        return walls_near(self.context.plan, pose, reach)
+        walls = self._plan_walls()
+        return pose.to_local(walls[np.hypot(*(walls - (pose.x, pose.y)).T) < reach]) if len(walls) else walls
 
     def _plan_walls(self) -> np.ndarray:
         """The plan's wall outlines as points (world frame), their door openings left out (the
         plan draws walls across them): where a sonar hears something known to be static."""
-        plan = self.context.plan
-        return plan.solid_walls if plan is not None else np.zeros((0, 2))
+        if self.plan_walls is None:
+            plan = self.context.plan
+            self.plan_walls = plan.solid_wall_points() if plan is not None else np.zeros((0, 2))
+        return self.plan_walls
 
     def _sweep_at_people(self, observation: Observation, people: np.ndarray, perception) -> float:
         """Least gap to someone walking or lost from view of the footprint swept along the
@@ -257,11 +261,8 @@ class CollisionAvoidance(Behavior):
         perception = leg_perception(self.context)
         percept = observation.perceive(perception)
         # Remembered echoes keep a thin obstacle that every sensor has lost sight of; in a doorway
-        # leg they would be the jambs, placed on the cones' axes, inside the opening, and so are
-        # those in any door's opening.
+        # leg they would be the jambs, placed on the cones' axes, inside the opening.
         echoes = observation.echoes if not self._in_doorway() else np.zeros((0, 2))
-        if len(echoes):
-            echoes = echoes[~in_openings(self.context.plan, observation.pose.to_parent(echoes))]
         # Where someone walking will be stops a chair that moves in time; one that stands only
         # answers for where they are (walking into it is their contact, not the chair's).
         standing = self.params.mode == "watch" and self._standing(observation)

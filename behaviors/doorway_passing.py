@@ -5,10 +5,8 @@ normal; perception reads only up to dmax-dp. Each phase is a control law, and th
 (``statecharts/ateks.yaml``) says what follows it, so a user can time a phase out or route a
 recovery in YAML:
 
-- ``approach``: potential fields to the near control point, outside the frame -> ``at_control_point``
-  (at once for a chair rolling on the axis, facing through: a Turn's arc onto it).
-- ``align``: turn in place there to face the opening's centre -> ``aligned`` (a chair that
-  arrives rolling, off a Turn's arc onto the axis, within ``rolling_align_deg`` of facing it: at once).
+- ``approach``: potential fields to the near control point, outside the frame -> ``at_control_point``.
+- ``align``: turn in place there to face the opening's centre -> ``aligned``.
 - ``pass``: follow the door axis, never rotating in place; the jambs are measured from sensing
   (the Kinect's near field, held in the odometry frame), so an error of the pose estimate does not move
   the line the chair follows -> ``doorway_passing_accomplished`` once the rear clears the door;
@@ -73,8 +71,6 @@ class DoorwayParams(BaseModel):
                                     "control point [m/s^2]")
     align_tolerance_deg: float = Field(1.5, gt=0, description="heading error that counts as aligned")
     settle_rate: float = Field(0.04, gt=0, description="turn rate that counts as stopped [rad/s]")
-    rolling_speed: float = Field(0.15, ge=0, description="a chair this fast at the control point (a Turn's arc onto the axis) is aligned within rolling_align_deg, settled or not: the pass steers out the rest [m/s]")
-    rolling_align_deg: float = Field(5.0, gt=0, description="heading error that counts as aligned for a rolling chair [deg]")
     turn_gain: float = Field(1.2, gt=0, description="turn rate per radian while aligning [1/s]")
     align_horizon: float = Field(1.0, gt=0, description="how far ahead the aligning turn is swept [s]")
     align_berth: float = Field(0.1, ge=0, description="the aligning turn's least gap to what no plan wall explains [m]")
@@ -94,7 +90,6 @@ class DoorwayParams(BaseModel):
     sense_until: float = Field(0.25, description="front's distance to the door plane where "
                                "measuring the opening stops [m]")
     rear_clearance: float = Field(0.45, ge=0, description="rear's distance past the door when done [m]")
-    turn_rear_clearance: float = Field(0.15, ge=0, description="the same where a Turn leg follows: it arcs on at the pass speed from there, its sweep counting the jambs [m]")
     back_speed: float = Field(0.15, gt=0, description="reverse speed when backing out [m/s]")
     max_attempts: int = Field(3, ge=1, description="back-outs on one leg before giving up")
     sonar_reliability: dict[str, float] = Field(
@@ -255,7 +250,7 @@ class DoorwayPassing(Behavior):
         pose, door, p = observation.pose, self.door, self.params
         goal = door.near_point()
         distance = pose.distance_to(*goal)
-        if self._at_control_point(pose, p.approach_radius) or self._rolling_on_axis(observation):
+        if self._at_control_point(pose, p.approach_radius):
             return Command(0.0, 0.0, outcome="at_control_point")
         if distance < 1.5:
             self._lateral(observation)
@@ -274,17 +269,6 @@ class DoorwayPassing(Behavior):
         on_axis = door.along(pose) >= -door.offset and abs(door.lateral(pose)) <= radius
         return pose.distance_to(*door.near_point()) <= radius or (on_axis and door.along(pose) < -0.5)
 
-    def _rolling_on_axis(self, observation: Observation) -> bool:
-        """Rolling at ``rolling_speed`` or more on the axis past the control point, facing through
-        within ``rolling_align_deg``, short of the door's centre and with the corners clear of the
-        jambs at that offset and heading: a Turn's arc onto the axis, which may end with the front
-        in the frame's mouth. The pass goes on from here."""
-        pose, door, p = observation.pose, self.door, self.params
-        lateral, heading = door.lateral(pose), door.heading_error(pose)
-        return (observation.measured_v >= p.rolling_speed and -door.offset <= door.along(pose) < 0
-                and abs(lateral) <= p.approach_radius and abs(heading) <= math.radians(p.rolling_align_deg)
-                and self._corner_gap(lateral, heading) >= p.jamb_margin)  # fmt: skip
-
     def _arrival_cap(self, observation: Observation) -> float:
         """``approach_speed``, reached gently from the speed the chair arrived at: a hand-over
         from a faster leg keeps its speed (the paper's Fig. 10: no velocity loss at a transition)."""
@@ -296,7 +280,7 @@ class DoorwayPassing(Behavior):
     # align -------------------------------------------------------------------------------------
     def _align(self, observation: Observation) -> Command:
         pose, p = observation.pose, self.params
-        if not (self._at_control_point(pose, p.reapproach_radius) or self._rolling_on_axis(observation)):
+        if not self._at_control_point(pose, p.reapproach_radius):
             # Moved well off it (collision avoidance backed the chair away): faced from there,
             # the opening is met askew, its jambs within reach of a front corner. Approach it
             # again (from just off it, the approach drove at the wall beside the door instead,
@@ -307,9 +291,8 @@ class DoorwayPassing(Behavior):
         # Face the opening's centre: driving straight at it takes the offset out by the plane.
         wanted = -math.atan2(lateral, max(-self.door.along(pose), 0.3))
         error = float(wrap_angle(self.door.heading_error(pose) - wanted))
-        rolling = observation.measured_v >= p.rolling_speed and abs(error) <= math.radians(p.rolling_align_deg)
-        if rolling or (abs(error) <= math.radians(p.align_tolerance_deg)
-                       and abs(observation.measured_w) <= p.settle_rate):  # fmt: skip
+        if (abs(error) <= math.radians(p.align_tolerance_deg)
+                and abs(observation.measured_w) <= p.settle_rate):  # fmt: skip
             return Command(0.0, 0.0, outcome="aligned")
         rate = -p.turn_gain * error
         rate = math.copysign(max(abs(rate), 0.05), rate) if abs(error) > math.radians(0.5) else 0.0
@@ -340,7 +323,7 @@ class DoorwayPassing(Behavior):
         pose, door, p = observation.pose, self.door, self.params
         along = door.along(pose)
         half_l = self.perception.footprint_length / 2
-        if along - half_l >= self._rear_clearance():
+        if along - half_l >= p.rear_clearance:
             return Command(0.0, 0.0, outcome="doorway_passing_accomplished")
         lateral = self._offset_now(observation)
         heading = door.heading_error(pose)
@@ -360,15 +343,6 @@ class DoorwayPassing(Behavior):
         wanted = -self._correction(lateral, front_to_plane)
         w = p.heading_gain * (wanted - heading)
         return Command(*limit(p.pass_speed, w, self.perception))
-
-    def _rear_clearance(self) -> float:
-        """How far past the door the rear is when the pass is done: a Turn that follows arcs at
-        speed from just outside the frame (a spin there is swept against the jambs: it drives
-        on before it spins)."""
-        upcoming = self.context.mission.upcoming
-        if upcoming is not None and upcoming.kind == "turn":
-            return min(self.params.turn_rear_clearance, self.params.rear_clearance)
-        return self.params.rear_clearance
 
     def _offset_now(self, observation: Observation) -> float:
         """The offset from the opening's centre: the side sonars' where they hear both jambs

@@ -15,9 +15,7 @@ zero. While someone sensed ahead walks toward the chair (``Observation.movers``)
 to the right, leaving the leg's safety distance and ``keep_right`` more to the wall, for ``keep_right_for`` seconds after it last saw them: people pass on the right. Something in the chair's path slows it down; something off the plan's walls
 within ``stand_gap`` ahead in its lane stops it for up to ``stand_for`` seconds (someone in the
 corridor gets past a chair that stands); the safety region handles the rest. Ends with
-``follow_corridor_accomplished`` within eps of the end, or, where the plan goes on with a Turn
-and a door beside the corridor (``arc_onto_door``), where the Turn's quarter arc onto the door's
-axis begins, braked to that arc's speed.
+``follow_corridor_accomplished`` within eps of the end.
 """
 
 from __future__ import annotations
@@ -28,14 +26,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.behaviors.navigation import (
-    DOOR_ARC_LATE,
-    arc_onto_door,
-    leg_perception,
-    limit,
-    require_leg,
-    require_plan,
-)
+from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
 from ateks.mission import corridor_end
 from ateks.perception.movers import MoverParams, near_segments
 
@@ -78,9 +69,6 @@ class CorridorParams(BaseModel):
     stand_for: float = Field(
         10.0, ge=0, description="how long it stands for something in its lane to move away before it drives on as without [s]"
     )
-    door_arc_braking: float = Field(
-        0.3, gt=0, description="deceleration to the speed of the arc onto the door a Turn then makes [m/s^2]"
-    )
 
 
 class FollowCorridor(Behavior):
@@ -117,12 +105,7 @@ class FollowCorridor(Behavior):
         pose, p = observation.pose, self.params
         rx, ry = pose.x - self.start_point[0], pose.y - self.start_point[1]
         along = rx * self.ux + ry * self.uy
-        mission = self.context.mission
-        arc = arc_onto_door(self.context.plan, (mission.upcoming, mission.ahead(2)), pose)
-        # Where a Turn and a door beside the corridor follow, the leg ends where the Turn's arc
-        # onto the door's axis begins, at that arc's speed: corridor, turn and door at one go.
-        done = along >= self.length - self.perception.epsilon or \
-            (arc is not None and -DOOR_ARC_LATE <= arc.to_start <= 0)  # fmt: skip
+        done = along >= self.length - self.perception.epsilon
         fx, fy = self._carrot(observation, along)
         bearing = math.atan2(fy, fx)
         if abs(bearing) > math.radians(p.heading_gate_deg):
@@ -131,10 +114,6 @@ class FollowCorridor(Behavior):
             v, w = 0.0, 0.0
         else:
             v = self.perception.v_max * self._slowdown(observation)
-            if arc is not None:  # braked to the arc's speed where the leg ends, for either reason
-                arc_speed = arc.radius * self.perception.w_max
-                left = min(arc.to_start, self.length - self.perception.epsilon - along)
-                v = min(v, math.sqrt(arc_speed**2 + 2 * p.door_arc_braking * max(left, 0.0)))
             w = 2.0 * v * fy / (fx * fx + fy * fy)
             if abs(w) < p.dead_band:
                 w = 0.0

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,77 +32,6 @@ def require_leg(context: BehaviorContext) -> Leg:
     if context.leg is None:
         raise ValueError(f"state {context.state!r} runs before Decide picked a mission leg")
     return context.leg
-
-
-def walls_near(plan: BuildingPlan | None, pose: Pose2D, reach: float) -> np.ndarray:
-    """The plan's solid walls within ``reach`` of the chair's centre, in its frame: what is there
-    whether sensed or not (the jambs behind a chair that has just come through a door)."""
-    if plan is None or not len(plan.solid_walls):
-        return np.zeros((0, 2))
-    walls = plan.solid_walls
-    return pose.to_local(walls[np.hypot(*(walls - (pose.x, pose.y)).T) < reach])
-
-
-#: A quarter arc from a corridor onto a door's axis ends this far short of the door's line, on
-#: the axis, facing through (Doorway Passing's approach counts the axis from 0.5 m short) [m].
-DOOR_ARC_SHORT = 0.65
-#: The tightest such arc; tighter, the chair turns in place as before [m].
-DOOR_ARC_MIN_RADIUS = 0.35
-#: A leg ends for the arc while the chair is at most this far past where it begins [m].
-DOOR_ARC_LATE = 0.1
-#: The chair's heading may be this far off square to the door's axis for the arc [deg].
-DOOR_ARC_SQUARE_DEG = 20.0
-
-
-@dataclass(frozen=True)
-class DoorArc:
-    """A quarter arc of ``radius`` from the chair's line of travel onto a door's axis: it begins
-    ``to_start`` metres ahead (negative: passed) and ends facing ``heading`` through the door."""
-
-    radius: float
-    to_start: float
-    heading: float
-
-
-def arc_onto_door(plan: BuildingPlan, legs: tuple[Leg | None, Leg | None], pose: Pose2D) -> DoorArc | None:
-    """The arc onto the door of ``legs`` (a Turn, then a Doorway Passing through a door of the
-    plan's, with no control points of its own) where the door is beside the chair's way ahead:
-    its axis across the heading (``DOOR_ARC_SQUARE_DEG``), its centre ahead, and room for a radius
-    of at least ``DOOR_ARC_MIN_RADIUS`` before ``DOOR_ARC_SHORT``. None elsewhere: the Turn then
-    faces the door's near control point, as the paper's Fig. 10 does."""
-    turn, door_leg = legs
-    if (turn is None or turn.kind != "turn" or turn.heading_deg is not None or turn.turn_by_deg is not None
-            or door_leg is None or door_leg.kind != "doorway_passing" or door_leg.door is None
-            or door_leg.control_points):  # fmt: skip
-        return None
-    door = plan.doors[door_leg.door]
-    to_centre = np.asarray(door.center, float) - (pose.x, pose.y)
-    across = float(to_centre @ door.normal)
-    axis = np.sign(across) * np.asarray(door.normal, float)
-    heading = np.array([math.cos(pose.theta), math.sin(pose.theta)])
-    radius = abs(across) - DOOR_ARC_SHORT
-    ahead = float(to_centre @ heading)
-    if abs(float(heading @ axis)) > math.sin(math.radians(DOOR_ARC_SQUARE_DEG)) or ahead <= 0 \
-            or radius < DOOR_ARC_MIN_RADIUS:  # fmt: skip
-        return None
-    return DoorArc(radius, ahead - radius, math.atan2(axis[1], axis[0]))
-
-
-#: How far either side of a door's line its opening reaches: a wall's half thickness, and the
-#: sonar's range error on an echo off a jamb's corner [m].
-OPENING_DEPTH = 0.3
-
-
-def in_openings(plan: BuildingPlan | None, points: np.ndarray) -> np.ndarray:
-    """Which of ``points`` (world frame) lie in a door's opening, between its jambs: where a
-    remembered sonar echo is the jamb beside the opening, placed on its cone's axis."""
-    inside = np.zeros(len(points), bool)
-    for door in plan.doors.values() if plan is not None else ():
-        relative = points - door.center
-        across = np.abs(relative @ np.asarray(door.normal, float))
-        along = np.abs(relative @ np.array([-door.normal[1], door.normal[0]], float))
-        inside |= (across < OPENING_DEPTH) & (along < door.width / 2)
-    return inside
 
 
 def bearing_to(pose: Pose2D, point: Point) -> float:

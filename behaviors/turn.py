@@ -3,16 +3,11 @@
 A chair that arrives moving keeps moving: it turns on an arc at its speed (Fig. 10's heading
 adjusted toward the next goal at a constant w, with no stop before the door) where the footprint
 swept along the arc stays ``arc_clearance`` from everything sensed and the arc leaves the goal
-reachable; it ends with ``turn_accomplished`` once the heading is within the tolerance. Before a
-door beside a corridor (``arc_onto_door``: Follow Corridor has ended where that arc begins) the
-arc is a quarter circle onto the door's axis, facing through it, so Doorway Passing finds the
-chair on its axis and aligned, rolling. Otherwise
+reachable; it ends with ``turn_accomplished`` once the heading is within the tolerance. Otherwise
 it turns in place and ends once the heading is within the tolerance and the chair has stopped
 rotating. The rate is proportional to the remaining angle, never above wmax. Where the swept
 footprint would touch something, it manoeuvres (arcs and creeps, forward and back, found by a
-small search) until the rest of the turn can be spun. Arcs, spins and manoeuvres are swept
-against the plan's walls near the chair as well as what it senses: a turn that follows a door
-begins with the rear just out of the frame, beside jambs no sensor sees.
+small search) until the rest of the turn can be spun.
 """
 
 from __future__ import annotations
@@ -23,20 +18,10 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.behaviors.navigation import (
-    DOOR_ARC_LATE,
-    DoorArc,
-    arc_onto_door,
-    bearing_to,
-    in_openings,
-    leg_perception,
-    limit,
-    require_plan,
-    walls_near,
-)
+from ateks.behaviors.navigation import bearing_to, leg_perception, limit, require_plan
 from ateks.geometry import wrap_angle
 from ateks.mission import Leg, leg_goal
-from ateks.perception import points_after, sonar_cone_points, swept_clearances
+from ateks.perception import points_after, swept_clearances
 
 
 class TurnParams(BaseModel):
@@ -58,9 +43,6 @@ class TurnParams(BaseModel):
     arc: bool = Field(True, description="turn on an arc where a moving chair has room (False: in place)")
     arc_min_speed: float = Field(0.1, ge=0, description="slowest arrival that turns on an arc [m/s]")
     arc_clearance: float = Field(0.08, ge=0, description="swept footprint's least gap on an arc [m]")
-    door_arc_gain: float = Field(4.0, gt=0, description="turn rate per radian of error on the arc onto a door's axis: wmax to the last few degrees, so the arc ends on the axis [1/s]")
-    door_arc_lag: float = Field(0.25, ge=0, description="how long the chair's turn rate takes to follow a command: the arc onto a door eases off that early [s]")
-    wall_reach: float = Field(2.0, gt=0, description="plan walls within this of the chair's centre are swept against [m]")
 
 
 class Turn(Behavior):
@@ -80,7 +62,6 @@ class Turn(Behavior):
         self.arcing: bool | None = None  # decided at the first step, from the arrival speed
         self.speed = 0.0
         self.arc_speed: float | None = None  # the speed of the arc once begun
-        self.onto_door: DoorArc | None = None  # the quarter arc onto the next door's axis
 
     def _target(self, observation: Observation) -> float:
         leg = self.context.leg
@@ -98,15 +79,11 @@ class Turn(Behavior):
         if self.arcing is None:
             self.speed = min(observation.measured_v, self.limits.v_max)
             self.arcing = self.params.arc and self.speed >= self.params.arc_min_speed
-            arc = arc_onto_door(require_plan(self.context), (self.context.leg, self.context.mission.upcoming),
-                                observation.pose)  # fmt: skip
-            if self.arcing and arc is not None and abs(arc.to_start) <= DOOR_ARC_LATE:
-                self.onto_door = arc
         if self.arcing:
             command = self._arc(observation)
             if command is not None:
                 return command
-            self.arcing, self.target, self.onto_door = False, None, None  # no room: the rest in place
+            self.arcing, self.target = False, None  # no room: the rest of the turn in place
         if self.target is None:
             self.target = self._target(observation)
         error = float(wrap_angle(self.target - observation.pose.theta))
@@ -133,39 +110,26 @@ class Turn(Behavior):
         re-reads the goal's bearing each tick (it moves as the chair does) and slows the arc,
         never below ``arc_min_speed``, until its turning circle leaves the goal outside it."""
         p, pose = self.params, observation.pose
-        upcoming = self._faced_leg() if self.onto_door is None else None
-        if self.onto_door is not None:
-            self.target = self.onto_door.heading  # onto the door's axis, facing through it
-        elif self.target is None or upcoming is not None:
+        upcoming = self._faced_leg()
+        if self.target is None or upcoming is not None:
             self.target = self._target(observation)
         error = float(wrap_angle(self.target - pose.theta))
-        gain = p.gain
-        if self.onto_door is not None:
-            # Into a door's mouth the chair must not swing on after the arc: it is judged by the
-            # heading it will settle at once its turn rate has followed the command.
-            error -= observation.measured_w * p.door_arc_lag
-            gain = p.door_arc_gain
         if abs(error) <= math.radians(p.tolerance_deg):
-            speed = self.speed if self.arc_speed is None else self.arc_speed
-            return Command(*limit(speed, 0.0, self.limits), outcome="turn_accomplished")
-        w = math.copysign(min(self.limits.w_max, gain * abs(error)), error)
+            return Command(*limit(self.speed, 0.0, self.limits), outcome="turn_accomplished")
+        w = math.copysign(min(self.limits.w_max, p.gain * abs(error)), error)
         v = self.speed
-        if self.onto_door is not None:  # the arc's radius ends it on the axis
-            v = min(v, self.onto_door.radius * self.limits.w_max)
         if upcoming is not None:
             goal = pose.to_local(np.array([leg_goal(require_plan(self.context), upcoming, pose)]))[0]
             lateral = abs(float(goal[1]))
             if lateral > 1e-6:  # the circle through the goal tangent to the heading: r = d^2 / 2|y|
                 v = min(v, 0.8 * self.limits.w_max * float(goal @ goal) / (2 * lateral))
-        points = self._obstacles(observation)
+        points = observation.sensed_points(self.limits)
         sweep = max(abs(error) / self.limits.w_max, 0.2)  # the rest of the arc
         # Begun, an arc goes on while it keeps the leg's own safety gap: the swept footprint's
         # least gap falls as the arc closes in on the wall it turns along.
         needed = p.arc_clearance
         if self.arc_speed is not None and self.context.leg is not None:
             needed = min(needed, self.context.leg.safety_distance + 0.02)
-        if self.onto_door is not None:  # it ends in the door's mouth: the door leg's gap to the jambs
-            needed = min(needed, self.context.mission.upcoming.safety_distance + 0.02)
         speeds = (v, 0.8 * v) if self.arc_speed is None else (min(v, self.arc_speed),)
         for speed in speeds:  # a tighter arc a little slower, where the wide one has no room
             if speed >= p.arc_min_speed and swept_clearances(
@@ -181,7 +145,7 @@ class Turn(Behavior):
         arcs and creeps, forward and back, after which the rest of the turn can be spun (else of
         the series that turns most); a motion once begun is kept while it stays clear."""
         p = self.params
-        points = self._obstacles(observation)
+        points = observation.sensed_points(self.limits)
         if self._clear(points, [(v, w)], p.horizon)[0]:
             self.move = None
             return v, w
@@ -191,20 +155,6 @@ class Turn(Behavior):
         self.move = self._manoeuvre(points, error)
         self.move_until = observation.time + p.horizon
         return self.move if self.move is not None else (0.0, 0.0)
-
-    def _obstacles(self, observation: Observation) -> np.ndarray:
-        """What the turn's sweeps keep clear of: everything sensed, and the plan's walls near.
-        A remembered echo in a door's opening is the jamb beside it, heard at the cone's edge
-        and placed on its axis (the plan has the jamb): an arc onto that door would end on it."""
-        plan, pose = self.context.plan, observation.pose
-        echoes = observation.echoes
-        if len(echoes):
-            echoes = echoes[~in_openings(plan, pose.to_parent(echoes))]
-        near = observation.percepts.get(self.limits).near_points
-        cones = sonar_cone_points(observation.readings.sonar, observation.percepts.sonar_mounts,
-                                  self.limits.sonar_cone_deg)  # fmt: skip
-        return np.concatenate((observation.remembered, near, cones, echoes,
-                               walls_near(plan, pose, self.params.wall_reach)))  # fmt: skip
 
     def _manoeuvre(self, points: np.ndarray, error: float) -> tuple[float, float] | None:
         """A breadth-first search over series of up to ``manoeuvre_depth`` motions of ``horizon``

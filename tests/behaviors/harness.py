@@ -112,10 +112,9 @@ def observation_at(pose: Pose2D, *, time: float = 0.0, cloud: np.ndarray | None 
                        audible=np.full(len(held), audible))  # fmt: skip
 
 
-def started(behavior: Behavior, leg: Leg, state: str = "s", then: tuple[Leg, ...] = ()) -> Behavior:
-    """``behavior`` started on ``leg`` of a mission in teknopark (``then``: the legs after it),
-    for stepping it by hand."""
-    cursor = MissionCursor(MissionPlan(legs=[leg, *then]), index=0)
+def started(behavior: Behavior, leg: Leg, state: str = "s") -> Behavior:
+    """``behavior`` started on a one-leg mission in teknopark, for stepping it by hand."""
+    cursor = MissionCursor(MissionPlan(legs=[leg]), index=0)
     behavior.start(BehaviorContext(state=state, start_time=0.0, mission=cursor, plan=TEKNOPARK_PLAN,
                                    sonar_names=tuple(m.name for m in SONAR.mounts)))  # fmt: skip
     return behavior

@@ -85,34 +85,17 @@ def test_a_chair_arriving_on_the_move_turns_on_an_arc_where_it_has_room_and_in_p
     from tests.behaviors.harness import observation_at, started
 
     leg = Leg(kind="turn", turn_by_deg=90)
-    room_a = Pose2D(3.0, 3.0, 0.0)  # teknopark's room A, metres from any wall
     arcing = started(Turn(TurnParams()), leg)
-    command = arcing.step(observation_at(room_a, measured_v=0.3))
+    command = arcing.step(observation_at(Pose2D(), measured_v=0.3))
     assert command.v == pytest.approx(0.3) and command.w == pytest.approx(0.4) and command.outcome is None
     xs = np.linspace(-1.0, 1.5, 126)
     wall = np.column_stack((xs, np.full(126, 0.9)))  # clear of a spin (0.64 m), not of the arc
     boxed = started(Turn(TurnParams()), leg)
-    assert boxed.step(observation_at(room_a, measured_v=0.3, remembered=wall)).v == 0.0
+    assert boxed.step(observation_at(Pose2D(), measured_v=0.3, remembered=wall)).v == 0.0
     standing = started(Turn(TurnParams()), leg)
-    assert standing.step(observation_at(room_a, measured_v=0.0)).v == 0.0
+    assert standing.step(observation_at(Pose2D(), measured_v=0.0)).v == 0.0
     in_place = started(Turn(TurnParams(arc=False)), leg)
-    assert in_place.step(observation_at(room_a, measured_v=0.3)).v == 0.0
-
-
-def test_an_arc_out_of_a_door_is_swept_against_the_plans_walls_that_nothing_senses():
-    """Out of door-a into teknopark's 2.2 m corridor, facing north at 0.25 m/s, nothing sensed:
-    with the rear just out of the frame (y 6.7) the arc east at full speed keeps clear of the
-    far wall; half a metre on (y 7.2) every arc would swing the outer front corner into it, so
-    the turn is made in place."""
-    from ateks.behaviors.turn import Turn, TurnParams
-    from ateks.mission import Leg
-    from tests.behaviors.harness import observation_at, started
-
-    east = Leg(kind="turn", heading_deg=0)
-    out_of_the_frame = started(Turn(TurnParams()), east).step(observation_at(Pose2D(4.0, 6.7, math.pi / 2), measured_v=0.25))
-    assert out_of_the_frame.v == pytest.approx(0.25) and out_of_the_frame.w == pytest.approx(-0.4)
-    by_the_far_wall = started(Turn(TurnParams()), east).step(observation_at(Pose2D(4.0, 7.2, math.pi / 2), measured_v=0.25))
-    assert by_the_far_wall.v == 0.0 and by_the_far_wall.w == pytest.approx(-0.4)
+    assert in_place.step(observation_at(Pose2D(), measured_v=0.3)).v == 0.0
 
 
 def test_an_arc_ends_the_turn_still_moving_once_the_heading_is_within_the_tolerance():
