@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -125,6 +126,12 @@ class BuildingPlan:
         for wall in self.walls:
             chunks += [segment_points(a, b, spacing) for a, b in wall.outline()]
         return np.vstack(chunks) if chunks else np.zeros((0, 2))
+
+    @cached_property
+    def solid_walls(self) -> np.ndarray:
+        """``solid_wall_points`` at their default spacing, computed once per plan: the safety
+        layer and Doorway Passing read them every tick, on every leg."""
+        return self.solid_wall_points()
 
     def solid_wall_points(self, spacing: float = 0.05) -> np.ndarray:
         """``wall_points`` without those in a door's opening (the plan draws walls across it):

@@ -113,7 +113,6 @@ class CollisionAvoidance(Behavior):
         self.pinned = False  # reversing was blocked with nobody about: no going back to it
         self.stuck_since: float | None = None  # no escape motion, nobody to wait for, since
         self.last_speed: tuple[float, float] | None = None
-        self.plan_walls: np.ndarray | None = None
 
     def _min_distance(self) -> float:
         leg = self.context.leg
@@ -243,10 +242,8 @@ class CollisionAvoidance(Behavior):
     def _plan_walls(self) -> np.ndarray:
         """The plan's wall outlines as points (world frame), their door openings left out (the
         plan draws walls across them): where a sonar hears something known to be static."""
-        if self.plan_walls is None:
-            plan = self.context.plan
-            self.plan_walls = plan.solid_wall_points() if plan is not None else np.zeros((0, 2))
-        return self.plan_walls
+        plan = self.context.plan
+        return plan.solid_walls if plan is not None else np.zeros((0, 2))
 
     def _sweep_at_people(self, observation: Observation, people: np.ndarray, perception) -> float:
         """Least gap to someone walking or lost from view of the footprint swept along the

@@ -183,7 +183,6 @@ class DoorwayPassing(Behavior):
         self.blocked_since: float | None = None
         self.arrival: tuple[float, float] | None = None  # (time, measured speed) at the first step
         self.tight_ticks = 0
-        self.walls: np.ndarray | None = None
         names = context.sonar_names
         self.side_pairs = [(names.index(a), names.index(b)) for a, b in SIDE_PAIRS
                            if a in names and b in names]  # fmt: skip
@@ -305,10 +304,8 @@ class DoorwayPassing(Behavior):
         """The turn on the spot, swept for ``align_horizon`` seconds against everything sensed,
         comes nearer the plan's walls than the leg's minimum or nearer anything else than
         ``align_berth`` (``berth_margin``): a corner swings wide of the sides the sensors watch."""
-        if self.walls is None:
-            self.walls = self.context.plan.solid_wall_points()
         p, pose = self.params, observation.pose
-        return berth_margin(observation.sensed_points(self.perception), pose.to_local(self.walls), turn,
+        return berth_margin(observation.sensed_points(self.perception), pose.to_local(self.context.plan.solid_walls), turn,
                            p.align_horizon, self.perception, self.context.leg.safety_distance, p.align_berth) < 0  # fmt: skip
 
     # pass --------------------------------------------------------------------------------------
