@@ -27,8 +27,11 @@ def test_the_json_lists_every_installed_behavior_with_every_parameter():
     for name, cls in registry().items():
         parameters = entries[name]["parameters"]
         assert [p["name"] for p in parameters] == list(cls.Params.model_fields)
+        defaults = cls.Params.model_construct()  # a required param (a model file) has none
         for item in parameters:
-            assert item["default"] == json.loads(json.dumps(getattr(cls.Params(), item["name"]), default=str))
+            assert item["required"] == cls.Params.model_fields[item["name"]].is_required()
+            if not item["required"]:
+                assert item["default"] == json.loads(json.dumps(getattr(defaults, item["name"]), default=str))
     turn = {p["name"]: p for p in entries["turn"]["parameters"]}
     assert turn["tolerance_deg"]["type"] == "number" and turn["tolerance_deg"]["bounds"] == "> 0"
     assert turn["manoeuvre_depth"]["type"] == "integer" and turn["manoeuvre_depth"]["bounds"] == ">= 1"
@@ -36,6 +39,8 @@ def test_the_json_lists_every_installed_behavior_with_every_parameter():
     assert entries["collision_avoidance"]["outcomes"] == ["collision_imminent", "path_clear", "escape_failed"]
     assert entries["collision_avoidance"]["priority"] == 100
     assert entries["doorway_passing"]["leg_needs"] == ["door"]
+    model = {p["name"]: p for p in entries["learned_policy"]["parameters"]}["model"]
+    assert model["required"] and model["default"] is None
     mode = {p["name"]: p for p in entries["collision_avoidance"]["parameters"]}["mode"]
     assert mode["type"] == "one of watch, avoid, escape"
 

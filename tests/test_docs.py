@@ -17,6 +17,8 @@ BOUNDS = {Gt: ("> {}", "gt"), Ge: (">= {}", "ge"), Lt: ("< {}", "lt"), Le: ("<= 
 
 
 def default_text(field) -> str:
+    if field.is_required():
+        return "`required`"
     value = field.default if field.default_factory is None else field.default_factory()
     return f"`{value}`"
 
@@ -53,12 +55,12 @@ def test_behavior_params_are_read_only_as_documented(name):
     would change the next entry's behavior too."""
     from pydantic import ValidationError
 
-    params = registry()[name].Params()
+    params = registry()[name].Params.model_construct()  # required params (a model file) unset
     key = next(iter(registry()[name].Params.model_fields), None)
     if key is None:
         return
     with pytest.raises(ValidationError, match="frozen"):
-        setattr(params, key, getattr(params, key))
+        setattr(params, key, getattr(params, key, None))
 
 
 CHARTS = (REPO_ROOT / "docs" / "charts.md").read_text()

@@ -358,9 +358,12 @@ def check_behaviors(
     nodes: dict[str, StateNode], registry: Mapping[str, type[Behavior]], problems: Problems,
     params_errors: list[tuple[Loc, ValidationError, type[BaseModel]]],
     broken: Mapping[str, str] | None = None,
+    folder: Path | None = None,
 ) -> dict[str, tuple[type[Behavior], BaseModel]]:  # fmt: skip
     """Resolve each leaf's behavior and params; check outcomes against what it declares.
-    ``broken``: installed plugins that do not load, by name, so their error is the located one."""
+    ``broken``: installed plugins that do not load, by name, so their error is the located one.
+    Params are validated with ``context={"folder": ...}``: the folder of the chart file that
+    writes them (``folder`` for the top chart), for params that name files (a model)."""
     bound: dict[str, tuple[type[Behavior], BaseModel]] = {}
     known = ", ".join(sorted(registry)) or "none installed"
     for node in nodes.values():
@@ -378,8 +381,9 @@ def check_behaviors(
             problems.add((*loc, "behavior"),
                          f"unknown behavior {spec.behavior!r} (known: {known}){did_you_mean}")
             continue
+        written_in = Path(loc[0].doc.file).parent if loc and isinstance(loc[0], Source) else folder
         try:
-            params = cls.Params.model_validate(spec.params)
+            params = cls.Params.model_validate(spec.params, context={"folder": written_in})
         except ValidationError as exc:
             params_errors.append(((*loc, "params"), exc, cls.Params))
             continue

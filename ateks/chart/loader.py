@@ -68,7 +68,7 @@ def check_chart_document(
     check_structure(spec, nodes, problems)
     params_errors: list = []
     broken = broken_plugins() if behaviors is None else None
-    bound = check_behaviors(nodes, known, problems, params_errors, broken)
+    bound = check_behaviors(nodes, known, problems, params_errors, broken, Path(doc.file).parent)
     if not problems.found and not problems.diagnostics:
         check_reachability(spec, nodes, problems)
     diagnostics = [located(doc, loc, msg, key=key, offset=offset)

@@ -68,9 +68,13 @@ def describe(cls: type[Behavior], package: tuple[str, str] = ("", "")) -> dict[s
     parameters = []
     for name, field in cls.Params.model_fields.items():
         prop = schema.get("properties", {}).get(name, {})
-        default = field.default if field.default_factory is None else field.default_factory()
+        if field.is_required():
+            default = None
+        else:
+            default = field.default if field.default_factory is None else field.default_factory()
         parameters.append({"name": name, "type": _type_of(prop), "default": default,
-                           "bounds": _bounds(prop), "description": field.description or ""})  # fmt: skip
+                           "required": field.is_required(), "bounds": _bounds(prop),
+                           "description": field.description or ""})  # fmt: skip
     return {"name": cls.name, "package": package[0], "version": package[1],
             "description": _summary(cls), "outcomes": _outcomes(cls),
             "priority": cls.priority, "leg_needs": list(cls.leg_needs),

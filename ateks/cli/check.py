@@ -92,7 +92,7 @@ def behaviors(
             table = Table("parameter", "type", "default", "valid", "description", box=None,
                           pad_edge=False, padding=(0, 2, 0, 0))  # fmt: skip
             for item in entry["parameters"]:
-                table.add_row(item["name"], item["type"], repr(item["default"]),
+                table.add_row(item["name"], item["type"], "required" if item["required"] else repr(item["default"]),
                               item["bounds"] or "any", item["description"])  # fmt: skip
             out.print(table)
         out.print()
