@@ -15,6 +15,7 @@ nav:
   - Perception: perception.md
   - Simulator: simulator.md
   - People: people.md
+  - Learning: learning.md
   - ROS 2: ros2.md
   - Sweeps: sweeps.md
   - Maps: maps.md

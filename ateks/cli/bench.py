@@ -103,6 +103,56 @@ def bench_nav(
                   lambda o: ("CONTACT" if o.contact else "failed", f"{o.sim_time:.1f} s"))
 
 
+@bench_app.command("learned")
+def bench_learned(
+    model: Annotated[Path, typer.Option("--model", help="ONNX model of a learned policy (ateks.gym)")],
+    leg: Annotated[str, typer.Option("--leg", help="the leg kind it flies")] = "doorway_passing",
+    set_name: Annotated[str, typer.Option("--set", help="office, clutter or shop")] = "office",
+    count: Missions = 20,
+    seed: FirstSeed = 0,
+    pose_noise: PoseNoise = False,
+    kinect: Resolution = None,
+    jobs: Annotated[int | None, typer.Option("--jobs", min=1, help="worker processes")] = None,
+):
+    """Fly COUNT missions of `ateks bench nav` twice, with the learned policy in the leg's state
+    and with the built-in behavior; print both sides' rates and the share of those legs passed."""
+    from ateks.bench.learned import cases, fly, summarise
+    from ateks.bench.nav import NavCase, run_bench
+    from ateks.gym.legs import LEG_KINDS
+    from ateks.gym.onnx_policy import load_policy
+
+    if set_name not in ("office", "clutter", "shop") or leg not in LEG_KINDS:
+        err.print(f"--set takes office, clutter or shop and --leg one of {', '.join(LEG_KINDS)}; "
+                  f"got {set_name!r}, {leg!r}", markup=False)  # fmt: skip
+        raise typer.Exit(EXIT_BAD_INPUT)
+    try:
+        load_policy(model)
+    except ValueError as exc:
+        err.print(f"--model: {exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    nav = [NavCase(set_name, seed + i, pose_noise, parse_resolution(kinect)) for i in range(count)]
+    _fly_missions(cases(nav, model, leg), jobs, lambda c, j, p: run_bench(c, j, p, flyer=fly), summarise,
+                  lambda o: ("CONTACT" if o.contact else "failed",
+                             f"{'learned' if o.case.learned else 'built-in'} {o.sim_time:.1f} s, {o.passed}/{o.legs} legs"))  # fmt: skip
+
+
+@bench_app.command("gym")
+def bench_gym(
+    env_id: Annotated[str, typer.Option("--id", help="a registered ateks.gym id")] = "ateks/Doorway-v0",
+    envs: Annotated[int, typer.Option(min=1, help="environments stepping in subprocesses")] = 8,
+    seconds: Annotated[float, typer.Option(min=1, help="how long to step them")] = 20.0,
+    kinect: Resolution = "160x120",
+):
+    """Environment steps per second of ENVS environments in subprocesses, random actions."""
+    from ateks.bench.gym import bench_gym as run
+    from ateks.gym import ENVIRONMENTS
+
+    if env_id not in ENVIRONMENTS:
+        err.print(f"--id takes one of {', '.join(ENVIRONMENTS)}; got {env_id!r}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    print_figures(run(env_id, envs, seconds, parse_resolution(kinect)))
+
+
 @bench_app.command("people")
 def bench_people(
     set_name: Annotated[str, typer.Option("--set", help="corridor, crowd, office or scenario5")] = "corridor",

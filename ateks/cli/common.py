@@ -139,7 +139,7 @@ def parse_pair(text: str | None, option: str) -> tuple[float, float] | None:
     return low, high
 
 
-def print_figures(figures: dict[str, float]) -> None:
+def print_figures(figures: dict[str, float | str]) -> None:
     """``name: value`` lines, or with ``ateks bench --json`` one JSON object."""
     if VERBOSITY["json"]:
         import json
@@ -147,7 +147,8 @@ def print_figures(figures: dict[str, float]) -> None:
         out.print(json.dumps(figures, indent=2), markup=False)
         return
     for name, value in figures.items():
-        text = str(value) if isinstance(value, int) and not isinstance(value, bool) else f"{value:.4g}"
+        whole = isinstance(value, (int, str)) and not isinstance(value, bool)
+        text = str(value) if whole else f"{value:.4g}"
         out.print(f"{name}: {text}", markup=False)
 
 

@@ -41,12 +41,14 @@ REWARD = {"progress": 1.0, "time": 0.01, "clearance": 0.05, "near": 0.1, "succes
 MAX_SECONDS = {"doorway_passing": 60.0, "follow_corridor": 120.0, "move_in_room": 120.0}
 #: The default world family by leg kind.
 FAMILY = {"doorway_passing": "office", "follow_corridor": "office", "move_in_room": "clutter"}
-#: Starts drawn for an episode before its world is drawn again (a start inside furniture).
-START_TRIES = 5
+#: Starts drawn for an episode before its world is drawn again (a start inside furniture), and
+#: worlds drawn before a reset gives up.
+START_TRIES, WORLD_TRIES = 5, 20
 
 
 class LegEnv(gymnasium.Env):
-    """One leg of ``leg`` kind per episode; see the module's docstring.
+    """One leg of ``leg`` kind per episode; see the module's docstring. ``reset(options=
+    {"world_seed": N})`` flies a leg of the family's world N (its start still drawn by the seed).
 
     ``family`` and ``options`` choose the world generator (``ateks generate`` families and their
     ``key=value`` options), ``kinect`` the depth image's (width, height), ``profile`` the
@@ -94,15 +96,22 @@ class LegEnv(gymnasium.Env):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         self._finish()
-        scenario = None
-        while scenario is None:
-            self.episode = draw_episode(self.leg, self.family, self.options, self.np_random, self.max_seconds + 1.0)
+        world_seed = (options or {}).get("world_seed")
+        scenario, problem = None, None
+        for _ in range(WORLD_TRIES if world_seed is None else 1):
+            self.episode = draw_episode(self.leg, self.family, self.options, self.np_random, self.max_seconds + 1.0,
+                                        world_seed)  # fmt: skip
             for _ in range(START_TRIES):
                 try:
                     scenario = self._load(self.episode)
                     break
-                except InputError:  # the jittered start lies in something: draw another
+                except InputError as error:  # the jittered start lies in something: draw another
+                    problem = error
                     self.episode = with_start(self.episode, self.leg, self.np_random, self.max_seconds + 1.0)
+            if scenario is not None:
+                break
+        else:
+            raise RuntimeError(f"no episode of {WORLD_TRIES} {self.family} worlds loads; the last said: {problem}")
         self._fly(scenario, int(self.np_random.integers(0, 2**31 - 1)))
         message = self._bridge.receive()
         if message.kind != "step":

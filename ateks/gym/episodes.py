@@ -30,7 +30,7 @@ from ateks.sim.obstacles import compile_obstacles
 from ateks.sim.raycast import footprint_distance
 from ateks.sim.world import WorldFile
 
-DOOR_BACK, DOOR_SIDE, DOOR_HEADING = 0.6, 0.25, math.radians(40)
+DOOR_BACK, DOOR_SIDE, DOOR_HEADING = 1.0, 0.35, math.radians(60)
 CORRIDOR_SIDE, CORRIDOR_HEADING = 0.3, math.radians(20)
 ROOM_HEADING = math.radians(45)
 #: The least gap from the start footprint to anything [m], and how many starts are drawn for it.
@@ -49,16 +49,17 @@ class Episode:
 
 
 def draw_episode(kind: str, family: str, options: tuple[str, ...], rng: np.random.Generator,
-                 time_limit: float) -> Episode:  # fmt: skip
-    """An episode of ``kind`` from a world of ``family`` drawn by ``rng``; RuntimeError when 20
-    worlds in a row have no leg of that kind."""
-    for _ in range(20):
-        world_seed = int(rng.integers(0, 2**31 - 1))
-        source = generate_world(family, world_seed, options)
+                 time_limit: float, world_seed: int | None = None) -> Episode:  # fmt: skip
+    """An episode of ``kind`` from a world of ``family`` drawn by ``rng`` (world ``world_seed``
+    when given); RuntimeError when 20 worlds in a row (or that one) have no leg of that kind."""
+    for _ in range(20 if world_seed is None else 1):
+        seed = int(rng.integers(0, 2**31 - 1)) if world_seed is None else world_seed
+        source = generate_world(family, seed, options)
         indices = [i for i, leg in enumerate(source.scenario["mission"]) if leg["kind"] == kind]
         if indices:
-            return with_start(Episode(source, source, world_seed, int(rng.choice(indices))), kind, rng, time_limit)
-    raise RuntimeError(f"20 {family} worlds in a row have no {kind} leg")
+            return with_start(Episode(source, source, seed, int(rng.choice(indices))), kind, rng, time_limit)
+    worlds = f"20 {family} worlds in a row have" if world_seed is None else f"{family} world {world_seed} has"
+    raise RuntimeError(f"{worlds} no {kind} leg")
 
 
 def with_start(episode: Episode, kind: str, rng: np.random.Generator, time_limit: float) -> Episode:

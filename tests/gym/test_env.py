@@ -17,10 +17,12 @@ from ateks.gym.env import REWARD, LegEnv
 
 
 def _toward_goal(obs) -> np.ndarray:
-    """Drive at the next control point ahead, then at the goal."""
+    """Turn toward the near control point until 0.25 m from it, then toward the goal; drive
+    when facing it within 20 degrees."""
     near = obs["points"][0]
-    aim = near if near[0] > 0.3 else obs["goal"]
-    return np.array([0.3, np.clip(1.5 * np.arctan2(aim[1], aim[0]), -0.4, 0.4)], np.float32)
+    aim = near if np.hypot(*near) > 0.25 and near[0] > 0 else obs["goal"]
+    bearing = np.arctan2(aim[1], aim[0])
+    return np.array([0.3 if abs(bearing) < 0.35 else 0.0, np.clip(1.5 * bearing, -0.4, 0.4)], np.float32)
 
 
 @pytest.fixture(scope="module")
@@ -68,7 +70,7 @@ def test_a_seeded_random_policy_episode_is_the_same_episode_again(door_env):
 
 
 def test_driving_at_the_goal_passes_the_door_and_ends_the_episode_with_success(door_env):
-    obs, info = door_env.reset(seed=5)
+    obs, info = door_env.reset(seed=1)
     assert not info["success"]
     total, steps = 0.0, 0
     while True:
@@ -85,15 +87,15 @@ def test_driving_at_the_goal_passes_the_door_and_ends_the_episode_with_success(d
 
 
 def test_progress_is_rewarded_and_standing_still_costs_time(door_env):
-    obs, _ = door_env.reset(seed=5)
+    obs, _ = door_env.reset(seed=1)
     _, standing, *_ = door_env.step(np.zeros(2, np.float32))
     _, standing, *_ = door_env.step(np.zeros(2, np.float32))
     assert standing == pytest.approx(-REWARD["time"], abs=0.02)
     gains = []
-    for _ in range(10):
+    for _ in range(40):
         obs, reward, *_ = door_env.step(_toward_goal(obs))
         gains.append(reward)
-    assert sum(gains[3:]) > 0.1  # 0.3 m/s toward the goal: about 0.03 m a step
+    assert sum(gains) > 0.3  # turned toward the near point, then 0.3 m/s at it: 0.03 m a step
 
 
 def _drive_straight(env, seed: int) -> tuple[list[float], dict, bool, bool]:
@@ -157,3 +159,16 @@ def test_a_bad_leg_or_render_mode_is_refused():
         LegEnv("turn")
     with pytest.raises(ValueError, match="render_mode"):
         LegEnv("doorway_passing", render_mode="human")
+
+
+def test_reset_can_fly_a_given_world_and_says_when_it_has_no_such_leg():
+    env = LegEnv("doorway_passing")
+    _, info = env.reset(seed=3, options={"world_seed": 17})
+    assert info["world_seed"] == 17 and info["scenario"].startswith("office-17-doorway_passing-")
+    env.close()
+    corridor = LegEnv("follow_corridor")
+    with pytest.raises(RuntimeError, match="office world 0 has no follow_corridor leg"):  # two rooms side by side
+        corridor.reset(seed=0, options={"world_seed": 0})
+    corridor.close()
+    with pytest.raises(RuntimeError, match="20 clutter worlds in a row have no doorway_passing leg"):
+        LegEnv("doorway_passing", family="clutter")

@@ -18,6 +18,7 @@ GROUPS: dict[str, str | tuple[str, ...]] = {
     "ros": "ateks/ros/*.py",
     "scenario": "ateks/scenario.py",
     "obstacles": "ateks/sim/obstacles.py",
+    "gym": ("ateks/gym/*.py", "ateks/bench/learned.py", "ateks/bench/gym.py"),
 }
 
 _CHART = ["tests/chart/test_expr.py", "tests/chart/test_language_errors.py",
@@ -57,8 +58,10 @@ TESTS = {
                  "tests/test_scenario_events.py", "tests/test_faults.py", "tests/sim/test_people.py"],
     "obstacles": ["tests/sim/test_obstacles.py", "tests/sim/test_world_files.py",
                   "tests/test_mission_and_scenario.py", "tests/sim/test_sensors.py"],
+    "gym": ["tests/gym/test_learned_policy.py", "tests/gym/test_env.py", "tests/gym/test_benches.py"],
     "ateks/cli/replay.py": ["tests/ros/test_cli_bag.py", "tests/ros/test_replay.py"],
     "behaviors": ["tests/behaviors", "tests/test_docs.py"],
+    "behaviors/learned_policy.py": ["tests/gym/test_learned_policy.py", "tests/test_docs.py"],
     "behaviors/yield_to_people.py": ["tests/behaviors/test_yield_to_people.py", "tests/test_docs.py"],
     "behaviors/turn.py": ["tests/behaviors/test_turn.py", "tests/chart/test_runner.py", "tests/test_docs.py"],
     "behaviors/follow_corridor.py": ["tests/behaviors/test_follow_corridor.py", "tests/test_docs.py"],
