@@ -5,7 +5,8 @@ and sonar echoes that just left every sensor) violates the active leg's minimum 
 closer ahead than that distance plus the chair's stopping distance at the speed it will have when
 a stop acts (ahead: what the Kinect and its memory hold, and a sonar looking ahead whose echo is in
 the path), or comes within that distance of the footprint swept along the measured motion until
-the chair could stop (a turn on the spot, and reversing, against the sonar echoes too), or a sonar
+the chair could stop (a turn on the spot, and reversing, against the sonar echoes too; those and a
+turn against the plan's walls), or a sonar
 beside the chair hears someone close on it, nearer than it could stand for them
 (``Observation.closing``); then it raises ``collision_imminent``. In ``avoid`` mode it
 overrides every mission command (a higher priority): it brakes, then picks the escape motion
@@ -54,6 +55,9 @@ PREDICTED = (0.25, 0.5, 0.75, 1.0)
 DOOR_FRAME = 0.15
 #: An echo within this of something static the Kinect saw is that thing, not someone coming [m].
 STATIC_ECHO = 0.15
+#: How much nearer a plan's wall a reverse or a turn on the spot must bring the footprint before
+#: that wall stops it [m] (``_into_plan_walls``).
+WALL_GAIN = 0.005
 
 
 class CollisionParams(BaseModel):
@@ -127,13 +131,15 @@ class CollisionAvoidance(Behavior):
     def _reachable_speed(self, observation: Observation) -> float:
         """The speed the chair may reach before a stop acts: one gaining speed goes on gaining it
         for the reaction time (its ramp has the faster command in hand). From a stand, a chair
-        0.15 m short of someone ran into them with the measured speed's stopping distance."""
+        0.15 m short of someone ran into them with the measured speed's stopping distance; one
+        gaining speed in reverse went on backing 0.1 m after the stop, into a wall no sonar heard
+        (negative: the reverse speed it may reach)."""
         time, speed = observation.readings.time, observation.measured_v
         last, self.last_speed = self.last_speed, (time, speed)
-        if last is None or time <= last[0] or speed <= 0:
+        if last is None or time <= last[0] or speed == 0:
             return speed
         gain = (speed - last[1]) / (time - last[0])
-        return speed + max(gain, 0.0) * self.params.reaction_time
+        return speed + (max(gain, 0.0) if speed > 0 else min(gain, 0.0)) * self.params.reaction_time
 
     def _stopping_too_near(self, observation: Observation, seen: np.ndarray, obstacles: np.ndarray,
                            perception, minimum: float) -> bool:  # fmt: skip
@@ -147,16 +153,35 @@ class CollisionAvoidance(Behavior):
         v, w = observation.measured_v, observation.measured_w
         if abs(v) <= p.spot_speed and abs(w) > p.turn_sweep_rate:
             horizon = p.reaction_time + abs(w) / p.angular_deceleration
-            return self._berth_margin(observation, obstacles, (v, w), horizon, perception, minimum) < 0
+            return (self._berth_margin(observation, obstacles, (v, w), horizon, perception, minimum) < 0
+                    or self._into_plan_walls(observation.pose, (v, w), horizon, perception, minimum))  # fmt: skip
         if abs(v) < 1e-3:
             return False
         if v > 0:
             horizon = self._stopping_distance(v) / v
-            return float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0]) < minimum
+            turning = abs(w) > p.turn_sweep_rate  # a front corner swings out where the Kinect does not look
+            return (float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0]) < minimum
+                    or turning and self._into_plan_walls(observation.pose, (v, w), horizon, perception, minimum))  # fmt: skip
         cones = sonar_cone_points(observation.readings.sonar, observation.percepts.sonar_mounts,
                                   perception.sonar_cone_deg)  # fmt: skip
-        horizon = self._stopping_distance(-v) / -v
-        return self._berth_margin(observation, np.concatenate((seen, cones)), (v, w), horizon, perception, minimum) < 0
+        horizon = self._stopping_distance(-min(v, self.reachable)) / -v
+        return (self._berth_margin(observation, np.concatenate((seen, cones)), (v, w), horizon, perception, minimum) < 0
+                or self._into_plan_walls(observation.pose, (v, w), horizon, perception, minimum))  # fmt: skip
+
+    def _into_plan_walls(self, pose: Pose2D, command: tuple[float, float], horizon: float, perception,
+                         minimum: float) -> bool:  # fmt: skip
+        """Reversing, turning on the spot or swinging a front corner round in a turn, where only
+        the sonar ring hears (and in a doorway leg no memory is kept), the footprint swept along
+        ``command`` comes within ``minimum`` of the plan's walls, nearer than it is now by
+        ``WALL_GAIN``: a corner swung into a wall that no sonar cone covers and that is too near
+        for the Kinect. A motion that leaves a wall is never stopped by it, so a pose error
+        that puts a jamb at the footprint does not hold the chair there."""
+        reach = math.hypot(perception.footprint_length, perception.footprint_width) / 2 + abs(command[0]) * horizon + minimum + WALL_GAIN
+        walls = self._walls_near(pose, reach)
+        if not len(walls):
+            return False
+        swept = float(swept_clearances(walls, np.array([command]), horizon, perception)[0])
+        return swept < minimum and swept < float(footprint_clearance(walls, perception)[0]) - WALL_GAIN
 
     def _turning_at_a_jamb(self, observation: Observation, perception, minimum: float) -> bool:
         """Outside a doorway leg, the chair turns with part of it still in a door's frame and
@@ -273,7 +298,8 @@ class CollisionAvoidance(Behavior):
         ahead = min(footprint_clearance(seen, perception)[1], percept.kinect_ahead,
                     self._sonar_ahead(observation, perception))  # fmt: skip
         minimum = self._min_distance()
-        stopping = self._stopping_distance(self._reachable_speed(observation))
+        self.reachable = self._reachable_speed(observation)
+        stopping = self._stopping_distance(self.reachable)
         # A person is no door jamb: whoever has walked keeps at least ``people_distance``.
         from_people = max(minimum, self.params.people_distance)
         people_gap = self._people_gap(observation, perception)

@@ -1,6 +1,7 @@
 """``ateks bench gym``: environment steps per second of ``envs`` environments of one id stepping
 in subprocesses (Stable-Baselines3's ``SubprocVecEnv`` when it is installed, else Gymnasium's
-``AsyncVectorEnv``, the same one-process-per-environment model), random actions, resets included.
+``AsyncVectorEnv``, the same one-process-per-environment model), random actions, resets included;
+and how many contacts those random actions made under the chart's safety region.
 """
 
 from __future__ import annotations
@@ -12,7 +13,8 @@ import numpy as np
 
 def bench_gym(env_id: str = "ateks/Doorway-v0", envs: int = 8, seconds: float = 20.0,
               kinect: tuple[int, int] = (160, 120)) -> dict[str, float | str]:  # fmt: skip
-    """``env_steps_per_s`` over ``seconds`` after a warm-up, and the ``episodes`` that ended."""
+    """``env_steps_per_s`` over ``seconds`` after a warm-up, the ``episodes`` that ended and the
+    ``contacts`` among them (uniform random actions under the chart's safety region)."""
     vector, backend = _vector(env_id, envs, kinect)
     try:
         rng = np.random.default_rng(0)
@@ -21,15 +23,15 @@ def bench_gym(env_id: str = "ateks/Doorway-v0", envs: int = 8, seconds: float = 
         _reset(vector, backend)
         for _ in range(20):  # the kernels loaded in every process
             _step(vector, backend, low + rng.random(low.shape) * (high - low))
-        steps, episodes, started = 0, 0, time.perf_counter()
+        steps, episodes, contacts, started = 0, 0, 0.0, time.perf_counter()
         while time.perf_counter() - started < seconds:
-            episodes += int(np.sum(_step(vector, backend, low + rng.random(low.shape) * (high - low))))
-            steps += envs
+            ended, cost = _step(vector, backend, low + rng.random(low.shape) * (high - low))
+            episodes, contacts, steps = episodes + int(np.sum(ended)), contacts + cost, steps + envs
         elapsed = time.perf_counter() - started
     finally:
         vector.close()
     return {"env_id": env_id, "vector": backend, "envs": envs, "kinect": f"{kinect[0]}x{kinect[1]}",
-            "env_steps_per_s": steps / elapsed, "episodes": episodes}  # fmt: skip
+            "env_steps_per_s": steps / elapsed, "episodes": episodes, "contacts": int(contacts)}  # fmt: skip
 
 
 def _vector(env_id: str, envs: int, kinect: tuple[int, int]):
@@ -53,10 +55,10 @@ def _reset(vector, backend: str) -> None:
         vector.reset(seed=0)
 
 
-def _step(vector, backend: str, actions: np.ndarray) -> np.ndarray:
-    """One step of every environment; which ones ended an episode."""
+def _step(vector, backend: str, actions: np.ndarray) -> tuple[np.ndarray, float]:
+    """One step of every environment: which ones ended an episode, and their contacts."""
     if backend.startswith("SB3"):
-        _, _, done, _ = vector.step(actions.astype(np.float32))
-        return done
-    _, _, terminated, truncated, _ = vector.step(actions.astype(np.float32))
-    return terminated | truncated
+        _, _, done, infos = vector.step(actions.astype(np.float32))
+        return done, float(sum(info["cost"] for info in infos))
+    _, _, terminated, truncated, infos = vector.step(actions.astype(np.float32))
+    return terminated | truncated, float(np.sum(infos["cost"]))

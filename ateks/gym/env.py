@@ -5,8 +5,9 @@ Each episode draws a world of the family, one of its mission's legs of the kind 
 state run by the agent (:mod:`ateks.gym.bridge`): the chart's safety and people regions watch the
 agent as they watch a built-in behavior, and may take the wheel from it. A step is one control
 period (0.1 s). The episode ends (``terminated``) when the leg is accomplished
-(``info["success"]``), on a contact (``info["cost"]`` = 1 on that step, the safety-gymnasium
-convention), or when the chart fails the leg; it is truncated after ``max_seconds``.
+(``info["success"]``, and ``is_success`` for Stable-Baselines3's logs), on a contact
+(``info["cost"]`` = 1 on that step, the safety-gymnasium convention), or when the chart fails
+the leg; it is truncated after ``max_seconds``.
 
 Reward per step (all in :data:`REWARD`): ``progress`` times the metres the chair's true pose
 gained along the leg's way (its control points, then its goal), less ``time`` per step, less
@@ -35,8 +36,8 @@ from ateks.gym.legs import LEG_KINDS, LegTarget
 from ateks.perception import PerceptionParams
 
 #: The reward's terms (see the module's docstring).
-REWARD = {"progress": 1.0, "time": 0.01, "clearance": 0.05, "near": 0.1, "success": 10.0,
-          "contact": 10.0, "failure": 5.0}  # fmt: skip
+REWARD = {"progress": 3.0, "time": 0.01, "clearance": 0.05, "near": 0.1, "success": 10.0,
+          "contact": 10.0, "failure": 2.0}  # fmt: skip
 #: The default episode length by leg kind [s].
 MAX_SECONDS = {"doorway_passing": 60.0, "follow_corridor": 120.0, "move_in_room": 120.0}
 #: The default world family by leg kind.
@@ -210,6 +211,8 @@ class LegEnv(gymnasium.Env):
                 break
         self._bridge.thread.join()
         self._running = False
+        if message.kind == "error":
+            raise message.result
 
     def _contact(self) -> bool:
         """The chair moved into something since the last step."""
@@ -228,7 +231,7 @@ class LegEnv(gymnasium.Env):
 
     def _info(self, *, success: bool, cost: float) -> dict[str, Any]:
         episode = self.episode
-        return {"success": success, "cost": cost, "time": self._last.observation.time if self._last else 0.0,
+        return {"success": success, "is_success": success, "cost": cost, "time": self._last.observation.time if self._last else 0.0,
                 "world_seed": episode.world_seed, "leg_index": episode.leg_index,
                 "scenario": episode.generated.scenario["name"]}  # fmt: skip
 

@@ -1,6 +1,7 @@
 """A behavior that stands in for one leg kind with a policy: it builds the learned layout's
-observation (:mod:`ateks.gym.layout`) each tick, asks :meth:`LegStandIn.act` for (v, w) and ends
-the leg where the built-in behavior of that kind would (:mod:`ateks.gym.legs`).
+observation (:mod:`ateks.gym.layout`) each tick, asks :meth:`LegStandIn.act` for (v, w), drives
+it within the chair's limits and no more than ``SPEED_LEAD`` from the measured speed, and ends the
+leg where the built-in behavior of that kind would (:mod:`ateks.gym.legs`).
 
 The ``learned_policy`` plugin acts with an ONNX model; the Gymnasium environment acts with the
 agent's action. Both are the same class below that, so a policy sees the same numbers in both.
@@ -18,6 +19,11 @@ from ateks.gym.layout import observe
 from ateks.gym.legs import LEG_KINDS, LegTarget, leg_target
 
 LegKind = Literal["doorway_passing", "follow_corridor", "move_in_room"]
+#: How far the commanded v may lead the measured one [m/s]. A policy's jump from 0.15 to 0.5 m/s
+#: leaves the chair's speed reference far ahead of what the encoders measure, and the chair went
+#: on gaining speed for 0.2 s after the safety region's stop, into a wall (a random agent in
+#: ateks/Doorway-v0); the built-in behaviors' commands move smoothly.
+SPEED_LEAD = 0.1
 
 
 class StandInParams(BaseModel):
@@ -60,7 +66,9 @@ class LegStandIn(Behavior):
         seen = self.observe(observation)
         if self.target.reached(pose):
             return self.done(seen, observation)
-        return Command(*self.limited(*self.act(seen, observation)))
+        v, w = self.limited(*self.act(seen, observation))
+        lead = observation.measured_v - SPEED_LEAD, observation.measured_v + SPEED_LEAD
+        return Command(float(np.clip(v, *lead)), w)
 
     def limited(self, v: float, w: float) -> tuple[float, float]:
         """(v, w) clipped to the chair's limits; a non-finite wish is a stop."""

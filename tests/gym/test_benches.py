@@ -39,7 +39,7 @@ def test_the_summary_keeps_the_two_sides_apart():
 def test_the_gym_bench_steps_environments_in_subprocesses():
     figures = bench_gym("ateks/Corridor-v0", envs=2, seconds=1.0)
     assert figures["envs"] == 2 and figures["kinect"] == "160x120"
-    assert figures["env_steps_per_s"] > 10
+    assert figures["env_steps_per_s"] > 10 and figures["contacts"] >= 0
 
 
 def test_bad_bench_input_is_a_message_not_a_traceback(tmp_path):

@@ -11,6 +11,7 @@ import yaml
 from ateks.files.diagnostics import InputError
 from ateks.files.resources import DEFAULT_CHART, DEFAULT_WORLD
 from ateks.gym.chart import stand_in_chart, write_stand_in_chart
+from ateks.gym.stand_in import SPEED_LEAD
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
 from tests.gym.models import steering_model
@@ -37,7 +38,10 @@ def test_a_tiny_fixed_model_passes_door_a_and_its_commands_drive_the_chair(tmp_p
     assert result.pose[-1, 1] > 6.0 + 0.55  # the rear is through door A (its centre line at y = 6)
     driven = [tick for tick in range(len(result.time)) if result.drivers[tick] == "doorway_passing"]
     assert len(driven) > 20
-    assert max(abs(result.command[t, 0] - 0.25) for t in driven[:-1]) < 1e-6  # the model's v, as it gave it
+    # the model's v, once the chair's measured speed is within SPEED_LEAD of it; until then that lead
+    assert result.command[driven[0], 0] == pytest.approx(SPEED_LEAD, abs=1e-9)
+    steady = [t for t in driven[:-1] if result.measured[t, 0] > 0.25 - SPEED_LEAD]
+    assert len(steady) > 15 and max(abs(result.command[t, 0] - 0.25) for t in steady) < 1e-6
 
 
 def test_the_model_steers_the_chair_onto_the_goal(tmp_path):
