@@ -22,7 +22,7 @@ LegKind = Literal["doorway_passing", "follow_corridor", "move_in_room"]
 #: How far the commanded v may lead the measured one [m/s]. A policy's jump from 0.15 to 0.5 m/s
 #: leaves the chair's speed reference far ahead of what the encoders measure, and the chair went
 #: on gaining speed for 0.2 s after the safety region's stop, into a wall (a random agent in
-#: ateks/Doorway-v0); the built-in behaviors' commands move smoothly.
+#: ateks/Doorway-v0).
 SPEED_LEAD = 0.1
 
 
