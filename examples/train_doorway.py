@@ -17,6 +17,7 @@ from pathlib import Path
 
 
 def train(steps: int, envs: int, seed: int, log: Path | None):
+    import torch
     from gymnasium.wrappers import RescaleAction
     from stable_baselines3 import PPO
     from stable_baselines3.common.env_util import make_vec_env
@@ -27,8 +28,9 @@ def train(steps: int, envs: int, seed: int, log: Path | None):
     vector = make_vec_env("ateks.gym:ateks/Doorway-v0", n_envs=envs, seed=seed, vec_env_cls=SubprocVecEnv,
                           env_kwargs={"threads": 1, "max_seconds": 40.0},
                           wrapper_class=RescaleAction, wrapper_kwargs={"min_action": -1.0, "max_action": 1.0})  # fmt: skip
+    torch.set_num_threads(1)  # the two cores are the environments'
     model = PPO("MultiInputPolicy", vector, n_steps=256, batch_size=512, n_epochs=5, gamma=0.99,
-                learning_rate=3e-4, ent_coef=0.0, seed=seed, device="cpu", verbose=1,
+                learning_rate=3e-4, ent_coef=0.001, seed=seed, device="cpu", verbose=1,
                 policy_kwargs={"log_std_init": -1.0},
                 tensorboard_log=None if log is None else str(log))  # fmt: skip
     started = time.perf_counter()

@@ -10,7 +10,9 @@ period (0.1 s). The episode ends (``terminated``) when the leg is accomplished
 the leg; it is truncated after ``max_seconds``.
 
 Reward per step (all in :data:`REWARD`): ``progress`` times the metres the chair's true pose
-gained along the leg's way (its control points, then its goal), less ``time`` per step, less
+gained along the leg's way (its control points, then its goal), ``alignment`` times what it
+gained in alignment with the leg's axis (a door's, a corridor's: the metres off it plus half the
+heading error in radians), less ``time`` per step, less
 ``clearance`` times how far the sensed clearance is inside ``near`` (as a share of ``near``);
 ``success`` at the leg's end, ``-contact`` on a contact and ``-failure`` where the chart fails it.
 """
@@ -36,8 +38,8 @@ from ateks.gym.legs import LEG_KINDS, LegTarget
 from ateks.perception import PerceptionParams
 
 #: The reward's terms (see the module's docstring).
-REWARD = {"progress": 3.0, "time": 0.01, "clearance": 0.05, "near": 0.1, "success": 10.0,
-          "contact": 10.0, "failure": 2.0}  # fmt: skip
+REWARD = {"progress": 3.0, "alignment": 1.0, "time": 0.01, "clearance": 0.05, "near": 0.1,
+          "success": 10.0, "contact": 10.0, "failure": 2.0}  # fmt: skip
 #: The default episode length by leg kind [s].
 MAX_SECONDS = {"doorway_passing": 60.0, "follow_corridor": 120.0, "move_in_room": 120.0}
 #: The default world family by leg kind.
@@ -118,7 +120,8 @@ class LegEnv(gymnasium.Env):
         if message.kind != "step":
             raise RuntimeError(f"the {self.leg} leg of {self.episode.generated.scenario['name']} ended before "
                                f"its first step ({message.kind}: {message.result})")  # fmt: skip
-        self._last, self._started, self._way = message, message.observation.time, self._way_left()
+        self._last, self._started = message, message.observation.time
+        self._way, self._off = self._way_left(), self._misalignment()
         self._awaiting = True
         return message.seen, self._info(success=False, cost=0.0)
 
@@ -136,10 +139,10 @@ class LegEnv(gymnasium.Env):
         reward, terminated, success, cost = -REWARD["time"], False, False, 0.0
         if message.kind in ("step", "done"):
             self._last = message
-            way = self._way_left()
-            reward += REWARD["progress"] * (self._way - way)
+            way, off = self._way_left(), self._misalignment()
+            reward += REWARD["progress"] * (self._way - way) + REWARD["alignment"] * (self._off - off)
             reward -= REWARD["clearance"] * max(0.0, REWARD["near"] - message.clearance) / REWARD["near"]
-            self._way = way
+            self._way, self._off = way, off
         if self._contact():
             reward, terminated, cost = reward - REWARD["contact"], True, 1.0
         elif message.kind == "done":
@@ -228,6 +231,11 @@ class LegEnv(gymnasium.Env):
         """The true pose's way left along the leg."""
         target = self._target()
         return target.way_left(self._simulation.pose) if target is not None else 0.0
+
+    def _misalignment(self) -> float:
+        """The true pose's misalignment with the leg's axis."""
+        target = self._target()
+        return target.misalignment(self._simulation.pose) if target is not None else 0.0
 
     def _info(self, *, success: bool, cost: float) -> dict[str, Any]:
         episode = self.episode

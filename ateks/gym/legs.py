@@ -45,6 +45,16 @@ class LegTarget:
         along = (pose.x - self.origin[0]) * self.axis[0] + (pose.y - self.origin[1]) * self.axis[1]
         return along >= self.finish
 
+    def misalignment(self, pose: Pose2D) -> float:
+        """How far the chair is off the leg's axis [m] plus half its heading error to it [rad]:
+        0 for a room leg, which has no axis."""
+        if self.axis is None:
+            return 0.0
+        dx, dy = pose.x - self.origin[0], pose.y - self.origin[1]
+        lateral = dx * -self.axis[1] + dy * self.axis[0]
+        error = math.remainder(pose.theta - math.atan2(self.axis[1], self.axis[0]), math.tau)
+        return abs(lateral) + 0.5 * abs(error)
+
     def way_left(self, pose: Pose2D) -> float:
         """The shortest way from ``pose`` to the goal through a tail of the leg's points [m]:
         shrinks by what the chair gains and never jumps when it passes a point."""

@@ -93,3 +93,12 @@ def test_corridor_and_room_legs_end_within_eps_of_their_ends():
     assert room.reached(Pose2D(14.3 + P.epsilon - 0.01, 12.9, 0.0)) and not room.reached(Pose2D(14.3 + P.epsilon + 0.01, 12.9, 0.0))
     with pytest.raises(ValueError, match="no learned policy stands in for a 'turn' leg"):
         leg_target(Leg(kind="turn"), plan, Pose2D(0.0, 0.0, 0.0), P)
+
+
+def test_misalignment_counts_the_metres_off_the_axis_and_half_the_heading_error():
+    door = LegTarget("doorway_passing", ((0.0, 0.0), (0.0, 2.0)), (0.0, 2.0), (0.0, 1.0), (0.0, 1.0), 0.65)
+    assert door.misalignment(Pose2D(0.0, -0.5, math.pi / 2)) == pytest.approx(0.0)
+    assert door.misalignment(Pose2D(-0.2, 0.3, math.pi / 2 + 0.4)) == pytest.approx(0.2 + 0.2)
+    assert door.misalignment(Pose2D(0.1, 0.3, -3 * math.pi / 2 - 0.4)) == pytest.approx(0.1 + 0.2)  # wrapped
+    room = LegTarget("move_in_room", ((1.0, 1.0), (1.0, 1.0)), (1.0, 1.0), (1.0, 1.0), None, 0.5)
+    assert room.misalignment(Pose2D(5.0, 5.0, 2.0)) == 0.0
