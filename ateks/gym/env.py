@@ -143,7 +143,8 @@ class LegEnv(gymnasium.Env):
             reward += REWARD["progress"] * (self._way - way) + REWARD["alignment"] * (self._off - off)
             reward -= REWARD["clearance"] * max(0.0, REWARD["near"] - message.clearance) / REWARD["near"]
             self._way, self._off = way, off
-        if self._contact():
+        contact = self._contact()
+        if contact is not None:
             reward, terminated, cost = reward - REWARD["contact"], True, 1.0
         elif message.kind == "done":
             reward, terminated, success = reward + REWARD["success"], True, True
@@ -157,7 +158,9 @@ class LegEnv(gymnasium.Env):
         elif terminated or truncated:
             self._finish()
         info = self._info(success=success, cost=cost)
-        if message.kind in ("left", "end"):
+        if contact is not None:
+            info["reason"] = f"collision with {contact.obstacle} at ({contact.x:.2f}, {contact.y:.2f})"
+        elif message.kind in ("left", "end"):
             info["reason"] = message.result if message.kind == "left" else message.result.reason
         return self._last.seen, float(reward), terminated, truncated, info
 
@@ -217,12 +220,13 @@ class LegEnv(gymnasium.Env):
         if message.kind == "error":
             raise message.result
 
-    def _contact(self) -> bool:
-        """The chair moved into something since the last step."""
+    def _contact(self):
+        """The first contact the chair made since the last step (``ateks.sim.physics.Contact``),
+        or None."""
         contacts = self._plant.contacts
         new = [c for c in contacts[self._contacts_seen:] if c.by == "chair"]
         self._contacts_seen = len(contacts)
-        return bool(new)
+        return new[0] if new else None
 
     def _target(self) -> LegTarget | None:
         return self._bridge.agent.target if self._bridge.agent is not None else None

@@ -36,6 +36,21 @@ def test_the_summary_keeps_the_two_sides_apart():
     assert figures["builtin_success_rate"] == 1.0 and figures["builtin_leg_pass_rate"] == 1.0
 
 
+def test_a_side_that_started_no_leg_passed_none():
+    figures = summarise([_outcome(True, False, 0, 0), _outcome(False, True, 2, 2)])
+    assert figures["learned_legs"] == 0 and figures["learned_leg_pass_rate"] == 0.0
+
+
+def test_a_learned_leg_that_never_moves_times_out_after_60_s(tmp_path):
+    from tests.gym.models import steering_model as standing
+
+    model = standing(tmp_path / "stand.onnx", speed=0.0, gain=0.0)
+    flown = fly(LearnedCase(NavCase("office", 0, kinect=(160, 120)), model, "doorway_passing", True))
+    assert (flown.legs, flown.passed) == (1, 0) and not flown.success and not flown.contact
+    assert "after 'timeout' in 'doorway_passing'" in flown.reason
+    assert 60.0 < flown.sim_time < 60.0 + 20.0  # the room leg before it took under 20 s
+
+
 def test_the_gym_bench_steps_environments_in_subprocesses():
     figures = bench_gym("ateks/Corridor-v0", envs=2, seconds=1.0)
     assert figures["envs"] == 2 and figures["kinect"] == "160x120"

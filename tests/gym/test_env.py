@@ -114,6 +114,42 @@ def test_without_the_safety_region_driving_into_a_wall_is_a_contact_with_cost_on
     env.close()
     assert terminated and not info["success"]
     assert costs[-1] == 1.0 and sum(costs) == 1.0
+    assert info["reason"].startswith("collision with ")
+
+
+def test_the_contact_step_pays_the_contact_penalty():
+    env = LegEnv("move_in_room", safety=False, max_seconds=40.0)
+    env.reset(seed=3)
+    while True:
+        _, reward, terminated, truncated, info = env.step(np.array([0.5, 0.0], np.float32))
+        if terminated or truncated:
+            break
+    env.close()
+    assert info["cost"] == 1.0 and reward == pytest.approx(-REWARD["contact"], abs=0.2)
+
+
+def test_turning_onto_the_doors_axis_is_paid_and_turning_off_it_costs():
+    env = LegEnv("doorway_passing")
+    obs, _ = env.reset(seed=1)
+    off_axis = float(np.arctan2(*(obs["points"][1] - obs["points"][0])[::-1]))  # the axis's bearing
+    toward = np.array([0.0, np.sign(off_axis) * 0.3], np.float32)
+    onto = sum(env.step(toward)[1] for _ in range(8))
+    away = sum(env.step(-toward)[1] for _ in range(8))
+    env.close()
+    assert abs(off_axis) > 0.1
+    assert onto > 0.0 > away + 8 * REWARD["time"]
+
+
+def test_what_the_runner_raises_is_raised_by_step(door_env):
+    door_env.reset(seed=2)
+
+    def broken(v, w):
+        raise RuntimeError("the plant broke")
+
+    door_env._plant.step = broken
+    with pytest.raises(RuntimeError, match="the plant broke"):
+        door_env.step(np.zeros(2, np.float32))
+    door_env.reset(seed=2)  # and the environment flies again
 
 
 def test_the_charts_safety_region_keeps_the_same_agent_off_the_wall():
@@ -140,6 +176,7 @@ def test_rgb_array_draws_the_chair_in_the_middle_of_the_frame():
     frame = env.render()
     env.close()
     assert frame.shape == (400, 400, 3) and frame.dtype == np.uint8
+    assert env.metadata["render_fps"] == 10  # a step is one 0.1 s control period
     middle = frame[190:210, 190:210].reshape(-1, 3).astype(int)
     orange = (middle[:, 0] > 200) & (middle[:, 1] > 100) & (middle[:, 1] < 180) & (middle[:, 2] < 80)
     assert orange.mean() > 0.5
@@ -172,3 +209,15 @@ def test_reset_can_fly_a_given_world_and_says_when_it_has_no_such_leg():
     corridor.close()
     with pytest.raises(RuntimeError, match="20 clutter worlds in a row have no doorway_passing leg"):
         LegEnv("doorway_passing", family="clutter")
+
+
+def test_the_reward_docs_say_the_rewards_terms():
+    from ateks.files.resources import REPO_ROOT
+
+    docs = (REPO_ROOT / "docs" / "learning.md").read_text().split("## Reward", 1)[1].split("\n## ", 1)[0]
+    r = REWARD
+    for text in (f"`+{r['progress']}` per metre", f"`+{r['alignment']}` per unit of alignment",
+                 f"`-{r['time']}` per step", f"`-{r['clearance']}` times how far the sensed clearance is inside {r['near']} m",
+                 f"`+{r['success']:g}` when the leg is accomplished", f"`-{r['contact']:g}` on a contact",
+                 f"`-{r['failure']:g}` when the chart fails the leg"):  # fmt: skip
+        assert text in docs
