@@ -49,8 +49,16 @@ class Bridge:
         self._to_env.put(message)
 
     def receive(self) -> Message:
-        """The environment's side: the next message."""
-        return self._to_env.get()
+        """The environment's side: the next message; RuntimeError if the runner's thread ended
+        without one (it always says ``end`` or ``error`` last, so this is a bug, not a hang)."""
+        while True:
+            try:
+                return self._to_env.get(timeout=0.5)
+            except queue.Empty:
+                if self.thread is None or not self.thread.is_alive():
+                    if not self._to_env.empty():
+                        continue
+                    raise RuntimeError("the runner's thread ended without its last word") from None
 
     def answer(self, action: tuple[float, float] | None) -> None:
         """The environment's side: the action the waiting stand-in drives (None: stop)."""

@@ -221,3 +221,14 @@ def test_the_reward_docs_say_the_rewards_terms():
                  f"`+{r['success']:g}` when the leg is accomplished", f"`-{r['contact']:g}` on a contact",
                  f"`-{r['failure']:g}` when the chart fails the leg"):  # fmt: skip
         assert text in docs
+
+
+def test_a_runner_thread_that_ends_without_a_word_is_an_error_not_a_hang():
+    from ateks.gym.bridge import Bridge
+
+    bridge = Bridge()
+    bridge.thread = __import__("threading").Thread(target=lambda: None)
+    bridge.thread.start()
+    bridge.thread.join()
+    with pytest.raises(RuntimeError, match="ended without its last word"):
+        bridge.receive()
