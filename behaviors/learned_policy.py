@@ -2,7 +2,7 @@
 
 It stands in for one leg kind (``leg``: doorway_passing, follow_corridor or move_in_room) in one
 chart state, which routes ``<leg>_accomplished`` like the built-in state it replaces. Each tick it
-builds the observation the environment gave the policy in training (``ateks.gym.layout``), runs
+builds the observation the environment gave the policy in training (``ateks.learned.layout``), runs
 the model with onnxruntime and drives its (v, w), clipped to the chair's limits. The chart's safety
 region watches it like any other behavior. ``ateks check`` loads the model: a missing file, one
 that is not ONNX or one whose inputs are not the observation's is a located error there; a model
@@ -16,8 +16,8 @@ from pathlib import Path
 from pydantic import Field, ValidationInfo, field_validator
 
 from ateks.behavior import BehaviorContext, Observation
-from ateks.gym.onnx_policy import load_policy
-from ateks.gym.stand_in import LegStandIn, StandInParams
+from ateks.learned.onnx_policy import load_policy
+from ateks.learned.stand_in import LegStandIn, StandInParams
 
 
 class LearnedPolicyParams(StandInParams):

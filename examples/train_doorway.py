@@ -1,12 +1,12 @@
 """Train PPO on ateks/Doorway-v0 and export the policy to ONNX for the learned_policy behavior.
 
     pip install -e ".[rl]"            # stable-baselines3, torch, onnx (docs/learning.md)
-    python examples/train_doorway.py --steps 600000 --out examples/doorway.onnx
+    python examples/train_doorway.py --steps 400000 --out examples/doorway.onnx
     ateks run examples/doorway_learned.yaml
 
 Eight environments step in subprocesses (one numba thread each) at 160x120; the chart's safety
 region watches the agent in training as it will in flight. The exported model takes the
-observation's five arrays (ateks.gym.layout.KEYS) and gives the policy's mean action (v, w).
+observation's five arrays (ateks.learned.layout.KEYS) and gives the policy's mean action (v, w).
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ def export(model, path: Path) -> Path:
     an ONNX graph of the observation's arrays."""
     import torch
 
-    from ateks.gym.layout import KEYS, action_bounds
+    from ateks.learned.layout import KEYS, action_bounds
     from ateks.perception import PerceptionParams
 
     low, high = (torch.tensor(bound) for bound in action_bounds(PerceptionParams()))
@@ -71,7 +71,7 @@ def export(model, path: Path) -> Path:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--steps", type=int, default=600_000, help="environment steps to train for")
+    parser.add_argument("--steps", type=int, default=400_000, help="environment steps to train for")
     parser.add_argument("--envs", type=int, default=8, help="environments in the SubprocVecEnv")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=Path(__file__).with_name("doorway.onnx"))

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ateks.bench.nav import POSE_NOISE, NavCase
-from ateks.gym.stand_in import accomplished
+from ateks.learned.stand_in import accomplished
 
 #: The learned state's timeout [s]: a policy that stalls ends the leg (the built-in door
 #: compound's is 180 s, over its four phases).

@@ -118,8 +118,8 @@ def bench_learned(
     and with the built-in behavior; print both sides' rates and the share of those legs passed."""
     from ateks.bench.learned import cases, fly, summarise
     from ateks.bench.nav import NavCase, run_bench
-    from ateks.gym.legs import LEG_KINDS
-    from ateks.gym.onnx_policy import load_policy
+    from ateks.learned.legs import LEG_KINDS
+    from ateks.learned.onnx_policy import load_policy
 
     if set_name not in ("office", "clutter", "shop") or leg not in LEG_KINDS:
         err.print(f"--set takes office, clutter or shop and --leg one of {', '.join(LEG_KINDS)}; "

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ateks.behavior import Observation
-from ateks.gym.stand_in import LegStandIn
+from ateks.learned.stand_in import LegStandIn
 
 
 @dataclass(frozen=True)

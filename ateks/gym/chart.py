@@ -11,8 +11,8 @@ from typing import Any
 import yaml
 
 from ateks.files.resources import DEFAULT_CHART
-from ateks.gym.legs import LEG_KINDS
-from ateks.gym.stand_in import accomplished
+from ateks.learned.legs import LEG_KINDS
+from ateks.learned.stand_in import accomplished
 
 
 def stand_in_chart(base: dict[str, Any], kind: str, behavior: str, params: dict[str, Any],

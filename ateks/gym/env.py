@@ -33,8 +33,8 @@ from ateks.files.diagnostics import InputError
 from ateks.gym.bridge import Bridge, Message, agent_class
 from ateks.gym.chart import write_stand_in_chart
 from ateks.gym.episodes import Episode, draw_episode, with_start
-from ateks.gym.layout import KEYS, action_bounds, bounds
-from ateks.gym.legs import LEG_KINDS, LegTarget
+from ateks.learned.layout import KEYS, action_bounds, bounds
+from ateks.learned.legs import LEG_KINDS, LegTarget
 from ateks.perception import PerceptionParams
 
 #: The reward's terms (see the module's docstring).

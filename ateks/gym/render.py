@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ateks.geometry import Pose2D
-from ateks.gym.legs import LegTarget
+from ateks.learned.legs import LegTarget
 from ateks.perception import PerceptionParams
 from ateks.sim.world import WorldFile
 

@@ -10,8 +10,8 @@ import pytest
 
 from ateks.files.resources import DEFAULT_WORLD
 from ateks.geometry import Pose2D
-from ateks.gym.layout import SONAR_RANGE, bounds, check_layout, observe, shapes
-from ateks.gym.legs import LegTarget, leg_target
+from ateks.learned.layout import SONAR_RANGE, bounds, check_layout, observe, shapes
+from ateks.learned.legs import LegTarget, leg_target
 from ateks.mission import Leg
 from ateks.perception import PerceptionParams
 

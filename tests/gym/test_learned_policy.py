@@ -11,7 +11,7 @@ import yaml
 from ateks.files.diagnostics import InputError
 from ateks.files.resources import DEFAULT_CHART, DEFAULT_WORLD
 from ateks.gym.chart import stand_in_chart, write_stand_in_chart
-from ateks.gym.stand_in import SPEED_LEAD
+from ateks.learned.stand_in import SPEED_LEAD
 from ateks.scenario import load_scenario
 from ateks.session import run_scenario
 from tests.gym.models import steering_model

@@ -18,7 +18,7 @@ GROUPS: dict[str, str | tuple[str, ...]] = {
     "ros": "ateks/ros/*.py",
     "scenario": "ateks/scenario.py",
     "obstacles": "ateks/sim/obstacles.py",
-    "gym": ("ateks/gym/*.py", "ateks/bench/learned.py", "ateks/bench/gym.py"),
+    "gym": ("ateks/gym/*.py", "ateks/learned/*.py", "ateks/bench/learned.py", "ateks/bench/gym.py"),
 }
 
 _CHART = ["tests/chart/test_expr.py", "tests/chart/test_language_errors.py",

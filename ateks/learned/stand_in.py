@@ -1,7 +1,7 @@
 """A behavior that stands in for one leg kind with a policy: it builds the learned layout's
-observation (:mod:`ateks.gym.layout`) each tick, asks :meth:`LegStandIn.act` for (v, w), drives
+observation (:mod:`ateks.learned.layout`) each tick, asks :meth:`LegStandIn.act` for (v, w), drives
 it within the chair's limits and no more than ``SPEED_LEAD`` from the measured speed, and ends the
-leg where the built-in behavior of that kind would (:mod:`ateks.gym.legs`).
+leg where the built-in behavior of that kind would (:mod:`ateks.learned.legs`).
 
 The ``learned_policy`` plugin acts with an ONNX model; the Gymnasium environment acts with the
 agent's action. Both are the same class below that, so a policy sees the same numbers in both.
@@ -15,8 +15,8 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, BehaviorContext, Command, Observation
-from ateks.gym.layout import observe
-from ateks.gym.legs import LEG_KINDS, LegTarget, leg_target
+from ateks.learned.layout import observe
+from ateks.learned.legs import LEG_KINDS, LegTarget, leg_target
 
 LegKind = Literal["doorway_passing", "follow_corridor", "move_in_room"]
 #: How far the commanded v may lead the measured one [m/s]. A policy's jump from 0.15 to 0.5 m/s

@@ -1,6 +1,6 @@
 """A policy exported to ONNX, run with onnxruntime on one thread (the same numbers at any load).
 
-The model takes one float32 input per observation key (:data:`ateks.gym.layout.KEYS`), each with
+The model takes one float32 input per observation key (:data:`ateks.learned.layout.KEYS`), each with
 a batch axis first, and its first output is the action, shape (batch, 2): (v, w).
 """
 
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ateks.gym.layout import KEYS, check_layout, shapes
+from ateks.learned.layout import KEYS, check_layout, shapes
 
 
 class OnnxPolicy:
