@@ -64,3 +64,12 @@ def test_bad_bench_input_is_a_message_not_a_traceback(tmp_path):
     assert "Traceback" not in missing.output
     wrong = runner.invoke(app, ["bench", "gym", "--id", "ateks/Nowhere-v0"])
     assert wrong.exit_code == 2 and "ateks/Doorway-v0" in wrong.output
+
+
+def test_without_stable_baselines3_the_gym_bench_uses_gymnasiums_vector(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "stable_baselines3", None)  # as in an install without [rl]
+    monkeypatch.setitem(sys.modules, "stable_baselines3.common", None)
+    figures = bench_gym("ateks/Corridor-v0", envs=2, seconds=1.0)
+    assert figures["vector"] == "gymnasium AsyncVectorEnv" and figures["env_steps_per_s"] > 10
