@@ -69,7 +69,8 @@ def test_bad_bench_input_is_a_message_not_a_traceback(tmp_path):
 def test_without_stable_baselines3_the_gym_bench_uses_gymnasiums_vector(monkeypatch):
     import sys
 
-    monkeypatch.setitem(sys.modules, "stable_baselines3", None)  # as in an install without [rl]
-    monkeypatch.setitem(sys.modules, "stable_baselines3.common", None)
+    sb3 = [name for name in sys.modules if name.split(".")[0] == "stable_baselines3"]
+    for name in {"stable_baselines3", "stable_baselines3.common", *sb3}:  # as in an install without [rl]
+        monkeypatch.setitem(sys.modules, name, None)
     figures = bench_gym("ateks/Corridor-v0", envs=2, seconds=1.0)
     assert figures["vector"] == "gymnasium AsyncVectorEnv" and figures["env_steps_per_s"] > 10
