@@ -72,12 +72,18 @@ def test_corridor_legs_start_on_the_centre_line_where_the_previous_door_let_the_
 
 
 def test_room_legs_start_where_the_chair_came_from_facing_their_goal_within_45_degrees():
-    for world, legs, index, pose, episode in _starts("move_in_room", "clutter", 6):
+    signed, seeds = [], []
+    for world, legs, index, pose, episode in _starts("move_in_room", "clutter", 10):
         plan = BuildingPlan.from_world(world)
         came_from = E._reached_before(legs, index, plan, episode.source.scenario["start"])
         assert (pose.x, pose.y) == pytest.approx(came_from, abs=1e-3)
         goal = plan.nodes[legs[index].node]
-        assert _bearing_error(pose.theta, (goal[0] - pose.x, goal[1] - pose.y)) <= E.ROOM_HEADING + 1e-4
+        error = math.remainder(pose.theta - math.atan2(goal[1] - pose.y, goal[0] - pose.x), math.tau)
+        assert abs(error) <= math.radians(45) + 1e-4
+        signed.append(error)
+        seeds.append(episode.world_seed)
+    assert min(signed) < -0.05 and max(signed) > 0.05  # jittered to both sides
+    assert max(seeds) > 2**20  # world seeds drawn from the whole 31-bit range
 
 
 def test_a_start_that_does_not_load_is_drawn_again():

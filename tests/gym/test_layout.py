@@ -102,3 +102,28 @@ def test_misalignment_counts_the_metres_off_the_axis_and_half_the_heading_error(
     assert door.misalignment(Pose2D(0.1, 0.3, -3 * math.pi / 2 - 0.4)) == pytest.approx(0.1 + 0.2)  # wrapped
     room = LegTarget("move_in_room", ((1.0, 1.0), (1.0, 1.0)), (1.0, 1.0), (1.0, 1.0), None, 0.5)
     assert room.misalignment(Pose2D(5.0, 5.0, 2.0)) == 0.0
+
+
+def test_the_axis_comes_from_the_legs_own_control_points_in_any_direction():
+    plan = _plan()
+    across = Leg(kind="doorway_passing", door="door-a", control_points=[[3.0, 6.0], [5.0, 6.0]])
+    target = leg_target(across, plan, Pose2D(3.0, 6.0, 0.0), P)
+    assert target.axis == pytest.approx((1.0, 0.0))
+    past = 4.0 + P.footprint_length / 2 + 0.1  # door A's centre is at x = 4 on this axis
+    assert target.reached(Pose2D(past + 0.01, 6.3, 0.0)) and not target.reached(Pose2D(past - 0.01, 5.7, 0.0))
+
+
+def test_a_corridor_leg_ends_by_how_far_along_it_is_not_how_far_off_its_line():
+    plan = _plan()
+    corridor = leg_target(Leg(kind="follow_corridor", corridor="main", node="4"), plan, Pose2D(4.0, 7.1, 0.0), P)
+    end = corridor.goal
+    for side in (-0.6, 0.6):
+        assert corridor.reached(Pose2D(end[0] - P.epsilon + 0.01, end[1] + side, 0.0))
+        assert not corridor.reached(Pose2D(end[0] - P.epsilon - 0.05, end[1] + side, 0.0))
+
+
+def test_misalignment_on_a_slanted_axis():
+    slanted = LegTarget("follow_corridor", ((0.0, 0.0), (3.0, 4.0)), (3.0, 4.0), (0.0, 0.0), (0.6, 0.8), 4.5)
+    heading = math.atan2(0.8, 0.6)
+    assert slanted.misalignment(Pose2D(3.0, 4.0, heading)) == pytest.approx(0.0, abs=1e-12)
+    assert slanted.misalignment(Pose2D(-0.8 + 0.6, 0.6 + 0.8, heading)) == pytest.approx(1.0)  # 1 m to the left

@@ -120,6 +120,18 @@ def test_the_stand_in_chart_routes_where_the_door_compound_routed():
     assert base["states"]["mission"]["states"]["doorway_passing"]["states"]  # the base is not changed
 
 
+def test_a_timeout_replans_wherever_in_the_compound_a_phase_replanned():
+    nested = {"states": {"mission": {"states": {
+        "replan": {"behavior": "replan"},
+        "doorway_passing": {"states": {"phases": {"states": {"deep": {"outcomes": {"gave_up": [{"target": "replan"}]}}}}},
+                            "outcomes": {"done": "decide", "timeout": "mission_failed"}}}}}}  # fmt: skip
+    state = stand_in_chart(nested, "doorway_passing", "learned_policy", {}, 10.0)["states"]["mission"]["states"]["doorway_passing"]
+    assert state["outcomes"]["timeout"][0] == {"target": "replan", "when": "mission.replans_left > 0"}
+    del nested["states"]["mission"]["states"]["doorway_passing"]["states"]["phases"]["states"]["deep"]["outcomes"]
+    state = stand_in_chart(nested, "doorway_passing", "learned_policy", {}, 10.0)["states"]["mission"]["states"]["doorway_passing"]
+    assert state["outcomes"]["timeout"] == "mission_failed"
+
+
 def test_a_chart_without_the_state_is_refused():
     with pytest.raises(ValueError, match="no state states.mission.states.move_in_room"):
         stand_in_chart({"states": {"mission": {"states": {}}}}, "move_in_room", "x", {}, 1.0)
