@@ -130,6 +130,8 @@ class Observation:
     [m/s] (:mod:`ateks.perception.closing`), one per sonar; empty when not given (none closes).
     ``audible``: which ``remembered`` cells reach the sonar ring's height (a person's legs, a
     box; not a table top above the ring), one per cell; empty when not known (none does).
+    ``walls``: the plan's wall points the Kinect has not seen through, world frame
+    (:mod:`ateks.perception.plan_walls`); None when not judged (the plan's walls as drawn).
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """
@@ -145,6 +147,7 @@ class Observation:
     movers: tuple[Mover, ...] = ()
     closing: np.ndarray = field(default_factory=lambda: np.zeros(0))
     audible: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    walls: np.ndarray | None = None
 
     def __post_init__(self):
         if self.odometry is None:

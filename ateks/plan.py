@@ -30,6 +30,7 @@ class PlanWall:
     name: str | None
     points: tuple[Point, ...]
     thickness: float
+    glass: bool = False  #: a glass partition: the sonar hears it, the Kinect sees through it
 
     def faces(self) -> list[Segment]:
         """Both faces of each segment, half the thickness off the centre line."""
@@ -81,13 +82,16 @@ class PlanCorridor:
 
 @dataclass(frozen=True)
 class BuildingPlan:
-    """Walls, doors, corridors and nodes of one building."""
+    """Walls, doors, corridors and nodes of one building; ``jambs`` are the faces that run
+    across a wall's thickness at each edge of a door's opening (the simulator cuts them), which
+    the walls' outlines, drawn across the openings, do not hold."""
 
     name: str
     walls: tuple[PlanWall, ...]
     doors: dict[str, PlanDoor]
     corridors: dict[str, PlanCorridor]
     nodes: dict[str, Point]
+    jambs: tuple[Segment, ...] = ()
 
     @classmethod
     def from_world(cls, world: WorldFile) -> BuildingPlan:
@@ -105,10 +109,10 @@ class BuildingPlan:
                 length = math.hypot(bx - ax, by - ay)
                 normal = (-(by - ay) / length, (bx - ax) / length)
             doors[door.name] = PlanDoor(door.name, door.center, door.width, normal)
-        walls = tuple(PlanWall(item.name, tuple(item.points), item.thickness)
-                      for item in (*world.walls, *world.glass))  # fmt: skip
+        walls = (*(PlanWall(item.name, tuple(item.points), item.thickness) for item in world.walls),
+                 *(PlanWall(item.name, tuple(item.points), item.thickness, glass=True) for item in world.glass))  # fmt: skip
         corridors = {c.name: PlanCorridor(c.name, c.centerline, c.width) for c in world.corridors}
-        return cls(world.name, walls, doors, corridors, dict(world.nodes))
+        return cls(world.name, walls, doors, corridors, dict(world.nodes), _jambs(world, cuts))
 
     def wall_faces(self, name: str) -> list[Segment]:
         """The faces of the plan's wall ``name``; empty when the plan has no such wall."""
@@ -122,10 +126,14 @@ class BuildingPlan:
 
     def wall_points(self, spacing: float = 0.05) -> np.ndarray:
         """Points every ``spacing`` metres along every wall's outline, (N, 2) world frame."""
-        chunks = []
-        for wall in self.walls:
-            chunks += [segment_points(a, b, spacing) for a, b in wall.outline()]
-        return np.vstack(chunks) if chunks else np.zeros((0, 2))
+        return self._outline_points(spacing)[0]
+
+    def _outline_points(self, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+        """``wall_points`` and which of them lie on a glass partition."""
+        chunks = [(segment_points(a, b, spacing), wall.glass) for wall in self.walls for a, b in wall.outline()]
+        if not chunks:
+            return np.zeros((0, 2)), np.zeros(0, np.bool_)
+        return np.vstack([c for c, _ in chunks]), np.concatenate([np.full(len(c), on) for c, on in chunks])
 
     @cached_property
     def solid_walls(self) -> np.ndarray:
@@ -133,10 +141,41 @@ class BuildingPlan:
         layer and Doorway Passing read them every tick, on every leg."""
         return self.solid_wall_points()
 
+    @cached_property
+    def solid_glass(self) -> np.ndarray:
+        """Which of ``solid_walls`` lie on a glass partition, (N,): the Kinect sees through them."""
+        return self._solid_points(0.05)[1]
+
     def solid_wall_points(self, spacing: float = 0.05) -> np.ndarray:
-        """``wall_points`` without those in a door's opening (the plan draws walls across it):
-        where something sensed is known to be static."""
-        points = self.wall_points(spacing)
+        """``wall_points`` without those in a door's opening (the plan draws walls across it),
+        with the jambs: where something sensed is known to be static."""
+        return self._solid_points(spacing)[0]
+
+    def _solid_points(self, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+        """``solid_wall_points`` and which of them lie on a glass partition."""
+        points, glass = self._outline_points(spacing)
         for door in self.doors.values():
-            points = points[np.hypot(*(points - door.center).T) > door.width / 2]
-        return points
+            keep = np.hypot(*(points - door.center).T) > door.width / 2
+            points, glass = points[keep], glass[keep]
+        # The jambs, corner to corner: the points along the faces stop up to ``spacing`` short
+        # of the opening's edge, where a front corner leaving the door meets the wall.
+        jambs = np.vstack([np.zeros((0, 2)), *(segment_points(a, b, spacing) for a, b in self.jambs)])
+        return np.vstack([points, jambs]), np.concatenate([glass, np.zeros(len(jambs), np.bool_)])
+
+
+def _jambs(world: WorldFile, cuts: dict[int, list[tuple[int, int, float]]]) -> tuple[Segment, ...]:
+    """Both jambs of every door's opening, as the simulator cuts it: along the wall segment the
+    door sits on, half the door's width each side of its centre, across the wall's thickness."""
+    jambs = []
+    for d, places in cuts.items():
+        half = world.doors[d].width / 2
+        for w, s, along in places:
+            wall = world.walls[w]
+            (ax, ay), (bx, by) = wall.points[s], wall.points[s + 1]
+            length = math.hypot(bx - ax, by - ay)
+            ux, uy = (bx - ax) / length, (by - ay) / length
+            nx, ny = -uy * wall.thickness / 2, ux * wall.thickness / 2
+            for edge in (along - half, along + half):
+                x, y = ax + ux * edge, ay + uy * edge
+                jambs.append(((x - nx, y - ny), (x + nx, y + ny)))
+    return tuple(jambs)

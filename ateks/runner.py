@@ -34,6 +34,7 @@ from ateks.perception import NearFieldMemory, PerceptionParams
 from ateks.perception.closing import ClosingEchoes
 from ateks.perception.memory import sonar_audible
 from ateks.perception.movers import MoverTracker
+from ateks.perception.plan_walls import PlanWallEvidence
 from ateks.plan import BuildingPlan
 from ateks.plant import EndOfData, Plant
 from ateks.profiles import DEFAULT_PROFILE, PROFILES, rebind, variants
@@ -92,35 +93,6 @@ class _History:
         self.legs.append(tick.leg)
         if tick.people is not None:
             self.people.append(tick.people)
-
-
-def remembered_states(chart: Chart) -> frozenset[str]:
-    """Leaf states a ``history:`` restores: children of a shallow-history compound and every
-    descendant of a deep-history one. Their behaviors are kept when left, to resume."""
-    remembered = set()
-    for state, node in chart.nodes.items():
-        if node.children:
-            continue
-        parent, direct = node.parent, True
-        while parent is not None:
-            history = chart.nodes[parent].spec.history
-            if history == "deep" or (history == "shallow" and direct):
-                remembered.add(state)
-                break
-            parent, direct = chart.nodes[parent].parent, False
-    return frozenset(remembered)
-
-
-def chart_priorities(chart: Chart) -> dict[str, int]:
-    """Each leaf's ``priority:`` from the chart: its own, else its nearest ancestor's."""
-    found = {}
-    for state, node in chart.nodes.items():
-        current: str | None = state
-        while current is not None and chart.nodes[current].spec.priority is None:
-            current = chart.nodes[current].parent
-        if current is not None and not node.children:
-            found[state] = chart.nodes[current].spec.priority
-    return found
 
 
 def stop_with_reason(behavior: Behavior, reason: str) -> None:
@@ -187,8 +159,8 @@ class Runner:
             self._check_outside(timed.event, timed.data)
         self._inbox: list[_Pending] = []
         self._inbox_lock = threading.Lock()
-        self._remembered = remembered_states(chart)
-        self._priorities = chart_priorities(chart)
+        self._remembered = chart.remembered_states
+        self._priorities = chart.priorities
 
     def send(self, event: str, **data: Any) -> None:
         """Send an outside event from any thread; the chart takes it at the next tick. ``data``
@@ -219,6 +191,7 @@ class Runner:
                                        self.plant.kinect_hfov)  # fmt: skip
         self._map = NearFieldMemory(self.perception, self.plant.kinect_mount,
                                     self.plant.kinect_hfov, seconds=self.perception.map_seconds)
+        self._walls = PlanWallEvidence.of_plan(self.plan, self.perception, self.plant.kinect_mount, self.plant.kinect_hfov)
         self._closing = ClosingEchoes()
         self._movers = MoverTracker(walls=self.plan.wall_segments() if self.plan is not None else None)
         self._time = 0.0
@@ -290,6 +263,7 @@ class Runner:
                 self._memory.update(readings.time, pose, still, reach, heard)
                 self._map.update(readings.time, pose, still)
                 self._forget_movers()
+                self._walls.update(pose, percept.near_points)
             self._memory.carve_sonar(pose, self.plant.sonar_mounts, readings.sonar)
             self._echoes.update(readings.time, pose, percept.sonar_points)
             self._movers.hear(readings.time, pose, readings.sonar, self.plant.sonar_mounts, self.perception.sonar_cone_deg)
@@ -299,7 +273,7 @@ class Runner:
                                       self._memory.robot_points(pose),
                                       self._echoes.robot_points(pose),
                                       self._map.robot_points(pose), odometry,
-                                      self._movers.movers, closing, self._memory.audible)  # fmt: skip
+                                      self._movers.movers, closing, self._memory.audible, self._walls.standing)  # fmt: skip
             self._scope.observation = observation
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix

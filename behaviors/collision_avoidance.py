@@ -55,9 +55,15 @@ PREDICTED = (0.25, 0.5, 0.75, 1.0)
 DOOR_FRAME = 0.15
 #: An echo within this of something static the Kinect saw is that thing, not someone coming [m].
 STATIC_ECHO = 0.15
-#: How much nearer a plan's wall a reverse or a turn on the spot must bring the footprint before
-#: that wall stops it [m] (``_into_plan_walls``).
-WALL_GAIN = 0.005
+#: How much nearer a plan's wall a motion must bring the footprint before that wall stops it [m]
+#: (``_wall_blocked``): rounding, not a tolerance. With 5 mm a chair crept into a wall a few
+#: tenths of a millimetre a tick.
+WALL_GAIN = 0.001
+#: A plan's wall point this much nearer than the echo of a sonar whose axis it lies on is not there [m].
+WALL_HEARD = 0.05
+#: The least way a motion is swept along against the plan's walls [m]: a slow creep at a shallow
+#: angle is judged by where it goes, not by its few millimetres of stopping distance.
+WALL_LOOK = 0.05
 
 
 class CollisionParams(BaseModel):
@@ -72,6 +78,7 @@ class CollisionParams(BaseModel):
     deceleration: float = Field(0.8, gt=0, description="braking the chair can count on [m/s^2]")
     angular_deceleration: float = Field(1.6, gt=0, description="turn-rate braking the chair can count on [rad/s^2]")
     turn_sweep_rate: float = Field(0.15, ge=0, description="turn rate above which a turn on the spot is swept against the sonar echoes too [rad/s]")
+    wall_berth: float = Field(0.1, ge=0, description="the gap kept from the plan's walls where the sensors may miss them, if the leg's minimum is more (where they see a wall, the minimum holds) [m]")
     turn_berth: float = Field(0.1, ge=0, description="a turn on the spot or reversing keeps at least this from whatever sensed may be someone (no plan wall, no table top above the sonar ring) [m]")
     spot_speed: float = Field(0.05, ge=0, description="speed below which a turn is on the spot [m/s]")
     ahead_sonar_deg: float = Field(40.0, ge=0, le=90, description="a sonar looking within this of straight ahead says what lies ahead where its echo is in the path [deg]")
@@ -117,6 +124,8 @@ class CollisionAvoidance(Behavior):
         self.pinned = False  # reversing was blocked with nobody about: no going back to it
         self.stuck_since: float | None = None  # no escape motion, nobody to wait for, since
         self.last_speed: tuple[float, float] | None = None
+        self.walls = np.zeros((0, 2))  # the plan's walls near the chair (robot frame), from ``step``
+        self.observation: Observation | None = None  # this tick's, for the plan's walls
 
     def _min_distance(self) -> float:
         leg = self.context.leg
@@ -159,29 +168,43 @@ class CollisionAvoidance(Behavior):
             return False
         if v > 0:
             horizon = self._stopping_distance(v) / v
-            turning = abs(w) > p.turn_sweep_rate  # a front corner swings out where the Kinect does not look
+            # Nearer than 0.8 m the Kinect sees nothing, and a doorway leg keeps no memory: a front
+            # corner runs at a jamb, or at the wall across the corridor, that only the plan holds.
+            # A chair gaining speed goes on until the speed it may reach, and braking, its turn
+            # rate dies first (twice the deceleration): it may stop on the straight as well as on
+            # the arc.
+            reaching = max(self._stopping_distance(max(v, self.reachable)), WALL_LOOK) / v
             return (float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0]) < minimum
-                    or turning and self._into_plan_walls(observation.pose, (v, w), horizon, perception, minimum))  # fmt: skip
+                    or self._into_plan_walls(observation.pose, (v, w), reaching, perception, minimum)
+                    or self._into_plan_walls(observation.pose, (v, 0.0), reaching, perception, minimum))  # fmt: skip
         cones = sonar_cone_points(observation.readings.sonar, observation.percepts.sonar_mounts,
                                   perception.sonar_cone_deg)  # fmt: skip
-        horizon = self._stopping_distance(-min(v, self.reachable)) / -v
-        return (self._berth_margin(observation, np.concatenate((seen, cones)), (v, w), horizon, perception, minimum) < 0
-                or self._into_plan_walls(observation.pose, (v, w), horizon, perception, minimum))  # fmt: skip
+        stopping = self._stopping_distance(-min(v, self.reachable))
+        return (self._berth_margin(observation, np.concatenate((seen, cones)), (v, w), stopping / -v, perception, minimum) < 0
+                or self._into_plan_walls(observation.pose, (v, w), max(stopping, WALL_LOOK) / -v, perception, minimum))  # fmt: skip
 
     def _into_plan_walls(self, pose: Pose2D, command: tuple[float, float], horizon: float, perception,
                          minimum: float) -> bool:  # fmt: skip
-        """Reversing, turning on the spot or swinging a front corner round in a turn, where only
-        the sonar ring hears (and in a doorway leg no memory is kept), the footprint swept along
-        ``command`` comes within ``minimum`` of the plan's walls, nearer than it is now by
-        ``WALL_GAIN``: a corner swung into a wall that no sonar cone covers and that is too near
-        for the Kinect. A motion that leaves a wall is never stopped by it, so a pose error
-        that puts a jamb at the footprint does not hold the chair there."""
+        """Any motion where the sensors may miss a wall (reversing and turning, where only the sonar
+        ring hears; forward, nearer than the Kinect sees, and in a doorway leg no memory is kept):
+        the footprint swept along ``command`` comes within ``minimum`` of the plan's walls, nearer
+        than it is now by ``WALL_GAIN``: a corner swung into a wall that no sonar cone covers and
+        that is too near for the Kinect. A motion that leaves a wall is never stopped by it, so a
+        pose error that puts a jamb at the footprint does not hold the chair there."""
         reach = math.hypot(perception.footprint_length, perception.footprint_width) / 2 + abs(command[0]) * horizon + minimum + WALL_GAIN
-        walls = self._walls_near(pose, reach)
+        return bool(self._wall_blocked(self._blocking_walls(pose, reach), np.array([command]), horizon, perception, minimum)[0])
+
+    def _wall_blocked(self, walls: np.ndarray, commands: np.ndarray, horizon: float, perception,
+                      minimum: float) -> np.ndarray:  # fmt: skip
+        """Which of ``commands`` (K, 2) sweep the footprint within ``minimum`` (``wall_berth`` at
+        most) of the plan's ``walls`` (robot frame) over ``horizon`` and nearer than it is now by
+        ``WALL_GAIN``. The plan is the backstop for what the sensors miss: where they see a wall,
+        the leg's minimum holds by them, and an escape from someone may edge nearer a wall."""
         if not len(walls):
-            return False
-        swept = float(swept_clearances(walls, np.array([command]), horizon, perception)[0])
-        return swept < minimum and swept < float(footprint_clearance(walls, perception)[0]) - WALL_GAIN
+            return np.zeros(len(commands), np.bool_)
+        swept = swept_clearances(walls, commands, horizon, perception)
+        berth = min(minimum, self.params.wall_berth)
+        return (swept < berth) & (swept < float(footprint_clearance(walls, perception)[0]) - WALL_GAIN)
 
     def _turning_at_a_jamb(self, observation: Observation, perception, minimum: float) -> bool:
         """Outside a doorway leg, the chair turns with part of it still in a door's frame and
@@ -260,9 +283,26 @@ class CollisionAvoidance(Behavior):
         return None
 
     def _walls_near(self, pose: Pose2D, reach: float) -> np.ndarray:
-        """The plan's wall points within ``reach`` of the chair's centre, in its frame."""
-        walls = self._plan_walls()
+        """The plan's wall points within ``reach`` of the chair's centre, in its frame, leaving
+        out those the Kinect has seen through (``Observation.walls``: a fix that is off puts a
+        jamb into a real opening)."""
+        standing = None if self.observation is None else self.observation.walls
+        walls = self._plan_walls() if standing is None else standing
         return pose.to_local(walls[np.hypot(*(walls - (pose.x, pose.y)).T) < reach]) if len(walls) else walls
+
+    def _blocking_walls(self, pose: Pose2D, reach: float) -> np.ndarray:
+        """``_walls_near``, less the points a sonar hears past (on its axis, ``WALL_HEARD``
+        nearer than its echo; a sonar that hears nothing says nothing, it may have lost its echo):
+        a fix that is off puts a jamb where a sonar hears the opening, nearer than the Kinect
+        looks. What stops a motion, not what explains an echo."""
+        local = self._walls_near(pose, reach)
+        if self.observation is None or not len(local):
+            return local
+        ranges, mounts = self.observation.readings.sonar, self.observation.percepts.sonar_mounts
+        distance, off_axis = sonar_bearings(local, mounts)
+        heard_past = (off_axis <= math.radians(self.context.perception.carve_cone_deg) / 2) & \
+            (distance < np.where(np.isfinite(ranges), ranges, -np.inf)[None, :] - WALL_HEARD)  # fmt: skip
+        return local[~heard_past.any(axis=1)]
 
     def _plan_walls(self) -> np.ndarray:
         """The plan's wall outlines as points (world frame), their door openings left out (the
@@ -282,6 +322,7 @@ class CollisionAvoidance(Behavior):
     def step(self, observation: Observation) -> Command | None:
         perception = leg_perception(self.context)
         percept = observation.perceive(perception)
+        self.observation = observation
         # Remembered echoes keep a thin obstacle that every sensor has lost sight of; in a doorway
         # leg they would be the jambs, placed on the cones' axes, inside the opening.
         echoes = observation.echoes if not self._in_doorway() else np.zeros((0, 2))
@@ -316,6 +357,13 @@ class CollisionAvoidance(Behavior):
         # Ahead it wants room to spare; all round only a little more than the minimum: a wall
         # beside a corridor or gap may never be further away than that.
         margin = self.params.clear_margin
+        # The plan's walls as far as an escape sweeps and the hand-back looks ahead. One straight
+        # ahead is in the way, seen or not: a doorway leg keeps no memory of the wall across the
+        # corridor it comes out into, nearer than the Kinect sees.
+        reach = max(self.params.creep_speed * self.params.horizon, minimum + margin + stopping)
+        self.walls = self._blocking_walls(observation.pose, math.hypot(perception.footprint_length, perception.footprint_width) / 2
+                                      + reach + WALL_GAIN)  # fmt: skip
+        ahead = min(ahead, footprint_clearance(self.walls, perception)[1])
         # Backing off to look again only helps where the chair can back off; where it cannot,
         # what it remembers is judged as what it is (``ahead``, ``clearance``).
         blind = (self._blind_ahead(observation, perception, minimum)
@@ -363,7 +411,8 @@ class CollisionAvoidance(Behavior):
             candidates = candidates[:3]
         clearances = swept_clearances(obstacles, candidates, p.horizon, perception)
         now = clearances[0]
-        safe = clearances >= minimum
+        into_walls = self._wall_blocked(self.walls, candidates, self._creep_horizon(), perception, minimum)
+        safe = (clearances >= minimum) & ~into_walls
         safe[0] = False  # standing still is always safe, and never clears the way
         if safe.any():  # keep moving where it is safe, forward first
             score = np.where(
@@ -371,7 +420,7 @@ class CollisionAvoidance(Behavior):
             )
         else:  # already too close: a motion that never comes closer and ends further away
             final = swept_clearances(obstacles, candidates, p.horizon, perception, steps=1)
-            gains = (clearances >= now - 0.005) & (final > now + 0.01)
+            gains = (clearances >= now - 0.005) & (final > now + 0.01) & ~into_walls
             gains[0] = False
             score = np.where(gains, final, -np.inf)
             score[0] = -1.0
@@ -497,9 +546,19 @@ class CollisionAvoidance(Behavior):
         return (away, 0.0) if self._creep_clear(away, obstacles, perception, minimum) else (0.0, 0.0)
 
     def _creep_clear(self, v: float, obstacles: np.ndarray, perception, minimum: float) -> bool:
-        """The footprint swept for ``horizon`` creeping straight at ``v`` keeps half of ``minimum``."""
-        swept = swept_clearances(obstacles, np.array([(v, 0.0)]), self.params.horizon, perception)
-        return bool(swept[0] >= minimum / 2)
+        """The footprint swept for ``horizon`` creeping straight at ``v`` keeps half of ``minimum``
+        from what is sensed, and runs into none of the plan's walls (``_wall_blocked``)."""
+        creep = np.array([(v, 0.0)])
+        swept = swept_clearances(obstacles, creep, self.params.horizon, perception)
+        return bool(swept[0] >= minimum / 2) and not self._wall_blocked(self.walls, creep, self._creep_horizon(),
+                                                                         perception, minimum)[0]  # fmt: skip
+
+    def _creep_horizon(self) -> float:
+        """How long an escape motion is swept against the plan's walls: until it could stop
+        (``WALL_LOOK`` at least), re-judged every tick; the whole ``horizon`` would hold a
+        chair 0.19 m before a wall from backing away from someone."""
+        p = self.params
+        return min(p.horizon, max(self._stopping_distance(p.creep_speed), WALL_LOOK) / max(p.creep_speed, 1e-9))
 
     def _back_out(self, observation: Observation, obstacles: np.ndarray, perception,
                   minimum: float, approaching: list[Mover], coming: float | None) -> Command:  # fmt: skip

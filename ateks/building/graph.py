@@ -201,7 +201,7 @@ class BuildingGraph:
         detected), every corridor, the nodes and ``extra_nodes``."""
         return BuildingPlan(self.plan.name, self.walls,
                             {name: door.as_plan_door() for name, door in self.doors.items()},
-                            dict(self.corridors), {**self.nodes, **(extra_nodes or {})})  # fmt: skip
+                            dict(self.corridors), {**self.nodes, **(extra_nodes or {})}, self.plan.jambs)  # fmt: skip
 
 
 def _shut_lines(plan: BuildingPlan, reach: float) -> list[tuple[Point, Point]]:

@@ -51,6 +51,35 @@ class Chart:
         """Document order of a state, used to break priority ties."""
         return self.nodes[state_id].order
 
+    @cached_property
+    def remembered_states(self) -> frozenset[str]:
+        """Leaf states a ``history:`` restores: children of a shallow-history compound and every
+        descendant of a deep-history one. Their behaviors are kept when left, to resume."""
+        remembered = set()
+        for state, node in self.nodes.items():
+            if node.children:
+                continue
+            parent, direct = node.parent, True
+            while parent is not None:
+                history = self.nodes[parent].spec.history
+                if history == "deep" or (history == "shallow" and direct):
+                    remembered.add(state)
+                    break
+                parent, direct = self.nodes[parent].parent, False
+        return frozenset(remembered)
+
+    @cached_property
+    def priorities(self) -> dict[str, int]:
+        """Each leaf's ``priority:`` from the chart: its own, else its nearest ancestor's."""
+        found = {}
+        for state, node in self.nodes.items():
+            current: str | None = state
+            while current is not None and self.nodes[current].spec.priority is None:
+                current = self.nodes[current].parent
+            if current is not None and not node.children:
+                found[state] = self.nodes[current].spec.priority
+        return found
+
 
 def load_chart(path: str | Path, behaviors: Mapping[str, type[Behavior]] | None = None) -> Chart:
     """Load ``path``; raises :class:`InputError` listing every problem found."""

@@ -12,7 +12,7 @@ KERNEL_MODULES = ("ateks.sim.kinect", "ateks.sim.raycast", "ateks.sim.sonar", "a
                   "ateks.perception.memory", "ateks.perception.forces", "ateks.perception.clearance",
                   "ateks.perception.sectors", "ateks.perception.sonar", "ateks.perception.movers", "ateks.geometry",
                   "ateks.navigation.routing", "ateks.navigation.lattice", "ateks.perception.numsum",
-                  "ateks.perception.closing")  # fmt: skip
+                  "ateks.perception.closing", "ateks.perception.plan_walls")  # fmt: skip
 
 
 def uncached_kernels() -> list[str]:

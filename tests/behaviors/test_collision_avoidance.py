@@ -596,3 +596,139 @@ def test_watch_stops_a_turn_that_swings_a_corner_at_a_jamb_of_the_door_the_chair
     assert watch(in_frame, 0.3, Leg(kind="doorway_passing", door="door-a")) is None
     assert watch(Pose2D(4.0, 6.9, math.pi / 2), 0.3) is None
     assert watch(Pose2D(4.0, 3.0, math.pi / 2), 0.3) is None
+
+
+#: wall-ab's west face in teknopark, x = 7.95 m, runs north-south past y = 3 m with no door.
+WEST_FACE = 7.95
+
+
+def on_the_plan(kind: str, mode: str = "watch") -> CollisionAvoidance:
+    """A behavior of ``kind``'s leg in teknopark, whose plan holds the walls."""
+    behavior = avoider(kind)
+    behavior.params = CollisionParams(mode=mode)
+    behavior.context = dataclasses.replace(behavior.context, plan=harness.TEKNOPARK_PLAN)
+    return behavior
+
+
+def by_the_plan(pose: Pose2D, v: float = 0.0, w: float = 0.0, *, kind: str = "move_in_room",
+                mode: str = "watch", walls: np.ndarray | None = None, **readings) -> Command | None:  # fmt: skip
+    """One step at ``pose`` with nothing sensed but ``readings`` (see ``observation_at``):
+    only the plan's walls (or ``walls``, as the runner's evidence hands them) can stop it."""
+    observation = dataclasses.replace(harness.observation_at(pose, measured_v=v, measured_w=w, **readings),
+                                      walls=walls)  # fmt: skip
+    return on_the_plan(kind, mode).step(observation)
+
+
+def test_rolling_at_a_wall_that_nothing_senses_stops_by_the_plan():
+    """Facing wall-ab 0.15 m from its front at 0.3 m/s, nothing sensed (nearer than the Kinect
+    sees, and no sonar hears it): stopping takes 0.116 m, so the move_in_room leg's 0.12 m is
+    lost on the plan's wall, and the chair stops; facing away, or 0.4 m off, it rolls on."""
+    facing = Pose2D(WEST_FACE - 0.55 - 0.15, 3.0, 0.0)
+    command = by_the_plan(facing, 0.3)
+    assert command is not None and command.outcome == "collision_imminent"
+    assert by_the_plan(Pose2D(facing.x, 3.0, math.pi), 0.3) is None
+    assert by_the_plan(Pose2D(WEST_FACE - 0.55 - 0.4, 3.0, 0.0), 0.3) is None
+
+
+def test_a_slow_creep_at_a_shallow_angle_into_a_wall_stops_short_of_it():
+    """A door leg keeps 3 cm. Alongside wall-ab, 2 cm off it, creeping at 0.05 m/s turned 5
+    degrees toward it: its stopping distance (12 mm) brings it 1 mm nearer, which rounding would
+    let by tick after tick until it touched; swept 5 cm on, it comes 4 mm nearer, and stops.
+    Parallel to the wall, or turned away, it creeps on."""
+    half_width, tilt = 0.325, math.radians(5.0)
+    # The front-right corner is the nearest: 2 cm off the face when turned toward it.
+    corner_off = 0.55 * math.sin(tilt) + half_width * math.cos(tilt)
+    toward = Pose2D(WEST_FACE - corner_off - 0.02, 3.0, math.pi / 2 - tilt)
+    command = by_the_plan(toward, 0.05, kind="doorway_passing")
+    assert command is not None and command.outcome == "collision_imminent"
+    assert by_the_plan(Pose2D(WEST_FACE - half_width - 0.02, 3.0, math.pi / 2), 0.05, kind="doorway_passing") is None
+    assert by_the_plan(Pose2D(toward.x, 3.0, math.pi / 2 + tilt), 0.05, kind="doorway_passing") is None
+
+
+def test_turning_away_from_a_wall_at_speed_still_stops_for_it_on_the_straight():
+    """Heading 50 degrees into wall-ab 0.13 m off it at 0.3 m/s, turning away at 0.6 rad/s: on
+    that arc the footprint keeps 0.125 m of the leg's 0.12 m, but braking, the turn rate dies
+    first (twice the deceleration) and the chair may stop on the straight, 0.055 m off it."""
+    pose = Pose2D(WEST_FACE - 0.732, 3.0, math.radians(50.0))
+    command = by_the_plan(pose, 0.3, 0.6)
+    assert command is not None and command.outcome == "collision_imminent"
+
+
+def test_a_plan_wall_a_sonar_hears_past_stops_nothing():
+    """A fix that is off puts a jamb of the plan where the chair's sonar hears the opening: a
+    wall point 0.15 m before the front, on the front sonar's axis, stops a chair rolling at 0.3
+    m/s while the sonar says nothing, or hears something at it; heard 2 m past, it is not there.
+    A point the runner's evidence leaves out (the Kinect saw through it) stops nothing either."""
+    point = np.array([[0.55 + 0.15, 0.0]])
+    for echo in ({}, {"front": 0.14}):
+        command = by_the_plan(Pose2D(), 0.3, walls=point, sonar=echo)
+        assert command is not None and command.outcome == "collision_imminent", echo
+    assert by_the_plan(Pose2D(), 0.3, walls=point, sonar={"front": 2.0}) is None
+    assert by_the_plan(Pose2D(WEST_FACE - 0.55 - 0.15, 3.0, 0.0), 0.3, walls=np.zeros((0, 2))) is None
+
+
+def test_the_escape_never_creeps_into_a_wall_that_nothing_senses():
+    """In a door leg, avoiding something remembered behind the chair's left, with wall-ab 0.06 m
+    before its front that nothing senses: creeping forward would be its first choice, but it
+    sweeps the footprint within the leg's 3 cm of the plan's wall, so the escape backs off."""
+    pose = Pose2D(WEST_FACE - 0.55 - 0.06, 3.0, 0.0)
+    behavior = on_the_plan("doorway_passing", "avoid")
+    observation = dataclasses.replace(harness.observation_at(pose, remembered=np.array([[-0.7, 0.45]])), walls=None)
+    command = behavior.step(observation)
+    assert command is not None and command.v < 0 and command.w == 0.0
+
+
+def test_avoiding_hands_back_only_once_a_plan_wall_ahead_is_clear_of_the_way():
+    """Nothing sensed, wall-ab 0.08 m ahead of the front: a door leg's 3 cm and 0.1 m of room to
+    spare are not there, so avoiding holds on (a doorway leg keeps no memory of the wall across
+    the corridor it comes out into); 0.5 m off, it hands back after its three clear ticks."""
+    def outcomes(gap):
+        behavior = on_the_plan("doorway_passing", "avoid")
+        pose = Pose2D(WEST_FACE - 0.55 - gap, 3.0, 0.0)
+        return [behavior.step(dataclasses.replace(harness.observation_at(pose, time=0.1 * k))).outcome
+                for k in range(3)]  # fmt: skip
+
+    assert outcomes(0.08) == [None, None, None]
+    assert outcomes(0.5) == [None, None, "path_clear"]
+
+
+def test_a_chair_gaining_speed_is_judged_at_the_speed_it_may_reach():
+    """0.25 m before wall-ab, rolling at 0.3 m/s and gaining 1 m/s^2: stopping from 0.3 m/s
+    keeps the leg's 0.12 m (0.116 m), but the ramp has a faster command in hand for the 0.2 s
+    reaction time, and from the 0.5 m/s it may reach the chair needs 0.256 m."""
+    def watch(first_speed):
+        behavior = on_the_plan("move_in_room")
+        pose = Pose2D(WEST_FACE - 0.55 - 0.25, 3.0, 0.0)
+        commands = [behavior.step(harness.observation_at(pose, time=0.1 * k, measured_v=v))
+                    for k, v in enumerate((first_speed, 0.3))]  # fmt: skip
+        return commands[-1]
+
+    assert watch(0.3) is None
+    command = watch(0.2)
+    assert command is not None and command.outcome == "collision_imminent"
+
+
+def test_only_a_sonar_that_hears_past_a_plan_wall_point_sets_it_aside():
+    """A wall point on the front sonar's axis 0.15 m off it is set aside from what stops a motion
+    when the sonar hears something more than ``WALL_HEARD`` (5 cm) past it, not when it hears
+    something at it, nearer than that past it, or nothing at all (a lost echo says nothing)."""
+    point = np.array([[0.55 + 0.15, 0.0]])
+
+    def blocking(sonar):
+        behavior = on_the_plan("move_in_room")
+        behavior.step(dataclasses.replace(harness.observation_at(Pose2D(), sonar=sonar), walls=point))
+        return len(behavior._blocking_walls(Pose2D(), 2.0))
+
+    assert [blocking(s) for s in ({}, {"front": 0.15}, {"front": 0.19}, {"front": 0.21})] == [1, 1, 1, 0]
+
+
+def test_an_escape_from_a_corridor_pinch_may_edge_nearer_a_wall_than_the_leg_keeps():
+    """A corridor leg keeps 0.25 m from what it senses; 0.2 m before something sensed ahead and
+    0.19 m before wall-ab behind, the escape backs away: the plan's wall is a backstop for what
+    the sensors miss (``wall_berth``, 0.1 m), not the leg's 0.25 m, which would hold it in the
+    pinch."""
+    behavior = on_the_plan("follow_corridor", "avoid")
+    pose = Pose2D(WEST_FACE - 0.55 - 0.19, 3.0, math.pi)
+    ahead = wall(0.75, -0.5, 0.75, 0.5)
+    command = behavior.step(harness.observation_at(pose, remembered=ahead))
+    assert command is not None and command.v < 0

@@ -99,6 +99,17 @@ def test_a_door_narrower_than_the_chair_fails_within_the_leg_timeout():
     assert result.time[-1] < 180 + 1  # the doorway_passing state's own timeout bounds it
 
 
+def test_a_fix_10_cm_off_from_the_start_still_passes_an_85_cm_door():
+    """The plan's jamb sits 10 cm into the real opening all the way: the safety layer counts the
+    plan's walls where no sensor sees, and would stop the chair at the jamb it steers clear of,
+    but the Kinect saw through that part of the plan on the way in (``PlanWallEvidence``)."""
+    bias = TypeAdapter(Fault).validate_python({"kind": "fix_bias", "dx": 0.1})
+    result, sim = pass_door(door_world(0.85), Pose2D(0.0, -2.5, math.pi / 2), faults=(bias,),
+                            time_limit=120)  # fmt: skip
+    assert not sim.contacts, result.reason
+    assert result.success, result.reason
+
+
 @pytest.mark.parametrize("dx", [0.1, -0.1])
 def test_a_fix_that_turns_10_cm_off_near_the_door_still_passes_an_85_cm_door(dx):
     """From 1.5 m before the door every fix is 10 cm off sideways: steered by the plan's door in

@@ -31,3 +31,27 @@ def test_random_commands_in_a_door_leg_never_touch_a_wall(door_env, seed):
             break
     assert sum(costs) == 0.0
     assert len(costs) > 100  # long enough to have backed and turned near the corridor's walls
+
+
+def test_the_shipped_policy_never_touches_a_wall_under_the_safety_region():
+    """The trained door policy drives slowly out of the door at a slant: before the plan's walls
+    counted for forward motion too (and the jambs were in them corner to corner), its front
+    corner ran into the wall across the corridor, and a side corner into the jamb, where no
+    sensor looks (seeds 1018 and 1015, ``examples/doorway.onnx``)."""
+    from ateks.files.resources import REPO_ROOT
+    from ateks.learned.onnx_policy import load_policy
+
+    policy = load_policy(REPO_ROOT / "examples" / "doorway.onnx")
+    env = LegEnv("doorway_passing")
+    try:
+        for seed in (1018, 1015):
+            obs, _ = env.reset(seed=seed)
+            costs = []
+            while True:
+                obs, _, terminated, truncated, info = env.step(np.asarray(policy(obs), np.float32))
+                costs.append(info["cost"])
+                if terminated or truncated:
+                    break
+            assert sum(costs) == 0.0, (seed, info.get("reason"))
+    finally:
+        env.close()

@@ -1,0 +1,78 @@
+"""The plan's walls as far as the Kinect has not seen them missing (``PlanWallEvidence``)."""
+
+import math
+
+import numpy as np
+
+from ateks.geometry import MountPose, Pose2D
+from ateks.perception import PerceptionParams
+from ateks.perception.plan_walls import PlanWallEvidence
+
+PARAMS = PerceptionParams()
+MOUNT = MountPose()  # 0.35 m ahead of the chair's centre, looking straight ahead
+HFOV = math.radians(57.0)
+
+
+def evidence(points, glass=None) -> PlanWallEvidence:
+    points = np.asarray(points, float)
+    return PlanWallEvidence(points, np.zeros(len(points), bool) if glass is None else np.asarray(glass),
+                            PARAMS, MOUNT, HFOV)  # fmt: skip
+
+
+def standing(walls: PlanWallEvidence) -> set[tuple[float, float]]:
+    return {tuple(point) for point in np.round(walls.standing, 3)}
+
+
+def test_a_wall_point_the_kinect_looks_through_is_set_aside_until_it_sees_something_there():
+    """A plan point 1.5 m ahead with nothing sensed on its ray (a fix that is off put it in a
+    real opening) is set aside; a point it has never looked at (behind the chair) stands; seen
+    again with a cell on it, the point stands again."""
+    walls = evidence([[1.5, 0.0], [-1.5, 0.0]])
+    walls.update(Pose2D(), np.zeros((0, 2)))
+    assert standing(walls) == {(-1.5, 0.0)}
+    walls.update(Pose2D(), np.array([[1.52, 0.02]]))  # a cell 2 cm off the point
+    assert standing(walls) == {(1.5, 0.0), (-1.5, 0.0)}
+
+
+def test_what_the_kinect_sees_at_a_wall_point_keeps_it():
+    """A cell on the ray within a cell's size of the point's range is the wall."""
+    walls = evidence([[1.5, 0.0]])
+    walls.update(Pose2D(), np.array([[1.54, 0.0]]))  # 4 cm behind it: noise, a cell's centre
+    assert standing(walls) == {(1.5, 0.0)}
+
+
+def test_a_wall_point_behind_something_sensed_or_behind_another_wall_of_the_plan_stands():
+    """Behind a box 1 m ahead the Kinect cannot see whether the wall is there, nor behind the
+    near face of a 0.6 m shelf (a ray that grazes its corner passes between the sensed cells)."""
+    behind_box = evidence([[2.0, 0.0]])
+    behind_box.update(Pose2D(), np.array([[1.2, 0.01]]))
+    assert standing(behind_box) == {(2.0, 0.0)}
+    shelf = evidence([[1.6, 0.0], [2.2, 0.0]])  # its near and far faces
+    shelf.update(Pose2D(), np.zeros((0, 2)))
+    assert standing(shelf) == {(2.2, 0.0)}
+
+
+def test_a_wall_point_out_of_view_keeps_what_was_last_seen_of_it():
+    """Set aside 1.5 m ahead, the point stays set aside once the chair has come so near that the
+    Kinect no longer sees it (nearer than 1 m from the mount), and once it is outside the view."""
+    walls = evidence([[1.5, 0.0]])
+    walls.update(Pose2D(), np.zeros((0, 2)))
+    walls.update(Pose2D(0.8, 0.0, 0.0), np.array([[0.3, 0.0]]))  # 0.35 m from the mount
+    walls.update(Pose2D(0.0, 0.0, math.pi / 2), np.array([[1.5, 1.5]]))
+    assert standing(walls) == set()
+
+
+def test_glass_always_stands_the_kinect_sees_through_it():
+    walls = evidence([[1.5, 0.0], [1.5, 0.3]], glass=[True, False])
+    walls.update(Pose2D(), np.zeros((0, 2)))
+    assert standing(walls) == {(1.5, 0.0)}
+
+
+def test_the_standing_points_follow_every_change():
+    """``standing`` is cached between updates: it must follow a point set aside and restored."""
+    walls = evidence([[1.5, 0.0]])
+    assert len(walls.standing) == 1
+    walls.update(Pose2D(), np.zeros((0, 2)))
+    assert len(walls.standing) == 0
+    walls.update(Pose2D(), np.array([[1.5, 0.0]]))
+    assert len(walls.standing) == 1
