@@ -163,7 +163,7 @@ class CollisionAvoidance(Behavior):
         if abs(v) <= p.spot_speed and abs(w) > p.turn_sweep_rate:
             horizon = p.reaction_time + abs(w) / p.angular_deceleration
             return (self._berth_margin(observation, obstacles, (v, w), horizon, perception, minimum) < 0
-                    or self._into_plan_walls(observation.pose, (v, w), horizon, perception, minimum))  # fmt: skip
+                    or self._into_plan_walls(observation.pose, ((v, w),), horizon, perception, minimum))  # fmt: skip
         if abs(v) < 1e-3:
             return False
         if v > 0:
@@ -175,24 +175,25 @@ class CollisionAvoidance(Behavior):
             # the arc.
             reaching = max(self._stopping_distance(max(v, self.reachable)), WALL_LOOK) / v
             return (float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0]) < minimum
-                    or self._into_plan_walls(observation.pose, (v, w), reaching, perception, minimum)
-                    or self._into_plan_walls(observation.pose, (v, 0.0), reaching, perception, minimum))  # fmt: skip
+                    or self._into_plan_walls(observation.pose, ((v, w), (v, 0.0)), reaching, perception, minimum))  # fmt: skip
         cones = sonar_cone_points(observation.readings.sonar, observation.percepts.sonar_mounts,
                                   perception.sonar_cone_deg)  # fmt: skip
         stopping = self._stopping_distance(-min(v, self.reachable))
         return (self._berth_margin(observation, np.concatenate((seen, cones)), (v, w), stopping / -v, perception, minimum) < 0
-                or self._into_plan_walls(observation.pose, (v, w), max(stopping, WALL_LOOK) / -v, perception, minimum))  # fmt: skip
+                or self._into_plan_walls(observation.pose, ((v, w),), max(stopping, WALL_LOOK) / -v, perception, minimum))  # fmt: skip
 
-    def _into_plan_walls(self, pose: Pose2D, command: tuple[float, float], horizon: float, perception,
-                         minimum: float) -> bool:  # fmt: skip
+    def _into_plan_walls(self, pose: Pose2D, commands: tuple[tuple[float, float], ...], horizon: float,
+                         perception, minimum: float) -> bool:  # fmt: skip
         """Any motion where the sensors may miss a wall (reversing and turning, where only the sonar
         ring hears; forward, nearer than the Kinect sees, and in a doorway leg no memory is kept):
-        the footprint swept along ``command`` comes within ``minimum`` of the plan's walls, nearer
-        than it is now by ``WALL_GAIN``: a corner swung into a wall that no sonar cone covers and
-        that is too near for the Kinect. A motion that leaves a wall is never stopped by it, so a
-        pose error that puts a jamb at the footprint does not hold the chair there."""
-        reach = math.hypot(perception.footprint_length, perception.footprint_width) / 2 + abs(command[0]) * horizon + minimum + WALL_GAIN
-        return bool(self._wall_blocked(self._blocking_walls(pose, reach), np.array([command]), horizon, perception, minimum)[0])
+        the footprint swept along one of ``commands`` comes within ``minimum`` of the plan's
+        walls, nearer than it is now by ``WALL_GAIN``: a corner swung into a wall that no sonar
+        cone covers and that is too near for the Kinect. A motion that leaves a wall is never
+        stopped by it, so a pose error that puts a jamb at the footprint does not hold the chair
+        there."""
+        motions = np.array(commands, float)
+        reach = math.hypot(perception.footprint_length, perception.footprint_width) / 2 + np.abs(motions[:, 0]).max() * horizon + minimum + WALL_GAIN
+        return bool(self._wall_blocked(self._blocking_walls(pose, reach), motions, horizon, perception, minimum).any())
 
     def _wall_blocked(self, walls: np.ndarray, commands: np.ndarray, horizon: float, perception,
                       minimum: float) -> np.ndarray:  # fmt: skip

@@ -19,6 +19,7 @@ GROUPS: dict[str, str | tuple[str, ...]] = {
     "scenario": "ateks/scenario.py",
     "obstacles": "ateks/sim/obstacles.py",
     "gym": ("ateks/gym/*.py", "ateks/learned/*.py", "ateks/bench/learned.py", "ateks/bench/gym.py"),
+    "plan": "ateks/plan.py",
 }
 
 _CHART = ["tests/chart/test_expr.py", "tests/chart/test_language_errors.py",
@@ -33,6 +34,10 @@ TESTS = {
     "perception": ["tests/perception", "tests/test_sensing_boundary.py", "tests/test_docs.py"],
     "ateks/perception/memory.py": ["tests/perception", "tests/behaviors/test_hazards.py",
                                    "tests/test_sensing_boundary.py", "tests/test_docs.py"],
+    "ateks/perception/plan_walls.py": ["tests/perception/test_plan_walls.py",
+                                       "tests/behaviors/test_doorway_passing.py"],
+    "plan": ["tests/building/test_plan.py", "tests/building/test_graph.py", "tests/test_sensing_boundary.py",
+             "tests/test_routing.py", "tests/gym/test_safety_region.py"],
     "ateks/perception/movers.py": ["tests/perception/test_movers.py",
                                    "tests/behaviors/test_yield_to_people.py",
                                    "tests/behaviors/test_people_cases.py"],
