@@ -40,6 +40,8 @@ from ateks.mission import DEFAULT_MIN_DISTANCE
 from ateks.perception import (
     berth_margin,
     footprint_clearance,
+    heard_past,
+    into_walls,
     on_walls,
     sonar_bearings,
     sonar_cone_points,
@@ -186,26 +188,28 @@ class CollisionAvoidance(Behavior):
                          perception, minimum: float) -> bool:  # fmt: skip
         """Any motion where the sensors may miss a wall (reversing and turning, where only the sonar
         ring hears; forward, nearer than the Kinect sees, and in a doorway leg no memory is kept):
-        the footprint swept along one of ``commands`` comes within ``minimum`` of the plan's
-        walls, nearer than it is now by ``WALL_GAIN``: a corner swung into a wall that no sonar
-        cone covers and that is too near for the Kinect. A motion that leaves a wall is never
-        stopped by it, so a pose error that puts a jamb at the footprint does not hold the chair
-        there."""
+        the footprint swept along one of ``commands`` comes into the plan's walls
+        (``_wall_blocked``): a corner swung into a wall that no sonar cone covers and that is too
+        near for the Kinect."""
         motions = np.array(commands, float)
         reach = math.hypot(perception.footprint_length, perception.footprint_width) / 2 + np.abs(motions[:, 0]).max() * horizon + minimum + WALL_GAIN
         return bool(self._wall_blocked(self._blocking_walls(pose, reach), motions, horizon, perception, minimum).any())
 
     def _wall_blocked(self, walls: np.ndarray, commands: np.ndarray, horizon: float, perception,
-                      minimum: float) -> np.ndarray:  # fmt: skip
+                      minimum: float, turning: bool = False) -> np.ndarray:  # fmt: skip
         """Which of ``commands`` (K, 2) sweep the footprint within ``minimum`` (``wall_berth`` at
-        most) of the plan's ``walls`` (robot frame) over ``horizon`` and nearer than it is now by
-        ``WALL_GAIN``. The plan is the backstop for what the sensors miss: where they see a wall,
-        the leg's minimum holds by them, and an escape from someone may edge nearer a wall."""
-        if not len(walls):
-            return np.zeros(len(commands), np.bool_)
-        swept = swept_clearances(walls, commands, horizon, perception)
+        most) of the plan's ``walls`` (robot frame) and nearer than it is now by ``WALL_GAIN``
+        (``ateks.perception.into_walls``). The plan is the backstop for what the sensors miss:
+        where they see a wall, the leg's minimum holds by them, and an escape from someone may
+        edge nearer a wall. ``turning``: each also still turning at the measured rate, as the
+        wheels go on for half a second (an escape creeping straight along a wall 2 cm off,
+        still turning into it, touched it: ``ateks bench learned --set office --seed 66``)."""
         berth = min(minimum, self.params.wall_berth)
-        return (swept < berth) & (swept < float(footprint_clearance(walls, perception)[0]) - WALL_GAIN)
+        blocked = into_walls(walls, commands, horizon, perception, berth, WALL_GAIN)
+        if turning and self.observation is not None:
+            still = np.column_stack((commands[:, 0], np.full(len(commands), self.observation.measured_w)))
+            blocked |= into_walls(walls, still, horizon, perception, berth, WALL_GAIN)
+        return blocked
 
     def _turning_at_a_jamb(self, observation: Observation, perception, minimum: float) -> bool:
         """Outside a doorway leg, the chair turns with part of it still in a door's frame and
@@ -292,18 +296,14 @@ class CollisionAvoidance(Behavior):
         return pose.to_local(walls[np.hypot(*(walls - (pose.x, pose.y)).T) < reach]) if len(walls) else walls
 
     def _blocking_walls(self, pose: Pose2D, reach: float) -> np.ndarray:
-        """``_walls_near``, less the points a sonar hears past (on its axis, ``WALL_HEARD``
-        nearer than its echo; a sonar that hears nothing says nothing, it may have lost its echo):
-        a fix that is off puts a jamb where a sonar hears the opening, nearer than the Kinect
-        looks. What stops a motion, not what explains an echo."""
+        """``_walls_near``, less the points a sonar hears past (``WALL_HEARD``; a fix that is off
+        puts a jamb where a sonar hears the opening, nearer than the Kinect looks). What stops a
+        motion, not what explains an echo."""
         local = self._walls_near(pose, reach)
-        if self.observation is None or not len(local):
+        if self.observation is None:
             return local
         ranges, mounts = self.observation.readings.sonar, self.observation.percepts.sonar_mounts
-        distance, off_axis = sonar_bearings(local, mounts)
-        heard_past = (off_axis <= math.radians(self.context.perception.carve_cone_deg) / 2) & \
-            (distance < np.where(np.isfinite(ranges), ranges, -np.inf)[None, :] - WALL_HEARD)  # fmt: skip
-        return local[~heard_past.any(axis=1)]
+        return local[~heard_past(local, ranges, mounts, self.context.perception.carve_cone_deg, WALL_HEARD)]
 
     def _plan_walls(self) -> np.ndarray:
         """The plan's wall outlines as points (world frame), their door openings left out (the
@@ -358,18 +358,18 @@ class CollisionAvoidance(Behavior):
         # Ahead it wants room to spare; all round only a little more than the minimum: a wall
         # beside a corridor or gap may never be further away than that.
         margin = self.params.clear_margin
-        # The plan's walls as far as an escape sweeps and the hand-back looks ahead. One straight
-        # ahead is in the way, seen or not: a doorway leg keeps no memory of the wall across the
-        # corridor it comes out into, nearer than the Kinect sees.
-        reach = max(self.params.creep_speed * self.params.horizon, minimum + margin + stopping)
-        self.walls = self._blocking_walls(observation.pose, math.hypot(perception.footprint_length, perception.footprint_width) / 2
-                                      + reach + WALL_GAIN)  # fmt: skip
+        # The plan's walls as far as an escape sweeps and the hand-back looks. One straight ahead is
+        # in the way, seen or not: a doorway leg keeps no memory of the wall across a corridor.
+        reach = max(self.params.creep_speed * self.params.horizon, minimum + margin + stopping) + WALL_GAIN
+        self.walls = self._blocking_walls(observation.pose, math.hypot(perception.footprint_length, perception.footprint_width) / 2 + reach)
         ahead = min(ahead, footprint_clearance(self.walls, perception)[1])
         # Backing off to look again only helps where the chair can back off; where it cannot,
         # what it remembers is judged as what it is (``ahead``, ``clearance``).
         blind = (self._blind_ahead(observation, perception, minimum)
                  and self._creep_clear(-self.params.creep_speed, obstacles, perception, minimum))  # fmt: skip
-        clear = (clearance >= minimum + self.params.side_margin
+        # Nor beside one nearer than it keeps: an agent's tick of a turn at it each hand-back edged it in.
+        beside = footprint_clearance(self.walls, perception)[0] - min(minimum, self.params.wall_berth)
+        clear = (clearance >= minimum + self.params.side_margin and beside >= self.params.side_margin
                  and ahead >= minimum + margin + stopping and not blind
                  and people_gap >= from_people + self.params.side_margin and coming is None)  # fmt: skip
         self.clear_for = self.clear_for + 1 if clear else 0
@@ -412,8 +412,8 @@ class CollisionAvoidance(Behavior):
             candidates = candidates[:3]
         clearances = swept_clearances(obstacles, candidates, p.horizon, perception)
         now = clearances[0]
-        into_walls = self._wall_blocked(self.walls, candidates, self._creep_horizon(), perception, minimum)
-        safe = (clearances >= minimum) & ~into_walls
+        walled = self._wall_blocked(self.walls, candidates, self._creep_horizon(), perception, minimum, turning=True)
+        safe = (clearances >= minimum) & ~walled
         safe[0] = False  # standing still is always safe, and never clears the way
         if safe.any():  # keep moving where it is safe, forward first
             score = np.where(
@@ -421,7 +421,7 @@ class CollisionAvoidance(Behavior):
             )
         else:  # already too close: a motion that never comes closer and ends further away
             final = swept_clearances(obstacles, candidates, p.horizon, perception, steps=1)
-            gains = (clearances >= now - 0.005) & (final > now + 0.01) & ~into_walls
+            gains = (clearances >= now - 0.005) & (final > now + 0.01) & ~walled
             gains[0] = False
             score = np.where(gains, final, -np.inf)
             score[0] = -1.0
@@ -552,12 +552,11 @@ class CollisionAvoidance(Behavior):
         creep = np.array([(v, 0.0)])
         swept = swept_clearances(obstacles, creep, self.params.horizon, perception)
         return bool(swept[0] >= minimum / 2) and not self._wall_blocked(self.walls, creep, self._creep_horizon(),
-                                                                         perception, minimum)[0]  # fmt: skip
+                                                                         perception, minimum, turning=True)[0]  # fmt: skip
 
     def _creep_horizon(self) -> float:
-        """How long an escape motion is swept against the plan's walls: until it could stop
-        (``WALL_LOOK`` at least), re-judged every tick; the whole ``horizon`` would hold a
-        chair 0.19 m before a wall from backing away from someone."""
+        """How long an escape is swept against the plan's walls: until it could stop (``WALL_LOOK``
+        at least); the whole ``horizon`` held a chair 0.19 m before a wall from backing away."""
         p = self.params
         return min(p.horizon, max(self._stopping_distance(p.creep_speed), WALL_LOOK) / max(p.creep_speed, 1e-9))
 

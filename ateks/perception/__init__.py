@@ -6,6 +6,8 @@ cloud -> occupancy grid counts (eq. 6) -> sector table (eq. 7, Table II) -> repu
 
 from ateks.perception.clearance import (
     berth_margin,
+    heard_past,
+    into_walls,
     on_walls,
     points_after,
     sonar_bearings,
@@ -43,6 +45,8 @@ __all__ = [
     "SectorTable",
     "attraction",
     "berth_margin",
+    "heard_past",
+    "into_walls",
     "bisectors",
     "cell_centres",
     "field_resultant",

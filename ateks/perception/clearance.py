@@ -74,6 +74,32 @@ def berth_margin(points: np.ndarray, static: np.ndarray, command: tuple[float, f
                float(swept_clearances(points[~known], motion, horizon, params)[0]) - keep)  # fmt: skip
 
 
+def into_walls(walls: np.ndarray, commands: np.ndarray, horizon: float, params: PerceptionParams,
+               berth: float, gain: float) -> np.ndarray:  # fmt: skip
+    """Which of ``commands`` (K, 2) sweep the footprint within ``berth`` of ``walls`` (the plan's
+    wall points, robot frame) over ``horizon`` and nearer than it is now by more than ``gain``,
+    (K,): a motion that leaves a wall, or runs along it, is never into it, so a pose error that
+    puts a wall at the footprint does not hold the chair there."""
+    commands = np.asarray(commands, float).reshape(-1, 2)
+    if not len(walls):
+        return np.zeros(len(commands), np.bool_)
+    swept = swept_clearances(walls, commands, horizon, params)
+    now = float(swept_clearances(walls, np.zeros((1, 2)), horizon, params, steps=1)[0])
+    return (swept < berth) & (swept < now - gain)
+
+
+def heard_past(points: np.ndarray, ranges: np.ndarray, mounts: np.ndarray, cone_deg: float,
+               margin: float) -> np.ndarray:  # fmt: skip
+    """Which of ``points`` (robot frame) a sonar hears past: within ``cone_deg`` of its axis and
+    ``margin`` nearer than its echo, (P,). A sonar that hears nothing says nothing: it may have
+    lost its echo."""
+    if not len(points):
+        return np.zeros(0, np.bool_)
+    distance, off_axis = sonar_bearings(points, mounts)
+    echo = np.where(np.isfinite(ranges), ranges, -np.inf)
+    return ((off_axis <= math.radians(cone_deg) / 2) & (distance < echo[None, :] - margin)).any(axis=1)
+
+
 def swept_clearances(points: np.ndarray, commands: np.ndarray, horizon: float,
                      params: PerceptionParams, steps: int = 6) -> np.ndarray:  # fmt: skip
     """Smallest footprint-to-point gap along each command's arc (robot frame), shape (K,).

@@ -732,3 +732,33 @@ def test_an_escape_from_a_corridor_pinch_may_edge_nearer_a_wall_than_the_leg_kee
     ahead = wall(0.75, -0.5, 0.75, 0.5)
     command = behavior.step(harness.observation_at(pose, remembered=ahead))
     assert command is not None and command.v < 0
+
+
+#: Facing north alongside wall-ab, its right side 2 cm off the west face: within a door leg's 3 cm.
+ALONGSIDE = Pose2D(WEST_FACE - 0.325 - 0.02, 3.0, math.pi / 2)
+
+
+def test_avoiding_does_not_hand_back_beside_a_plan_wall_nearer_than_the_leg_keeps():
+    """Nothing sensed, wall-ab 2 cm off the chair's side in a door leg (3 cm, and ``side_margin``
+    more to hand back): an agent handed back there gets one tick of a turn at the wall before
+    the watch stops it again, and tick by tick it edged in (``ateks bench learned --set office
+    --seed 66``); 6 cm off, it hands back after its three clear ticks."""
+    def outcomes(pose):
+        behavior = on_the_plan("doorway_passing", "avoid")
+        return [behavior.step(harness.observation_at(pose, time=0.1 * k)).outcome for k in range(3)]
+
+    assert outcomes(ALONGSIDE) == [None, None, None]
+    assert outcomes(Pose2D(ALONGSIDE.x - 0.04, 3.0, math.pi / 2)) == [None, None, "path_clear"]
+
+
+def test_an_escape_still_turning_into_a_wall_does_not_creep_along_it():
+    """2 cm off wall-ab, something remembered behind: creeping forward along the wall is the
+    escape's first choice, unless the chair is still turning into the wall (the wheels take half
+    a second to lose a turn), when the creep would carry its front corner in."""
+    def escape(turn_rate):
+        behavior = on_the_plan("doorway_passing", "avoid")
+        observation = harness.observation_at(ALONGSIDE, measured_w=turn_rate, remembered=np.array([[-0.9, 0.6]]))
+        return behavior.step(observation)
+
+    assert escape(0.0).v > 0
+    assert escape(-0.05).v <= 0
