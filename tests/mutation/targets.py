@@ -34,6 +34,8 @@ TESTS = {
     "perception": ["tests/perception", "tests/test_sensing_boundary.py", "tests/test_docs.py"],
     "ateks/perception/memory.py": ["tests/perception", "tests/behaviors/test_hazards.py",
                                    "tests/test_sensing_boundary.py", "tests/test_docs.py"],
+    "ateks/perception/clearance.py": ["tests/perception/test_clearance.py", "tests/perception",
+                                      "tests/behaviors/test_collision_avoidance.py", "tests/test_sensing_boundary.py"],
     "ateks/perception/plan_walls.py": ["tests/perception/test_plan_walls.py",
                                        "tests/behaviors/test_doorway_passing.py"],
     "plan": ["tests/building/test_plan.py", "tests/building/test_graph.py", "tests/test_sensing_boundary.py",

@@ -8,6 +8,8 @@ import pytest
 from ateks.perception import (
     PerceptionParams,
     berth_margin,
+    heard_past,
+    into_walls,
     sonar_bearings,
     sonar_cone_points,
     swept_clearances,
@@ -130,3 +132,30 @@ def test_sonar_bearings_are_each_points_distance_and_angle_off_each_sonars_axis(
     assert distance[0, 1] == pytest.approx(1.6)
     assert off_axis[:, 0] == pytest.approx([0.0, math.radians(30)])
     assert off_axis[0, 1] == pytest.approx(math.pi)
+
+
+def test_a_motion_is_into_a_wall_where_it_comes_within_the_berth_and_nearer_than_now():
+    """A wall across the way 0.3 m before the front: driving at it for a second comes within a
+    0.1 m berth; backing off does not; alongside a wall 2 cm off the side, already inside the
+    berth, driving straight on keeps the gap (a pose error put it there: not into it), but a
+    turn either way is into it: toward it the front corner swings in, away from it the rear."""
+    across = np.column_stack((np.full(41, 0.85), np.linspace(-1, 1, 41)))
+    assert into_walls(across, np.array([(0.5, 0.0), (-0.5, 0.0)]), 1.0, P, 0.1, 0.001).tolist() == [True, False]
+    beside = np.column_stack((np.linspace(-2, 2, 81), np.full(81, -0.345)))
+    motions = np.array([(0.2, 0.0), (0.2, -0.3), (0.2, 0.3)])
+    assert into_walls(beside, motions, 0.5, P, 0.1, 0.001).tolist() == [False, True, True]
+    assert into_walls(np.zeros((0, 2)), motions, 0.5, P, 0.1, 0.001).tolist() == [False, False, False]
+
+
+def test_a_point_is_heard_past_only_on_a_sonar_axis_and_short_of_its_echo():
+    """The front sonar (0.55, 0), yaw 0: a point 0.15 m ahead of it is heard past by an echo at
+    0.21 m with 5 cm to spare, not at 0.19 m, and not by a sonar that heard nothing; 10 degrees
+    off its axis a 10 degree band does not reach it."""
+    mounts = np.array([[0.55, 0.0, 0.0]])
+    on_axis = np.array([[0.70, 0.0]])
+    off_axis = np.array([[0.55 + 0.15 * math.cos(math.radians(10)), 0.15 * math.sin(math.radians(10))]])
+    heard = [heard_past(on_axis, np.array([echo]), mounts, 10.0, 0.05)[0] for echo in (0.21, 0.19, np.nan)]
+    assert heard == [True, False, False]
+    assert not heard_past(off_axis, np.array([2.0]), mounts, 10.0, 0.05)[0]
+    assert heard_past(np.zeros((0, 2)), np.array([2.0]), mounts, 10.0, 0.05).shape == (0,)
+
