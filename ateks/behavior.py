@@ -130,8 +130,9 @@ class Observation:
     [m/s] (:mod:`ateks.perception.closing`), one per sonar; empty when not given (none closes).
     ``audible``: which ``remembered`` cells reach the sonar ring's height (a person's legs, a
     box; not a table top above the ring), one per cell; empty when not known (none does).
-    ``walls``: the plan's wall points the Kinect has not seen through, world frame
-    (:mod:`ateks.perception.plan_walls`); None when not judged (the plan's walls as drawn).
+    ``walls``: the plan's wall points the Kinect has not seen through, world frame, every one
+    within 6 m of the chair (:mod:`ateks.perception.plan_walls`); None when not judged (the
+    plan's walls as drawn).
 
     It holds what a real chair knows and nothing else: no true pose, no obstacle list.
     """

@@ -273,7 +273,7 @@ class Runner:
                                       self._memory.robot_points(pose),
                                       self._echoes.robot_points(pose),
                                       self._map.robot_points(pose), odometry,
-                                      self._movers.movers, closing, self._memory.audible, self._walls.standing)  # fmt: skip
+                                      self._movers.movers, closing, self._memory.audible, self._walls.standing_near(pose))  # fmt: skip
             self._scope.observation = observation
             events, command, driver = self._tick(observation)
             truth = frame.truth if frame.truth is not None else readings.pose_fix

@@ -128,6 +128,7 @@ class CollisionAvoidance(Behavior):
         self.last_speed: tuple[float, float] | None = None
         self.walls = np.zeros((0, 2))  # the plan's walls near the chair (robot frame), from ``step``
         self.observation: Observation | None = None  # this tick's, for the plan's walls
+        self.local_walls: tuple[Pose2D, np.ndarray, np.ndarray] | None = None  # ``_walls_near``'s
 
     def _min_distance(self) -> float:
         leg = self.context.leg
@@ -201,9 +202,8 @@ class CollisionAvoidance(Behavior):
         most) of the plan's ``walls`` (robot frame) and nearer than it is now by ``WALL_GAIN``
         (``ateks.perception.into_walls``). The plan is the backstop for what the sensors miss:
         where they see a wall, the leg's minimum holds by them, and an escape from someone may
-        edge nearer a wall. ``turning``: each also still turning at the measured rate, as the
-        wheels go on for half a second (an escape creeping straight along a wall 2 cm off,
-        still turning into it, touched it: ``ateks bench learned --set office --seed 66``)."""
+        edge nearer a wall. ``turning``: each also still turning at the measured rate (the wheels
+        go on for half a second: creeping along a wall 2 cm off, still turning, touched it)."""
         berth = min(minimum, self.params.wall_berth)
         blocked = into_walls(walls, commands, horizon, perception, berth, WALL_GAIN)
         if turning and self.observation is not None:
@@ -290,20 +290,21 @@ class CollisionAvoidance(Behavior):
     def _walls_near(self, pose: Pose2D, reach: float) -> np.ndarray:
         """The plan's wall points within ``reach`` of the chair's centre, in its frame, leaving
         out those the Kinect has seen through (``Observation.walls``: a fix that is off puts a
-        jamb into a real opening)."""
-        standing = None if self.observation is None else self.observation.walls
-        walls = self._plan_walls() if standing is None else standing
-        return pose.to_local(walls[np.hypot(*(walls - (pose.x, pose.y)).T) < reach]) if len(walls) else walls
+        jamb into a real opening). Each tick puts them in the chair's frame once."""
+        if self.local_walls is None or self.local_walls[0] is not pose:
+            standing = None if self.observation is None else self.observation.walls
+            local = pose.to_local(self._plan_walls() if standing is None else standing)
+            self.local_walls = (pose, local, np.hypot(*local.T))
+        return self.local_walls[1][self.local_walls[2] < reach]
 
     def _blocking_walls(self, pose: Pose2D, reach: float) -> np.ndarray:
         """``_walls_near``, less the points a sonar hears past (``WALL_HEARD``; a fix that is off
         puts a jamb where a sonar hears the opening, nearer than the Kinect looks). What stops a
         motion, not what explains an echo."""
-        local = self._walls_near(pose, reach)
-        if self.observation is None:
+        local, now = self._walls_near(pose, reach), self.observation
+        if now is None:
             return local
-        ranges, mounts = self.observation.readings.sonar, self.observation.percepts.sonar_mounts
-        return local[~heard_past(local, ranges, mounts, self.context.perception.carve_cone_deg, WALL_HEARD)]
+        return local[~heard_past(local, now.readings.sonar, now.percepts.sonar_mounts, self.context.perception.carve_cone_deg, WALL_HEARD)]
 
     def _plan_walls(self) -> np.ndarray:
         """The plan's wall outlines as points (world frame), their door openings left out (the
@@ -323,7 +324,7 @@ class CollisionAvoidance(Behavior):
     def step(self, observation: Observation) -> Command | None:
         perception = leg_perception(self.context)
         percept = observation.perceive(perception)
-        self.observation = observation
+        self.observation, self.local_walls = observation, None
         # Remembered echoes keep a thin obstacle that every sensor has lost sight of; in a doorway
         # leg they would be the jambs, placed on the cones' axes, inside the opening.
         echoes = observation.echoes if not self._in_doorway() else np.zeros((0, 2))

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 import numba
 import numpy as np
 
-from ateks.geometry import MountPose, Pose2D
+from ateks.geometry import MountPose, Pose2D, local_xy
 from ateks.perception.params import PerceptionParams
 
 if TYPE_CHECKING:
@@ -31,6 +31,12 @@ if TYPE_CHECKING:
 
 #: What the Kinect made of a wall point's ray (``_looked``).
 HIDDEN, SEEN_THERE, SEEN_THROUGH = 0, 1, 2
+#: The standing points handed on reach at least this far from the chair [m] (``standing_near``).
+WALL_REACH = 6.0
+#: How far the chair may move before the points kept at hand are drawn again [m]: they are those
+#: within ``WALL_REACH`` and this of where they were drawn, so a floor of thousands of wall
+#: points is not searched every tick.
+REDRAW = 3.0
 
 
 class PlanWallEvidence:
@@ -47,6 +53,8 @@ class PlanWallEvidence:
         self.half_fov = hfov / 2 - math.radians(3.0)
         self.visible_from = visible_from
         self.seen_through = np.zeros(len(self.points), np.bool_)
+        self._drawn_at: tuple[float, float] | None = None
+        self._near = np.zeros(0, np.int64)  # the points at hand (``_at_hand``)
         self._standing: np.ndarray | None = None
 
     @classmethod
@@ -60,34 +68,63 @@ class PlanWallEvidence:
     def update(self, pose: Pose2D, near_robot: np.ndarray) -> None:
         """Judge the wall points in view by this frame's near-field cells (robot frame)."""
         p = self.params
-        reach = math.hypot(p.near_extent_x, p.near_extent_y) + 0.05  # the near field's far corner
-        nearby = np.flatnonzero((np.hypot(*(self.points - (pose.x, pose.y)).T) < reach) & ~self.glass)
-        if not len(nearby):
-            return
-        local = pose.to_local(self.points[nearby])
-        dx, dy = local[:, 0] - self.mount.x, local[:, 1] - self.mount.y
-        bearing = np.abs(np.arctan2(dy, dx))
-        in_view = ((np.hypot(dx, dy) >= self.visible_from) & (bearing <= self.half_fov)
-                   & (local[:, 0] <= p.near_extent_x) & (np.abs(local[:, 1]) <= p.near_extent_y))  # fmt: skip
-        if not in_view.any():
-            return
-        # What hides what behind it, as the plan has it: its standing points across the view.
-        walls = local[~self.seen_through[nearby] & (bearing <= self.half_fov + math.radians(10.0))]
-        looked = _looked(local[in_view], self.mount.x, self.mount.y, np.asarray(near_robot, float).reshape(-1, 2),
-                         walls, p.near_cell * math.sqrt(0.5), p.near_cell)  # fmt: skip
-        index = nearby[in_view]
-        before = self.seen_through[index]
-        self.seen_through[index[looked == SEEN_THROUGH]] = True
-        self.seen_through[index[looked == SEEN_THERE]] = False
-        if (self.seen_through[index] != before).any():
+        changed = _judge(self.points, self._at_hand(pose), self.glass, self.seen_through, pose.x, pose.y,
+                         math.cos(pose.theta), math.sin(pose.theta), self.mount.x, self.mount.y,
+                         self.visible_from, self.half_fov, p.near_extent_x, p.near_extent_y,
+                         np.asarray(near_robot, float).reshape(-1, 2), p.near_cell * math.sqrt(0.5), p.near_cell)  # fmt: skip
+        if changed:
             self._standing = None
 
-    @property
-    def standing(self) -> np.ndarray:
-        """The wall points (world frame) the Kinect has not seen through, (N, 2)."""
+    def standing_near(self, pose: Pose2D) -> np.ndarray:
+        """The wall points (world frame) the Kinect has not seen through, (N, 2): every one within
+        ``WALL_REACH`` of the chair at ``pose``, and some further."""
+        near = self._at_hand(pose)
         if self._standing is None:
-            self._standing = self.points[~self.seen_through]
+            self._standing = self.points[near[~self.seen_through[near]]]
         return self._standing
+
+    def _at_hand(self, pose: Pose2D) -> np.ndarray:
+        """Indices of the points within ``WALL_REACH + REDRAW`` of where they were last drawn,
+        drawn again once the chair is ``REDRAW`` from there."""
+        if self._drawn_at is None or math.dist(self._drawn_at, (pose.x, pose.y)) > REDRAW:
+            self._drawn_at = (float(pose.x), float(pose.y))
+            self._near = np.flatnonzero(np.hypot(*(self.points - self._drawn_at).T) < WALL_REACH + REDRAW)
+            self._standing = None
+        return self._near
+
+
+@numba.njit(cache=True, nogil=True)
+def _judge(points, near, glass, seen_through, x, y, c, s, mount_x, mount_y, visible_from, half_fov,
+           extent_x, extent_y, sensed, width, depth):  # fmt: skip
+    """One update of ``seen_through`` (in place) for the points at hand ``near``: those in view
+    (no nearer to the mount than ``visible_from``, within ``half_fov`` of its axis and the near
+    field), judged by ``_looked`` against the sensed cells and the standing wall points across
+    the view (10 degrees to spare); whether any changed."""
+    far = math.hypot(extent_x, extent_y) + 0.05  # the near field's far corner
+    local = np.empty((near.shape[0], 2))
+    bearing = np.empty(near.shape[0])
+    view = np.zeros(near.shape[0], np.bool_)
+    hides = np.zeros(near.shape[0], np.bool_)
+    for k in range(near.shape[0]):
+        n = near[k]
+        if glass[n]:
+            continue
+        lx, ly = local_xy(points[n, 0], points[n, 1], x, y, c, s)
+        local[k, 0], local[k, 1] = lx, ly
+        bearing[k] = abs(math.atan2(ly - mount_y, lx - mount_x))
+        view[k] = (math.hypot(lx - mount_x, ly - mount_y) >= visible_from and bearing[k] <= half_fov
+                   and lx <= extent_x and abs(ly) <= extent_y)  # fmt: skip
+        hides[k] = (not seen_through[n] and bearing[k] <= half_fov + math.radians(10.0)
+                    and math.hypot(lx, ly) <= far)  # fmt: skip
+    if not view.any():
+        return False
+    looked = _looked(local[view], mount_x, mount_y, sensed, local[hides], width, depth)
+    changed = False
+    for k, n in enumerate(near[view]):
+        after = True if looked[k] == SEEN_THROUGH else False if looked[k] == SEEN_THERE else seen_through[n]
+        changed |= after != seen_through[n]
+        seen_through[n] = after
+    return changed
 
 
 @numba.njit(cache=True, nogil=True)

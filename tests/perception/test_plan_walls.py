@@ -20,7 +20,7 @@ def evidence(points, glass=None) -> PlanWallEvidence:
 
 
 def standing(walls: PlanWallEvidence) -> set[tuple[float, float]]:
-    return {tuple(point) for point in np.round(walls.standing, 3)}
+    return {tuple(point) for point in np.round(walls.standing_near(Pose2D()), 3)}
 
 
 def test_a_wall_point_the_kinect_looks_through_is_set_aside_until_it_sees_something_there():
@@ -69,10 +69,23 @@ def test_glass_always_stands_the_kinect_sees_through_it():
 
 
 def test_the_standing_points_follow_every_change():
-    """``standing`` is cached between updates: it must follow a point set aside and restored."""
+    """``standing_near`` is kept between updates: it must follow a point set aside and restored."""
     walls = evidence([[1.5, 0.0]])
-    assert len(walls.standing) == 1
+    assert len(walls.standing_near(Pose2D())) == 1
     walls.update(Pose2D(), np.zeros((0, 2)))
-    assert len(walls.standing) == 0
+    assert len(walls.standing_near(Pose2D())) == 0
     walls.update(Pose2D(), np.array([[1.5, 0.0]]))
-    assert len(walls.standing) == 1
+    assert len(walls.standing_near(Pose2D())) == 1
+
+
+def test_the_points_handed_on_follow_the_chair_across_a_large_floor():
+    """Every standing point within 6 m of the chair is handed on, wherever it has driven: the
+    points at hand are drawn again once it has come 3 m from where they were drawn."""
+    line = np.column_stack((np.arange(0.0, 40.0, 0.5), np.full(80, 2.0)))
+    walls = evidence(line)
+    for x in (0.0, 2.9, 3.2, 10.0, 25.0, 39.0):
+        pose = Pose2D(x, 0.0, 0.0)
+        handed = {tuple(point) for point in np.round(walls.standing_near(pose), 3)}
+        near = {tuple(p) for p in np.round(line[np.hypot(*(line - (x, 0.0)).T) <= 6.0], 3)}
+        assert near <= handed, x
+
