@@ -74,3 +74,24 @@ def _on_outline(point, points, thickness) -> bool:
         if abs(across) <= half + 1e-3 and (abs(along + half) < 1e-3 or abs(along - length - half) < 1e-3):
             return True
     return False
+
+
+def test_the_jambs_follow_a_door_on_a_wall_at_any_place_and_angle():
+    """A door on a slanted wall that starts away from the origin: each jamb runs across the
+    wall's thickness at the opening's edge, half the door's width from its centre."""
+    from ateks.sim.world import WorldFile
+
+    a, b = np.array([2.0, 1.0]), np.array([6.0, 4.0])  # 5 m long, along (0.8, 0.6)
+    centre = a + 0.5 * (b - a)
+    world = WorldFile.model_validate({"name": "slant", "walls": [{"points": [a.tolist(), b.tolist()], "thickness": 0.2}],
+                                      "doors": [{"name": "d", "center": centre.tolist(), "width": 0.9}]})  # fmt: skip
+    plan = BuildingPlan.from_world(world)
+    u, n = np.array([0.8, 0.6]), np.array([-0.6, 0.8])
+    expected = sorted(tuple(np.round(centre + u * i * 0.45 + n * j * 0.1, 6)) for i in (-1, 1) for j in (-1, 1))
+    got = sorted(tuple(np.round(end, 6)) for jamb in plan.jambs for end in jamb)
+    assert got == expected
+
+
+def test_a_plan_without_walls_has_no_wall_points():
+    plan = BuildingPlan("empty", (), {}, {}, {})
+    assert plan.solid_walls.shape == (0, 2) and plan.solid_glass.shape == (0,)

@@ -89,3 +89,27 @@ def test_the_points_handed_on_follow_the_chair_across_a_large_floor():
         near = {tuple(p) for p in np.round(line[np.hypot(*(line - (x, 0.0)).T) <= 6.0], 3)}
         assert near <= handed, x
 
+
+
+def test_a_wall_point_behind_another_at_a_slant_stands():
+    """The near face hides the far one along any ray, not only straight ahead: 20 degrees off
+    the mount's axis, 1.3 m and 2.0 m from it."""
+    bearing = math.radians(20.0)
+    ray = np.array([math.cos(bearing), math.sin(bearing)])
+    near, far = (MOUNT.x, MOUNT.y) + 1.3 * ray, (MOUNT.x, MOUNT.y) + 2.0 * ray
+    walls = evidence([near, far])
+    walls.update(Pose2D(), np.zeros((0, 2)))
+    assert standing(walls) == {tuple(np.round(far, 3))}
+
+
+def test_among_many_cells_the_one_at_the_point_keeps_it_and_wins_over_one_in_front():
+    """Cells off the ray say nothing; the one at the point keeps it (or brings it back) even
+    where another on the ray, nearer, would hide it: the Kinect saw something there."""
+    walls = evidence([[1.5, 0.0]])
+    walls.update(Pose2D(), np.zeros((0, 2)))
+    assert standing(walls) == set()
+    beside = [[1.0, 0.5], [1.2, -0.6], [0.9, 0.4], [1.4, 0.3]]
+    walls.update(Pose2D(), np.array(beside))
+    assert standing(walls) == set()  # nothing on the ray: still seen through
+    walls.update(Pose2D(), np.array([*beside, [1.5, 0.01], [1.1, 0.0]]))
+    assert standing(walls) == {(1.5, 0.0)}
