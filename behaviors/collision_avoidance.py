@@ -5,10 +5,10 @@ and sonar echoes that just left every sensor) violates the active leg's minimum 
 closer ahead than that distance plus the chair's stopping distance at the speed it will have when
 a stop acts (ahead: what the Kinect and its memory hold, and a sonar looking ahead whose echo is in
 the path), or comes within that distance of the footprint swept along the measured motion until
-the chair could stop (a turn on the spot, and reversing, against the sonar echoes too; those and a
-turn against the plan's walls), or a sonar
-beside the chair hears someone close on it, nearer than it could stand for them
-(``Observation.closing``); then it raises ``collision_imminent``. In ``avoid`` mode it
+the chair could stop (a turn on the spot, and reversing, against the sonar echoes too; every
+motion against the plan's walls the Kinect has not seen through), or a sonar beside the chair
+hears someone close on it, nearer than it could stand for them (``Observation.closing``); then
+it raises ``collision_imminent``. In ``avoid`` mode it
 overrides every mission command (a higher priority): it brakes, then picks the escape motion
 (turn, creep or back off) whose swept footprint keeps the most clearance
 (``ateks.perception.swept_clearances``, the one clearance model), counting where each moving track
