@@ -110,12 +110,13 @@ def _judge(points, near, glass, seen_through, x, y, c, s, mount_x, mount_y, visi
         if glass[n]:
             continue
         lx, ly = local_xy(points[n, 0], points[n, 1], x, y, c, s)
+        if math.hypot(lx, ly) > far:
+            continue  # neither in view nor in front of what is: most of the points at hand
         local[k, 0], local[k, 1] = lx, ly
         bearing[k] = abs(math.atan2(ly - mount_y, lx - mount_x))
         view[k] = (math.hypot(lx - mount_x, ly - mount_y) >= visible_from and bearing[k] <= half_fov
                    and lx <= extent_x and abs(ly) <= extent_y)  # fmt: skip
-        hides[k] = (not seen_through[n] and bearing[k] <= half_fov + math.radians(10.0)
-                    and math.hypot(lx, ly) <= far)  # fmt: skip
+        hides[k] = not seen_through[n] and bearing[k] <= half_fov + math.radians(10.0)
     if not view.any():
         return False
     looked = _looked(local[view], mount_x, mount_y, sensed, local[hides], width, depth)
