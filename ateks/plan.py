@@ -135,16 +135,21 @@ class BuildingPlan:
             return np.zeros((0, 2)), np.zeros(0, np.bool_)
         return np.vstack([c for c, _ in chunks]), np.concatenate([np.full(len(c), on) for c, on in chunks])
 
-    @cached_property
+    @property
     def solid_walls(self) -> np.ndarray:
         """``solid_wall_points`` at their default spacing, computed once per plan: the safety
         layer and Doorway Passing read them every tick, on every leg."""
-        return self.solid_wall_points()
+        return self._solid[0]
 
-    @cached_property
+    @property
     def solid_glass(self) -> np.ndarray:
         """Which of ``solid_walls`` lie on a glass partition, (N,): the Kinect sees through them."""
-        return self._solid_points(0.05)[1]
+        return self._solid[1]
+
+    @cached_property
+    def _solid(self) -> tuple[np.ndarray, np.ndarray]:
+        """``solid_walls`` and ``solid_glass``, from one pass."""
+        return self._solid_points(0.05)
 
     def solid_wall_points(self, spacing: float = 0.05) -> np.ndarray:
         """``wall_points`` without those in a door's opening (the plan draws walls across it),
