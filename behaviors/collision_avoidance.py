@@ -35,13 +35,12 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import leg_perception, limit
+from ateks.behaviors.plan_wall_guard import WALL_GAIN, WALL_LOOK, PlanWallGuard
 from ateks.geometry import Pose2D, footprint_circle_gap
 from ateks.mission import DEFAULT_MIN_DISTANCE
 from ateks.perception import (
     berth_margin,
     footprint_clearance,
-    heard_past,
-    into_walls,
     on_walls,
     sonar_bearings,
     sonar_cone_points,
@@ -57,16 +56,6 @@ PREDICTED = (0.25, 0.5, 0.75, 1.0)
 DOOR_FRAME = 0.15
 #: An echo within this of something static the Kinect saw is that thing, not someone coming [m].
 STATIC_ECHO = 0.15
-#: How much nearer a plan's wall a motion must bring the footprint before that wall stops it [m]
-#: (``_wall_blocked``): rounding, not a tolerance. With 5 mm a chair crept into a wall a few
-#: tenths of a millimetre a tick.
-WALL_GAIN = 0.001
-#: A plan's wall point this much nearer than the echo of a sonar whose axis it lies on is not there [m].
-WALL_HEARD = 0.05
-#: The least way a motion is swept along against the plan's walls [m]: a slow creep at a shallow
-#: angle is judged by where it goes, not by its few millimetres of stopping distance.
-WALL_LOOK = 0.05
-
 
 class CollisionParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
@@ -127,8 +116,7 @@ class CollisionAvoidance(Behavior):
         self.stuck_since: float | None = None  # no escape motion, nobody to wait for, since
         self.last_speed: tuple[float, float] | None = None
         self.walls = np.zeros((0, 2))  # the plan's walls near the chair (robot frame), from ``step``
-        self.observation: Observation | None = None  # this tick's, for the plan's walls
-        self.local_walls: tuple[Pose2D, np.ndarray, np.ndarray] | None = None  # ``_walls_near``'s
+        self.guard = PlanWallGuard(context.perception.carve_cone_deg, self.params.wall_berth)
 
     def _min_distance(self) -> float:
         leg = self.context.leg
@@ -166,50 +154,26 @@ class CollisionAvoidance(Behavior):
         if abs(v) <= p.spot_speed and abs(w) > p.turn_sweep_rate:
             horizon = p.reaction_time + abs(w) / p.angular_deceleration
             return (self._berth_margin(observation, obstacles, (v, w), horizon, perception, minimum) < 0
-                    or self._into_plan_walls(observation.pose, ((v, w),), horizon, perception, minimum))  # fmt: skip
+                    or self.guard.into(observation.pose, ((v, w, horizon),), perception, minimum))  # fmt: skip
         if abs(v) < 1e-3:
             return False
         if v > 0:
             horizon = self._stopping_distance(v) / v
             # Nearer than 0.8 m the Kinect sees nothing, and a doorway leg keeps no memory: a front
             # corner runs at a jamb, or at the wall across the corridor, that only the plan holds.
-            # A chair gaining speed goes on until the speed it may reach, and braking, its turn
-            # rate dies first (twice the deceleration): it may stop on the straight as well as on
-            # the arc.
+            # A chair gaining speed goes on until the speed it may reach; braking, its turn rate
+            # dies first (twice the deceleration): it may stop on the straight as well as on the
+            # arc, which it follows no longer than it could go on turning (a creep at a few mm/s
+            # swept along its arc for the whole of ``WALL_LOOK`` spun round into every wall near).
             reaching = max(self._stopping_distance(max(v, self.reachable)), WALL_LOOK) / v
+            turning = min(reaching, p.reaction_time + abs(w) / p.angular_deceleration)
             return (float(swept_clearances(seen, np.array([(v, w)]), horizon, perception)[0]) < minimum
-                    or self._into_plan_walls(observation.pose, ((v, w), (v, 0.0)), reaching, perception, minimum))  # fmt: skip
+                    or self.guard.into(observation.pose, ((v, w, turning), (v, 0.0, reaching)), perception, minimum))  # fmt: skip
         cones = sonar_cone_points(observation.readings.sonar, observation.percepts.sonar_mounts,
                                   perception.sonar_cone_deg)  # fmt: skip
         stopping = self._stopping_distance(-min(v, self.reachable))
         return (self._berth_margin(observation, np.concatenate((seen, cones)), (v, w), stopping / -v, perception, minimum) < 0
-                or self._into_plan_walls(observation.pose, ((v, w),), max(stopping, WALL_LOOK) / -v, perception, minimum))  # fmt: skip
-
-    def _into_plan_walls(self, pose: Pose2D, commands: tuple[tuple[float, float], ...], horizon: float,
-                         perception, minimum: float) -> bool:  # fmt: skip
-        """Any motion where the sensors may miss a wall (reversing and turning, where only the sonar
-        ring hears; forward, nearer than the Kinect sees, and in a doorway leg no memory is kept):
-        the footprint swept along one of ``commands`` comes into the plan's walls
-        (``_wall_blocked``): a corner swung into a wall that no sonar cone covers and that is too
-        near for the Kinect."""
-        motions = np.array(commands, float)
-        reach = math.hypot(perception.footprint_length, perception.footprint_width) / 2 + np.abs(motions[:, 0]).max() * horizon + minimum + WALL_GAIN
-        return bool(self._wall_blocked(self._blocking_walls(pose, reach), motions, horizon, perception, minimum).any())
-
-    def _wall_blocked(self, walls: np.ndarray, commands: np.ndarray, horizon: float, perception,
-                      minimum: float, turning: bool = False) -> np.ndarray:  # fmt: skip
-        """Which of ``commands`` (K, 2) sweep the footprint within ``minimum`` (``wall_berth`` at
-        most) of the plan's ``walls`` (robot frame) and nearer than it is now by ``WALL_GAIN``
-        (``ateks.perception.into_walls``). The plan is the backstop for what the sensors miss:
-        where they see a wall, the leg's minimum holds by them, and an escape from someone may
-        edge nearer a wall. ``turning``: each also still turning at the measured rate (the wheels
-        go on for half a second: creeping along a wall 2 cm off, still turning, touched it)."""
-        berth = min(minimum, self.params.wall_berth)
-        blocked = into_walls(walls, commands, horizon, perception, berth, WALL_GAIN)
-        if turning and self.observation is not None:
-            still = np.column_stack((commands[:, 0], np.full(len(commands), self.observation.measured_w)))
-            blocked |= into_walls(walls, still, horizon, perception, berth, WALL_GAIN)
-        return blocked
+                or self.guard.into(observation.pose, ((v, w, max(stopping, WALL_LOOK) / -v),), perception, minimum))  # fmt: skip
 
     def _turning_at_a_jamb(self, observation: Observation, perception, minimum: float) -> bool:
         """Outside a doorway leg, the chair turns with part of it still in a door's frame and
@@ -220,7 +184,7 @@ class CollisionAvoidance(Behavior):
         v, w = observation.measured_v, observation.measured_w
         if abs(w) < 0.02 or self._in_doorway() or not self._in_door_frame(observation.pose, perception):
             return False
-        walls = self._walls_near(observation.pose, 1.5)
+        walls = self.guard.near(observation.pose, 1.5)
         horizon = self.params.reaction_time + abs(w) / self.params.angular_deceleration
         return bool(swept_clearances(walls, np.array([(v, w)]), horizon, perception)[0] < minimum)
 
@@ -229,7 +193,7 @@ class CollisionAvoidance(Behavior):
         """``berth_margin`` of ``points`` keeping ``turn_berth`` from what may be someone; the plan's
         walls, and remembered cells that do not reach the sonar ring (a table top: nobody's
         legs), keep only ``minimum``: a turn leg's manoeuvre beside a table needs its 4 cm."""
-        known = observation.pose.to_local(self._plan_walls())
+        known = observation.pose.to_local(self.guard.world)
         cells, audible = observation.remembered, observation.audible
         if len(audible) == len(cells) and len(cells):
             known = np.concatenate((known, cells[~audible]))
@@ -279,38 +243,13 @@ class CollisionAvoidance(Behavior):
         if not among.any():
             return None
         static = np.concatenate((observation.mapped, observation.remembered,
-                                 self._walls_near(observation.pose, ranges[among].max() + 1.0)))  # fmt: skip
+                                 self.guard.near(observation.pose, ranges[among].max() + 1.0)))  # fmt: skip
         for sonar in sorted(np.flatnonzero(among), key=lambda k: ranges[k]):
             arc = sonar_cone_points(ranges[sonar:sonar + 1], mounts[sonar:sonar + 1],
                                     self.context.perception.sonar_cone_deg, spread=9)  # fmt: skip
             if not len(static) or np.hypot(*(arc[:, None, :] - static[None]).T).min() > STATIC_ECHO:
                 return int(sonar)
         return None
-
-    def _walls_near(self, pose: Pose2D, reach: float) -> np.ndarray:
-        """The plan's wall points within ``reach`` of the chair's centre, in its frame, leaving
-        out those the Kinect has seen through (``Observation.walls``: a fix that is off puts a
-        jamb into a real opening). Each tick puts them in the chair's frame once."""
-        if self.local_walls is None or self.local_walls[0] is not pose:
-            standing = None if self.observation is None else self.observation.walls
-            local = pose.to_local(self._plan_walls() if standing is None else standing)
-            self.local_walls = (pose, local, np.hypot(*local.T))
-        return self.local_walls[1][self.local_walls[2] < reach]
-
-    def _blocking_walls(self, pose: Pose2D, reach: float) -> np.ndarray:
-        """``_walls_near``, less the points a sonar hears past (``WALL_HEARD``; a fix that is off
-        puts a jamb where a sonar hears the opening, nearer than the Kinect looks). What stops a
-        motion, not what explains an echo."""
-        local, now = self._walls_near(pose, reach), self.observation
-        if now is None:
-            return local
-        return local[~heard_past(local, now.readings.sonar, now.percepts.sonar_mounts, self.context.perception.carve_cone_deg, WALL_HEARD)]
-
-    def _plan_walls(self) -> np.ndarray:
-        """The plan's wall outlines as points (world frame), their door openings left out (the
-        plan draws walls across them): where a sonar hears something known to be static."""
-        plan = self.context.plan
-        return plan.solid_walls if plan is not None else np.zeros((0, 2))
 
     def _sweep_at_people(self, observation: Observation, people: np.ndarray, perception) -> float:
         """Least gap to someone walking or lost from view of the footprint swept along the
@@ -324,7 +263,7 @@ class CollisionAvoidance(Behavior):
     def step(self, observation: Observation) -> Command | None:
         perception = leg_perception(self.context)
         percept = observation.perceive(perception)
-        self.observation, self.local_walls = observation, None
+        self.guard.look(observation, self.context.plan)
         # Remembered echoes keep a thin obstacle that every sensor has lost sight of; in a doorway
         # leg they would be the jambs, placed on the cones' axes, inside the opening.
         echoes = observation.echoes if not self._in_doorway() else np.zeros((0, 2))
@@ -362,7 +301,7 @@ class CollisionAvoidance(Behavior):
         # The plan's walls as far as an escape sweeps and the hand-back looks. One straight ahead is
         # in the way, seen or not: a doorway leg keeps no memory of the wall across a corridor.
         reach = max(self.params.creep_speed * self.params.horizon, minimum + margin + stopping) + WALL_GAIN
-        self.walls = self._blocking_walls(observation.pose, math.hypot(perception.footprint_length, perception.footprint_width) / 2 + reach)
+        self.walls = self.guard.blocking(observation.pose, math.hypot(perception.footprint_length, perception.footprint_width) / 2 + reach)
         ahead = min(ahead, footprint_clearance(self.walls, perception)[1])
         # Backing off to look again only helps where the chair can back off; where it cannot,
         # what it remembers is judged as what it is (``ahead``, ``clearance``).
@@ -413,7 +352,7 @@ class CollisionAvoidance(Behavior):
             candidates = candidates[:3]
         clearances = swept_clearances(obstacles, candidates, p.horizon, perception)
         now = clearances[0]
-        walled = self._wall_blocked(self.walls, candidates, self._creep_horizon(), perception, minimum, turning=True)
+        walled = self.guard.blocked(self.walls, candidates, self._creep_horizon(), perception, minimum, turning=True)
         safe = (clearances >= minimum) & ~walled
         safe[0] = False  # standing still is always safe, and never clears the way
         if safe.any():  # keep moving where it is safe, forward first
@@ -486,7 +425,7 @@ class CollisionAvoidance(Behavior):
                     & (np.abs(cells[:, 1]) <= half_width + minimum)]  # fmt: skip
         if not len(way):
             return False
-        way = way[~on_walls(way, self._walls_near(observation.pose, half_length + self.params.recheck_gap + 1.0))]
+        way = way[~on_walls(way, self.guard.near(observation.pose, half_length + self.params.recheck_gap + 1.0))]
         seen = observation.perceive(perception).near_points
         if len(way) and len(seen):  # what the Kinect sees now is no memory
             way = way[np.hypot(*(way[:, None, :] - seen[None]).T).min(axis=0) > perception.near_cell]
@@ -552,7 +491,7 @@ class CollisionAvoidance(Behavior):
         from what is sensed, and runs into none of the plan's walls (``_wall_blocked``)."""
         creep = np.array([(v, 0.0)])
         swept = swept_clearances(obstacles, creep, self.params.horizon, perception)
-        return bool(swept[0] >= minimum / 2) and not self._wall_blocked(self.walls, creep, self._creep_horizon(),
+        return bool(swept[0] >= minimum / 2) and not self.guard.blocked(self.walls, creep, self._creep_horizon(),
                                                                          perception, minimum, turning=True)[0]  # fmt: skip
 
     def _creep_horizon(self) -> float:

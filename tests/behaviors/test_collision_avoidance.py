@@ -654,6 +654,20 @@ def test_turning_away_from_a_wall_at_speed_still_stops_for_it_on_the_straight():
     assert command is not None and command.outcome == "collision_imminent"
 
 
+def test_a_slow_creep_is_swept_along_its_arc_only_while_it_could_go_on_turning():
+    """Creeping north at 5 mm/s beside wall-ab, turning toward it: the arc is swept for as long
+    as the chair could go on turning (0.2 s reaction, then the turn rate's braking), not for the
+    whole ``WALL_LOOK`` of way (10 s, a full radian, which swung the corner into every wall
+    near and stalled the shop's parking). At 0.1 rad/s 0.12 m off, the front corner keeps the
+    0.1 m berth; at 0.15 rad/s 0.105 m off, it swings to 0.08 m: imminent."""
+    def creep(gap, w):
+        return by_the_plan(Pose2D(WEST_FACE - 0.325 - gap, 3.0, math.pi / 2), 0.005, w)
+
+    assert creep(0.12, -0.1) is None
+    command = creep(0.105, -0.15)
+    assert command is not None and command.outcome == "collision_imminent"
+
+
 def test_a_plan_wall_a_sonar_hears_past_stops_nothing():
     """A fix that is off puts a jamb of the plan where the chair's sonar hears the opening: a
     wall point 0.15 m before the front, on the front sonar's axis, stops a chair rolling at 0.3
@@ -717,7 +731,7 @@ def test_only_a_sonar_that_hears_past_a_plan_wall_point_sets_it_aside():
     def blocking(sonar):
         behavior = on_the_plan("move_in_room")
         behavior.step(dataclasses.replace(harness.observation_at(Pose2D(), sonar=sonar), walls=point))
-        return len(behavior._blocking_walls(Pose2D(), 2.0))
+        return len(behavior.guard.blocking(Pose2D(), 2.0))
 
     assert [blocking(s) for s in ({}, {"front": 0.15}, {"front": 0.19}, {"front": 0.21})] == [1, 1, 1, 0]
 
