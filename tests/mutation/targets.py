@@ -77,6 +77,8 @@ TESTS = {
     "behaviors/collision_avoidance.py": ["tests/behaviors/test_collision_avoidance.py",
                                          "tests/behaviors/test_robustness.py", "tests/gym/test_safety_region.py",
                                          "tests/test_docs.py"],
+    "behaviors/navigation.py": ["tests/behaviors/test_turn.py", "tests/behaviors/test_doorway_phases.py",
+                                "tests/behaviors/test_follow_corridor.py", "tests/behaviors/test_move_in_room.py"],
     "behaviors/plan_wall_guard.py": ["tests/behaviors/test_collision_avoidance.py", "tests/gym/test_safety_region.py",
                                      "tests/behaviors/test_doorway_passing.py"],
     "behaviors/doorway_passing.py": ["tests/behaviors/test_doorway_passing.py",
