@@ -74,8 +74,9 @@ def test_scenario2_avoids_the_table_leg_and_parks(seed):
     assert any(i.state == "parking" for i in result.intervals)
 
 
-@pytest.mark.xfail(strict=True, reason="#32 open: judged at every hand-over the plan does not stop at, "
-                   "a door's hand-over to the turn after it keeps none of its speed and the corridor's about 0.4")
+@pytest.mark.xfail(strict=True, reason="#32 open: judged at every hand-over the plan does not stop at, the "
+                   "corridor's hand-over to the turn before a door keeps about half of its speed (the turn's goal, the "
+                   "door's near control point, lies on the corridor's line, and its circle shrinks as the chair arcs)")
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
 def test_the_default_profile_keeps_speed_at_every_hand_over_that_is_not_a_stop(name, seed):
@@ -85,6 +86,17 @@ def test_the_default_profile_keeps_speed_at_every_hand_over_that_is_not_a_stop(n
     moving = [t for t in metrics.transitions if not t["stop"]]
     assert moving, metrics.transitions
     assert all(t["speed_ratio"] >= 0.8 for t in moving), moving
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("name", sorted(SCENARIOS))
+def test_a_door_hands_over_to_the_turn_after_it_on_an_arc_that_keeps_its_speed(name, seed):
+    """Out of door A (scenario 1) and door F (scenario 2) into the corridor, the turn after the
+    door begins on an arc at 0.8 of the door's speed or more: the door leg ends early where the
+    arc has room (Fig. 10: no stop at the state change; it stopped before)."""
+    _, metrics = flown(name, seed)
+    out_of_doors = [t for t in metrics.transitions if t["from"] == "door_pass" and t["to"] == "turn"]
+    assert out_of_doors and all(t["speed_ratio"] >= 0.8 for t in out_of_doors), metrics.transitions
 
 
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
