@@ -664,8 +664,9 @@ def test_a_slow_creep_is_swept_along_its_arc_only_while_it_could_go_on_turning()
         return by_the_plan(Pose2D(WEST_FACE - 0.325 - gap, 3.0, math.pi / 2), 0.005, w)
 
     assert creep(0.12, -0.1) is None
-    command = creep(0.105, -0.15)
-    assert command is not None and command.outcome == "collision_imminent"
+    for gap in (0.105, 0.115):  # at 0.115 m only the last 0.19 s of the turn's braking brings it within
+        command = creep(gap, -0.15)
+        assert command is not None and command.outcome == "collision_imminent", gap
 
 
 def test_a_plan_wall_a_sonar_hears_past_stops_nothing():

@@ -194,6 +194,7 @@ def test_before_a_turn_it_brakes_to_the_speed_the_turn_can_begin_its_arc_at():
 
     quarter = Leg(kind="turn", turn_by_deg=90)
     assert speed(0.2, quarter, door) == pytest.approx(math.sqrt(2 * 0.3 * 0.2))
+    assert speed(0.4, quarter, door) == pytest.approx(math.sqrt(2 * 0.3 * 0.4))  # braking from 0.5 begins 0.42 m out
     assert speed(0.0, quarter, door) == pytest.approx(0.0, abs=1e-9)
     assert speed(1.0, quarter, door) == pytest.approx(0.5)
     assert speed(0.2, Leg(kind="turn", turn_by_deg=20), door) == pytest.approx(0.5)
