@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ateks.bench.startup import first_run_compile_seconds, startup_seconds
 from ateks.files.resources import DEFAULT_WORLD
 from ateks.sim.walkers import Walker
 
@@ -18,7 +19,9 @@ def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[
     ``recording_kb_per_sim_s``, the size of the full-resolution recording per simulated second;
     ``tick_..._ms``, the wall time of a tick (``tick_160x120_people10_ms``: with ten walkers in the
     corridor, :func:`corridor_walkers`); ``cotenant_slowdown`` (and ``..._160x120``), the
-    tick time with a busy loop pinned on another core over the tick time without.
+    tick time with a busy loop pinned on another core over the tick time without; ``startup_s``
+    and ``first_run_compile_s`` (``ateks.bench.startup``): a fresh interpreter to Scenario 1's
+    first tick on a warm kernel cache, and what an empty cache adds to flying it.
 
     Each figure is the median over ``repeats`` runs, taken in turns so that a slow spell of the
     machine touches every case alike; an untimed run first loads the compiled kernels.
@@ -68,6 +71,8 @@ def bench_scenario(scenario_path: Path | None = None, repeats: int = 3) -> dict[
         ratio = cotenant_slowdown(scenario, kinect, repeats)
         if ratio is not None:
             figures[name] = ratio
+    figures["startup_s"] = startup_seconds(repeats)
+    figures["first_run_compile_s"] = first_run_compile_seconds()
     return figures
 
 
