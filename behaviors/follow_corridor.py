@@ -232,7 +232,7 @@ class FollowCorridor(Behavior):
         pose = observation.pose
         end = Pose2D(pose.x + left * math.cos(pose.theta), pose.y + left * math.sin(pose.theta), pose.theta)
         points = np.concatenate((observation.sensed_points(limits),
-                                 plan_walls_near(observation, self.context.plan, ARC_REACH + left)))  # fmt: skip
+                                 plan_walls_near(observation, require_plan(self.context), ARC_REACH + left)))  # fmt: skip
         entry = turn_entry_speed(self.context, end, points_after(points, left, 0.0, 1.0), limits.v_max,
                                  p.arc_clearance, p.arc_min_speed)  # fmt: skip
         return math.inf if entry is None else math.sqrt(entry**2 + 2 * p.end_ease * left)

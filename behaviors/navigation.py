@@ -69,12 +69,11 @@ def turn_heading(plan: BuildingPlan, turn: Leg | None, after: Leg | None, pose: 
     return pose.theta + bearing_to(pose, leg_goal(plan, after, pose))
 
 
-def plan_walls_near(observation: Observation, plan: BuildingPlan | None, reach: float) -> np.ndarray:
+def plan_walls_near(observation: Observation, plan: BuildingPlan, reach: float) -> np.ndarray:
     """The plan's wall points within ``reach`` of the chair, robot frame: those the runner's
     evidence leaves standing (``Observation.walls``), else the whole plan's. What the sensors
     cannot see beside and behind the chair (a jamb it just came through)."""
-    walls = observation.walls if observation.walls is not None else (
-        plan.solid_walls if plan is not None else np.zeros((0, 2)))  # fmt: skip
+    walls = observation.walls if observation.walls is not None else plan.solid_walls
     local = observation.pose.to_local(walls)
     return local[np.hypot(*local.T) < reach]
 

@@ -123,7 +123,7 @@ class Turn(Behavior):
             v = min(v, circle_speed(pose, leg_goal(require_plan(self.context), upcoming, pose), self.limits.w_max))
         # The plan's walls too: a jamb just come through is behind the chair, where nothing looks.
         points = np.concatenate((observation.sensed_points(self.limits),
-                                 plan_walls_near(observation, self.context.plan, ARC_REACH)))  # fmt: skip
+                                 plan_walls_near(observation, require_plan(self.context), ARC_REACH)))  # fmt: skip
         # Begun, an arc goes on while it keeps the leg's own safety gap: the swept footprint's
         # least gap falls as the arc closes in on the wall it turns along.
         needed = p.arc_clearance

@@ -187,10 +187,10 @@ def test_before_a_turn_it_brakes_to_the_speed_the_turn_can_begin_its_arc_at():
 
     corridor, door = Leg(kind="follow_corridor", corridor="main", door="door-e"), Leg(kind="doorway_passing", door="door-e")
 
-    def speed(left: float, *legs: Leg) -> float:
+    def speed(left: float, *legs: Leg, remembered: np.ndarray | None = None) -> float:
         behavior = started(FollowCorridor(CorridorParams()), corridor)
         behavior.context = dataclasses.replace(behavior.context, mission=MissionCursor(MissionPlan(legs=[corridor, *legs]), 0))
-        return behavior.step(observation_at(Pose2D(12.0 - 0.5 - left, 7.1, 0.0))).v
+        return behavior.step(observation_at(Pose2D(12.0 - 0.5 - left, 7.1, 0.0), remembered=remembered)).v
 
     quarter = Leg(kind="turn", turn_by_deg=90)
     assert speed(0.2, quarter, door) == pytest.approx(math.sqrt(2 * 0.3 * 0.2))
@@ -199,3 +199,11 @@ def test_before_a_turn_it_brakes_to_the_speed_the_turn_can_begin_its_arc_at():
     assert speed(1.0, quarter, door) == pytest.approx(0.5)
     assert speed(0.2, Leg(kind="turn", turn_by_deg=20), door) == pytest.approx(0.5)
     assert speed(0.2, door) == pytest.approx(0.5)
+    # 60 degrees: an arc at 0.3 m/s (0.6 of full speed) has room; 0.1 m before, it brakes to that.
+    assert speed(0.1, Leg(kind="turn", turn_by_deg=60), door) == pytest.approx(math.sqrt(0.3**2 + 2 * 0.3 * 0.1))
+    # Facing door-e's near control point (12, 7.2) from the end (11.5, 7.1): its circle allows
+    # 0.8 * 0.4 * 0.26 / (2 * 0.1) = 0.416 m/s.
+    assert speed(0.0, Leg(kind="turn"), door) == pytest.approx(0.8 * 0.4 * 0.26 / 0.2)
+    # Judged where the leg ends: a wall 1.2 m ahead is 1.0 m from there, with no room for the arc.
+    wall = np.column_stack((np.full(201, 1.2), np.linspace(-2.0, 2.0, 201)))
+    assert speed(0.2, Leg(kind="turn", turn_by_deg=20), door, remembered=wall) == pytest.approx(math.sqrt(2 * 0.3 * 0.2))

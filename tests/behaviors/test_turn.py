@@ -129,6 +129,26 @@ def test_an_arc_slows_by_tenths_to_where_its_tighter_circle_has_room():
         behavior = started(Turn(TurnParams()), Leg(kind="turn", turn_by_deg=90))
         wall = np.column_stack((np.full(201, x), ys))
         assert behavior.step(observation_at(in_room, measured_v=0.3, remembered=wall)).v == pytest.approx(expected), x
+    # A chair already turning takes the arc's rate up sooner: 1.25 m ahead, 0.8 of the speed
+    # has room from a straight run, 0.9 of it once the chair turns at 0.4 rad/s.
+    wall = np.column_stack((np.full(201, 1.25), ys))
+    for turning, expected in ((0.0, 0.24), (0.4, 0.27)):
+        behavior = started(Turn(TurnParams()), Leg(kind="turn", turn_by_deg=90))
+        command = behavior.step(observation_at(in_room, measured_v=0.3, measured_w=turning, remembered=wall))
+        assert command.v == pytest.approx(expected), turning
+
+
+def test_an_arc_once_begun_goes_on_at_its_speed():
+    """A second tick of the arc keeps the speed it began at (judged against the leg's own safety
+    gap plus 2 cm from then on), still turning toward the heading."""
+    from ateks.behaviors.turn import Turn, TurnParams
+    from ateks.mission import Leg
+    from tests.behaviors.harness import observation_at, started
+
+    behavior = started(Turn(TurnParams()), Leg(kind="turn", turn_by_deg=90))
+    first = behavior.step(observation_at(Pose2D(4.0, 3.0, 0.0), measured_v=0.3))
+    second = behavior.step(observation_at(Pose2D(4.03, 3.0, 0.04), time=0.1, measured_v=0.3, measured_w=0.3))
+    assert (first.v, second.v) == (pytest.approx(0.3), pytest.approx(0.3)) and second.w > 0
 
 
 def test_an_arc_ends_the_turn_still_moving_once_the_heading_is_within_the_tolerance():
