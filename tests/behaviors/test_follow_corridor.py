@@ -199,6 +199,8 @@ def test_before_a_turn_it_brakes_to_the_speed_the_turn_can_begin_its_arc_at():
     assert speed(1.0, quarter, door) == pytest.approx(0.5)
     assert speed(0.2, Leg(kind="turn", turn_by_deg=20), door) == pytest.approx(0.5)
     assert speed(0.2, door) == pytest.approx(0.5)
+    assert speed(0.2, quarter) == pytest.approx(math.sqrt(2 * 0.3 * 0.2))  # the mission's last leg
+    assert speed(0.2, Leg(kind="turn")) == pytest.approx(0.5)  # faces nothing: the turn itself says so
     # 60 degrees: an arc at 0.3 m/s (0.6 of full speed) has room; 0.1 m before, it brakes to that.
     assert speed(0.1, Leg(kind="turn", turn_by_deg=60), door) == pytest.approx(math.sqrt(0.3**2 + 2 * 0.3 * 0.1))
     # Facing door-e's near control point (12, 7.2) from the end (11.5, 7.1): its circle allows

@@ -159,3 +159,35 @@ def test_an_arc_ends_the_turn_still_moving_once_the_heading_is_within_the_tolera
     behavior = started(Turn(TurnParams()), Leg(kind="turn", heading_deg=0.5))
     command = behavior.step(observation_at(Pose2D(), measured_v=0.3))
     assert command.outcome == "turn_accomplished" and command.v == pytest.approx(0.3)
+
+
+def test_a_turn_toward_a_near_goal_arcs_no_faster_than_its_circle_allows():
+    """Facing door-e's near control point (12, 7.2) from (11.5, 7.1), heading east at 0.5 m/s:
+    the circle through it tangent to the heading has r = 0.26 / 0.2 = 1.3 m, and the arc goes no
+    faster than 0.8 of wmax on it (0.416 m/s), so its goal stays outside the turning circle."""
+    import dataclasses
+
+    from ateks.behaviors.turn import Turn, TurnParams
+    from ateks.mission import Leg, MissionCursor, MissionPlan
+    from tests.behaviors.harness import observation_at, started
+
+    turn = Leg(kind="turn")
+    behavior = started(Turn(TurnParams()), turn)
+    mission = MissionCursor(MissionPlan(legs=[turn, Leg(kind="doorway_passing", door="door-e")]), 0)
+    behavior.context = dataclasses.replace(behavior.context, mission=mission)
+    command = behavior.step(observation_at(Pose2D(11.5, 7.1, 0.0), measured_v=0.5))
+    assert 0.1 <= command.v <= 0.8 * 0.4 * 0.26 / 0.2 + 1e-9 and command.w > 0
+
+
+def test_a_turn_with_no_clear_motion_stands():
+    """Boxed in 3 cm all round (nothing clears the turn's 5 cm, no manoeuvre either): it stands."""
+    from ateks.behaviors.turn import Turn, TurnParams
+    from ateks.mission import Leg
+    from tests.behaviors.harness import observation_at, started
+
+    behavior = started(Turn(TurnParams()), Leg(kind="turn", turn_by_deg=90))
+    xs, ys = np.linspace(-0.6, 0.6, 61), np.linspace(-0.4, 0.4, 41)
+    box = np.vstack((np.column_stack((np.full(41, 0.58), ys)), np.column_stack((np.full(41, -0.58), ys)),
+                     np.column_stack((xs, np.full(61, 0.355))), np.column_stack((xs, np.full(61, -0.355)))))
+    command = behavior.step(observation_at(Pose2D(4.0, 3.0, 0.0), remembered=box))
+    assert (command.v, command.w) == (0.0, 0.0)
