@@ -113,3 +113,18 @@ def test_the_route_search_covers_route_margin_beyond_chair_and_node_inside_the_w
     assert x0 + cols * grid.cell >= 9.0 - 1e-6 and y0 + rows * grid.cell >= 9.4 - 1e-6
     assert x0 + cols * grid.cell < 9.0 + 2 * grid.cell
     assert -0.5 < x0 <= 0.0 and -0.5 < y0 <= 0.0
+
+
+def test_a_leg_that_parks_brakes_to_the_parking_speed_by_its_node():
+    """Toward node 2 (4.0, 4.4) of teknopark with nothing sensed: a leg that parks there rolls
+    no faster than the speed from which braking at ``ease_off`` reaches ``park_speed`` by the
+    node's neighbourhood (0.25 m/s, 0.3 m/s^2, eps 0.5 m); one that does not park is not held."""
+    from ateks.behaviors.move_in_room import MoveInRoom, MoveInRoomParams
+    from ateks.mission import Leg
+
+    def speed(park: str | None) -> float:
+        behavior = started(MoveInRoom(MoveInRoomParams()), Leg(kind="move_in_room", node="2", park=park))
+        return behavior.step(observation_at(Pose2D(4.0, 3.8, math.pi / 2), measured_v=0.5)).v
+
+    assert speed("wall") == pytest.approx(math.sqrt(0.25**2 + 2 * 0.3 * (0.6 - 0.5)))  # 0.6 m from the node
+    assert speed(None) > math.sqrt(0.25**2 + 2 * 0.3 * (0.6 - 0.5))
