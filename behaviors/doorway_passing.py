@@ -27,14 +27,12 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import (
-    ARC_REACH,
     leg_perception,
     limit,
     plan_walls_near,
     require_leg,
     require_plan,
     sonar_weights,
-    turn_entry_speed,
 )
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import door_control_points
@@ -96,11 +94,6 @@ class DoorwayParams(BaseModel):
     sense_until: float = Field(0.25, description="front's distance to the door plane where "
                                "measuring the opening stops [m]")
     rear_clearance: float = Field(0.45, ge=0, description="rear's distance past the door when done [m]")
-    arc_rear_clearance: float = Field(0.25, ge=0, description="rear's distance past the door when done, "
-                                      "where the next leg is a turn with room to begin on an arc [m]")
-    arc_clearance: float = Field(0.08, ge=0, description="that arc's swept footprint's least gap to what "
-                                 "is sensed and to the plan's walls [m]")
-    arc_keep: float = Field(0.85, ge=0, le=1, description="least share of the chair's speed that arc keeps")
     back_speed: float = Field(0.15, gt=0, description="reverse speed when backing out [m/s]")
     max_attempts: int = Field(3, ge=1, description="back-outs on one leg before giving up")
     sonar_reliability: dict[str, float] = Field(
@@ -331,23 +324,11 @@ class DoorwayPassing(Behavior):
         extent = abs(lateral) + half_w * math.cos(heading) + half_l * abs(math.sin(heading))
         return self.door.width / 2 - extent
 
-    def _arcs_out(self, observation: Observation) -> bool:
-        """The next leg is a turn that can begin here on an arc at ``arc_keep`` of the chair's speed
-        or more (``turn_entry_speed``), its footprint keeping ``arc_clearance`` from what is
-        sensed and from the plan's walls, the jambs behind the chair among them. Turning in place
-        swings the rear corners back into the frame (``rear_clearance``); on an arc the rear
-        swings out of it, and the chair keeps its speed into the corridor (the paper's Fig. 10)."""
-        p, speed = self.params, observation.measured_v
-        points = np.concatenate((observation.sensed_points(self.perception),
-                                 plan_walls_near(observation, self.context.plan, ARC_REACH)))  # fmt: skip
-        entry = turn_entry_speed(self.context, observation.pose, points, speed, p.arc_clearance, p.arc_keep * speed)
-        return speed > 0 and entry is not None and entry > 0
-
     def _pass(self, observation: Observation) -> Command:
         pose, door, p = observation.pose, self.door, self.params
         along = door.along(pose)
         half_l = self.perception.footprint_length / 2
-        if along - half_l >= p.rear_clearance or (along - half_l >= p.arc_rear_clearance and self._arcs_out(observation)):
+        if along - half_l >= p.rear_clearance:
             return Command(0.0, 0.0, outcome="doorway_passing_accomplished")
         lateral = self._offset_now(observation)
         heading = door.heading_error(pose)

@@ -1,7 +1,6 @@
 """Doorway Passing's approach and align phases, one tick at a time at chosen poses by door-a of
 teknopark (centre (4, 6), passed northward from room A; the near control point is (4, 5))."""
 
-import dataclasses
 import math
 
 import numpy as np
@@ -9,7 +8,7 @@ import pytest
 
 from ateks.behaviors.doorway_passing import DoorwayParams, DoorwayPassing
 from ateks.geometry import Pose2D
-from ateks.mission import Leg, MissionCursor, MissionPlan
+from ateks.mission import Leg
 from tests.behaviors import harness
 from tests.behaviors.harness import observation_at
 
@@ -160,38 +159,3 @@ def test_the_sensed_opening_is_adopted_then_low_pass_filtered_and_jumps_are_drop
         observation = observation_at(pose, time=0.1 * k, cloud=jambs(shift))
         held.append(-behavior._lateral(observation))  # the chair is on the plan's axis
     np.testing.assert_allclose(held, [0.0, 0.02, 0.036, 0.036, 0.0428], atol=2e-3)
-
-
-def test_a_pass_hands_over_early_to_a_turn_that_can_begin_on_an_arc():
-    """Out of door-a northward at 0.25 m/s, a turn east into the corridor next: with the rear
-    0.3 m past the door's line the arc at 0.9 of the speed keeps the turn's 8 cm from the
-    corridor's north wall and the jambs behind (the plan's), so the pass ends there and the turn
-    keeps the chair moving; turning in place the rear corners would swing back into the frame,
-    so without a turn next, or with something sensed across the arc's way, the pass goes on to
-    the rear's ``rear_clearance`` (0.45 m). ``arc_rear_clearance`` (0.25 m) is a floor: for the
-    arc itself the plan's jambs decide."""
-    def pass_at(rear_past: float, legs: list[Leg], floor: float = 0.25, walls=None, **observed):
-        cursor = MissionCursor(MissionPlan(legs=legs), index=0)
-        behavior = DoorwayPassing(DoorwayParams(phase="pass", arc_rear_clearance=floor))
-        behavior.start(dataclasses.replace(harness.started(DoorwayPassing(DoorwayParams(phase="pass")), legs[0],
-                                                           "pass").context, mission=cursor))  # fmt: skip
-        step(behavior, Pose2D(4.0, 5.5, NORTH), measured_v=0.25)  # in the frame: the door's near side is south
-        observation = observation_at(Pose2D(4.0, 6.0 + 0.55 + rear_past, NORTH), time=0.1, measured_v=0.25, **observed)
-        return behavior.step(dataclasses.replace(observation, walls=walls)).outcome
-
-    door = Leg(kind="doorway_passing", door="door-a")
-    corridor = Leg(kind="follow_corridor", corridor="main")
-    turn_then_corridor = [door, Leg(kind="turn"), corridor]
-    assert pass_at(0.3, turn_then_corridor) == "doorway_passing_accomplished"
-    assert pass_at(0.2, turn_then_corridor) is None  # short of ``arc_rear_clearance``
-    # With no floor: an arc to the right swings the rear out to the left, and with the rear 2 cm
-    # past the door's line (the wall is 0.2 m thick) the left side clears the west jamb.
-    assert pass_at(0.02, turn_then_corridor, floor=0.0) == "doorway_passing_accomplished"
-    # Nothing sensed: 0.42 m past, the arc passes the corridor's north wall, which only the plan
-    # holds here, nearer than 8 cm; the runner's evidence that it is not there lets it arc.
-    assert pass_at(0.42, turn_then_corridor) is None
-    assert pass_at(0.42, turn_then_corridor, walls=np.zeros((0, 2))) == "doorway_passing_accomplished"
-    assert pass_at(0.3, [door, corridor]) is None
-    box = np.column_stack((np.linspace(0.3, 1.2, 60), np.full(60, -0.6)))  # remembered, right of the front
-    assert pass_at(0.3, turn_then_corridor, remembered=box) is None
-    assert pass_at(0.46, [door, corridor]) == "doorway_passing_accomplished"

@@ -88,17 +88,6 @@ def test_the_default_profile_keeps_speed_at_every_hand_over_that_is_not_a_stop(n
     assert all(t["speed_ratio"] >= 0.8 for t in moving), moving
 
 
-@pytest.mark.parametrize("seed", SEEDS)
-@pytest.mark.parametrize("name", sorted(SCENARIOS))
-def test_a_door_hands_over_to_the_turn_after_it_on_an_arc_that_keeps_its_speed(name, seed):
-    """Out of door A (scenario 1) and door F (scenario 2) into the corridor, the turn after the
-    door begins on an arc at 0.8 of the door's speed or more: the door leg ends early where the
-    arc has room (Fig. 10: no stop at the state change; it stopped before)."""
-    _, metrics = flown(name, seed)
-    out_of_doors = [t for t in metrics.transitions if t["from"] == "door_pass" and t["to"] == "turn"]
-    assert out_of_doors and all(t["speed_ratio"] >= 0.8 for t in out_of_doors), metrics.transitions
-
-
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
 def test_the_paper_profile_flies_both_scenarios_steadily_in_the_corridor(name):
     """The paper's method itself (rates over ten seeds: `ateks compare`, docs/behaviors.md)."""
