@@ -82,9 +82,10 @@ def arc_gap(points: np.ndarray, speed: float, rate: float, error: float, params:
             turning: float) -> float:  # fmt: skip
     """Least gap of the footprint swept along the rest of a turn on an arc at (``speed``,
     ``rate``) through a heading ``error`` [rad], to ``points`` (robot frame), the chair turning
-    at ``turning`` now: until the wheels have taken up the new rate (``COMMAND_LAG``, then
-    ``TURN_UPTAKE``) it runs on half-way between, wide of the arc. The one judgement of room for
-    an arc, for a turn and for the leg that hands over to one."""
+    at ``turning`` now. The wheels take the new rate up over a ramp (``COMMAND_LAG``, then
+    ``TURN_UPTAKE``): the chair runs on at the rate it turns now for the lag and half the ramp (a
+    linear ramp's delay), wide of the arc, then on the arc. The one judgement of room for an arc,
+    for a turn and for the leg that hands over to one."""
     lead = COMMAND_LAG + abs(rate - turning) / (2 * TURN_UPTAKE)
     first = (speed, turning)
     seconds = max((abs(error) - abs(turning) * lead) / params.w_max, 0.2)
