@@ -305,6 +305,17 @@ def test_a_turn_on_the_spot_keeps_the_berth_from_what_no_plan_wall_explains():
     assert watch(by_wall, 0.4) is None
 
 
+def test_without_a_building_plan_a_turn_on_the_spot_is_judged_by_what_is_sensed():
+    """No plan (a world without one): a table-top cell 0.15 m off the rear-right side, swept to
+    0.06 m by a left turn at 0.4 rad/s, keeps the turn leg's 4 cm; it is no plan wall, and a
+    right turn swings the corner away."""
+    behavior = avoider("turn")
+    behavior.params = CollisionParams(mode="watch")
+    for turn_rate in (0.4, -0.4):
+        observation = harness.observation_at(Pose2D(), measured_w=turn_rate, remembered=np.array([[-0.45, -0.325 - 0.15]]))
+        assert behavior.step(observation) is None, turn_rate
+
+
 def test_reversing_the_chair_stops_for_an_echo_behind_it_that_only_the_sonar_hears():
     """Backing out at 0.25 m/s, an echo 0.18 m behind the rear on the rear sonar's axis (the
     leg keeps 0.12 m, and stopping takes 0.09 m more): only the sonar ring looks behind, so its

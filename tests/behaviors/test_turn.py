@@ -158,7 +158,7 @@ def test_an_arc_ends_the_turn_still_moving_once_the_heading_is_within_the_tolera
 
     behavior = started(Turn(TurnParams()), Leg(kind="turn", heading_deg=0.5))
     command = behavior.step(observation_at(Pose2D(), measured_v=0.3))
-    assert command.outcome == "turn_accomplished" and command.v == pytest.approx(0.3)
+    assert command.outcome == "turn_accomplished" and command.v == pytest.approx(0.3) and command.w == 0.0
 
 
 def test_a_turn_toward_a_near_goal_arcs_no_faster_than_its_circle_allows():
