@@ -29,7 +29,6 @@ from ateks.behavior import Behavior, Command, Observation
 from ateks.behaviors.navigation import (
     leg_perception,
     limit,
-    plan_walls_near,
     require_leg,
     require_plan,
     sonar_weights,
@@ -48,9 +47,6 @@ SIDE_TRUST = {"left": 1.0, "right": 1.0, "rear_left_side": 1.0, "rear_right_side
               "front_left": 0.6, "front_right": 0.6, "front": 0.3}  # fmt: skip
 #: Sonars facing left and right at one point of the chair: inside a frame both hear the jambs.
 SIDE_PAIRS = (("left", "right"), ("rear_left_side", "rear_right_side"))
-#: How far from the chair the plan's walls count for align's turn on the spot [m]: its corners
-#: swing 0.64 m round its centre.
-ALIGN_REACH = 1.5
 PHASE_OUTCOMES = {
     "approach": ("at_control_point",),
     "align": ("aligned",),
@@ -305,16 +301,12 @@ class DoorwayPassing(Behavior):
         return Command(*turn)
 
     def _turn_too_near(self, observation: Observation, turn: tuple[float, float]) -> bool:
-        """The turn on the spot, swept for ``align_horizon`` seconds against everything sensed and
-        the plan's walls, comes nearer those walls than the leg's minimum or nearer anything else
-        than ``align_berth`` (``berth_margin``): a corner swings wide of the sides the sensors
-        watch, and a wall is where the plan has it, sensed or not (with the walls only labelling
-        what was sensed, a corner beside which nothing was sensed turned into one)."""
-        p = self.params
-        walls = plan_walls_near(observation, self.context.plan, ALIGN_REACH)
-        points = np.concatenate((observation.sensed_points(self.perception), walls))
-        return berth_margin(points, walls, turn, p.align_horizon, self.perception, self.context.leg.safety_distance,
-                            p.align_berth) < 0  # fmt: skip
+        """The turn on the spot, swept for ``align_horizon`` seconds against everything sensed,
+        comes nearer the plan's walls than the leg's minimum or nearer anything else than
+        ``align_berth`` (``berth_margin``): a corner swings wide of the sides the sensors watch."""
+        p, pose = self.params, observation.pose
+        return berth_margin(observation.sensed_points(self.perception), pose.to_local(self.context.plan.solid_walls), turn,
+                           p.align_horizon, self.perception, self.context.leg.safety_distance, p.align_berth) < 0  # fmt: skip
 
     # pass --------------------------------------------------------------------------------------
     def _corner_gap(self, lateral: float, heading: float) -> float:

@@ -15,9 +15,7 @@ zero. While someone sensed ahead walks toward the chair (``Observation.movers``)
 to the right, leaving the leg's safety distance and ``keep_right`` more to the wall, for ``keep_right_for`` seconds after it last saw them: people pass on the right. Something in the chair's path slows it down; something off the plan's walls
 within ``stand_gap`` ahead in its lane stops it for up to ``stand_for`` seconds (someone in the
 corridor gets past a chair that stands); the safety region handles the rest. Ends with
-``follow_corridor_accomplished`` within eps of the end. Where a turn comes next, it brakes gently
-(``end_ease``) to the speed the turn can begin its arc at from there, so the hand-over loses none
-(``ateks.behaviors.navigation.turn_entry_speed``).
+``follow_corridor_accomplished`` within eps of the end.
 """
 
 from __future__ import annotations
@@ -28,18 +26,8 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.behaviors.navigation import (
-    ARC_REACH,
-    leg_perception,
-    limit,
-    plan_walls_near,
-    require_leg,
-    require_plan,
-    turn_entry_speed,
-)
-from ateks.geometry import Pose2D
+from ateks.behaviors.navigation import leg_perception, limit, require_leg, require_plan
 from ateks.mission import corridor_end
-from ateks.perception import points_after
 from ateks.perception.movers import MoverParams, near_segments
 
 #: Points this near a plan wall are the wall: the tracker's band [m].
@@ -81,9 +69,6 @@ class CorridorParams(BaseModel):
     stand_for: float = Field(
         10.0, ge=0, description="how long it stands for something in its lane to move away before it drives on as without [s]"
     )
-    end_ease: float = Field(0.3, gt=0, description="braking to the speed a turn next begins its arc at [m/s^2]")
-    arc_clearance: float = Field(0.08, ge=0, description="that arc's swept footprint's least gap to what is sensed and to the plan's walls [m]")
-    arc_min_speed: float = Field(0.1, ge=0, description="slowest arc a turn next begins (slower, it turns in place) [m/s]")
 
 
 class FollowCorridor(Behavior):
@@ -128,7 +113,7 @@ class FollowCorridor(Behavior):
         elif self._stands_for_something(observation):
             v, w = 0.0, 0.0
         else:
-            v = min(self.perception.v_max * self._slowdown(observation), self._end_cap(observation, along))
+            v = self.perception.v_max * self._slowdown(observation)
             w = 2.0 * v * fy / (fx * fx + fy * fy)
             if abs(w) < p.dead_band:
                 w = 0.0
@@ -219,23 +204,6 @@ class FollowCorridor(Behavior):
         if self.standing_since is None:
             self.standing_since = observation.time
         return observation.time - self.standing_since < self.params.stand_for
-
-    def _end_cap(self, observation: Observation, along: float) -> float:
-        """Braking at ``end_ease`` to the speed the next leg, a turn, begins its arc at where this
-        leg ends (``turn_entry_speed``, judged against what is sensed now and the plan's walls, as
-        seen from there; 0 where it turns in place): inf where no turn follows, or the end is
-        further than the braking from full speed takes."""
-        p, limits = self.params, self.perception
-        left = max(self.length - limits.epsilon - along, 0.0)
-        if left > limits.v_max**2 / (2 * p.end_ease):
-            return math.inf
-        pose = observation.pose
-        end = Pose2D(pose.x + left * math.cos(pose.theta), pose.y + left * math.sin(pose.theta), pose.theta)
-        points = np.concatenate((observation.sensed_points(limits),
-                                 plan_walls_near(observation, require_plan(self.context), ARC_REACH + left)))  # fmt: skip
-        entry = turn_entry_speed(self.context, end, points_after(points, left, 0.0, 1.0), limits.v_max,
-                                 p.arc_clearance, p.arc_min_speed)  # fmt: skip
-        return math.inf if entry is None else math.sqrt(entry**2 + 2 * p.end_ease * left)
 
     def _slowdown(self, observation: Observation) -> float:
         """1 on a free corridor; down to 0.2 as something in the chair's path comes closer."""

@@ -18,16 +18,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ateks.behavior import Behavior, Command, Observation
-from ateks.behaviors.navigation import (
-    ARC_REACH,
-    arc_speed,
-    circle_speed,
-    leg_perception,
-    limit,
-    plan_walls_near,
-    require_plan,
-    turn_heading,
-)
+from ateks.behaviors.navigation import bearing_to, leg_perception, limit, require_plan
 from ateks.geometry import wrap_angle
 from ateks.mission import Leg, leg_goal
 from ateks.perception import points_after, swept_clearances
@@ -73,8 +64,16 @@ class Turn(Behavior):
         self.arc_speed: float | None = None  # the speed of the arc once begun
 
     def _target(self, observation: Observation) -> float:
-        return turn_heading(require_plan(self.context), self.context.leg, self.context.mission.upcoming,
-                            observation.pose)  # fmt: skip
+        leg = self.context.leg
+        pose = observation.pose
+        if leg is not None and leg.heading_deg is not None:
+            return math.radians(leg.heading_deg)
+        if leg is not None and leg.turn_by_deg is not None:
+            return float(wrap_angle(pose.theta + math.radians(leg.turn_by_deg)))
+        upcoming = self.context.mission.upcoming
+        if upcoming is None:
+            raise ValueError("a turn leg needs heading_deg or turn_by_deg when no leg follows it")
+        return pose.theta + bearing_to(pose, leg_goal(require_plan(self.context), upcoming, pose))
 
     def step(self, observation: Observation) -> Command:
         if self.arcing is None:
@@ -120,22 +119,24 @@ class Turn(Behavior):
         w = math.copysign(min(self.limits.w_max, p.gain * abs(error)), error)
         v = self.speed
         if upcoming is not None:
-            v = min(v, circle_speed(pose, leg_goal(require_plan(self.context), upcoming, pose), self.limits.w_max))
-        # The plan's walls too: a jamb just come through is behind the chair, where nothing looks.
-        points = np.concatenate((observation.sensed_points(self.limits),
-                                 plan_walls_near(observation, require_plan(self.context), ARC_REACH)))  # fmt: skip
+            goal = pose.to_local(np.array([leg_goal(require_plan(self.context), upcoming, pose)]))[0]
+            lateral = abs(float(goal[1]))
+            if lateral > 1e-6:  # the circle through the goal tangent to the heading: r = d^2 / 2|y|
+                v = min(v, 0.8 * self.limits.w_max * float(goal @ goal) / (2 * lateral))
+        points = observation.sensed_points(self.limits)
+        sweep = max(abs(error) / self.limits.w_max, 0.2)  # the rest of the arc
         # Begun, an arc goes on while it keeps the leg's own safety gap: the swept footprint's
         # least gap falls as the arc closes in on the wall it turns along.
         needed = p.arc_clearance
         if self.arc_speed is not None and self.context.leg is not None:
             needed = min(needed, self.context.leg.safety_distance + 0.02)
-        start = v if self.arc_speed is None else min(v, self.arc_speed)
-        slowest = p.arc_min_speed if self.arc_speed is None else start
-        speed = arc_speed(points, start, w, error, self.limits, observation.measured_w, needed, slowest)
-        if speed is None:
-            return None
-        self.arc_speed = speed
-        return Command(*limit(speed, w, self.limits))
+        speeds = (v, 0.8 * v) if self.arc_speed is None else (min(v, self.arc_speed),)
+        for speed in speeds:  # a tighter arc a little slower, where the wide one has no room
+            if speed >= p.arc_min_speed and swept_clearances(
+                    points, np.array([(speed, w)]), sweep, self.limits, 8)[0] >= needed:  # fmt: skip
+                self.arc_speed = speed
+                return Command(*limit(speed, w, self.limits))
+        return None
 
     def _clear_motion(self, observation: Observation, v: float, w: float,
                       error: float) -> tuple[float, float]:  # fmt: skip

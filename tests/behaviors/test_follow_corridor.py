@@ -173,39 +173,3 @@ def test_a_plan_wall_in_its_lane_does_not_stop_it():
     assert command.v > 0 and command.w < 0
     command = behavior.step(observation_at(pose, remembered=np.array([[ahead - 0.7, 0.0]])))
     assert (command.v, command.w) == (0.0, 0.0)
-
-
-def test_before_a_turn_it_brakes_to_the_speed_the_turn_can_begin_its_arc_at():
-    """Along teknopark's main corridor to door-e (the end (12, 7.1), eps 0.5 m before it), with
-    a turn next: a quarter turn left has no room for an arc at 0.3 m/s or more in the corridor's
-    2.1 m (the front corner would reach the north wall), so the chair brakes at ``end_ease`` to
-    stand where the turn spins it: 0.2 m before, sqrt(2 * 0.3 * 0.2) m/s. A 20 degree turn
-    begins at full speed, as does whatever comes next without a turn; 1 m before, nothing brakes
-    yet (0.5 m/s brakes to 0 at 0.3 m/s^2 in 0.42 m)."""
-    from ateks.behaviors.follow_corridor import CorridorParams, FollowCorridor
-    from ateks.mission import MissionCursor, MissionPlan
-
-    corridor, door = Leg(kind="follow_corridor", corridor="main", door="door-e"), Leg(kind="doorway_passing", door="door-e")
-
-    def speed(left: float, *legs: Leg, remembered: np.ndarray | None = None) -> float:
-        behavior = started(FollowCorridor(CorridorParams()), corridor)
-        behavior.context = dataclasses.replace(behavior.context, mission=MissionCursor(MissionPlan(legs=[corridor, *legs]), 0))
-        return behavior.step(observation_at(Pose2D(12.0 - 0.5 - left, 7.1, 0.0), remembered=remembered)).v
-
-    quarter = Leg(kind="turn", turn_by_deg=90)
-    assert speed(0.2, quarter, door) == pytest.approx(math.sqrt(2 * 0.3 * 0.2))
-    assert speed(0.4, quarter, door) == pytest.approx(math.sqrt(2 * 0.3 * 0.4))  # braking from 0.5 begins 0.42 m out
-    assert speed(0.0, quarter, door) == pytest.approx(0.0, abs=1e-9)
-    assert speed(1.0, quarter, door) == pytest.approx(0.5)
-    assert speed(0.2, Leg(kind="turn", turn_by_deg=20), door) == pytest.approx(0.5)
-    assert speed(0.2, door) == pytest.approx(0.5)
-    assert speed(0.2, quarter) == pytest.approx(math.sqrt(2 * 0.3 * 0.2))  # the mission's last leg
-    assert speed(0.2, Leg(kind="turn")) == pytest.approx(0.5)  # faces nothing: the turn itself says so
-    # 60 degrees: an arc at 0.3 m/s (0.6 of full speed) has room; 0.1 m before, it brakes to that.
-    assert speed(0.1, Leg(kind="turn", turn_by_deg=60), door) == pytest.approx(math.sqrt(0.3**2 + 2 * 0.3 * 0.1))
-    # Facing door-e's near control point (12, 7.2) from the end (11.5, 7.1): its circle allows
-    # 0.8 * 0.4 * 0.26 / (2 * 0.1) = 0.416 m/s.
-    assert speed(0.0, Leg(kind="turn"), door) == pytest.approx(0.8 * 0.4 * 0.26 / 0.2)
-    # Judged where the leg ends: a wall 1.2 m ahead is 1.0 m from there, with no room for the arc.
-    wall = np.column_stack((np.full(201, 1.2), np.linspace(-2.0, 2.0, 201)))
-    assert speed(0.2, Leg(kind="turn", turn_by_deg=20), door, remembered=wall) == pytest.approx(math.sqrt(2 * 0.3 * 0.2))

@@ -85,57 +85,27 @@ def test_a_chair_arriving_on_the_move_turns_on_an_arc_where_it_has_room_and_in_p
     from tests.behaviors.harness import observation_at, started
 
     leg = Leg(kind="turn", turn_by_deg=90)
-    in_room = Pose2D(4.0, 3.0, 0.0)  # room A of teknopark: no wall of the plan within 2 m
     arcing = started(Turn(TurnParams()), leg)
-    command = arcing.step(observation_at(in_room, measured_v=0.3))
+    command = arcing.step(observation_at(Pose2D(), measured_v=0.3))
     assert command.v == pytest.approx(0.3) and command.w == pytest.approx(0.4) and command.outcome is None
     xs = np.linspace(-1.0, 1.5, 126)
     wall = np.column_stack((xs, np.full(126, 0.9)))  # clear of a spin (0.64 m), not of the arc
     boxed = started(Turn(TurnParams()), leg)
-    assert boxed.step(observation_at(in_room, measured_v=0.3, remembered=wall)).v == 0.0
+    assert boxed.step(observation_at(Pose2D(), measured_v=0.3, remembered=wall)).v == 0.0
     standing = started(Turn(TurnParams()), leg)
-    assert standing.step(observation_at(in_room, measured_v=0.0)).v == 0.0
+    assert standing.step(observation_at(Pose2D(), measured_v=0.0)).v == 0.0
     in_place = started(Turn(TurnParams(arc=False)), leg)
-    assert in_place.step(observation_at(in_room, measured_v=0.3)).v == 0.0
+    assert in_place.step(observation_at(Pose2D(), measured_v=0.3)).v == 0.0
 
 
-def test_an_arc_counts_the_plans_walls_that_nothing_senses():
-    """Heading north 0.3 m west of wall-ab (x 7.95), nothing sensed (a jamb just come through is
-    behind the chair, where nothing looks): a right turn's 0.75 m arc at 0.3 m/s runs into the
-    plan's wall, so the chair turns in place; turning left, away from it, it arcs."""
+def test_an_arc_ends_the_turn_still_moving_once_the_heading_is_within_the_tolerance():
     from ateks.behaviors.turn import Turn, TurnParams
     from ateks.mission import Leg
     from tests.behaviors.harness import observation_at, started
 
-    beside = Pose2D(7.95 - 0.325 - 0.3, 3.0, math.pi / 2)
-    toward = started(Turn(TurnParams()), Leg(kind="turn", turn_by_deg=-90))
-    assert toward.step(observation_at(beside, measured_v=0.3)).v == 0.0
-    away = started(Turn(TurnParams()), Leg(kind="turn", turn_by_deg=90))
-    assert away.step(observation_at(beside, measured_v=0.3)).v == pytest.approx(0.3)
-
-
-def test_an_arc_slows_by_tenths_to_where_its_tighter_circle_has_room():
-    """A wall across the way of a chair arriving at 0.3 m/s for a left turn of 90 degrees: the
-    arc swings the front-right corner toward it (and the wheels take 0.3 s to take up the turn
-    rate). 1.45 m ahead the arc at full speed keeps the turn's 8 cm; at 1.33 m only a tenth
-    slower does; at 1.2 m three tenths slower; at 1.0 m none down to 0.6 of it: in place."""
-    from ateks.behaviors.turn import Turn, TurnParams
-    from ateks.mission import Leg
-    from tests.behaviors.harness import observation_at, started
-
-    in_room = Pose2D(4.0, 3.0, 0.0)
-    ys = np.linspace(-2.0, 2.0, 201)
-    for x, expected in ((1.45, 0.3), (1.33, 0.27), (1.2, 0.21), (1.0, 0.0)):
-        behavior = started(Turn(TurnParams()), Leg(kind="turn", turn_by_deg=90))
-        wall = np.column_stack((np.full(201, x), ys))
-        assert behavior.step(observation_at(in_room, measured_v=0.3, remembered=wall)).v == pytest.approx(expected), x
-    # A chair already turning takes the arc's rate up sooner: 1.25 m ahead, 0.8 of the speed
-    # has room from a straight run, 0.9 of it once the chair turns at 0.4 rad/s.
-    wall = np.column_stack((np.full(201, 1.25), ys))
-    for turning, expected in ((0.0, 0.24), (0.4, 0.27)):
-        behavior = started(Turn(TurnParams()), Leg(kind="turn", turn_by_deg=90))
-        command = behavior.step(observation_at(in_room, measured_v=0.3, measured_w=turning, remembered=wall))
-        assert command.v == pytest.approx(expected), turning
+    behavior = started(Turn(TurnParams()), Leg(kind="turn", heading_deg=0.5))
+    command = behavior.step(observation_at(Pose2D(), measured_v=0.3))
+    assert command.outcome == "turn_accomplished" and command.v == pytest.approx(0.3) and command.w == 0.0
 
 
 def test_an_arc_once_begun_goes_on_at_its_speed():
@@ -149,16 +119,6 @@ def test_an_arc_once_begun_goes_on_at_its_speed():
     first = behavior.step(observation_at(Pose2D(4.0, 3.0, 0.0), measured_v=0.3))
     second = behavior.step(observation_at(Pose2D(4.03, 3.0, 0.04), time=0.1, measured_v=0.3, measured_w=0.3))
     assert (first.v, second.v) == (pytest.approx(0.3), pytest.approx(0.3)) and second.w > 0
-
-
-def test_an_arc_ends_the_turn_still_moving_once_the_heading_is_within_the_tolerance():
-    from ateks.behaviors.turn import Turn, TurnParams
-    from ateks.mission import Leg
-    from tests.behaviors.harness import observation_at, started
-
-    behavior = started(Turn(TurnParams()), Leg(kind="turn", heading_deg=0.5))
-    command = behavior.step(observation_at(Pose2D(), measured_v=0.3))
-    assert command.outcome == "turn_accomplished" and command.v == pytest.approx(0.3) and command.w == 0.0
 
 
 def test_a_turn_toward_a_near_goal_arcs_no_faster_than_its_circle_allows():

@@ -74,10 +74,8 @@ def test_scenario2_avoids_the_table_leg_and_parks(seed):
     assert any(i.state == "parking" for i in result.intervals)
 
 
-@pytest.mark.xfail(strict=True, reason="#32 open: judged at every hand-over the plan does not stop at, a door's "
-                   "hand-over to the turn after it keeps 0.6 of its speed at most (where the doorway leg ends, a wider arc "
-                   "has no room) and the corridor's to the turn before a door about 0.6 (the turn's goal, the door's near "
-                   "control point, lies on the corridor's line)")
+@pytest.mark.xfail(strict=True, reason="#32 open: judged at every hand-over the plan does not stop at, "
+                   "a door's hand-over to the turn after it keeps none of its speed and the corridor's about 0.4")
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
 def test_the_default_profile_keeps_speed_at_every_hand_over_that_is_not_a_stop(name, seed):
