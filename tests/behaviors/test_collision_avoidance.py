@@ -788,3 +788,17 @@ def test_an_escape_still_turning_into_a_wall_does_not_creep_along_it():
 
     assert escape(0.0).v > 0
     assert escape(-0.05).v <= 0
+
+
+def test_the_speed_a_chair_may_reach_counts_only_a_gain_of_speed_either_way():
+    """Over the reaction time a chair goes on gaining speed (its ramp has the faster command in
+    hand), forward or in reverse; one that is losing speed is judged at the speed it has."""
+    def reachable(first: float, then: float) -> float:
+        behavior = avoider("move_in_room")
+        behavior._reachable_speed(harness.observation_at(Pose2D(), time=0.0, measured_v=first))
+        return behavior._reachable_speed(harness.observation_at(Pose2D(), time=0.1, measured_v=then))
+
+    assert reachable(0.2, 0.3) == pytest.approx(0.3 + 1.0 * 0.2)
+    assert reachable(0.3, 0.2) == pytest.approx(0.2)
+    assert reachable(-0.2, -0.3) == pytest.approx(-0.3 - 1.0 * 0.2)
+    assert reachable(-0.3, -0.25) == pytest.approx(-0.25)
