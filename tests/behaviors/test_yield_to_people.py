@@ -140,7 +140,8 @@ def test_giving_way_follows_someone_ahead_at_their_pace_and_stops_for_anyone_els
     assert command.v == 0.0 and command.w == 0.0
     for _ in range(4):
         assert behavior.step(seeing()).outcome is None
-    assert behavior.step(seeing()).outcome == "way_clear"  # five ticks with nobody in the way
+    clear = behavior.step(seeing())
+    assert clear.outcome == "way_clear" and (clear.v, clear.w) == (0.0, 0.0)  # five ticks with nobody in the way
 
 
 def test_the_shipped_chart_has_a_people_region_with_a_timeout_into_a_failure():
