@@ -47,6 +47,9 @@ SIDE_TRUST = {"left": 1.0, "right": 1.0, "rear_left_side": 1.0, "rear_right_side
               "front_left": 0.6, "front_right": 0.6, "front": 0.3}  # fmt: skip
 #: Sonars facing left and right at one point of the chair: inside a frame both hear the jambs.
 SIDE_PAIRS = (("left", "right"), ("rear_left_side", "rear_right_side"))
+#: How far from the chair the plan's walls count for align's turn on the spot [m]: its corners
+#: swing 0.64 m round its centre.
+ALIGN_REACH = 1.5
 PHASE_OUTCOMES = {
     "approach": ("at_control_point",),
     "align": ("aligned",),
@@ -301,12 +304,18 @@ class DoorwayPassing(Behavior):
         return Command(*turn)
 
     def _turn_too_near(self, observation: Observation, turn: tuple[float, float]) -> bool:
-        """The turn on the spot, swept for ``align_horizon`` seconds against everything sensed,
-        comes nearer the plan's walls than the leg's minimum or nearer anything else than
-        ``align_berth`` (``berth_margin``): a corner swings wide of the sides the sensors watch."""
+        """The turn on the spot, swept for ``align_horizon`` seconds against everything sensed and
+        the plan's walls, comes nearer those walls than the leg's minimum or nearer anything else
+        than ``align_berth`` (``berth_margin``): a corner swings wide of the sides the sensors
+        watch, and a wall is where the plan has it, sensed or not (with the walls only labelling
+        what was sensed, a corner beside which nothing was sensed turned into one)."""
         p, pose = self.params, observation.pose
-        return berth_margin(observation.sensed_points(self.perception), pose.to_local(self.context.plan.solid_walls), turn,
-                           p.align_horizon, self.perception, self.context.leg.safety_distance, p.align_berth) < 0  # fmt: skip
+        standing = observation.walls if observation.walls is not None else self.context.plan.solid_walls
+        walls = pose.to_local(standing)
+        walls = walls[np.hypot(*walls.T) < ALIGN_REACH]  # those the Kinect has not seen through
+        points = np.concatenate((observation.sensed_points(self.perception), walls))
+        return berth_margin(points, walls, turn, p.align_horizon, self.perception, self.context.leg.safety_distance,
+                            p.align_berth) < 0  # fmt: skip
 
     # pass --------------------------------------------------------------------------------------
     def _corner_gap(self, lateral: float, heading: float) -> float:

@@ -94,9 +94,6 @@ def test_align_moved_well_off_the_control_point_approaches_it_again_before_turni
         assert turn.v == 0.0 and turn.w != 0.0
 
 
-@pytest.mark.xfail(strict=True, reason="#32 open: align's sweep passes the plan's walls to berth_margin only to label "
-                   "what is sensed, so with nothing sensed beside a corner it turns into a wall (fixed in 961ad7d, "
-                   "reverted with the door arc it came with)")
 def test_align_never_turns_a_corner_into_a_wall_of_the_plan_that_nothing_senses():
     """A leg whose near control point is 0.45 m short of door-a's line: at 45 degrees, the turn
     onto the axis sweeps the front right corner within 1 cm of the wall beside the door, which
