@@ -32,6 +32,7 @@ from ateks.behaviors.navigation import (
     require_leg,
     require_plan,
     sonar_weights,
+    standing_walls,
 )
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import door_control_points
@@ -310,9 +311,8 @@ class DoorwayPassing(Behavior):
         watch, and a wall is where the plan has it, sensed or not (with the walls only labelling
         what was sensed, a corner beside which nothing was sensed turned into one)."""
         p, pose = self.params, observation.pose
-        standing = observation.walls if observation.walls is not None else self.context.plan.solid_walls
-        walls = pose.to_local(standing)
-        walls = walls[np.hypot(*walls.T) < ALIGN_REACH]  # those the Kinect has not seen through
+        walls = pose.to_local(standing_walls(observation, self.context.plan))
+        walls = walls[np.hypot(*walls.T) < ALIGN_REACH]
         points = np.concatenate((observation.sensed_points(self.perception), walls))
         return berth_margin(points, walls, turn, p.align_horizon, self.perception, self.context.leg.safety_distance,
                             p.align_berth) < 0  # fmt: skip

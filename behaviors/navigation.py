@@ -7,7 +7,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ateks.behavior import BehaviorContext
+from ateks.behavior import BehaviorContext, Observation
 from ateks.geometry import Pose2D, wrap_angle
 from ateks.mission import Leg
 from ateks.perception import PerceptionParams
@@ -44,6 +44,15 @@ def limit(v: float, w: float, params: PerceptionParams) -> tuple[float, float]:
     if not (math.isfinite(v) and math.isfinite(w)):
         return 0.0, 0.0
     return (min(max(v, -params.v_max), params.v_max), min(max(w, -params.w_max), params.w_max))
+
+
+def standing_walls(observation: Observation, plan: BuildingPlan | None) -> np.ndarray:
+    """The plan's wall points (world frame) the runner's evidence leaves standing
+    (``Observation.walls``: those the Kinect has not seen through; a fix that is off puts a jamb
+    into a real opening), else all of the plan's, door openings left out."""
+    if observation.walls is not None:
+        return observation.walls
+    return plan.solid_walls if plan is not None else np.zeros((0, 2))
 
 
 def sonar_weights(names: tuple[str, ...], weights: Mapping[str, float]) -> np.ndarray:

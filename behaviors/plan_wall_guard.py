@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from ateks.behavior import Observation
+from ateks.behaviors.navigation import standing_walls
 from ateks.geometry import Pose2D
 from ateks.perception import heard_past, into_walls
 
@@ -54,8 +55,7 @@ class PlanWallGuard:
         out those the Kinect has seen through (``Observation.walls``). Each tick puts them in the
         chair's frame once."""
         if self.local is None or self.local[0] is not pose:
-            standing = None if self.observation is None else self.observation.walls
-            local = pose.to_local(self.world if standing is None else standing)
+            local = pose.to_local(self.world if self.observation is None else standing_walls(self.observation, self.plan))
             self.local = (pose, local, np.hypot(*local.T))
         return self.local[1][self.local[2] < reach]
 

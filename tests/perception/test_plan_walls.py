@@ -90,7 +90,6 @@ def test_the_points_handed_on_follow_the_chair_across_a_large_floor():
         assert near <= handed, x
 
 
-
 def test_a_wall_point_behind_another_at_a_slant_stands():
     """The near face hides the far one along any ray, not only straight ahead: 20 degrees off
     the mount's axis, 1.3 m and 2.0 m from it."""
